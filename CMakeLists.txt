@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(ftskill VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+# One source tree, four builds (CMakePresets.json): host, host-asan, stm32f405, qemu.
+set(FTSKILL_TARGET host CACHE STRING "host | stm32f405 | netduinoplus2 (QEMU variant of the board image)")
+set_property(CACHE FTSKILL_TARGET PROPERTY STRINGS host stm32f405 netduinoplus2)
+option(FTSKILL_SANITIZE "Build the host with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(FTSKILL_TARGET STREQUAL "host")
+  set(FTSKILL_HOST TRUE)
+  set(FTSKILL_BOARD FALSE)
+elseif(FTSKILL_TARGET MATCHES "^(stm32f405|netduinoplus2)$")
+  set(FTSKILL_HOST FALSE)
+  set(FTSKILL_BOARD TRUE)
+  if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+    message(FATAL_ERROR "FTSKILL_TARGET=${FTSKILL_TARGET} needs the cross toolchain: use the preset")
+  endif()
+else()
+  message(FATAL_ERROR "FTSKILL_TARGET must be host, stm32f405 or netduinoplus2, not '${FTSKILL_TARGET}'")
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(cmake/ftskill.cmake)
+include(cmake/check_layering.cmake)
+ftskill_check_layering(${PROJECT_SOURCE_DIR})
+
+# Warnings for all of our code; errors everywhere (the host preset promises warnings as errors).
+add_library(ftskill_warnings INTERFACE)
+target_compile_options(ftskill_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual>
+  $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror>)
+
+# The firmware rules (DESIGN.md §3) for everything that can go on the board, checked on the host
+# build too so a rule break fails early: no exceptions, no RTTI, Eigen fixed-size only.
+find_path(EIGEN3_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH)
+if(NOT EIGEN3_INCLUDE_DIR)
+  message(FATAL_ERROR "Eigen 3 not found: install libeigen3-dev (cmake/install-deps.sh does)")
+endif()
+# ftskill_eigen: public to users of a module (headers may use Eigen fixed-size types).
+add_library(ftskill_eigen INTERFACE)
+target_compile_definitions(ftskill_eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG)
+target_include_directories(ftskill_eigen SYSTEM INTERFACE ${EIGEN3_INCLUDE_DIR})
+# ftskill_firmware_rules: private to each board-capable module, so host-only code that links a
+# module keeps its exceptions.
+add_library(ftskill_firmware_rules INTERFACE)
+target_link_libraries(ftskill_firmware_rules INTERFACE ftskill_warnings ftskill_eigen)
+target_compile_options(ftskill_firmware_rules INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+if(FTSKILL_BOARD)
+  target_compile_options(ftskill_firmware_rules INTERFACE -Wdouble-promotion)
+  target_compile_definitions(ftskill_firmware_rules INTERFACE NDEBUG)
+  target_compile_definitions(ftskill_eigen INTERFACE FTSKILL_BOARD=1)
+endif()
+
+if(FTSKILL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+
+add_subdirectory(platform)
+add_subdirectory(firmware)
+add_subdirectory(drivers)
+add_subdirectory(ports)
+if(FTSKILL_HOST)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,48 @@
+# Post-link check of a board image (cmake -P): the firmware rules and the memory budgets.
+#   -DELF=image.elf -DNM=arm-none-eabi-nm -DSIZE=arm-none-eabi-size [-DREPORT=file]
+# Fails when the image contains a heap or exception runtime, or outgrows its budgets (the linker
+# script asserts the budgets too; this prints them).
+execute_process(COMMAND ${NM} -C --defined-only ${ELF} OUTPUT_VARIABLE defined RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${ELF}")
+endif()
+execute_process(COMMAND ${NM} ${ELF} OUTPUT_VARIABLE raw)
+
+set(forbidden malloc free calloc realloc _malloc_r _free_r _sbrk _sbrk_r __cxa_throw __cxa_allocate_exception
+    _Znwj _Znaj _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t)
+set(found "")
+foreach(sym ${forbidden})
+  if(raw MATCHES "[0-9a-fA-F]* [TtWwUu] ${sym}\n")
+    list(APPEND found ${sym})
+  endif()
+endforeach()
+if(found)
+  message(FATAL_ERROR "${ELF}: forbidden symbol(s) in the board image (no heap, no exceptions): ${found}")
+endif()
+
+function(symbol_value name out)
+  if(raw MATCHES "([0-9a-fA-F]+) [AaTtDdBbRr] ${name}\n")
+    math(EXPR v "0x${CMAKE_MATCH_1}")
+    set(${out} ${v} PARENT_SCOPE)
+  else()
+    message(FATAL_ERROR "${ELF}: symbol ${name} missing (is the image linked with linker/stm32f4-sections.ld?)")
+  endif()
+endfunction()
+symbol_value(__ftskill_flash_used flash_used)
+symbol_value(__ftskill_ram_used ram_used)
+symbol_value(__ftskill_stack_size stack_size)
+symbol_value(__ftskill_flash_budget flash_budget)
+symbol_value(__ftskill_ram_budget ram_budget)
+
+math(EXPR flash_pct "${flash_used} * 100 / ${flash_budget}")
+math(EXPR ram_pct "${ram_used} * 100 / ${ram_budget}")
+get_filename_component(image_name ${ELF} NAME)
+set(report "${image_name}: flash ${flash_used} of ${flash_budget} bytes (${flash_pct}%), static RAM ${ram_used} of ${ram_budget} bytes (${ram_pct}%), stack ${stack_size} bytes")
+execute_process(COMMAND ${SIZE} -A ${ELF} OUTPUT_VARIABLE sections)
+message(STATUS "${report}")
+if(REPORT)
+  file(WRITE ${REPORT} "${report}\n\n${sections}")
+endif()
+if(flash_used GREATER flash_budget OR ram_used GREATER ram_budget)
+  message(FATAL_ERROR "${ELF}: over budget")
+endif()

@@ -1,0 +1,81 @@
+# Build helpers shared by every folder. Read docs/architecture.md first.
+
+# Add every immediate sub-folder of DIR that has a CMakeLists.txt, in name order, so a new module
+# or driver lands without editing its parent.
+function(ftskill_add_module_dirs dir)
+  file(GLOB children RELATIVE ${dir} ${dir}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${dir}/${child} AND EXISTS ${dir}/${child}/CMakeLists.txt)
+      add_subdirectory(${dir}/${child})
+    endif()
+  endforeach()
+endfunction()
+
+# ftskill_firmware_module(NAME [SOURCES ...] [DEPENDS other-module ...] [HOST_ONLY])
+# Declares target fw_NAME. Includes are written from the firmware root ("sched/scheduler.hpp") and
+# the platform root ("platform/clock.hpp"); nothing else is on the include path, so a firmware
+# module cannot include a driver or a port header. DEPENDS names other firmware modules.
+function(ftskill_firmware_module name)
+  cmake_parse_arguments(M "HOST_ONLY" "" "SOURCES;DEPENDS" ${ARGN})
+  if(M_HOST_ONLY AND NOT FTSKILL_HOST)
+    return()
+  endif()
+  set(deps "")
+  foreach(d ${M_DEPENDS})
+    list(APPEND deps fw_${d})
+  endforeach()
+  if(M_SOURCES)
+    add_library(fw_${name} STATIC ${M_SOURCES})
+    target_include_directories(fw_${name} PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
+    target_link_libraries(fw_${name} PUBLIC platform ftskill_eigen ${deps} PRIVATE ftskill_firmware_rules)
+  else()
+    add_library(fw_${name} INTERFACE)
+    target_include_directories(fw_${name} INTERFACE ${PROJECT_SOURCE_DIR}/firmware)
+    target_link_libraries(fw_${name} INTERFACE platform ftskill_eigen ${deps})
+  endif()
+  set_property(GLOBAL APPEND PROPERTY FTSKILL_FIRMWARE_MODULES fw_${name})
+endfunction()
+
+# ftskill_driver(NAME [SOURCES ...] [DEPENDS target ...] [HOST_ONLY])
+# Declares target drv_NAME. Drivers see the platform root, the drivers root and the public headers
+# of the firmware modules they list in DEPENDS (as fw_core etc.). HOST_ONLY drivers (SocketCAN,
+# Net F/T) are built only for the host and may use the OS and the C++ library freely.
+function(ftskill_driver name)
+  cmake_parse_arguments(D "HOST_ONLY" "" "SOURCES;DEPENDS" ${ARGN})
+  if(D_HOST_ONLY AND NOT FTSKILL_HOST)
+    return()
+  endif()
+  if(D_SOURCES)
+    add_library(drv_${name} STATIC ${D_SOURCES})
+    target_include_directories(drv_${name} PUBLIC ${PROJECT_SOURCE_DIR}/drivers)
+    target_link_libraries(drv_${name} PUBLIC platform ${D_DEPENDS})
+    if(NOT D_HOST_ONLY)
+      target_link_libraries(drv_${name} PUBLIC ftskill_eigen PRIVATE ftskill_firmware_rules)
+    else()
+      target_link_libraries(drv_${name} PRIVATE ftskill_warnings)
+    endif()
+  else()
+    add_library(drv_${name} INTERFACE)
+    target_include_directories(drv_${name} INTERFACE ${PROJECT_SOURCE_DIR}/drivers)
+    target_link_libraries(drv_${name} INTERFACE platform ${D_DEPENDS})
+  endif()
+endfunction()
+
+# ftskill_add_cpputest(NAME SOURCES ... LINK ...)
+# A CppUTest executable with one CTest entry per test (NAME.Group.Test), discovered after each
+# build from `NAME -ln`, so ctest -R selects single tests.
+function(ftskill_add_cpputest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LINK;LABELS" ${ARGN})
+  # The contract handler is compiled into each executable so every library resolves to it.
+  add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/main.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/support/contract_for_tests.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LINK} ftskill_test_support)
+  set(list_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_tests.cmake)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DEXECUTABLE=$<TARGET_FILE:${name}> -DNAME=${name}
+            -DOUTPUT=${list_file} "-DLABELS=${T_LABELS}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/cpputest_discover.cmake
+    VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${list_file})
+endfunction()

@@ -1,0 +1,1 @@
+ftskill_firmware_module(app SOURCES application.cpp DEPENDS core sched)

@@ -1,0 +1,1 @@
+ftskill_firmware_module(core SOURCES text_writer.cpp)

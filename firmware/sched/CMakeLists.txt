@@ -1,0 +1,1 @@
+ftskill_firmware_module(sched SOURCES scheduler.cpp DEPENDS core)

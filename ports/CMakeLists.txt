@@ -1,0 +1,5 @@
+if(FTSKILL_HOST)
+  add_subdirectory(linux)
+else()
+  add_subdirectory(stm32f405)
+endif()

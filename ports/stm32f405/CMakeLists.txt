@@ -1,0 +1,74 @@
+# The board image (FTSKILL_TARGET=stm32f405) or its QEMU variant (netduinoplus2).
+set(FTSKILL_FLASH_BUDGET 262144 CACHE STRING "Flash budget of the board image in bytes")
+set(FTSKILL_RAM_BUDGET 98304 CACHE STRING "Static RAM budget (data + bss + stack in SRAM) in bytes")
+set(FTSKILL_STACK_SIZE 8192 CACHE STRING "Main stack size in bytes")
+set(FTSKILL_QEMU_RUN_TICKS 2000 CACHE STRING "Ticks the QEMU smoke image runs before it reports and exits")
+
+if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  set(image ftskill-netduinoplus2)
+  set(linker_script ${PROJECT_SOURCE_DIR}/linker/netduinoplus2.ld)
+  set(board_defs FTSKILL_QEMU=1 FTSKILL_RUN_TICKS=${FTSKILL_QEMU_RUN_TICKS} FTSKILL_BOARD_NAME="netduinoplus2")
+else()
+  set(image ftskill-stm32f405)
+  set(linker_script ${PROJECT_SOURCE_DIR}/linker/stm32f405.ld)
+  set(board_defs FTSKILL_QEMU=0 FTSKILL_BOARD_NAME="stm32f405")
+endif()
+
+# Port sources shared by the image and the probes below.
+add_library(port_stm32f405 STATIC board.cpp startup.cpp)
+target_link_libraries(port_stm32f405 PUBLIC fw_core PRIVATE ftskill_firmware_rules)
+target_compile_definitions(port_stm32f405 PUBLIC ${board_defs})
+
+function(ftskill_board_image name)
+  cmake_parse_arguments(I "EXCLUDE_FROM_ALL" "" "SOURCES;LINK" ${ARGN})
+  if(I_EXCLUDE_FROM_ALL)
+    add_executable(${name} EXCLUDE_FROM_ALL ${I_SOURCES})
+  else()
+    add_executable(${name} ${I_SOURCES})
+  endif()
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS "${linker_script};${PROJECT_SOURCE_DIR}/linker/stm32f4-sections.ld")
+  target_compile_definitions(${name} PRIVATE FTSKILL_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(${name} PRIVATE ftskill_firmware_rules)
+  # port_stm32f405 last, in a group: the libraries' references to contract_violation() resolve to it.
+  target_link_libraries(${name} PRIVATE -Wl,--start-group ${I_LINK} port_stm32f405 -Wl,--end-group)
+  target_link_options(${name} PRIVATE
+    -T${linker_script} -L${PROJECT_SOURCE_DIR}/linker
+    -Wl,-Map=${CMAKE_BINARY_DIR}/bin/${name}.map -Wl,--print-memory-usage
+    -Wl,--defsym=FTSKILL_FLASH_BUDGET=${FTSKILL_FLASH_BUDGET}
+    -Wl,--defsym=FTSKILL_RAM_BUDGET=${FTSKILL_RAM_BUDGET}
+    -Wl,--defsym=FTSKILL_STACK_SIZE=${FTSKILL_STACK_SIZE})
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${name}> -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE}
+            -DREPORT=${CMAKE_BINARY_DIR}/bin/${name}.size.txt
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_image.cmake
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> ${CMAKE_BINARY_DIR}/bin/${name}.bin
+    COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${name}> ${CMAKE_BINARY_DIR}/bin/${name}.hex
+    VERBATIM)
+endfunction()
+
+ftskill_board_image(${image} SOURCES main.cpp LINK fw_app)
+
+# Probes for the build's own rules: built only by the tests in tests/build (via this tree).
+ftskill_board_image(probe-heap EXCLUDE_FROM_ALL SOURCES probes/heap_probe.cpp LINK fw_core)
+add_library(probe-layering OBJECT EXCLUDE_FROM_ALL probes/layering_probe.cpp)
+target_link_libraries(probe-layering PRIVATE fw_core)
+
+add_test(NAME board.image.heap_symbols_fail_the_build
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=probe-heap
+          "-DEXPECT=forbidden symbol.*malloc"
+          -P ${PROJECT_SOURCE_DIR}/tests/build/expect_build_failure.cmake)
+add_test(NAME board.layering.firmware_cannot_include_ports
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=probe-layering
+          "-DEXPECT=board.hpp: No such file or directory"
+          -P ${PROJECT_SOURCE_DIR}/tests/build/expect_build_failure.cmake)
+add_test(NAME board.image.size_within_budget
+  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${image}> -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_image.cmake)
+
+if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  find_program(QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+  add_test(NAME board.qemu.boots_runs_scheduler_and_reports
+    COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}>
+            -DTICKS=${FTSKILL_QEMU_RUN_TICKS}
+            -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_boot_test.cmake)
+endif()

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_core SOURCES text_writer_test.cpp LINK fw_core)
