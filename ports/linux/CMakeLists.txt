@@ -1,6 +1,6 @@
 # ports/linux: the `ftskill` host program. Each subcommand is one file commands/NAME.cpp that
-# defines `void register_NAME(CLI::App& app)`; the list is generated from the folder, so a new
-# subcommand lands without editing main.cpp.
+# defines `void register_NAME(CLI::App& app)` (plus, when it needs libraries, commands/NAME.cmake);
+# the list is generated from the folder, so a new subcommand lands without editing main.cpp.
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -22,8 +22,14 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/commands.inc CONTENT
 add_library(ftskill_commands STATIC ${command_sources})
 target_include_directories(ftskill_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ftskill_commands PUBLIC ftskill_host fw_app)
-# Later issues add the libraries their subcommands need here (drivers, host simulation).
-set_property(GLOBAL PROPERTY FTSKILL_COMMAND_LIBRARIES ftskill_commands)
+# Host-only libraries of the program, one folder each (sim, capture, ...): every sub-folder with a
+# CMakeLists.txt. A subcommand that needs libraries says so in commands/NAME.cmake, e.g.
+#   target_link_libraries(ftskill_commands PUBLIC fw_ft drv_netft)
+ftskill_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR})
+file(GLOB command_snippets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cmake)
+foreach(snippet ${command_snippets})
+  include(${snippet})
+endforeach()
 
 # The contract handler is part of the executable itself, so every library's references resolve to it.
 add_executable(ftskill main.cpp contract_host.cpp)

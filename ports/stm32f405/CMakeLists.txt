@@ -72,3 +72,23 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
             -DTICKS=${FTSKILL_QEMU_RUN_TICKS}
             -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_boot_test.cmake)
 endif()
+
+# Instruction-count benchmarks (QEMU variant only): every bench/NAME.cpp but bench_main.cpp is an
+# image bench-NAME.elf; an optional bench/NAME.cmake sets BENCH_LINK (firmware modules it needs).
+if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  list(FILTER bench_sources EXCLUDE REGEX "bench_main\\.cpp$")
+  foreach(src ${bench_sources})
+    get_filename_component(bench ${src} NAME_WE)
+    set(BENCH_LINK "")
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cmake)
+      include(${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cmake)
+    endif()
+    ftskill_board_image(bench-${bench} SOURCES ${src} bench/bench_main.cpp LINK ${BENCH_LINK} fw_core)
+    add_test(NAME board.bench.${bench}
+      COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:bench-${bench}>
+              -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_bench.cmake)
+  endforeach()
+  set_tests_properties(board.bench.calibration PROPERTIES
+    PASS_REGULAR_EXPRESSION "bench calibration.six_instruction_loop instructions_per_op=6\\.0 ")
+endif()
