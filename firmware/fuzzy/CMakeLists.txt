@@ -1,0 +1,1 @@
+ftskill_firmware_module(fuzzy SOURCES fuzzy.cpp DEPENDS core)
