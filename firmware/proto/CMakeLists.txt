@@ -1,0 +1,1 @@
+ftskill_firmware_module(proto SOURCES messages.cpp e2e.cpp DEPENDS core)

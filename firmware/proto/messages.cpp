@@ -1,0 +1,395 @@
+#include "proto/messages.hpp"
+
+#include "proto/e2e.hpp"
+
+namespace ftskill::proto {
+namespace {
+
+void put16(std::uint8_t* p, std::uint16_t v) {
+  p[0] = static_cast<std::uint8_t>(v & 0xFFu);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+}
+void put32(std::uint8_t* p, std::uint32_t v) {
+  put16(p, static_cast<std::uint16_t>(v & 0xFFFFu));
+  put16(p + 2, static_cast<std::uint16_t>(v >> 16));
+}
+std::uint16_t get16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
+std::uint32_t get32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(get16(p)) | (static_cast<std::uint32_t>(get16(p + 2)) << 16);
+}
+std::int16_t get_s16(const std::uint8_t* p) { return static_cast<std::int16_t>(get16(p)); }
+
+// A zeroed frame with the id and length of message k; false for an invalid node id.
+bool start(MessageKind k, std::uint8_t node_id, CanFrame& f) {
+  if (!valid_node_id(node_id)) return false;
+  f = CanFrame{};
+  f.id = can_id(k, node_id);
+  f.dlc = info(k).dlc;
+  return true;
+}
+
+// Identifier, format, length and (E2E messages) CRC checks shared by every decoder.
+DecodeResult check_frame(const CanFrame& f, MessageKind k, std::uint8_t node_id) {
+  if (!valid_node_id(node_id) || f.id != can_id(k, node_id)) return DecodeResult::kUnknownId;
+  if (f.extended || f.remote) return DecodeResult::kWrongFormat;
+  if (f.dlc != info(k).dlc) return DecodeResult::kWrongLength;
+  if (info(k).e2e) {
+    if (!e2e_crc_ok(f)) return DecodeResult::kBadCrc;
+    if (e2e_counter(f) > kMaxE2eCounter) return DecodeResult::kBadValue;
+  }
+  return DecodeResult::kOk;
+}
+
+std::int16_t saturate_s16(float x) {
+  if (!(x == x)) return 0;  // NaN
+  if (x >= 32767.0f) return 32767;
+  if (x <= -32768.0f) return -32768;
+  return static_cast<std::int16_t>(x >= 0.0f ? x + 0.5f : x - 0.5f);
+}
+
+}  // namespace
+
+bool identify(std::uint32_t id, std::uint8_t node_id, MessageKind& out) {
+  if (!valid_node_id(node_id)) return false;
+  for (const MessageInfo& m : kMessages) {
+    if (id == static_cast<std::uint32_t>(m.base_id) + node_id) {
+      out = m.kind;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool identify_any_node(std::uint32_t id, MessageKind& kind, std::uint8_t& node_id) {
+  for (const MessageInfo& m : kMessages) {
+    if (id > m.base_id && id <= static_cast<std::uint32_t>(m.base_id) + kMaxNodeId) {
+      kind = m.kind;
+      node_id = static_cast<std::uint8_t>(id - m.base_id);
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* to_string(DecodeResult r) {
+  switch (r) {
+    case DecodeResult::kOk: return "ok";
+    case DecodeResult::kUnknownId: return "unknown id";
+    case DecodeResult::kWrongFormat: return "wrong format";
+    case DecodeResult::kWrongLength: return "wrong length";
+    case DecodeResult::kBadCrc: return "bad crc";
+    case DecodeResult::kBadValue: return "bad value";
+  }
+  return "invalid";
+}
+
+const char* to_string(FaultCode c) {
+  switch (c) {
+    case FaultCode::kNone: return "none";
+    case FaultCode::kHeartbeatLost: return "heartbeat lost";
+    case FaultCode::kAckTimeout: return "ack timeout";
+    case FaultCode::kMotionFailed: return "motion failed";
+    case FaultCode::kBusOff: return "bus off";
+    case FaultCode::kForceOverload: return "force overload";
+    case FaultCode::kTorqueOverload: return "torque overload";
+    case FaultCode::kSensorFault: return "sensor fault";
+    case FaultCode::kArtmapFull: return "artmap full";
+    case FaultCode::kKnowledgeBaseCorrupt: return "knowledge base corrupt";
+    case FaultCode::kContractViolation: return "contract violation";
+    case FaultCode::kTxOverflow: return "tx overflow";
+    case FaultCode::kUnknownContactState: return "unknown contact state";
+  }
+  return "invalid";
+}
+
+FtWrenchForce make_force(const Wrench& w, std::uint16_t sample) {
+  return FtWrenchForce{saturate_s16(w.fx / kForceLsbNewton), saturate_s16(w.fy / kForceLsbNewton),
+                       saturate_s16(w.fz / kForceLsbNewton), sample};
+}
+FtWrenchTorque make_torque(const Wrench& w, std::uint16_t sample) {
+  return FtWrenchTorque{saturate_s16(w.mx / kTorqueLsbNewtonMetre), saturate_s16(w.my / kTorqueLsbNewtonMetre),
+                        saturate_s16(w.mz / kTorqueLsbNewtonMetre), sample};
+}
+
+// ---- encoders -----------------------------------------------------------------------------------
+
+Status encode(const FtFault& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (static_cast<std::uint8_t>(m.fault_code) >= kFaultCodeCount || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  put16(&f.data[0], m.emcy_code);
+  f.data[2] = m.error_register;
+  f.data[3] = static_cast<std::uint8_t>(m.fault_code);
+  put32(&f.data[4], m.fault_data);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtStop& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (m.counter > kMaxE2eCounter || static_cast<std::uint8_t>(m.reason) >= kStopReasonCount ||
+      static_cast<std::uint8_t>(m.fault_code) >= kFaultCodeCount || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[2] = static_cast<std::uint8_t>(m.reason);
+  f.data[3] = static_cast<std::uint8_t>(m.fault_code);
+  put16(&f.data[4], m.last_sequence);
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotCommand& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (m.counter > kMaxE2eCounter || !is_valid_command(static_cast<std::uint8_t>(m.command)) ||
+      !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[2] = static_cast<std::uint8_t>(m.command);
+  f.data[3] = m.option;
+  put32(&f.data[4], m.argument);
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (m.counter > kMaxE2eCounter || !is_valid_primitive(static_cast<std::uint8_t>(m.primitive)) ||
+      static_cast<std::uint8_t>(m.phase) >= kMotionPhaseCount || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[2] = static_cast<std::uint8_t>(m.primitive);
+  f.data[3] = static_cast<std::uint8_t>(m.phase);
+  put16(&f.data[4], m.step);
+  put16(&f.data[6], m.sequence);
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (static_cast<std::uint8_t>(m.result) > 1 || !start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  put16(&f.data[0], m.sequence);
+  f.data[2] = static_cast<std::uint8_t>(m.result);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  put16(&f.data[0], static_cast<std::uint16_t>(m.gx));
+  put16(&f.data[2], static_cast<std::uint16_t>(m.gy));
+  put16(&f.data[4], static_cast<std::uint16_t>(m.gz));
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (static_cast<std::uint8_t>(m.mode) >= kBoardModeCount || static_cast<std::uint8_t>(m.zone) >= kZoneCount ||
+      m.progress_half_percent > 200 || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[0] = static_cast<std::uint8_t>(m.mode);
+  f.data[1] = static_cast<std::uint8_t>(m.zone);
+  f.data[2] = m.progress_half_percent;
+  f.data[3] = m.pkb_count;
+  put16(&f.data[4], m.ekb_count);
+  put16(&f.data[6], m.fault_bits);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  f.data[0] = m.robot_state;
+  f.data[1] = m.alive;
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  put16(&f.data[0], static_cast<std::uint16_t>(m.fx));
+  put16(&f.data[2], static_cast<std::uint16_t>(m.fy));
+  put16(&f.data[4], static_cast<std::uint16_t>(m.fz));
+  put16(&f.data[6], m.sample);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  put16(&f.data[0], static_cast<std::uint16_t>(m.mx));
+  put16(&f.data[2], static_cast<std::uint16_t>(m.my));
+  put16(&f.data[4], static_cast<std::uint16_t>(m.mz));
+  put16(&f.data[6], m.sample);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (static_cast<std::uint8_t>(m.mode) >= kBoardModeCount || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[0] = m.nmt_state;
+  f.data[1] = static_cast<std::uint8_t>(m.mode);
+  put16(&f.data[2], m.uptime_s);
+  out = f;
+  return Status::kOk;
+}
+
+// ---- decoders -----------------------------------------------------------------------------------
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtFault& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[3] >= kFaultCodeCount) return DecodeResult::kBadValue;
+  out.emcy_code = get16(&f.data[0]);
+  out.error_register = f.data[2];
+  out.fault_code = static_cast<FaultCode>(f.data[3]);
+  out.fault_data = get32(&f.data[4]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStop& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[2] >= kStopReasonCount || f.data[3] >= kFaultCodeCount) return DecodeResult::kBadValue;
+  out.counter = e2e_counter(f);
+  out.reason = static_cast<StopReason>(f.data[2]);
+  out.fault_code = static_cast<FaultCode>(f.data[3]);
+  out.last_sequence = get16(&f.data[4]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotCommand& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (!is_valid_command(f.data[2])) return DecodeResult::kBadValue;
+  out.counter = e2e_counter(f);
+  out.command = static_cast<RobotCommandCode>(f.data[2]);
+  out.option = f.data[3];
+  out.argument = get32(&f.data[4]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMotion& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (!is_valid_primitive(f.data[2]) || f.data[3] >= kMotionPhaseCount) return DecodeResult::kBadValue;
+  out.counter = e2e_counter(f);
+  out.primitive = static_cast<MotionPrimitive>(f.data[2]);
+  out.phase = static_cast<MotionPhase>(f.data[3]);
+  out.step = get16(&f.data[4]);
+  out.sequence = get16(&f.data[6]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[2] > 1) return DecodeResult::kBadValue;
+  out.sequence = get16(&f.data[0]);
+  out.result = static_cast<AckResult>(f.data[2]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientation& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  const std::int32_t x = get_s16(&f.data[0]);
+  const std::int32_t y = get_s16(&f.data[2]);
+  const std::int32_t z = get_s16(&f.data[4]);
+  // |g|^2 in Q28; 0.9^2 = 0.81 and 1.1^2 = 1.21 of 2^28.
+  const std::int64_t norm2 = static_cast<std::int64_t>(x) * x + static_cast<std::int64_t>(y) * y +
+                             static_cast<std::int64_t>(z) * z;
+  constexpr std::int64_t kOne = std::int64_t{1} << 28;
+  if (norm2 < kOne * 81 / 100 || norm2 > kOne * 121 / 100) return DecodeResult::kBadValue;
+  out.gx = static_cast<std::int16_t>(x);
+  out.gy = static_cast<std::int16_t>(y);
+  out.gz = static_cast<std::int16_t>(z);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[0] >= kBoardModeCount || f.data[1] >= kZoneCount || f.data[2] > 200) return DecodeResult::kBadValue;
+  out.mode = static_cast<BoardMode>(f.data[0]);
+  out.zone = static_cast<Zone>(f.data[1]);
+  out.progress_half_percent = f.data[2];
+  out.pkb_count = f.data[3];
+  out.ekb_count = get16(&f.data[4]);
+  out.fault_bits = get16(&f.data[6]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[0] > 3) return DecodeResult::kBadValue;
+  out.robot_state = f.data[0];
+  out.alive = f.data[1];
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  out.fx = get_s16(&f.data[0]);
+  out.fy = get_s16(&f.data[2]);
+  out.fz = get_s16(&f.data[4]);
+  out.sample = get16(&f.data[6]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  out.mx = get_s16(&f.data[0]);
+  out.my = get_s16(&f.data[2]);
+  out.mz = get_s16(&f.data[4]);
+  out.sample = get16(&f.data[6]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[1] >= kBoardModeCount) return DecodeResult::kBadValue;
+  out.nmt_state = f.data[0];
+  out.mode = static_cast<BoardMode>(f.data[1]);
+  out.uptime_s = get16(&f.data[2]);
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out) {
+  MessageKind k;
+  if (!identify(f.id, node_id, k) || f.extended) return DecodeResult::kUnknownId;
+  out.kind = k;
+  switch (k) {
+    case MessageKind::kFtFault: return decode(f, node_id, out.fault);
+    case MessageKind::kFtStop: return decode(f, node_id, out.stop);
+    case MessageKind::kRobotCommand: return decode(f, node_id, out.command);
+    case MessageKind::kFtMotion: return decode(f, node_id, out.motion);
+    case MessageKind::kRobotMotionAck: return decode(f, node_id, out.ack);
+    case MessageKind::kRobotToolOrientation: return decode(f, node_id, out.orientation);
+    case MessageKind::kFtStatus: return decode(f, node_id, out.status);
+    case MessageKind::kRobotHeartbeat: return decode(f, node_id, out.robot_heartbeat);
+    case MessageKind::kFtWrenchForce: return decode(f, node_id, out.force);
+    case MessageKind::kFtWrenchTorque: return decode(f, node_id, out.torque);
+    case MessageKind::kFtHeartbeat: return decode(f, node_id, out.heartbeat);
+  }
+  return DecodeResult::kUnknownId;
+}
+
+}  // namespace ftskill::proto

@@ -1,0 +1,366 @@
+// firmware/proto/messages.hpp — every ftskill CAN frame: identifiers, field structs, encode, decode.
+//
+// This is the one place that knows each frame layout (docs/can-protocol.md is the prose,
+// docs/ftskill.dbc the machine-readable copy; tests/firmware/proto/dbc_test.cpp checks all three
+// agree). Both directions are here: the board encodes FT_* and decodes ROBOT_*, the simulated robot
+// controller and the capture analyser do the opposite, with the same functions.
+//
+// Addressing: classic CAN 2.0A, 11-bit ids. id = base id of the message + node id, node id 1..15
+// (default 1). Lower id wins arbitration: fault and stop first, telemetry last (table below).
+//
+//   message                 base   dlc  E2E  direction     content
+//   FT_FAULT                0x080   8   no   board->robot  CANopen EMCY style: code, register, data
+//   FT_STOP                 0x090   8   yes  board->robot  stop now: reason, fault code, last seq
+//   ROBOT_COMMAND           0x0A0   8   yes  robot->board  acquire KB, insert, monitor, stop, ...
+//   FT_MOTION               0x100   8   yes  board->robot  one corrective motion: primitive, step, seq
+//   ROBOT_MOTION_ACK        0x110   4   no   robot->board  sequence number, done or failed
+//   ROBOT_TOOL_ORIENTATION  0x180   8   no   robot->board  gravity direction in the tool frame (Q14)
+//   FT_STATUS               0x190   8   no   board->robot  mode, zone, progress, KB counts, fault bits
+//   ROBOT_HEARTBEAT         0x1A0   2   no   robot->board  robot state, alive counter (supervised)
+//   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
+//   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
+//   FT_HEARTBEAT            0x700   4   no   board->robot  NMT state, mode, uptime (CANopen style id)
+//
+// E2E (AUTOSAR profile 1 style, see e2e.hpp): byte 0 is the CRC-8 (poly 0x1D, init 0, no final
+// XOR) over the Data ID low byte, the Data ID high byte and bytes 1..7; the counter (0..14) is the
+// low nibble of byte 1. The Data ID is the frame's own 11-bit identifier, so a frame from another
+// node or of another message never passes the check. All multi-byte fields are little-endian
+// (DBC byte order Intel, @1).
+//
+// Invalid inputs: encode() returns kInvalidArgument (and leaves `out` unchanged) for a node id
+// outside 1..15, a counter above 14 or an enumerated field outside its documented codes. decode()
+// reports why a frame was refused (DecodeResult); `out` is unspecified unless the result is kOk.
+// Cost: every function is O(8) with no allocation; E2E frames add one CRC over 9 bytes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/motion.hpp"
+#include "platform/can_frame.hpp"
+#include "platform/status.hpp"
+#include "platform/wrench.hpp"
+
+namespace ftskill::proto {
+
+constexpr std::uint8_t kMinNodeId = 1;
+constexpr std::uint8_t kMaxNodeId = 15;
+constexpr std::uint8_t kDefaultNodeId = 1;
+constexpr std::uint8_t kMaxE2eCounter = 14;  // counters run 0..14 and wrap (profile 1)
+
+enum class MessageKind : std::uint8_t {
+  kFtFault,
+  kFtStop,
+  kRobotCommand,
+  kFtMotion,
+  kRobotMotionAck,
+  kRobotToolOrientation,
+  kFtStatus,
+  kRobotHeartbeat,
+  kFtWrenchForce,
+  kFtWrenchTorque,
+  kFtHeartbeat,
+};
+constexpr std::size_t kMessageCount = 11;
+
+enum class Direction : std::uint8_t { kBoardToRobot, kRobotToBoard };
+
+struct MessageInfo {
+  MessageKind kind;
+  const char* name;  // exactly as in docs/ftskill.dbc
+  std::uint16_t base_id;
+  std::uint8_t dlc;
+  bool e2e;
+  Direction direction;
+};
+
+// In identifier (= priority) order.
+constexpr MessageInfo kMessages[kMessageCount] = {
+    {MessageKind::kFtFault, "FT_FAULT", 0x080, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtStop, "FT_STOP", 0x090, 8, true, Direction::kBoardToRobot},
+    {MessageKind::kRobotCommand, "ROBOT_COMMAND", 0x0A0, 8, true, Direction::kRobotToBoard},
+    {MessageKind::kFtMotion, "FT_MOTION", 0x100, 8, true, Direction::kBoardToRobot},
+    {MessageKind::kRobotMotionAck, "ROBOT_MOTION_ACK", 0x110, 4, false, Direction::kRobotToBoard},
+    {MessageKind::kRobotToolOrientation, "ROBOT_TOOL_ORIENTATION", 0x180, 8, false, Direction::kRobotToBoard},
+    {MessageKind::kFtStatus, "FT_STATUS", 0x190, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kRobotHeartbeat, "ROBOT_HEARTBEAT", 0x1A0, 2, false, Direction::kRobotToBoard},
+    {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtHeartbeat, "FT_HEARTBEAT", 0x700, 4, false, Direction::kBoardToRobot},
+};
+
+constexpr const MessageInfo& info(MessageKind k) { return kMessages[static_cast<std::size_t>(k)]; }
+constexpr bool valid_node_id(std::uint8_t node_id) { return node_id >= kMinNodeId && node_id <= kMaxNodeId; }
+// The frame identifier of message k for a node (node_id must be valid).
+constexpr std::uint32_t can_id(MessageKind k, std::uint8_t node_id) { return info(k).base_id + node_id; }
+// Which message an identifier is for this node; false for anything else. O(kMessageCount).
+bool identify(std::uint32_t id, std::uint8_t node_id, MessageKind& out);
+
+// ---- Enumerated fields --------------------------------------------------------------------------
+
+enum class MotionPhase : std::uint8_t { kAlignment = 0, kInsertion = 1, kExploration = 2, kRecovery = 3 };
+constexpr std::uint8_t kMotionPhaseCount = 4;
+
+enum class StopReason : std::uint8_t {
+  kRobotCommand = 0,       // the robot sent ROBOT_COMMAND stop
+  kInsertionComplete = 1,  // end condition reached
+  kFault = 2,              // see fault_code
+  kHeartbeatLost = 3,      // robot heartbeat timed out
+  kAckTimeout = 4,         // a motion was not acknowledged after the retries
+  kOverload = 5,           // force or torque over its limit
+  kSensorFault = 6,
+  kUnknownContactState = 7,
+};
+constexpr std::uint8_t kStopReasonCount = 8;
+
+enum class RobotCommandCode : std::uint8_t {
+  kAcquireKnowledgeBase = 1,
+  kInsert = 2,
+  kMonitor = 3,
+  kStop = 4,
+  kTare = 5,
+  kClearKnowledgeBase = 6,
+  kRepositionDone = 7,
+};
+constexpr bool is_valid_command(std::uint8_t c) { return c >= 1 && c <= 7; }
+
+enum class AckResult : std::uint8_t { kDone = 0, kFailed = 1 };
+
+enum class BoardMode : std::uint8_t {
+  kIdle = 0,
+  kAcquiringKnowledgeBase = 1,
+  kInserting = 2,
+  kMonitoring = 3,
+  kStopped = 4,
+  kFault = 5,
+  kTaring = 6,
+};
+constexpr std::uint8_t kBoardModeCount = 7;
+
+enum class Zone : std::uint8_t { kNone = 0, kLearning = 1, kRecall = 2, kErrorRecovery = 3 };
+constexpr std::uint8_t kZoneCount = 4;
+
+// FT_STATUS.FaultBits: latched conditions since the last clear (bit numbers).
+enum FaultBit : std::uint16_t {
+  kFaultBitArtmapFull = 1u << 0,
+  kFaultBitHeartbeatLost = 1u << 1,
+  kFaultBitAckTimeout = 1u << 2,
+  kFaultBitBusOff = 1u << 3,
+  kFaultBitOverload = 1u << 4,
+  kFaultBitSensorFault = 1u << 5,
+  kFaultBitKnowledgeBaseCorrupt = 1u << 6,
+  kFaultBitTxDropped = 1u << 7,
+  kFaultBitRxRejected = 1u << 8,
+  kFaultBitContractViolation = 1u << 9,
+  kFaultBitUnknownContactState = 1u << 10,
+  kFaultBitMotionFailed = 1u << 11,
+};
+
+// FT_FAULT.FaultCode: ftskill's own code; emcy_code() maps it to the CANopen EMCY class.
+enum class FaultCode : std::uint8_t {
+  kNone = 0,
+  kHeartbeatLost = 1,
+  kAckTimeout = 2,
+  kMotionFailed = 3,  // the robot acknowledged a motion with "failed"
+  kBusOff = 4,        // sent after recovery: data = number of bus-off events
+  kForceOverload = 5,
+  kTorqueOverload = 6,
+  kSensorFault = 7,
+  kArtmapFull = 8,
+  kKnowledgeBaseCorrupt = 9,
+  kContractViolation = 10,
+  kTxOverflow = 11,
+  kUnknownContactState = 12,
+};
+constexpr std::uint8_t kFaultCodeCount = 13;
+
+// CANopen error register bits (CiA 301 object 0x1001) used by FT_FAULT.
+constexpr std::uint8_t kErrorRegisterGeneric = 1u << 0;
+constexpr std::uint8_t kErrorRegisterCommunication = 1u << 4;
+constexpr std::uint8_t kErrorRegisterManufacturer = 1u << 7;
+
+struct EmcyClass {
+  std::uint16_t emcy_code;
+  std::uint8_t error_register;
+};
+// CiA 301 classes: 0x8130 heartbeat, 0x8140 recovered from bus off, 0x8110 CAN overrun (objects
+// lost), 0x8100 communication, 0x5000 device hardware, 0x6100 internal software, 0x6300 data set,
+// 0xFF00 device specific; 0x0000 for kNone (error reset).
+constexpr EmcyClass emcy_class(FaultCode c) {
+  switch (c) {
+    case FaultCode::kNone: return {0x0000, 0};
+    case FaultCode::kHeartbeatLost: return {0x8130, kErrorRegisterGeneric | kErrorRegisterCommunication};
+    case FaultCode::kAckTimeout: return {0x8100, kErrorRegisterGeneric | kErrorRegisterCommunication};
+    case FaultCode::kMotionFailed: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kBusOff: return {0x8140, kErrorRegisterGeneric | kErrorRegisterCommunication};
+    case FaultCode::kForceOverload: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kTorqueOverload: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kSensorFault: return {0x5000, kErrorRegisterGeneric};
+    case FaultCode::kArtmapFull: return {0x6100, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kKnowledgeBaseCorrupt: return {0x6300, kErrorRegisterGeneric};
+    case FaultCode::kContractViolation: return {0x6100, kErrorRegisterGeneric};
+    case FaultCode::kTxOverflow: return {0x8110, kErrorRegisterGeneric | kErrorRegisterCommunication};
+    case FaultCode::kUnknownContactState: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+  }
+  return {0xFF00, kErrorRegisterGeneric};
+}
+const char* to_string(FaultCode c);  // "heartbeat lost", ...; "invalid" outside the codes
+
+// CANopen NMT states carried in FT_HEARTBEAT.NmtState.
+constexpr std::uint8_t kNmtStopped = 0x04;
+constexpr std::uint8_t kNmtOperational = 0x05;
+constexpr std::uint8_t kNmtPreOperational = 0x7F;
+
+// ---- Field structs (plain aggregates; value-initialise with {}) ---------------------------------
+
+struct FtFault {
+  static constexpr MessageKind kKind = MessageKind::kFtFault;
+  std::uint16_t emcy_code;
+  std::uint8_t error_register;
+  FaultCode fault_code;
+  std::uint32_t fault_data;
+};
+// A fault frame with the EMCY class of its code filled in.
+constexpr FtFault make_fault(FaultCode code, std::uint32_t data) {
+  const EmcyClass e = emcy_class(code);
+  return FtFault{e.emcy_code, e.error_register, code, data};
+}
+
+struct FtStop {
+  static constexpr MessageKind kKind = MessageKind::kFtStop;
+  std::uint8_t counter;  // 0..14
+  StopReason reason;
+  FaultCode fault_code;
+  std::uint16_t last_sequence;  // sequence number of the last FT_MOTION sent (0 if none)
+};
+
+struct RobotCommand {
+  static constexpr MessageKind kKind = MessageKind::kRobotCommand;
+  std::uint8_t counter;  // 0..14
+  RobotCommandCode command;
+  std::uint8_t option;  // insert: 0 detect chamfer at first contact, 1 chamfered, 2 chamferless; else 0
+  std::uint32_t argument;  // insert: target depth in micrometres (0 = configured); else 0
+};
+
+struct FtMotion {
+  static constexpr MessageKind kKind = MessageKind::kFtMotion;
+  std::uint8_t counter;  // 0..14
+  MotionPrimitive primitive;  // 0..11 (never kNone)
+  MotionPhase phase;
+  std::uint16_t step;      // micrometres for translations, millidegrees for Rz+ / Rz-
+  std::uint16_t sequence;  // increments per new motion; a retry repeats it
+};
+
+struct RobotMotionAck {
+  static constexpr MessageKind kKind = MessageKind::kRobotMotionAck;
+  std::uint16_t sequence;
+  AckResult result;
+};
+
+struct RobotToolOrientation {
+  static constexpr MessageKind kKind = MessageKind::kRobotToolOrientation;
+  // Unit gravity direction in the tool frame, Q14 (16384 = 1.0). decode() refuses vectors whose
+  // length is outside 0.9..1.1.
+  std::int16_t gx, gy, gz;
+};
+constexpr float kGravityQ14 = 16384.0f;
+
+struct FtStatus {
+  static constexpr MessageKind kKind = MessageKind::kFtStatus;
+  BoardMode mode;
+  Zone zone;
+  std::uint8_t progress_half_percent;  // insertion progress, 0..200 = 0..100 %
+  std::uint8_t pkb_count;              // primitive knowledge base entries
+  std::uint16_t ekb_count;             // ARTMAP categories (experience knowledge base)
+  std::uint16_t fault_bits;            // FaultBit
+};
+
+struct RobotHeartbeat {
+  static constexpr MessageKind kKind = MessageKind::kRobotHeartbeat;
+  std::uint8_t robot_state;  // 0 idle, 1 ready, 2 moving, 3 fault; others refused
+  std::uint8_t alive;        // increments per heartbeat, wraps at 255 (informative)
+};
+
+struct FtWrenchForce {
+  static constexpr MessageKind kKind = MessageKind::kFtWrenchForce;
+  std::int16_t fx, fy, fz;  // 0.01 N
+  std::uint16_t sample;     // the same number in the matching FT_WRENCH_TORQUE
+};
+struct FtWrenchTorque {
+  static constexpr MessageKind kKind = MessageKind::kFtWrenchTorque;
+  std::int16_t mx, my, mz;  // 0.001 N·m
+  std::uint16_t sample;
+};
+constexpr float kForceLsbNewton = 0.01f;
+constexpr float kTorqueLsbNewtonMetre = 0.001f;
+// Telemetry from SI values, rounded to nearest and saturated at the int16 range (±327.67 N,
+// ±32.767 N·m); NaN becomes 0.
+FtWrenchForce make_force(const Wrench& w, std::uint16_t sample);
+FtWrenchTorque make_torque(const Wrench& w, std::uint16_t sample);
+
+struct FtHeartbeat {
+  static constexpr MessageKind kKind = MessageKind::kFtHeartbeat;
+  std::uint8_t nmt_state;  // kNmtOperational, ...
+  BoardMode mode;
+  std::uint16_t uptime_s;  // wraps after 18.2 h
+};
+
+// ---- Encode / decode ----------------------------------------------------------------------------
+
+enum class DecodeResult : std::uint8_t {
+  kOk,
+  kUnknownId,    // not one of our identifiers for this node (or node id invalid)
+  kWrongFormat,  // extended id or remote frame
+  kWrongLength,  // dlc differs from the message's fixed length
+  kBadCrc,       // E2E CRC mismatch
+  kBadValue,     // a field outside its codes (counter 15, primitive 12, unknown command, ...)
+};
+const char* to_string(DecodeResult r);
+
+Status encode(const FtFault& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtStop& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotCommand& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtHeartbeat& m, std::uint8_t node_id, CanFrame& out);
+
+// Each checks id, format, length, CRC (E2E messages) and value ranges, in that order.
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtFault& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStop& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotCommand& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMotion& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientation& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out);
+
+// Any frame of either direction: identifies it, then decodes into the member of that kind (the
+// other members keep their values). For the capture analyser, the dissector tests and the fuzzer.
+struct AnyMessage {
+  MessageKind kind;
+  FtFault fault;
+  FtStop stop;
+  RobotCommand command;
+  FtMotion motion;
+  RobotMotionAck ack;
+  RobotToolOrientation orientation;
+  FtStatus status;
+  RobotHeartbeat robot_heartbeat;
+  FtWrenchForce force;
+  FtWrenchTorque torque;
+  FtHeartbeat heartbeat;
+};
+DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out);
+
+// The node id a frame's identifier belongs to, if it is one of ours for some node 1..15.
+bool identify_any_node(std::uint32_t id, MessageKind& kind, std::uint8_t& node_id);
+
+}  // namespace ftskill::proto

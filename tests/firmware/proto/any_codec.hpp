@@ -1,0 +1,106 @@
+// tests/firmware/proto/any_codec.hpp — test-side view of every message as named fields, so tests
+// can drive the codec by the DBC's signal names. The names are the DBC's; the accessors are the
+// structs of firmware/proto/messages.hpp.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "proto/messages.hpp"
+
+namespace ftskill::test {
+
+struct FieldAccess {
+  std::function<std::int64_t(const proto::AnyMessage&)> get;
+  std::function<void(proto::AnyMessage&, std::int64_t)> set;
+};
+using FieldTable = std::map<std::string, FieldAccess>;
+
+#define FTSKILL_FIELD(member, field, type)                                                         \
+  FieldAccess {                                                                                    \
+    [](const proto::AnyMessage& m) { return static_cast<std::int64_t>(m.member.field); },          \
+        [](proto::AnyMessage& m, std::int64_t v) { m.member.field = static_cast<type>(v); }        \
+  }
+
+// Signal name -> field, per message kind. "Crc" is not a field (computed by the encoder).
+inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
+  using K = proto::MessageKind;
+  static const std::map<K, FieldTable> tables = {
+      {K::kFtFault,
+       {{"EmcyCode", FTSKILL_FIELD(fault, emcy_code, std::uint16_t)},
+        {"ErrorRegister", FTSKILL_FIELD(fault, error_register, std::uint8_t)},
+        {"FaultCode", FTSKILL_FIELD(fault, fault_code, proto::FaultCode)},
+        {"FaultData", FTSKILL_FIELD(fault, fault_data, std::uint32_t)}}},
+      {K::kFtStop,
+       {{"Counter", FTSKILL_FIELD(stop, counter, std::uint8_t)},
+        {"Reason", FTSKILL_FIELD(stop, reason, proto::StopReason)},
+        {"FaultCode", FTSKILL_FIELD(stop, fault_code, proto::FaultCode)},
+        {"LastSequence", FTSKILL_FIELD(stop, last_sequence, std::uint16_t)}}},
+      {K::kRobotCommand,
+       {{"Counter", FTSKILL_FIELD(command, counter, std::uint8_t)},
+        {"Command", FTSKILL_FIELD(command, command, proto::RobotCommandCode)},
+        {"Option", FTSKILL_FIELD(command, option, std::uint8_t)},
+        {"Argument", FTSKILL_FIELD(command, argument, std::uint32_t)}}},
+      {K::kFtMotion,
+       {{"Counter", FTSKILL_FIELD(motion, counter, std::uint8_t)},
+        {"Primitive", FTSKILL_FIELD(motion, primitive, MotionPrimitive)},
+        {"Phase", FTSKILL_FIELD(motion, phase, proto::MotionPhase)},
+        {"Step", FTSKILL_FIELD(motion, step, std::uint16_t)},
+        {"Sequence", FTSKILL_FIELD(motion, sequence, std::uint16_t)}}},
+      {K::kRobotMotionAck,
+       {{"Sequence", FTSKILL_FIELD(ack, sequence, std::uint16_t)},
+        {"Result", FTSKILL_FIELD(ack, result, proto::AckResult)}}},
+      {K::kRobotToolOrientation,
+       {{"Gx", FTSKILL_FIELD(orientation, gx, std::int16_t)},
+        {"Gy", FTSKILL_FIELD(orientation, gy, std::int16_t)},
+        {"Gz", FTSKILL_FIELD(orientation, gz, std::int16_t)}}},
+      {K::kFtStatus,
+       {{"Mode", FTSKILL_FIELD(status, mode, proto::BoardMode)},
+        {"Zone", FTSKILL_FIELD(status, zone, proto::Zone)},
+        {"Progress", FTSKILL_FIELD(status, progress_half_percent, std::uint8_t)},
+        {"PkbCount", FTSKILL_FIELD(status, pkb_count, std::uint8_t)},
+        {"EkbCount", FTSKILL_FIELD(status, ekb_count, std::uint16_t)},
+        {"FaultBits", FTSKILL_FIELD(status, fault_bits, std::uint16_t)}}},
+      {K::kRobotHeartbeat,
+       {{"RobotState", FTSKILL_FIELD(robot_heartbeat, robot_state, std::uint8_t)},
+        {"Alive", FTSKILL_FIELD(robot_heartbeat, alive, std::uint8_t)}}},
+      {K::kFtWrenchForce,
+       {{"Fx", FTSKILL_FIELD(force, fx, std::int16_t)},
+        {"Fy", FTSKILL_FIELD(force, fy, std::int16_t)},
+        {"Fz", FTSKILL_FIELD(force, fz, std::int16_t)},
+        {"Sample", FTSKILL_FIELD(force, sample, std::uint16_t)}}},
+      {K::kFtWrenchTorque,
+       {{"Mx", FTSKILL_FIELD(torque, mx, std::int16_t)},
+        {"My", FTSKILL_FIELD(torque, my, std::int16_t)},
+        {"Mz", FTSKILL_FIELD(torque, mz, std::int16_t)},
+        {"Sample", FTSKILL_FIELD(torque, sample, std::uint16_t)}}},
+      {K::kFtHeartbeat,
+       {{"NmtState", FTSKILL_FIELD(heartbeat, nmt_state, std::uint8_t)},
+        {"Mode", FTSKILL_FIELD(heartbeat, mode, proto::BoardMode)},
+        {"UptimeS", FTSKILL_FIELD(heartbeat, uptime_s, std::uint16_t)}}},
+  };
+  return tables;
+}
+#undef FTSKILL_FIELD
+
+inline Status encode_any(const proto::AnyMessage& m, std::uint8_t node, CanFrame& f) {
+  using K = proto::MessageKind;
+  switch (m.kind) {
+    case K::kFtFault: return proto::encode(m.fault, node, f);
+    case K::kFtStop: return proto::encode(m.stop, node, f);
+    case K::kRobotCommand: return proto::encode(m.command, node, f);
+    case K::kFtMotion: return proto::encode(m.motion, node, f);
+    case K::kRobotMotionAck: return proto::encode(m.ack, node, f);
+    case K::kRobotToolOrientation: return proto::encode(m.orientation, node, f);
+    case K::kFtStatus: return proto::encode(m.status, node, f);
+    case K::kRobotHeartbeat: return proto::encode(m.robot_heartbeat, node, f);
+    case K::kFtWrenchForce: return proto::encode(m.force, node, f);
+    case K::kFtWrenchTorque: return proto::encode(m.torque, node, f);
+    case K::kFtHeartbeat: return proto::encode(m.heartbeat, node, f);
+  }
+  return Status::kInvalidArgument;
+}
+
+}  // namespace ftskill::test

@@ -1,0 +1,198 @@
+// The DBC, the prose and the codec cannot drift: this suite reads docs/ftskill.dbc with its own
+// reader and bit packer (dbc_reader.hpp) and checks every encoder and decoder against it.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+
+#include "any_codec.hpp"
+#include "dbc_reader.hpp"
+#include "proto/e2e.hpp"
+
+#include "CppUTest/TestHarness.h"
+
+using namespace ftskill;
+using namespace ftskill::test;
+
+namespace {
+
+const std::vector<DbcMessage>& dbc() {
+  static const std::vector<DbcMessage> messages = read_dbc(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
+  return messages;
+}
+
+const DbcMessage& dbc_message(const char* name) {
+  for (const DbcMessage& m : dbc()) {
+    if (m.name == name) return m;
+  }
+  FAIL(("DBC has no message " + std::string(name)).c_str());
+  return dbc().front();
+}
+
+// Bitwise CRC-8, poly 0x1D, init 0, no XOR: written here from the profile-1 definition, not
+// shared with firmware/core's table-driven one.
+std::uint8_t reference_crc8(const std::uint8_t* p, std::size_t n) {
+  std::uint8_t crc = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    crc ^= p[i];
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint8_t>((crc & 0x80) ? (crc << 1) ^ 0x1D : crc << 1);
+  }
+  return crc;
+}
+std::uint8_t reference_e2e_crc(std::uint32_t id, const std::uint8_t* data) {
+  std::uint8_t buf[9] = {static_cast<std::uint8_t>(id & 0xFF), static_cast<std::uint8_t>(id >> 8)};
+  for (int i = 1; i < 8; ++i) buf[i + 1] = data[i];
+  return reference_crc8(buf, 9);
+}
+
+// Random raw values inside the DBC's range for every signal of a message (a random unit vector for
+// the tool orientation, whose decoder also checks the length).
+std::map<std::string, std::int64_t> random_raw(const DbcMessage& m, std::mt19937& rng) {
+  std::map<std::string, std::int64_t> v;
+  for (const DbcSignal& s : m.signals) {
+    std::uniform_int_distribution<std::int64_t> d(s.raw_min(), s.raw_max());
+    v[s.name] = d(rng);
+  }
+  if (m.name == "ROBOT_TOOL_ORIENTATION") {
+    std::normal_distribution<double> n(0.0, 1.0);
+    double x = n(rng), y = n(rng), z = n(rng);
+    const double len = std::sqrt(x * x + y * y + z * z) + 1e-12;
+    v["Gx"] = std::lround(x / len * 16384);
+    v["Gy"] = std::lround(y / len * 16384);
+    v["Gz"] = std::lround(z / len * 16384);
+  }
+  return v;
+}
+
+proto::MessageKind kind_of(const DbcMessage& m) {
+  for (const proto::MessageInfo& i : proto::kMessages) {
+    if (m.name == i.name) return i.kind;
+  }
+  FAIL(("code has no message " + m.name).c_str());
+  return proto::MessageKind::kFtFault;
+}
+
+constexpr std::uint8_t kNode = 1;  // the DBC lists node 1
+
+// Read the DBC and build the field tables before CppUTest's leak check starts.
+const bool kLoadedBeforeTests = !dbc().empty() && !field_tables().empty();
+
+}  // namespace
+
+TEST_GROUP(Dbc){};
+
+TEST(Dbc, ListsExactlyTheMessagesOfTheCodeWithTheirIdsLengthsAndSenders) {
+  CHECK_EQUAL(proto::kMessageCount, dbc().size());
+  for (const proto::MessageInfo& i : proto::kMessages) {
+    const DbcMessage& m = dbc_message(i.name);
+    CHECK_EQUAL(proto::can_id(i.kind, kNode), m.id);
+    CHECK_EQUAL(i.dlc, m.dlc);
+    STRCMP_EQUAL(i.direction == proto::Direction::kBoardToRobot ? "FTSKILL" : "ROBOT", m.sender.c_str());
+    const bool has_crc = std::any_of(m.signals.begin(), m.signals.end(), [](const DbcSignal& s) { return s.name == "Crc"; });
+    CHECK_EQUAL(i.e2e, has_crc);
+  }
+}
+
+TEST(Dbc, EverySignalIsAFieldAndEveryFieldASignal) {
+  for (const DbcMessage& m : dbc()) {
+    const FieldTable& fields = field_tables().at(kind_of(m));
+    std::set<std::string> signal_names;
+    for (const DbcSignal& s : m.signals) {
+      CHECK_TRUE_TEXT(s.intel, (m.name + "." + s.name + " must be Intel byte order").c_str());
+      if (s.name == "Crc") continue;
+      signal_names.insert(s.name);
+      CHECK_TEXT(fields.count(s.name) == 1, (m.name + "." + s.name + " has no field").c_str());
+    }
+    for (const auto& f : fields) CHECK_TEXT(signal_names.count(f.first) == 1, (m.name + "." + f.first + " not in DBC").c_str());
+  }
+}
+
+TEST(Dbc, EncoderPutsEveryFieldWhereTheDbcSaysAndLeavesOtherBitsZero) {
+  std::mt19937 rng(4);
+  for (const DbcMessage& m : dbc()) {
+    const proto::MessageKind kind = kind_of(m);
+    const FieldTable& fields = field_tables().at(kind);
+    for (int iteration = 0; iteration < 300; ++iteration) {
+      const auto raw = random_raw(m, rng);
+      proto::AnyMessage msg{};
+      msg.kind = kind;
+      for (const auto& f : fields) f.second.set(msg, raw.at(f.first));
+      CanFrame frame;
+      CHECK_TEXT(ok(encode_any(msg, kNode, frame)), m.name.c_str());
+      CHECK_EQUAL(m.id, frame.id);
+      CHECK_EQUAL(m.dlc, frame.dlc);
+      std::uint8_t covered[8] = {};
+      for (const DbcSignal& s : m.signals) {
+        const std::int64_t got = extract(s, frame.data);
+        if (s.name == "Crc") {
+          CHECK_EQUAL_TEXT(reference_e2e_crc(frame.id, frame.data), got, m.name.c_str());
+        } else {
+          CHECK_EQUAL_TEXT(raw.at(s.name), got, (m.name + "." + s.name).c_str());
+        }
+        insert(s, -1, covered);
+      }
+      for (int b = 0; b < 8; ++b) CHECK_EQUAL_TEXT(0, frame.data[b] & ~covered[b], (m.name + " reserved bits").c_str());
+    }
+  }
+}
+
+TEST(Dbc, DecoderReadsEveryFieldFromWhereTheDbcSays) {
+  std::mt19937 rng(5);
+  for (const DbcMessage& m : dbc()) {
+    const proto::MessageKind kind = kind_of(m);
+    const FieldTable& fields = field_tables().at(kind);
+    for (int iteration = 0; iteration < 300; ++iteration) {
+      const auto raw = random_raw(m, rng);
+      CanFrame frame;
+      frame.id = m.id;
+      frame.dlc = static_cast<std::uint8_t>(m.dlc);
+      for (const DbcSignal& s : m.signals) {
+        if (s.name != "Crc") insert(s, raw.at(s.name), frame.data);
+      }
+      if (proto::info(kind).e2e) frame.data[0] = reference_e2e_crc(frame.id, frame.data);
+      proto::AnyMessage msg{};
+      const proto::DecodeResult r = proto::decode_any(frame, kNode, msg);
+      STRCMP_EQUAL_TEXT("ok", proto::to_string(r), m.name.c_str());
+      CHECK_TRUE(msg.kind == kind);
+      for (const auto& f : fields) CHECK_EQUAL_TEXT(raw.at(f.first), f.second.get(msg), (m.name + "." + f.first).c_str());
+    }
+  }
+}
+
+TEST(Dbc, DecoderRefusesRawValuesJustOutsideTheDbcRange) {
+  int refused_checks = 0;
+  for (const DbcMessage& m : dbc()) {
+    const proto::MessageKind kind = kind_of(m);
+    for (const DbcSignal& s : m.signals) {
+      if (s.name == "Crc") continue;
+      for (const std::int64_t bad : {s.raw_max() + 1, s.raw_min() - 1}) {
+        if (bad > s.bit_max() || bad < s.bit_min()) continue;  // the bits cannot carry it
+        std::mt19937 rng(6);
+        auto raw = random_raw(m, rng);
+        raw[s.name] = bad;
+        CanFrame frame;
+        frame.id = m.id;
+        frame.dlc = static_cast<std::uint8_t>(m.dlc);
+        for (const DbcSignal& t : m.signals) {
+          if (t.name != "Crc") insert(t, raw.at(t.name), frame.data);
+        }
+        if (proto::info(kind).e2e) frame.data[0] = reference_e2e_crc(frame.id, frame.data);
+        proto::AnyMessage msg{};
+        STRCMP_EQUAL_TEXT("bad value", proto::to_string(proto::decode_any(frame, kNode, msg)),
+                          (m.name + "." + s.name + " = " + std::to_string(bad)).c_str());
+        ++refused_checks;
+      }
+    }
+  }
+  CHECK(refused_checks >= 15);  // counters, primitives, codes, modes, zones, progress ...
+}
+
+TEST(Dbc, ValueTablesSpellPrimitivesAndFaultCodesAsTheCodeDoes) {
+  const auto& primitives = dbc_message("FT_MOTION").values.at("Primitive");
+  CHECK_EQUAL(kMotionPrimitiveCount, static_cast<int>(primitives.size()));
+  for (const auto& p : primitives) STRCMP_EQUAL(to_string(static_cast<MotionPrimitive>(p.first)), p.second.c_str());
+  const auto& codes = dbc_message("FT_FAULT").values.at("FaultCode");
+  CHECK_EQUAL(proto::kFaultCodeCount, codes.size());
+  for (const auto& c : codes) STRCMP_EQUAL(proto::to_string(static_cast<proto::FaultCode>(c.first)), c.second.c_str());
+}

@@ -1,0 +1,146 @@
+#include "proto/messages.hpp"
+#include "proto/e2e.hpp"
+
+#include "CppUTest/TestHarness.h"
+
+using namespace ftskill;
+using namespace ftskill::proto;
+
+TEST_GROUP(Messages){};
+
+TEST(Messages, IdentifiersAreBasePlusNodeIdAndDoNotOverlapAcrossNodes) {
+  for (std::uint8_t node = kMinNodeId; node <= kMaxNodeId; ++node) {
+    for (const MessageInfo& m : kMessages) {
+      MessageKind k;
+      std::uint8_t n = 0;
+      CHECK_TRUE(identify(m.base_id + node, node, k));
+      CHECK_TRUE(k == m.kind);
+      CHECK_TRUE(identify_any_node(m.base_id + node, k, n));
+      CHECK_TRUE(k == m.kind);
+      CHECK_EQUAL(node, n);
+    }
+  }
+  MessageKind k;
+  CHECK_FALSE(identify(0x101, 2, k));  // FT_MOTION of node 1 is not node 2's
+  CHECK_FALSE(identify(0x100, 1, k));
+}
+
+TEST(Messages, PriorityOrderPutsFaultAndStopFirstAndTelemetryLast) {
+  CHECK_TRUE(info(MessageKind::kFtFault).base_id < info(MessageKind::kFtStop).base_id);
+  CHECK_TRUE(info(MessageKind::kFtStop).base_id < info(MessageKind::kFtMotion).base_id);
+  CHECK_TRUE(info(MessageKind::kFtMotion).base_id < info(MessageKind::kFtStatus).base_id);
+  CHECK_TRUE(info(MessageKind::kFtStatus).base_id < info(MessageKind::kFtWrenchForce).base_id);
+  CHECK_TRUE(info(MessageKind::kRobotHeartbeat).base_id < info(MessageKind::kFtWrenchForce).base_id);
+  for (std::size_t i = 1; i < kMessageCount; ++i) CHECK_TRUE(kMessages[i - 1].base_id < kMessages[i].base_id);
+}
+
+TEST(Messages, MotionRoundTripsOnEveryNode) {
+  for (std::uint8_t node = kMinNodeId; node <= kMaxNodeId; ++node) {
+    const FtMotion m{9, MotionPrimitive::kXMinusYPlus, MotionPhase::kRecovery, 100, 0xBEEF};
+    CanFrame f;
+    CHECK_TRUE(ok(encode(m, node, f)));
+    CHECK_EQUAL(0x100u + node, f.id);
+    FtMotion back{};
+    CHECK_TRUE(decode(f, node, back) == DecodeResult::kOk);
+    CHECK_EQUAL(9, back.counter);
+    CHECK_TRUE(back.primitive == MotionPrimitive::kXMinusYPlus);
+    CHECK_TRUE(back.phase == MotionPhase::kRecovery);
+    CHECK_EQUAL(100, back.step);
+    CHECK_EQUAL(0xBEEF, back.sequence);
+  }
+}
+
+TEST(Messages, EncodeRefusesInvalidNodeCounterAndCodesAndLeavesOutputUnchanged) {
+  CanFrame f;
+  f.id = 0x55;
+  const FtMotion good{0, MotionPrimitive::kZMinus, MotionPhase::kInsertion, 100, 1};
+  CHECK_TRUE(encode(good, 0, f) == Status::kInvalidArgument);
+  CHECK_TRUE(encode(good, 16, f) == Status::kInvalidArgument);
+  FtMotion bad_counter = good;
+  bad_counter.counter = 15;
+  CHECK_TRUE(encode(bad_counter, 1, f) == Status::kInvalidArgument);
+  FtMotion none = good;
+  none.primitive = MotionPrimitive::kNone;
+  CHECK_TRUE(encode(none, 1, f) == Status::kInvalidArgument);
+  RobotCommand cmd{0, static_cast<RobotCommandCode>(0), 0, 0};
+  CHECK_TRUE(encode(cmd, 1, f) == Status::kInvalidArgument);
+  FtStatus st{BoardMode::kIdle, Zone::kNone, 201, 0, 0, 0};
+  CHECK_TRUE(encode(st, 1, f) == Status::kInvalidArgument);
+  CHECK_EQUAL(0x55u, f.id);
+}
+
+TEST(Messages, DecodeReportsUnknownIdWrongFormatWrongLengthAndBadCrcInThatOrder) {
+  CanFrame f;
+  CHECK_TRUE(ok(encode(RobotCommand{3, RobotCommandCode::kInsert, 1, 20000}, 1, f)));
+  RobotCommand out{};
+  CHECK_TRUE(decode(f, 2, out) == DecodeResult::kUnknownId);
+  CanFrame ext = f;
+  ext.extended = true;
+  CHECK_TRUE(decode(ext, 1, out) == DecodeResult::kWrongFormat);
+  CanFrame rtr = f;
+  rtr.remote = true;
+  CHECK_TRUE(decode(rtr, 1, out) == DecodeResult::kWrongFormat);
+  CanFrame shorter = f;
+  shorter.dlc = 7;
+  CHECK_TRUE(decode(shorter, 1, out) == DecodeResult::kWrongLength);
+  CanFrame corrupt = f;
+  corrupt.data[6] ^= 0x10;
+  CHECK_TRUE(decode(corrupt, 1, out) == DecodeResult::kBadCrc);
+  CHECK_TRUE(decode(f, 1, out) == DecodeResult::kOk);
+  CHECK_EQUAL(20000u, out.argument);
+  CHECK_EQUAL(1, out.option);
+}
+
+TEST(Messages, WrenchTelemetryRoundsAndSaturates) {
+  Wrench w;
+  w.fx = 1.234f;
+  w.fy = -500.0f;
+  w.fz = 400.0f;
+  w.mx = -0.0015f;
+  w.my = 40.0f;
+  w.mz = 0.0f / 0.0f;  // NaN
+  const FtWrenchForce f = make_force(w, 7);
+  CHECK_EQUAL(123, f.fx);
+  CHECK_EQUAL(-32768, f.fy);
+  CHECK_EQUAL(32767, f.fz);
+  const FtWrenchTorque t = make_torque(w, 7);
+  CHECK_EQUAL(-2, t.mx);
+  CHECK_EQUAL(32767, t.my);
+  CHECK_EQUAL(0, t.mz);
+  CHECK_EQUAL(7, t.sample);
+}
+
+TEST(Messages, ToolOrientationOfWrongLengthIsRefused) {
+  CanFrame f;
+  CHECK_TRUE(ok(encode(RobotToolOrientation{0, 0, -16384}, 1, f)));
+  RobotToolOrientation g{};
+  CHECK_TRUE(decode(f, 1, g) == DecodeResult::kOk);
+  CHECK_EQUAL(-16384, g.gz);
+  CHECK_TRUE(ok(encode(RobotToolOrientation{0, 0, 8192}, 1, f)));  // length 0.5
+  CHECK_TRUE(decode(f, 1, g) == DecodeResult::kBadValue);
+  CHECK_TRUE(ok(encode(RobotToolOrientation{0, 0, 0}, 1, f)));
+  CHECK_TRUE(decode(f, 1, g) == DecodeResult::kBadValue);
+}
+
+TEST(Messages, FaultCarriesItsCanopenEmcyClass) {
+  CanFrame f;
+  CHECK_TRUE(ok(encode(make_fault(FaultCode::kHeartbeatLost, 123), 1, f)));
+  CHECK_EQUAL(0x81u, f.id);
+  CHECK_EQUAL(0x30, f.data[0]);
+  CHECK_EQUAL(0x81, f.data[1]);
+  CHECK_EQUAL(0x11, f.data[2]);
+  CHECK_EQUAL(1, f.data[3]);
+  CHECK_EQUAL(123, f.data[4]);
+}
+
+TEST(Messages, DecodeAnyRefusesFramesOfOtherNodesAndForeignIds) {
+  AnyMessage m{};
+  CanFrame f;
+  f.id = 0x7FF;
+  CHECK_TRUE(decode_any(f, 1, m) == DecodeResult::kUnknownId);
+  CHECK_TRUE(ok(encode(FtHeartbeat{kNmtOperational, BoardMode::kIdle, 5}, 3, f)));
+  CHECK_TRUE(decode_any(f, 1, m) == DecodeResult::kUnknownId);
+  CHECK_TRUE(decode_any(f, 3, m) == DecodeResult::kOk);
+  CHECK_TRUE(m.kind == MessageKind::kFtHeartbeat);
+  CHECK_EQUAL(5, m.heartbeat.uptime_s);
+}
