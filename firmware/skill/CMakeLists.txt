@@ -1,0 +1,1 @@
+ftskill_firmware_module(skill SOURCES controller.cpp DEPENDS core)

@@ -1,0 +1,537 @@
+#include "skill/controller.hpp"
+
+#include "core/contract.hpp"
+
+namespace ftskill::skill {
+
+namespace {
+
+constexpr std::uint64_t square(std::int32_t v) {
+  const std::int64_t w = v;
+  return static_cast<std::uint64_t>(w * w);
+}
+
+constexpr std::uint64_t magnitude_squared(const std::int32_t v[3]) { return square(v[0]) + square(v[1]) + square(v[2]); }
+
+constexpr std::uint64_t limit_squared(std::uint32_t limit) {
+  return static_cast<std::uint64_t>(limit) * static_cast<std::uint64_t>(limit);
+}
+
+}  // namespace
+
+const char* to_string(FaultCode c) {
+  switch (c) {
+    case FaultCode::kNone: return "none";
+    case FaultCode::kForceLimit: return "force-limit";
+    case FaultCode::kTorqueLimit: return "torque-limit";
+    case FaultCode::kMeritLimit: return "merit-limit";
+    case FaultCode::kSensorFault: return "sensor-fault";
+    case FaultCode::kHeartbeatLost: return "heartbeat-lost";
+    case FaultCode::kMotionTimeout: return "motion-timeout";
+    case FaultCode::kMotionRejected: return "motion-rejected";
+    case FaultCode::kNoContact: return "no-contact";
+    case FaultCode::kAcquisitionTimeout: return "acquisition-timeout";
+    case FaultCode::kNoPrediction: return "no-prediction";
+    case FaultCode::kMotionBudget: return "motion-budget";
+    case FaultCode::kLinkFault: return "link-fault";
+    case FaultCode::kContract: return "contract";
+  }
+  return "unknown";
+}
+
+const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::kIdle: return "idle";
+    case Mode::kInsertion: return "insertion";
+    case Mode::kAcquisition: return "acquisition";
+    case Mode::kDone: return "done";
+    case Mode::kErrorRecovery: return "error-recovery";
+    case Mode::kFault: return "fault";
+  }
+  return "unknown";
+}
+
+const char* to_string(Zone z) {
+  switch (z) {
+    case Zone::kNone: return "none";
+    case Zone::kLearning: return "learning";
+    case Zone::kRecall: return "recall";
+    case Zone::kErrorRecovery: return "error-recovery";
+  }
+  return "unknown";
+}
+
+SelectionDecision select_pattern_motion(const SelectionInput& in, const ControllerSettings& s) {
+  if (in.merit_before_milli >= s.merit_limit_milli || in.merit_after_milli >= s.merit_limit_milli) {
+    return {Zone::kErrorRecovery, false};
+  }
+  // seed 000 Eq. (1): F_after < 0.1 x F_before, as F_after x 1000 < ratio_permille x F_before.
+  const std::uint64_t after = static_cast<std::uint64_t>(in.merit_after_milli) * 1000u;
+  const std::uint64_t before = static_cast<std::uint64_t>(in.merit_before_milli) * s.learn_ratio_permille;
+  if (!(after < before)) return {Zone::kRecall, false};
+  // §3.2.1: never learn along the insertion direction, nor from free space.
+  const bool learn = is_valid_primitive(static_cast<std::uint8_t>(in.motion)) && !is_along_z(in.motion) &&
+                     in.merit_before_milli >= s.contact_merit_milli;
+  return {Zone::kLearning, learn};
+}
+
+MotionPrimitive primitive_from_vector(const Unorm v[6]) {
+  constexpr Unorm kLow = kUnormOne / 4;
+  constexpr Unorm kHigh = kUnormOne - kUnormOne / 4;
+  std::int8_t d[6];
+  for (int i = 0; i < 6; ++i) d[i] = v[i] < kLow ? -1 : (v[i] > kHigh ? 1 : 0);
+  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
+    const auto m = static_cast<MotionPrimitive>(k);
+    const MotionDirection md = motion_direction(m);
+    bool same = true;
+    for (int i = 0; i < 6; ++i) same = same && md.axis[i] == d[i];
+    if (same) return m;
+  }
+  return MotionPrimitive::kNone;
+}
+
+MotionPrimitive opposite(MotionPrimitive m) {
+  switch (m) {
+    case MotionPrimitive::kXPlus: return MotionPrimitive::kXMinus;
+    case MotionPrimitive::kXMinus: return MotionPrimitive::kXPlus;
+    case MotionPrimitive::kYPlus: return MotionPrimitive::kYMinus;
+    case MotionPrimitive::kYMinus: return MotionPrimitive::kYPlus;
+    case MotionPrimitive::kZPlus: return MotionPrimitive::kZMinus;
+    case MotionPrimitive::kZMinus: return MotionPrimitive::kZPlus;
+    case MotionPrimitive::kRzPlus: return MotionPrimitive::kRzMinus;
+    case MotionPrimitive::kRzMinus: return MotionPrimitive::kRzPlus;
+    case MotionPrimitive::kXPlusYPlus: return MotionPrimitive::kXMinusYMinus;
+    case MotionPrimitive::kXPlusYMinus: return MotionPrimitive::kXMinusYPlus;
+    case MotionPrimitive::kXMinusYPlus: return MotionPrimitive::kXPlusYMinus;
+    case MotionPrimitive::kXMinusYMinus: return MotionPrimitive::kXPlusYPlus;
+    case MotionPrimitive::kNone: break;
+  }
+  return MotionPrimitive::kNone;
+}
+
+NeuralNetworkController::NeuralNetworkController(const ControllerSettings& settings, const Network& network,
+                                                 const RuleBook& rules, const KnowledgeSink& sink)
+    : settings_(settings), network_(network), rules_(rules), sink_(sink) {
+  FTSKILL_EXPECT(settings.average_samples >= 1 && settings.average_samples <= kMaxAverageSamples);
+  FTSKILL_EXPECT(settings.learn_ratio_permille >= 1 && settings.learn_ratio_permille <= 1000);
+  FTSKILL_EXPECT(settings.insertion_step_um > 0 && settings.alignment_step_um > 0 && settings.alignment_step_mdeg > 0);
+  FTSKILL_EXPECT(network.predict != nullptr && network.learn != nullptr);
+  FTSKILL_EXPECT(rules.classify != nullptr && rules.chamfered != nullptr);
+  FTSKILL_EXPECT(sink.store != nullptr);
+}
+
+void NeuralNetworkController::push(const Action& a) {
+  // At most three actions per call and the caller drains after every call (see the header).
+  FTSKILL_EXPECT(out_count_ < kOutboxCapacity);
+  outbox_[(out_head_ + out_count_) % kOutboxCapacity] = a;
+  ++out_count_;
+}
+
+bool NeuralNetworkController::take_action(Action& out) {
+  if (out_count_ == 0) return false;
+  out = outbox_[out_head_];
+  out_head_ = (out_head_ + 1) % kOutboxCapacity;
+  --out_count_;
+  return true;
+}
+
+void NeuralNetworkController::issue_motion(MotionPrimitive m, std::int32_t amount, MotionPurpose purpose,
+                                           std::uint64_t now_us) {
+  ++sequence_;
+  Action a;
+  a.kind = ActionKind::kMotion;
+  a.sequence = sequence_;
+  a.primitive = m;
+  a.amount = amount;
+  a.purpose = purpose;
+  push(a);
+  phase_ = Phase::kAwaitAck;
+  motion_sent_us_ = now_us;
+  in_flight_purpose_ = purpose;
+  window_guard_hit_ = false;
+  status_.motion_in_flight = true;
+  if (status_.mode == Mode::kAcquisition) ++status_.acquisition_motions;
+}
+
+void NeuralNetworkController::trip(FaultCode code, Mode next, std::uint64_t) {
+  Action stop;
+  stop.kind = ActionKind::kStop;
+  stop.fault = code;
+  push(stop);
+  Action fault;
+  fault.kind = ActionKind::kFault;
+  fault.fault = code;
+  push(fault);
+  if (pending_ || phase_ == Phase::kMeasure) ++status_.discarded_windows;
+  if (next == Mode::kErrorRecovery) {
+    resume_insertion_ = status_.mode == Mode::kInsertion;
+  }
+  pending_ = false;
+  phase_ = Phase::kMeasure;
+  status_.motion_in_flight = false;
+  status_.fault = code;
+  status_.mode = next;
+  if (next == Mode::kErrorRecovery) status_.last_zone = Zone::kErrorRecovery;
+}
+
+bool NeuralNetworkController::safety_check(const Percept& p) {
+  if (!p.sensor_ok) {
+    trip(FaultCode::kSensorFault, Mode::kFault, p.time_us);
+    return false;
+  }
+  if (magnitude_squared(p.force_mN) >= limit_squared(settings_.force_limit_mN)) {
+    trip(FaultCode::kForceLimit, Mode::kErrorRecovery, p.time_us);
+    return false;
+  }
+  if (magnitude_squared(p.moment_mNm) >= limit_squared(settings_.torque_limit_mNm)) {
+    trip(FaultCode::kTorqueLimit, Mode::kErrorRecovery, p.time_us);
+    return false;
+  }
+  if (p.merit_milli >= settings_.merit_limit_milli) {
+    trip(FaultCode::kMeritLimit, Mode::kErrorRecovery, p.time_us);
+    return false;
+  }
+  return true;
+}
+
+void NeuralNetworkController::begin_measurement() {
+  phase_ = Phase::kMeasure;
+  skip_left_ = settings_.settle_samples;
+  averaged_ = 0;
+  for (std::uint32_t& s : sum_) s = 0;
+  merit_sum_ = 0;
+}
+
+bool NeuralNetworkController::accumulate(const Percept& p) {
+  if (skip_left_ > 0) {
+    --skip_left_;
+    return false;
+  }
+  for (int i = 0; i < 6; ++i) sum_[i] += p.pattern.v[i];
+  merit_sum_ += p.merit_milli;
+  ++averaged_;
+  if (averaged_ < settings_.average_samples) return false;
+  const std::uint32_t n = averaged_;
+  for (int i = 0; i < 6; ++i) measured_.v[i] = static_cast<Unorm>((sum_[i] + n / 2) / n);
+  measured_merit_ = static_cast<std::uint32_t>((merit_sum_ + n / 2) / n);
+  return true;
+}
+
+Status NeuralNetworkController::start_insertion(std::uint64_t) {
+  if (status_.mode != Mode::kIdle && status_.mode != Mode::kDone) return Status::kRefused;
+  status_.mode = Mode::kInsertion;
+  status_.z_minus_motions = 0;
+  status_.alignment_motions = 0;
+  status_.motions = 0;
+  status_.patterns_learned = 0;
+  status_.last_zone = Zone::kNone;
+  status_.in_contact = false;
+  pending_ = false;
+  begin_measurement();
+  return Status::kOk;
+}
+
+Status NeuralNetworkController::start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a) {
+  if (status_.mode != Mode::kIdle && status_.mode != Mode::kDone) return Status::kRefused;
+  if (a.offset_um <= 0 || a.offset_mdeg <= 0 || a.descent_step_um <= 0 || a.max_descent_steps == 0) {
+    return Status::kInvalidArgument;
+  }
+  acq_ = a;
+  status_.mode = Mode::kAcquisition;
+  status_.acquisition_index = 0;
+  status_.acquired_pairs = 0;
+  status_.acquisition_misses = 0;
+  status_.acquisition_mismatches = 0;
+  status_.acquisition_motions = 0;
+  status_.chamfer_decided = false;
+  status_.in_contact = false;
+  pending_ = false;
+  acq_started_us_ = now_us;
+  acquisition_begin_primitive(now_us);
+  return Status::kOk;
+}
+
+Status NeuralNetworkController::reposition_done(std::uint64_t) {
+  if (status_.mode != Mode::kErrorRecovery) return Status::kRefused;
+  status_.fault = FaultCode::kNone;
+  if (resume_insertion_) {
+    status_.mode = Mode::kInsertion;
+    pending_ = false;
+    begin_measurement();
+  } else {
+    status_.mode = Mode::kIdle;  // an interrupted acquisition is not resumed: it starts again
+  }
+  return Status::kOk;
+}
+
+Status NeuralNetworkController::clear_fault(std::uint64_t) {
+  if (status_.mode != Mode::kFault && status_.mode != Mode::kErrorRecovery) return Status::kRefused;
+  status_.mode = Mode::kIdle;
+  status_.fault = FaultCode::kNone;
+  pending_ = false;
+  phase_ = Phase::kMeasure;
+  return Status::kOk;
+}
+
+void NeuralNetworkController::stop(std::uint64_t) {
+  if (status_.mode == Mode::kFault) return;
+  if (status_.mode == Mode::kInsertion || status_.mode == Mode::kAcquisition) {
+    Action a;
+    a.kind = ActionKind::kStop;
+    push(a);
+  }
+  status_.mode = Mode::kIdle;
+  status_.motion_in_flight = false;
+  pending_ = false;
+  phase_ = Phase::kMeasure;
+}
+
+void NeuralNetworkController::on_motion_ack(std::uint16_t sequence, bool accepted, std::uint64_t now_us) {
+  const bool moving = status_.mode == Mode::kInsertion || status_.mode == Mode::kAcquisition;
+  if (!moving || phase_ != Phase::kAwaitAck || sequence != sequence_) {
+    ++status_.stale_acks;
+    return;
+  }
+  if (!accepted) {
+    trip(FaultCode::kMotionRejected, Mode::kFault, now_us);
+    return;
+  }
+  status_.motion_in_flight = false;
+  begin_measurement();
+}
+
+void NeuralNetworkController::on_fault(FaultCode code, std::uint64_t now_us) {
+  if (status_.mode == Mode::kFault || code == FaultCode::kNone) return;
+  trip(code, Mode::kFault, now_us);
+}
+
+void NeuralNetworkController::on_tick(std::uint64_t now_us) {
+  const bool moving = status_.mode == Mode::kInsertion || status_.mode == Mode::kAcquisition;
+  if (!moving) return;
+  if (phase_ == Phase::kAwaitAck && now_us - motion_sent_us_ > settings_.motion_timeout_us) {
+    trip(FaultCode::kMotionTimeout, Mode::kFault, now_us);
+    return;
+  }
+  if (status_.mode == Mode::kAcquisition && now_us - acq_started_us_ > acq_.timeout_us) {
+    trip(FaultCode::kAcquisitionTimeout, Mode::kFault, now_us);
+  }
+}
+
+void NeuralNetworkController::on_percept(const Percept& p) {
+  if (status_.mode == Mode::kFault || status_.mode == Mode::kErrorRecovery) return;
+  if (!safety_check(p)) return;
+  on_tick(p.time_us);
+  if (status_.mode != Mode::kInsertion && status_.mode != Mode::kAcquisition) return;
+  if (status_.mode == Mode::kAcquisition && p.merit_milli >= acq_.guard_merit_milli) window_guard_hit_ = true;
+  if (phase_ != Phase::kMeasure) return;
+  if (!accumulate(p)) return;
+  if (status_.mode == Mode::kInsertion) {
+    insertion_decide(p.time_us);
+  } else {
+    acquisition_decide(p.time_us);
+  }
+}
+
+void NeuralNetworkController::finish(Mode behaviour) {
+  Action a;
+  a.kind = ActionKind::kFinished;
+  a.mode = behaviour;
+  push(a);
+  if (behaviour == Mode::kInsertion) ++status_.insertions_completed;
+  status_.mode = Mode::kDone;
+  status_.motion_in_flight = false;
+  pending_ = false;
+}
+
+// seed 000 Fig. 3, one pass per settled measurement.
+void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
+  const bool contact = measured_merit_ >= settings_.contact_merit_milli;
+  status_.in_contact = contact;
+
+  if (pending_) {
+    const SelectionDecision d =
+        select_pattern_motion({pending_before_, measured_merit_, pending_motion_}, settings_);
+    status_.last_zone = d.zone;
+    if (d.learn) {
+      if (ok(network_.learn(network_.context, pending_pattern_, pending_motion_))) {
+        ++status_.patterns_learned;
+        ++status_.patterns_learned_total;
+        if (!ok(sink_.store(sink_.context, pending_pattern_, pending_motion_, KnowledgeOrigin::kEnhanced))) {
+          ++status_.learn_refused;  // the network learned; the EKB store is full
+        }
+        Action a;
+        a.kind = ActionKind::kLearned;
+        a.primitive = pending_motion_;
+        push(a);
+      } else {
+        ++status_.learn_refused;
+      }
+    }
+    pending_ = false;
+  }
+
+  if (status_.z_minus_motions >= settings_.end_z_minus_motions) {
+    finish(Mode::kInsertion);
+    return;
+  }
+  if (status_.motions >= settings_.max_insertion_motions) {
+    trip(FaultCode::kMotionBudget, Mode::kFault, now_us);
+    return;
+  }
+  if (!contact) {
+    // Free space: descend; nothing to evaluate afterwards (§3.2.1: no learning in free space).
+    ++status_.z_minus_motions;
+    ++status_.motions;
+    issue_motion(MotionPrimitive::kZMinus, settings_.insertion_step_um, MotionPurpose::kInsertion, now_us);
+    return;
+  }
+
+  if (!status_.chamfer_decided) {
+    status_.chamfered = rules_.chamfered(rules_.context, measured_);
+    status_.chamfer_decided = true;
+  }
+  MotionPrimitive m = network_.predict(network_.context, measured_);
+  ++status_.recalls;
+  if (m == MotionPrimitive::kNone && settings_.fuzzy_fallback) {
+    m = rules_.classify(rules_.context, measured_, status_.chamfered);
+    if (m != MotionPrimitive::kNone) ++status_.fuzzy_fallbacks;
+  }
+  if (!is_valid_primitive(static_cast<std::uint8_t>(m))) {
+    trip(FaultCode::kNoPrediction, Mode::kErrorRecovery, now_us);
+    return;
+  }
+  std::int32_t amount = settings_.alignment_step_um;
+  MotionPurpose purpose = MotionPurpose::kAlignment;
+  if (m == MotionPrimitive::kZMinus) {
+    amount = settings_.insertion_step_um;
+    purpose = MotionPurpose::kInsertion;
+    ++status_.z_minus_motions;
+  } else {
+    if (is_rotation(m)) amount = settings_.alignment_step_mdeg;
+    ++status_.alignment_motions;
+  }
+  ++status_.motions;
+  pending_ = true;
+  pending_pattern_ = measured_;
+  pending_motion_ = m;
+  pending_before_ = measured_merit_;
+  issue_motion(m, amount, purpose, now_us);
+}
+
+void NeuralNetworkController::acquisition_begin_primitive(std::uint64_t now_us) {
+  if (status_.acquisition_index >= kMotionPrimitiveCount) {
+    finish(Mode::kAcquisition);
+    return;
+  }
+  const auto p = static_cast<MotionPrimitive>(status_.acquisition_index);
+  descent_steps_ = 0;
+  offset_made_ = false;
+  if (p == MotionPrimitive::kZMinus) {
+    // The Z- pair is the free-space pattern: nothing pushes, keep going down.
+    acq_step_ = AcqStep::kFreeSpace;
+    begin_measurement();
+    return;
+  }
+  if (p == MotionPrimitive::kZPlus) {
+    // Straight down at the centre until the parts press along Z.
+    acq_step_ = AcqStep::kDescend;
+    begin_measurement();
+    return;
+  }
+  acq_step_ = AcqStep::kOffset;
+  offset_made_ = true;
+  issue_motion(opposite(p), is_rotation(p) ? acq_.offset_mdeg : acq_.offset_um, MotionPurpose::kAcquisitionOffset,
+               now_us);
+}
+
+void NeuralNetworkController::acquisition_record() {
+  const auto intended = static_cast<MotionPrimitive>(status_.acquisition_index);
+  const bool contact = measured_merit_ >= settings_.contact_merit_milli || window_guard_hit_;
+  status_.in_contact = contact;
+  if (contact && !status_.chamfer_decided) {
+    status_.chamfered = rules_.chamfered(rules_.context, measured_);
+    status_.chamfer_decided = true;
+  }
+  const MotionPrimitive named = rules_.classify(rules_.context, measured_, status_.chamfered);
+  if (!is_valid_primitive(static_cast<std::uint8_t>(named))) {
+    ++status_.acquisition_misses;
+    return;
+  }
+  if (named != intended) ++status_.acquisition_mismatches;
+  if (ok(sink_.store(sink_.context, measured_, named, KnowledgeOrigin::kAcquired))) {
+    ++status_.acquired_pairs;
+  } else {
+    ++status_.learn_refused;
+  }
+}
+
+void NeuralNetworkController::acquisition_decide(std::uint64_t now_us) {
+  if (now_us - acq_started_us_ > acq_.timeout_us) {
+    trip(FaultCode::kAcquisitionTimeout, Mode::kFault, now_us);
+    return;
+  }
+  switch (acq_step_) {
+    case AcqStep::kFreeSpace:
+      acquisition_record();
+      ++status_.acquisition_index;
+      acquisition_begin_primitive(now_us);
+      return;
+    case AcqStep::kOffset:
+      acq_step_ = AcqStep::kDescend;
+      [[fallthrough]];
+    case AcqStep::kDescend: {
+      const bool contact = measured_merit_ >= settings_.contact_merit_milli || window_guard_hit_;
+      if (!contact) {
+        if (descent_steps_ >= acq_.max_descent_steps) {
+          trip(FaultCode::kNoContact, Mode::kFault, now_us);
+          return;
+        }
+        ++descent_steps_;
+        issue_motion(MotionPrimitive::kZMinus, acq_.descent_step_um, MotionPurpose::kAcquisitionDescent, now_us);
+        return;
+      }
+      acquisition_record();
+      acq_step_ = AcqStep::kRetreat;
+      if (descent_steps_ > 0) {
+        issue_motion(MotionPrimitive::kZPlus, static_cast<std::int32_t>(descent_steps_) * acq_.descent_step_um,
+                     MotionPurpose::kAcquisitionRetreat, now_us);
+        return;
+      }
+    }
+      [[fallthrough]];
+    case AcqStep::kRetreat:
+      acq_step_ = AcqStep::kReturn;
+      if (offset_made_) {
+        const auto p = static_cast<MotionPrimitive>(status_.acquisition_index);
+        issue_motion(p, is_rotation(p) ? acq_.offset_mdeg : acq_.offset_um, MotionPurpose::kAcquisitionReturn, now_us);
+        return;
+      }
+      [[fallthrough]];
+    case AcqStep::kReturn:
+      status_.in_contact = false;
+      ++status_.acquisition_index;
+      acquisition_begin_primitive(now_us);
+      return;
+  }
+}
+
+Status pretrain(const Network& network, bool (*pair_at)(void*, std::size_t, Pattern&, MotionPrimitive&), void* context,
+                std::uint8_t epochs, PretrainReport& report) {
+  FTSKILL_EXPECT(network.learn != nullptr && pair_at != nullptr);
+  for (std::uint8_t e = 0; e < epochs; ++e) {
+    Pattern p;
+    MotionPrimitive m = MotionPrimitive::kNone;
+    for (std::size_t i = 0; pair_at(context, i, p, m); ++i) {
+      if (!is_valid_primitive(static_cast<std::uint8_t>(m))) {
+        ++report.skipped;
+        continue;
+      }
+      const Status s = network.learn(network.context, p, m);
+      if (!ok(s)) return s;
+      ++report.learned;
+    }
+  }
+  return Status::kOk;
+}
+
+}  // namespace ftskill::skill

@@ -1,0 +1,349 @@
+// firmware/skill/controller.hpp — the neural network controller (NNC) of seed 000 (§3, Fig. 1 and
+// Fig. 3) and the ACQ-PKB acquisition behaviour (§4.2.2), as one bounded state machine.
+//
+// What it does
+//   Insertion (Fig. 3): in free space it descends in Z- steps; at contact it recalls the corrective
+//   motion for the settled F/T pattern from the network (Fuzzy ARTMAP in the application), asks the
+//   robot to make it, measures the pattern again and lets Pattern-Motion Selection decide whether the
+//   pair is learned on line (seed 000 Eq. 1, merit figure Eq. 2). Three zones (Fig. 2): learning
+//   (F_after < 0.1 F_before), recall only (otherwise, F < F_limit), error recovery (F >= F_limit:
+//   stop, fault, wait for a reposition command). The insertion ends after end_z_minus_motions Z-
+//   motions (140 in the seed). Each learned pair is also handed to the knowledge sink: the
+//   Enhanced Knowledge Base (EKB) grows from the primitive one.
+//   Acquisition (§4.2.2, issue 5 point 4): from the insertion centre, for each of the twelve
+//   primitives p: move to an offset from which p is the correction (the opposite direction of p,
+//   by a configured distance or angle), descend to contact under a force guard, record the settled
+//   normalised pattern, let the fuzzy rules name the motion, store the pair, retreat back to the
+//   start. The first contact decides chamfered or chamferless rules. Bounded: each descent has a
+//   step limit, each motion an acknowledgement timeout, the whole routine a time limit; any of
+//   them, or a force limit, aborts with a fault.
+//
+// Integration (thread model: one caller, the application's control task)
+//   - Construct with the settings and three small seams (function pointer + context, so the
+//     controller links against no particular network, rule set or store):
+//       Network    predict(pattern) -> primitive (kNone when nothing resonates) and
+//                  learn(pattern, primitive) -> Status (kFull when the network is at capacity)
+//       RuleBook   classify(pattern, chamfered) -> primitive or kNone; chamfered(pattern) -> bool
+//       KnowledgeSink store(pattern, primitive, origin) -> Status
+//   - Feed every filtered F/T sample to on_percept() (1 kHz in the application).
+//   - Feed robot events: on_motion_ack(), and the commands start_insertion(), start_acquisition(),
+//     reposition_done(), stop(), clear_fault(); and faults detected elsewhere (sensor, lost robot
+//     heartbeat, link, contract) to on_fault().
+//   - After every call drain take_action() until it returns false and turn each Action into a CAN
+//     frame (FT_MOTION, FT_STOP, FT_FAULT) or a bookkeeping step (save after learning). A call
+//     queues at most three actions; the outbox holds kOutboxCapacity, so draining after every call
+//     never overflows (an undrained outbox is a contract violation, not a silent loss).
+//
+// Safety (DESIGN.md §3): every percept is checked, in every mode, before anything else: |f| or |m|
+// over its limit, the merit figure at or over F_limit, or a sample the pipeline marked bad stops
+// motion output (a kStop action, then no motion until the operator repositions or clears) and
+// raises a kFault action with the code. A measurement window that saw such a sample is discarded:
+// nothing is learned from it. Faults are latched; one fault action per cause.
+//
+// Units: forces in mN, moments in mN·m, merit figure F (Eq. 2, S as DESIGN.md §4.1) in milli-units
+// (F x 1000), translations in micrometres, rotations in millidegrees. Integers only, so the host and
+// the board decide identically on identical inputs.
+//
+// Cost: on_percept() is O(1) integer work plus at most one Network::predict, one Network::learn,
+// one RuleBook call and one KnowledgeSink::store. No allocation; the object is ~200 bytes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/motion.hpp"
+#include "core/unorm.hpp"
+#include "platform/status.hpp"
+
+namespace ftskill::skill {
+
+// A normalised F/T pattern: fx, fy, fz, mx, my, mz in [0,1], 0.5 = zero (DESIGN.md §4.1).
+struct Pattern {
+  Unorm v[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
+};
+
+// One filtered F/T sample as the controller sees it.
+struct Percept {
+  std::uint64_t time_us = 0;
+  Pattern pattern;
+  std::uint32_t merit_milli = 0;        // seed 000 Eq. (2) x 1000
+  std::int32_t force_mN[3] = {0, 0, 0};
+  std::int32_t moment_mNm[3] = {0, 0, 0};
+  bool sensor_ok = true;                // false: the F/T pipeline flagged this sample (fault, overload)
+};
+
+// Every threshold of seed 000 §3.2.1 is here with the seed's default; the rest are stated as ours.
+struct ControllerSettings {
+  // seed 000 §3.2.1 "threshold values to secure the operations (40 N for force and 20 N·dm for
+  // torque)": on the magnitude of the force and of the moment vector.
+  std::uint32_t force_limit_mN = 40000;
+  std::uint32_t torque_limit_mNm = 2000;
+  // F_limit of Fig. 2 on the merit figure (Eq. 2); 40 with S=100 in N·m equals the seed's 40 N.
+  std::uint32_t merit_limit_milli = 40000;
+  // Eq. (1): learn when F_after < learn_ratio_permille/1000 x F_before (0.1 in the seed; the seed
+  // warns that >= 0.3 over-trains).
+  std::uint16_t learn_ratio_permille = 100;
+  // End condition: Z- motions of a successful insertion (140 in the seed, §3.2.1 and §4.3).
+  std::uint16_t end_z_minus_motions = 140;
+  // --- not numbers of the seed (ours, documented in docs/controller.md) ---
+  // F at or above this is contact; below it the arm is in free space (1 N).
+  std::uint32_t contact_merit_milli = 1000;
+  std::int32_t insertion_step_um = 100;   // Z- step (free space and predicted Z-)
+  std::int32_t alignment_step_um = 100;   // DESIGN.md §4.2: 0.1 mm
+  std::int32_t alignment_step_mdeg = 100; // DESIGN.md §4.2: 0.1 deg
+  // A measurement after a motion: skip settle_samples percepts after the acknowledgement, then
+  // average average_samples percepts (1 <= average_samples <= 64).
+  std::uint16_t settle_samples = 20;
+  std::uint16_t average_samples = 8;
+  std::uint32_t motion_timeout_us = 2000000;  // robot must acknowledge a motion within this
+  std::uint16_t max_insertion_motions = 1000; // bounded insertion: more is a fault
+  bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
+};
+
+struct AcquisitionSettings {
+  std::int32_t offset_um = 1000;        // lateral offset from the centre (seed: 1-2 mm vision error)
+  std::int32_t offset_mdeg = 2000;      // Rz offset
+  std::int32_t descent_step_um = 100;   // Z- step of the guarded descent
+  std::uint16_t max_descent_steps = 200;
+  // Force guard: a sample at or above this merit ends the descent (contact), well below F_limit.
+  std::uint32_t guard_merit_milli = 10000;
+  std::uint64_t timeout_us = 300000000; // the whole routine (300 s)
+};
+
+enum class Mode : std::uint8_t {
+  kIdle = 0,
+  kInsertion = 1,
+  kAcquisition = 2,
+  kDone = 3,           // end condition reached (insertion) or twelve primitives visited (acquisition)
+  kErrorRecovery = 4,  // F >= F_limit: stopped, waiting for reposition_done()
+  kFault = 5,          // latched fault: stopped, waiting for clear_fault()
+};
+
+// Fig. 2 zones of the last evaluated correction.
+enum class Zone : std::uint8_t { kNone = 0, kLearning = 1, kRecall = 2, kErrorRecovery = 3 };
+
+enum class FaultCode : std::uint8_t {
+  kNone = 0,
+  kForceLimit = 1,
+  kTorqueLimit = 2,
+  kMeritLimit = 3,
+  kSensorFault = 4,
+  kHeartbeatLost = 5,
+  kMotionTimeout = 6,
+  kMotionRejected = 7,
+  kNoContact = 8,        // acquisition descent hit max_descent_steps
+  kAcquisitionTimeout = 9,
+  kNoPrediction = 10,    // neither network nor rules named a motion in contact
+  kMotionBudget = 11,    // insertion exceeded max_insertion_motions
+  kLinkFault = 12,       // CAN link: bus-off, E2E failure, queue full on a safety frame
+  kContract = 13,        // internal contract violation reported by the port
+};
+const char* to_string(FaultCode c);
+const char* to_string(Mode m);
+const char* to_string(Zone z);
+
+enum class MotionPurpose : std::uint8_t {
+  kInsertion = 0,          // Z- step (free space, or predicted Z-)
+  kAlignment = 1,          // recalled correction in contact
+  kAcquisitionOffset = 2,
+  kAcquisitionDescent = 3,
+  kAcquisitionRetreat = 4, // back up by the distance descended
+  kAcquisitionReturn = 5,  // undo the offset
+};
+
+enum class ActionKind : std::uint8_t {
+  kMotion = 0,      // send FT_MOTION(sequence, primitive, amount)
+  kStop = 1,        // send FT_STOP; no motion follows until recovered
+  kFault = 2,       // send FT_FAULT(code)
+  kLearned = 3,     // a pair was learned (network and EKB changed): schedule a save
+  kFinished = 4,    // insertion end condition reached / acquisition complete
+};
+
+struct Action {
+  ActionKind kind = ActionKind::kMotion;
+  std::uint16_t sequence = 0;      // kMotion: the sequence the acknowledgement must carry
+  MotionPrimitive primitive = MotionPrimitive::kNone;
+  std::int32_t amount = 0;         // kMotion: um (translations, per axis) or mdeg (Rz)
+  MotionPurpose purpose = MotionPurpose::kInsertion;
+  FaultCode fault = FaultCode::kNone;  // kFault, kStop: the cause
+  Mode mode = Mode::kIdle;         // kFinished: which behaviour finished
+};
+
+enum class KnowledgeOrigin : std::uint8_t { kAcquired = 0, kEnhanced = 1 };
+
+struct Network {
+  void* context = nullptr;
+  MotionPrimitive (*predict)(void* context, const Pattern& p) = nullptr;
+  Status (*learn)(void* context, const Pattern& p, MotionPrimitive m) = nullptr;
+};
+struct RuleBook {
+  void* context = nullptr;
+  MotionPrimitive (*classify)(void* context, const Pattern& p, bool chamfered) = nullptr;
+  bool (*chamfered)(void* context, const Pattern& p) = nullptr;
+};
+struct KnowledgeSink {
+  void* context = nullptr;
+  Status (*store)(void* context, const Pattern& p, MotionPrimitive m, KnowledgeOrigin origin) = nullptr;
+};
+
+// ---- Pattern-Motion Selection (seed 000 §3.2.1, Fig. 1 switch SW, Fig. 2 zones) ----
+struct SelectionInput {
+  std::uint32_t merit_before_milli;
+  std::uint32_t merit_after_milli;
+  MotionPrimitive motion;  // the recalled correction that was applied
+};
+struct SelectionDecision {
+  Zone zone;
+  bool learn;  // close SW: learn the pair and add it to the EKB
+};
+// Zone: error recovery if either merit >= merit_limit; learning if Eq. (1) holds; else recall.
+// learn is true only in the learning zone, for a motion not along Z (neither Z+ nor Z-), and when
+// the arm was not in free space (merit_before >= contact_merit). Integer and exact:
+// F_after x 1000 < ratio x F_before in 64 bits. O(1).
+SelectionDecision select_pattern_motion(const SelectionInput& in, const ControllerSettings& s);
+
+// The primitive whose ARTb vector (DESIGN.md §4.2) is nearest to v: each axis is read as -1 below
+// 0.25, +1 above 0.75, else 0; kNone when that direction is no primitive. O(12 x 6).
+MotionPrimitive primitive_from_vector(const Unorm v[6]);
+// X+ <-> X-, Y+ <-> Y-, Z+ <-> Z-, Rz+ <-> Rz-, X+Y+ <-> X-Y-, X+Y- <-> X-Y+; kNone stays kNone.
+MotionPrimitive opposite(MotionPrimitive m);
+constexpr bool is_rotation(MotionPrimitive m) {
+  return m == MotionPrimitive::kRzPlus || m == MotionPrimitive::kRzMinus;
+}
+constexpr bool is_along_z(MotionPrimitive m) {
+  return m == MotionPrimitive::kZPlus || m == MotionPrimitive::kZMinus;
+}
+
+// Counters for the status frame and the report.
+struct ControllerStatus {
+  Mode mode = Mode::kIdle;
+  Zone last_zone = Zone::kNone;
+  FaultCode fault = FaultCode::kNone;
+  bool in_contact = false;
+  bool chamfered = true;          // rule set chosen at the first contact
+  bool chamfer_decided = false;
+  bool motion_in_flight = false;
+  std::uint16_t z_minus_motions = 0;    // of the current insertion (end condition)
+  std::uint16_t alignment_motions = 0;  // of the current insertion
+  std::uint16_t motions = 0;            // of the current insertion (z_minus + alignment)
+  std::uint16_t patterns_learned = 0;   // of the current insertion
+  std::uint32_t patterns_learned_total = 0;  // since boot
+  std::uint32_t learn_refused = 0;      // network or EKB full
+  std::uint32_t recalls = 0;            // network predictions in contact
+  std::uint32_t fuzzy_fallbacks = 0;
+  std::uint32_t insertions_completed = 0;
+  std::uint32_t stale_acks = 0;         // acknowledgements for no motion in flight
+  std::uint32_t discarded_windows = 0;  // measurements dropped because a sample was unsafe
+  std::uint8_t acquisition_index = 0;   // primitive being acquired (0..12)
+  std::uint8_t acquired_pairs = 0;
+  std::uint8_t acquisition_misses = 0;  // primitives the rules named no motion for
+  std::uint8_t acquisition_mismatches = 0;  // rules named another motion than the offset's
+  std::uint16_t acquisition_motions = 0;
+};
+
+class NeuralNetworkController {
+ public:
+  static constexpr std::size_t kOutboxCapacity = 8;
+  static constexpr std::uint16_t kMaxAverageSamples = 64;
+
+  // Settings outside their ranges (average_samples 0 or > 64, learn_ratio_permille 0 or > 1000,
+  // steps <= 0, a seam without its functions) are a contract violation.
+  NeuralNetworkController(const ControllerSettings& settings, const Network& network, const RuleBook& rules,
+                          const KnowledgeSink& sink);
+
+  // Commands. kRefused when the current mode does not allow it (e.g. start while moving, or in
+  // fault); nothing changes then.
+  [[nodiscard]] Status start_insertion(std::uint64_t now_us);          // idle or done -> insertion
+  [[nodiscard]] Status start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a);
+  [[nodiscard]] Status reposition_done(std::uint64_t now_us);          // error recovery -> insertion
+  [[nodiscard]] Status clear_fault(std::uint64_t now_us);              // fault -> idle
+  // Operator stop: any mode but fault -> idle, with a kStop action if a motion was commanded.
+  void stop(std::uint64_t now_us);
+
+  // The robot finished (accepted = true) or refused (false) motion `sequence`. An acknowledgement
+  // for no motion in flight is counted and ignored; a refusal is a kMotionRejected fault.
+  void on_motion_ack(std::uint16_t sequence, bool accepted, std::uint64_t now_us);
+  // A fault found outside the controller (sensor, heartbeat, link, contract): stop and latch.
+  void on_fault(FaultCode code, std::uint64_t now_us);
+  // One filtered sample: safety check, then the behaviour of the current mode.
+  void on_percept(const Percept& p);
+  // Time passing without samples (e.g. the F/T source stalled): checks the motion timeout and the
+  // acquisition time limit.
+  void on_tick(std::uint64_t now_us);
+
+  bool take_action(Action& out);
+  const ControllerStatus& status() const { return status_; }
+  const ControllerSettings& settings() const { return settings_; }
+  // Whether motion may be commanded at all (false in error recovery and fault).
+  bool motion_enabled() const { return status_.mode != Mode::kErrorRecovery && status_.mode != Mode::kFault; }
+
+ private:
+  enum class Phase : std::uint8_t { kMeasure, kAwaitAck };
+  enum class AcqStep : std::uint8_t { kFreeSpace, kOffset, kDescend, kRetreat, kReturn };
+
+  void push(const Action& a);
+  void issue_motion(MotionPrimitive m, std::int32_t amount, MotionPurpose purpose, std::uint64_t now_us);
+  void trip(FaultCode code, Mode next, std::uint64_t now_us);
+  bool safety_check(const Percept& p);
+  void begin_measurement();
+  bool accumulate(const Percept& p);  // true when a settled measurement is complete
+  void insertion_decide(std::uint64_t now_us);
+  void acquisition_begin_primitive(std::uint64_t now_us);
+  void acquisition_decide(std::uint64_t now_us);
+  void acquisition_after_motion(std::uint64_t now_us);
+  void acquisition_record();
+  void finish(Mode behaviour);
+
+  ControllerSettings settings_;
+  AcquisitionSettings acq_;
+  Network network_;
+  RuleBook rules_;
+  KnowledgeSink sink_;
+  ControllerStatus status_;
+
+  Phase phase_ = Phase::kMeasure;
+  std::uint16_t sequence_ = 0;
+  std::uint64_t motion_sent_us_ = 0;
+  MotionPurpose in_flight_purpose_ = MotionPurpose::kInsertion;
+
+  // Measurement window.
+  std::uint16_t skip_left_ = 0;
+  std::uint16_t averaged_ = 0;
+  bool window_unsafe_ = false;
+  bool window_guard_hit_ = false;
+  std::uint32_t sum_[6] = {};
+  std::uint64_t merit_sum_ = 0;
+  Pattern measured_;
+  std::uint32_t measured_merit_ = 0;
+
+  // The correction under evaluation (Fig. 3: pattern, motion and F_before).
+  bool pending_ = false;
+  Pattern pending_pattern_;
+  MotionPrimitive pending_motion_ = MotionPrimitive::kNone;
+  std::uint32_t pending_before_ = 0;
+
+  // Acquisition.
+  AcqStep acq_step_ = AcqStep::kOffset;
+  std::uint16_t descent_steps_ = 0;
+  bool offset_made_ = false;
+  bool resume_insertion_ = false;  // error recovery interrupted an insertion
+  std::uint64_t acq_started_us_ = 0;
+
+  Action outbox_[kOutboxCapacity];
+  std::size_t out_head_ = 0;
+  std::size_t out_count_ = 0;
+};
+
+// Pre-train the network on a knowledge base (GVN-PKB or ACQ-PKB): every pair once per epoch, in
+// order (seed 000 §3.2.1: epochs = 2). pair_at(context, i, pattern, motion) returns false past the
+// end. Pairs whose motion is kNone or invalid are skipped and counted. Returns kFull (and stops)
+// when the network refuses a pair; learned/skipped report what happened. O(epochs x pairs x learn).
+struct PretrainReport {
+  std::uint32_t learned = 0;
+  std::uint32_t skipped = 0;
+};
+[[nodiscard]] Status pretrain(const Network& network,
+                              bool (*pair_at)(void* context, std::size_t i, Pattern& p, MotionPrimitive& m),
+                              void* context, std::uint8_t epochs, PretrainReport& report);
+
+}  // namespace ftskill::skill

@@ -1,0 +1,590 @@
+// firmware/skill: the neural network controller (seed 000 Fig. 1, Fig. 3) and the ACQ-PKB
+// acquisition, driven by a scripted fake robot and a compliant-contact cell (fake_cell.hpp).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "fake_cell.hpp"
+#include "skill/controller.hpp"
+#include "support/contract_expect.hpp"
+
+#include "CppUTest/TestHarness.h"
+
+using namespace ftskill;
+using namespace ftskill::skill;
+using ftskill::test::FakeRobot;
+using ftskill::test::SignRules;
+using ftskill::test::TableNetwork;
+using ftskill::test::VectorSink;
+
+namespace {
+
+struct Rig {
+  TableNetwork network;
+  SignRules rules;
+  VectorSink sink;
+  FakeRobot robot;
+  ControllerSettings settings;
+  std::uint64_t t = 0;
+
+  NeuralNetworkController make() { return NeuralNetworkController(settings, network.seam(), rules.seam(), sink.seam()); }
+
+  // Teach the network the pattern the cell gives at this pose with motion m.
+  void teach(double x_um, double z_um, MotionPrimitive m) {
+    test::CellModel c = robot.cell;
+    c.x_um = x_um;
+    c.z_um = z_um;
+    network.pairs.push_back({test::percept_of(c, 0).pattern, m});
+  }
+};
+
+std::size_t count_zone(const std::vector<Zone>& zones, Zone z) {
+  std::size_t n = 0;
+  for (Zone q : zones) n += q == z ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST_GROUP(PatternMotionSelection){ControllerSettings s;};
+
+TEST(PatternMotionSelection, LearnsOnlyWhenAfterIsBelowATenthOfBefore) {
+  // Eq. (1) is strict: F_after < 0.1 F_before.
+  CHECK_TRUE(select_pattern_motion({10000, 999, MotionPrimitive::kXPlus}, s).learn);
+  const SelectionDecision at = select_pattern_motion({10000, 1000, MotionPrimitive::kXPlus}, s);
+  CHECK_FALSE(at.learn);
+  CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(at.zone));
+  CHECK_EQUAL(static_cast<int>(Zone::kLearning),
+              static_cast<int>(select_pattern_motion({10000, 999, MotionPrimitive::kXPlus}, s).zone));
+}
+
+TEST(PatternMotionSelection, RatioIsASetting) {
+  s.learn_ratio_permille = 300;
+  CHECK_TRUE(select_pattern_motion({10000, 2999, MotionPrimitive::kYMinus}, s).learn);
+  CHECK_FALSE(select_pattern_motion({10000, 3000, MotionPrimitive::kYMinus}, s).learn);
+}
+
+TEST(PatternMotionSelection, NeverLearnsMotionsAlongZ) {
+  const SelectionDecision up = select_pattern_motion({10000, 0, MotionPrimitive::kZPlus}, s);
+  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(up.zone));
+  CHECK_FALSE(up.learn);
+  CHECK_FALSE(select_pattern_motion({10000, 0, MotionPrimitive::kZMinus}, s).learn);
+  CHECK_TRUE(select_pattern_motion({10000, 0, MotionPrimitive::kRzPlus}, s).learn);
+}
+
+TEST(PatternMotionSelection, NeverLearnsFromFreeSpace) {
+  CHECK_FALSE(select_pattern_motion({s.contact_merit_milli - 1, 0, MotionPrimitive::kXPlus}, s).learn);
+  CHECK_TRUE(select_pattern_motion({s.contact_merit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
+}
+
+TEST(PatternMotionSelection, ErrorRecoveryAtOrAboveTheLimit) {
+  CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery),
+              static_cast<int>(select_pattern_motion({s.merit_limit_milli, 0, MotionPrimitive::kXPlus}, s).zone));
+  CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery),
+              static_cast<int>(select_pattern_motion({1000, s.merit_limit_milli, MotionPrimitive::kXPlus}, s).zone));
+  CHECK_FALSE(select_pattern_motion({s.merit_limit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
+  CHECK_EQUAL(static_cast<int>(Zone::kLearning),
+              static_cast<int>(select_pattern_motion({s.merit_limit_milli - 1, 0, MotionPrimitive::kXPlus}, s).zone));
+}
+
+TEST(PatternMotionSelection, ZeroBeforeIsNeverALearningZone) {
+  CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(select_pattern_motion({0, 0, MotionPrimitive::kXPlus}, s).zone));
+}
+
+TEST_GROUP(MotionVectors){};
+
+TEST(MotionVectors, PrimitiveFromVectorInvertsTheArtbVector) {
+  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
+    const auto m = static_cast<MotionPrimitive>(k);
+    Unorm v[6];
+    motion_vector(m, v);
+    CHECK_EQUAL(k, static_cast<int>(primitive_from_vector(v)));
+  }
+  const Unorm none[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(primitive_from_vector(none)));
+  const Unorm rx[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormOne, kUnormHalf, kUnormHalf};  // no such primitive
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(primitive_from_vector(rx)));
+}
+
+TEST(MotionVectors, OppositeNegatesEveryAxis) {
+  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
+    const auto m = static_cast<MotionPrimitive>(k);
+    const MotionDirection a = motion_direction(m);
+    const MotionDirection b = motion_direction(opposite(m));
+    for (int i = 0; i < 6; ++i) CHECK_EQUAL(-a.axis[i], b.axis[i]);
+    CHECK_EQUAL(k, static_cast<int>(opposite(opposite(m))));
+  }
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(opposite(MotionPrimitive::kNone)));
+}
+
+TEST_GROUP(Insertion){Rig rig;};
+
+TEST(Insertion, DescendsInFreeSpaceAndEndsAfter140ZMinusMotions) {
+  rig.robot.cell.x_um = 0;  // centred: the peg never touches
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.t = rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(140u, c.status().z_minus_motions);
+  CHECK_EQUAL(0u, c.status().alignment_motions);
+  CHECK_EQUAL(140u, rig.robot.count_motions(MotionPurpose::kInsertion));
+  for (const Action& a : rig.robot.actions) {
+    if (a.kind != ActionKind::kMotion) continue;
+    CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZMinus), static_cast<int>(a.primitive));
+    CHECK_EQUAL(rig.settings.insertion_step_um, a.amount);
+  }
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kFinished));
+  CHECK_EQUAL(0u, rig.network.pairs.size());  // nothing learned in free space
+  DOUBLES_EQUAL(500.0 - 140 * 100.0, rig.robot.cell.z_um, 1e-9);
+  // Nothing moves after the end condition.
+  const std::size_t before = rig.robot.actions.size();
+  rig.robot.run(c, rig.t, rig.t + 500000);
+  CHECK_EQUAL(before, rig.robot.actions.size());
+  CHECK_EQUAL(1u, c.status().insertions_completed);
+}
+
+TEST(Insertion, EndConditionIsASetting) {
+  rig.robot.cell.x_um = 0;
+  rig.settings.end_z_minus_motions = 7;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 10000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(7u, c.status().z_minus_motions);
+}
+
+TEST(Insertion, RecallsCorrectionAtContactAndLearnsThePairThatClearedIt) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  auto c = rig.make();
+  std::vector<Zone> zones;
+  Zone last = Zone::kNone;
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] {
+    if (c.status().last_zone != last) {
+      last = c.status().last_zone;
+      zones.push_back(last);
+    }
+    return c.status().mode == Mode::kDone;
+  });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  // -300 -> -200 -> -100 do not clear the chamfer contact (recall only); -100 -> 0 does (learning).
+  CHECK_EQUAL(3u, c.status().alignment_motions);
+  CHECK_EQUAL(140u, c.status().z_minus_motions);
+  CHECK_EQUAL(143u, c.status().motions);
+  CHECK_EQUAL(1u, c.status().patterns_learned);
+  CHECK_EQUAL(1u, count_zone(zones, Zone::kLearning));
+  CHECK_TRUE(count_zone(zones, Zone::kRecall) >= 1);
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kLearned));
+  // The EKB grew by the learned pair: the pattern seen before the last X+ (at x = -100).
+  CHECK_EQUAL(1u, rig.sink.entries.size());
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kXPlus), static_cast<int>(rig.sink.entries[0].m));
+  CHECK_EQUAL(static_cast<int>(KnowledgeOrigin::kEnhanced), static_cast<int>(rig.sink.entries[0].origin));
+  test::CellModel at = rig.robot.cell;
+  at.x_um = -100;
+  at.z_um = -100;
+  const Pattern expected = test::percept_of(at, 0).pattern;
+  for (int i = 0; i < 6; ++i) CHECK_EQUAL(expected.v[i], rig.sink.entries[0].p.v[i]);
+  CHECK_EQUAL(3u, rig.network.pairs.size());
+  CHECK_EQUAL(1, rig.network.learn_calls);
+  CHECK_TRUE(c.status().chamfer_decided);
+  CHECK_EQUAL(1, rig.rules.chamfer_calls);  // decided once, at the first contact
+  DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 1e-9);
+  CHECK_EQUAL(0u, rig.robot.count(ActionKind::kStop));
+  CHECK_TRUE(rig.robot.max_actions_per_call <= 3);
+}
+
+TEST(Insertion, DoesNotLearnTheZPlusRecoveryAtContact) {
+  // Centred over a shallow hole: at the bottom the network says Z+, which clears the contact and
+  // meets Eq. (1), but the seed forbids learning it (§3.2.1).
+  rig.robot.cell.x_um = 0;
+  rig.robot.cell.hole_depth_um = 200;
+  test::CellModel bottom = rig.robot.cell;
+  bottom.z_um = -300;
+  rig.network.pairs.push_back({test::percept_of(bottom, 0).pattern, MotionPrimitive::kZPlus});
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  auto c = rig.make();
+  bool saw_learning_zone = false;
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] {
+    saw_learning_zone = saw_learning_zone || c.status().last_zone == Zone::kLearning;
+    return c.status().mode == Mode::kDone || c.status().mode == Mode::kFault;
+  });
+  CHECK_TRUE(saw_learning_zone);
+  CHECK_EQUAL(0u, c.status().patterns_learned_total);
+  CHECK_EQUAL(0, rig.network.learn_calls);
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+}
+
+TEST(Insertion, ForceOverLimitStopsRaisesFaultAndWaitsForReposition) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  // Push 45 N onto the peg while the correction that would clear the contact is under way.
+  std::uint64_t t = rig.robot.run(c, 0, 60000000, [&] { return c.status().alignment_motions == 3; });
+  rig.robot.cell.extra_fz_N = 45;
+  const std::size_t motions_before = rig.robot.count(ActionKind::kMotion);
+  t = rig.robot.run(c, t, t + 2000);
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery), static_cast<int>(c.status().last_zone));
+  const std::size_t n = rig.robot.actions.size();
+  CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(rig.robot.actions[n - 2].kind));
+  CHECK_EQUAL(static_cast<int>(ActionKind::kFault), static_cast<int>(rig.robot.actions[n - 1].kind));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(rig.robot.actions[n - 1].fault));
+  // Silence: no motion, no second fault, while waiting; nothing learned from the unsafe samples.
+  t = rig.robot.run(c, t, t + 1000000);
+  CHECK_EQUAL(n, rig.robot.actions.size());
+  CHECK_EQUAL(motions_before, rig.robot.count(ActionKind::kMotion));
+  CHECK_EQUAL(0u, c.status().patterns_learned);
+  CHECK_EQUAL(0, rig.network.learn_calls);
+  CHECK_FALSE(c.motion_enabled());
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_insertion(t)));
+  // The operator repositions: the insertion resumes and completes.
+  rig.robot.cell.extra_fz_N = 0;
+  CHECK_TRUE(ok(c.reposition_done(t)));
+  rig.robot.run(c, t, t + 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_TRUE(rig.robot.count(ActionKind::kMotion) > motions_before);
+}
+
+TEST(Insertion, TorqueLimitIsTheMomentMagnitude) {
+  auto c = rig.make();
+  Percept p;
+  p.moment_mNm[0] = 1200;
+  p.moment_mNm[1] = 1599;  // |m| = 1999.2 mN·m < 2000
+  c.on_percept(p);
+  Action a;
+  CHECK_FALSE(c.take_action(a));
+  p.moment_mNm[1] = 1600;  // |m| = 2000 mN·m
+  c.on_percept(p);
+  CHECK_TRUE(c.take_action(a));
+  CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(a.kind));
+  CHECK_TRUE(c.take_action(a));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kTorqueLimit), static_cast<int>(a.fault));
+  CHECK_FALSE(c.take_action(a));
+}
+
+TEST(Insertion, MeritLimitIsTheErrorRecoveryZone) {
+  rig.settings.merit_limit_milli = 5000;
+  auto c = rig.make();
+  Percept p;
+  p.merit_milli = 4999;
+  c.on_percept(p);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
+  p.merit_milli = 5000;
+  c.on_percept(p);
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMeritLimit), static_cast<int>(c.status().fault));
+}
+
+TEST(Insertion, SensorFaultLatchesUntilCleared) {
+  rig.robot.cell.x_um = 0;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  std::uint64_t t = rig.robot.run(c, 0, 200000);
+  Percept bad = test::percept_of(rig.robot.cell, t);
+  bad.sensor_ok = false;
+  c.on_percept(bad);
+  rig.robot.take(c, t);
+  CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kSensorFault), static_cast<int>(c.status().fault));
+  const std::size_t n = rig.robot.actions.size();
+  t = rig.robot.run(c, t + 1000, t + 500000);
+  CHECK_EQUAL(n, rig.robot.actions.size());
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.reposition_done(t)));
+  CHECK_TRUE(ok(c.clear_fault(t)));
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
+  CHECK_TRUE(ok(c.start_insertion(t)));
+}
+
+TEST(Insertion, LostHeartbeatStopsMotionOutput) {
+  rig.robot.cell.x_um = 0;
+  rig.robot.ack_delay_us = 20000;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  std::uint64_t t = rig.robot.run(c, 0, 40000, [&] { return c.status().motion_in_flight; });
+  const std::uint16_t seq = rig.robot.in_flight.sequence;
+  c.on_fault(FaultCode::kHeartbeatLost, t);
+  rig.robot.take(c, t);
+  const std::size_t n = rig.robot.actions.size();
+  CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(rig.robot.actions[n - 2].kind));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kHeartbeatLost), static_cast<int>(rig.robot.actions[n - 1].fault));
+  c.on_motion_ack(seq, true, t + 1000);  // the late ack of the stopped motion changes nothing
+  CHECK_EQUAL(1u, c.status().stale_acks);
+  c.on_fault(FaultCode::kHeartbeatLost, t + 2000);  // latched: no second fault frame
+  rig.robot.run(c, t + 3000, t + 500000);
+  CHECK_EQUAL(n, rig.robot.actions.size());
+}
+
+TEST(Insertion, UnacknowledgedMotionTimesOut) {
+  rig.robot.cell.x_um = 0;
+  rig.robot.acknowledge = false;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 1900000);
+  CHECK_EQUAL(static_cast<int>(Mode::kInsertion), static_cast<int>(c.status().mode));
+  rig.robot.run(c, 1900000, 2200000);
+  CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionTimeout), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kMotion));
+}
+
+TEST(Insertion, RefusedMotionIsAFault) {
+  rig.robot.cell.x_um = 0;
+  rig.robot.refuse = true;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 200000);
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionRejected), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kMotion));
+}
+
+TEST(Insertion, AckWithAnotherSequenceIsCountedAndIgnored) {
+  rig.robot.cell.x_um = 0;
+  rig.robot.acknowledge = false;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 100000);
+  CHECK_TRUE(c.status().motion_in_flight);
+  c.on_motion_ack(static_cast<std::uint16_t>(rig.robot.in_flight.sequence + 1), true, 100000);
+  CHECK_EQUAL(1u, c.status().stale_acks);
+  CHECK_TRUE(c.status().motion_in_flight);
+}
+
+TEST(Insertion, CommandsAreRefusedInTheWrongMode) {
+  auto c = rig.make();
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.reposition_done(0)));
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.clear_fault(0)));
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_insertion(0)));
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_acquisition(0, AcquisitionSettings{})));
+  c.stop(0);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
+  Action a;
+  CHECK_TRUE(c.take_action(a));
+  CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(a.kind));
+}
+
+TEST(Insertion, FullNetworkIsCountedAndTheInsertionGoesOn) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.network.capacity = 2;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(1u, c.status().learn_refused);
+  CHECK_EQUAL(0u, c.status().patterns_learned);
+  CHECK_EQUAL(0u, rig.robot.count(ActionKind::kLearned));
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+}
+
+TEST(Insertion, FullKnowledgeBaseIsCounted) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.sink.capacity = 0;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(1u, c.status().patterns_learned);
+  CHECK_EQUAL(1u, c.status().learn_refused);
+}
+
+TEST(Insertion, SilentNetworkFallsBackToTheFuzzyRules) {
+  rig.robot.cell.x_um = -300;
+  auto c = rig.make();  // empty network: predicts nothing
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(3u, c.status().fuzzy_fallbacks);
+  CHECK_EQUAL(1u, c.status().patterns_learned);
+}
+
+TEST(Insertion, NoPredictionAtAllIsErrorRecovery) {
+  rig.robot.cell.x_um = -300;
+  rig.rules.silent = true;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kNoPrediction), static_cast<int>(c.status().fault));
+}
+
+TEST(Insertion, MotionBudgetBoundsAStuckInsertion) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXMinus);  // wrong: pushes the peg away for ever
+  rig.settings.max_insertion_motions = 30;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(30u, c.status().motions);
+}
+
+TEST(Insertion, BadSettingsAreAContractViolation) {
+  rig.settings.average_samples = 0;
+  test::expect_contract_violation();
+  auto c = rig.make();
+  (void)c;
+  FAIL("constructor accepted average_samples = 0");
+}
+
+TEST_GROUP(Acquisition) {
+  Rig rig;
+  AcquisitionSettings acq;
+  void setup() override {
+    rig.robot.cell.x_um = 0;
+    rig.robot.cell.hole_depth_um = 2000;  // Z+ is acquired at the hole bottom
+    rig.robot.cell.k_rot_Nm_per_um = 0.002;
+  }
+};
+
+TEST(Acquisition, VisitsTheTwelvePrimitivesStoresTheNamedPairsAndReturns) {
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(12u, rig.sink.entries.size());
+  CHECK_EQUAL(12u, c.status().acquired_pairs);
+  CHECK_EQUAL(0u, c.status().acquisition_misses);
+  CHECK_EQUAL(0u, c.status().acquisition_mismatches);
+  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
+    CHECK_EQUAL(k, static_cast<int>(rig.sink.entries[static_cast<std::size_t>(k)].m));
+    CHECK_EQUAL(static_cast<int>(KnowledgeOrigin::kAcquired), static_cast<int>(rig.sink.entries[static_cast<std::size_t>(k)].origin));
+  }
+  // Back where it started, having never touched the network.
+  DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 1e-9);
+  DOUBLES_EQUAL(0.0, rig.robot.cell.y_um, 1e-9);
+  DOUBLES_EQUAL(0.0, rig.robot.cell.rz_mdeg, 1e-9);
+  DOUBLES_EQUAL(500.0, rig.robot.cell.z_um, 1e-9);
+  CHECK_EQUAL(0, rig.network.learn_calls);
+  CHECK_EQUAL(1, rig.rules.chamfer_calls);
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kFinished));
+  CHECK_EQUAL(0u, rig.robot.count(ActionKind::kStop));
+  // X+ first: offset to X- by the configured distance, descend, retreat by what was descended, return.
+  const Action& first = rig.robot.actions[0];
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kXMinus), static_cast<int>(first.primitive));
+  CHECK_EQUAL(acq.offset_um, first.amount);
+  CHECK_EQUAL(static_cast<int>(MotionPurpose::kAcquisitionOffset), static_cast<int>(first.purpose));
+  CHECK_EQUAL(static_cast<int>(MotionPurpose::kAcquisitionDescent), static_cast<int>(rig.robot.actions[1].purpose));
+  CHECK_EQUAL(10u, rig.robot.count_motions(MotionPurpose::kAcquisitionOffset));  // all but Z+ and Z-
+  CHECK_EQUAL(10u, rig.robot.count_motions(MotionPurpose::kAcquisitionReturn));
+  CHECK_EQUAL(11u, rig.robot.count_motions(MotionPurpose::kAcquisitionRetreat));
+  // Rz offsets are angles.
+  for (const Action& a : rig.robot.actions) {
+    if (a.kind == ActionKind::kMotion && a.purpose == MotionPurpose::kAcquisitionOffset && is_rotation(a.primitive)) {
+      CHECK_EQUAL(acq.offset_mdeg, a.amount);
+    }
+  }
+}
+
+TEST(Acquisition, AcquiredBaseTrainsANetworkThatInserts) {
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  std::uint64_t t = rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  auto pair_at = [](void* ctx, std::size_t i, Pattern& p, MotionPrimitive& m) {
+    auto* s = static_cast<VectorSink*>(ctx);
+    if (i >= s->entries.size()) return false;
+    p = s->entries[i].p;
+    m = s->entries[i].m;
+    return true;
+  };
+  PretrainReport report;
+  CHECK_TRUE(ok(pretrain(rig.network.seam(), pair_at, &rig.sink, 2, report)));
+  CHECK_EQUAL(24u, report.learned);  // seed 000: epochs = 2
+  CHECK_EQUAL(24, rig.network.learn_calls);
+  rig.robot.cell.x_um = -300;
+  rig.robot.cell.y_um = 200;
+  rig.robot.cell.hole_depth_um = 1e9;
+  CHECK_TRUE(ok(c.start_insertion(t)));
+  rig.robot.run(c, t, t + 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_TRUE(c.status().alignment_motions >= 3);
+  DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 50.0);
+  DOUBLES_EQUAL(0.0, rig.robot.cell.y_um, 50.0);
+}
+
+TEST(Acquisition, AbortsWithAFaultWhenContactIsNeverMade) {
+  rig.robot.cell.surface_present = false;
+  acq.max_descent_steps = 30;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kNoContact), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(30u, rig.robot.count_motions(MotionPurpose::kAcquisitionDescent));
+  CHECK_EQUAL(1u, rig.robot.count(ActionKind::kStop));
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+}
+
+TEST(Acquisition, ForceLimitAbortsAndIsNotResumed) {
+  rig.robot.cell.k_z_N_per_um = 1.0;  // 100 N at the first 0.1 mm of contact
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  std::uint64_t t = rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+  CHECK_TRUE(ok(c.reposition_done(t)));
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
+}
+
+TEST(Acquisition, GuardEndsTheDescentBeforeTheLimit) {
+  rig.robot.cell.k_z_N_per_um = 0.12;  // 12 N after one step into contact: over the 10 N guard
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(12u, rig.sink.entries.size());
+}
+
+TEST(Acquisition, IsBoundedInTime) {
+  acq.timeout_us = 100000;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 10000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(FaultCode::kAcquisitionTimeout), static_cast<int>(c.status().fault));
+}
+
+TEST(Acquisition, RulesThatNameNothingAreCountedAsMisses) {
+  rig.rules.silent = true;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(12u, c.status().acquisition_misses);
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+}
+
+TEST(Acquisition, InvalidSettingsAreRefused) {
+  auto c = rig.make();
+  acq.offset_um = 0;
+  CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
+}
+
+TEST_GROUP(Pretrain){};
+
+TEST(Pretrain, SkipsPairsWithoutMotionAndStopsWhenTheNetworkIsFull) {
+  TableNetwork net;
+  net.capacity = 3;
+  struct Base {
+    MotionPrimitive m[3] = {MotionPrimitive::kXPlus, MotionPrimitive::kNone, MotionPrimitive::kYMinus};
+  } base;
+  auto pair_at = [](void* ctx, std::size_t i, Pattern& p, MotionPrimitive& m) {
+    if (i >= 3) return false;
+    p = Pattern{};
+    p.v[0] = static_cast<Unorm>(1000 * i);
+    m = static_cast<Base*>(ctx)->m[i];
+    return true;
+  };
+  PretrainReport r;
+  CHECK_EQUAL(static_cast<int>(Status::kFull), static_cast<int>(pretrain(net.seam(), pair_at, &base, 2, r)));
+  CHECK_EQUAL(3u, r.learned);
+  CHECK_EQUAL(2u, r.skipped);
+}
