@@ -57,6 +57,11 @@ if(FTSKILL_BOARD)
   target_compile_definitions(ftskill_eigen INTERFACE FTSKILL_BOARD=1)
 endif()
 
+if(FTSKILL_BOARD)
+  # Per-function stack usage (.su files next to the objects) for the stack budget of each task.
+  add_compile_options(-fstack-usage)
+endif()
+
 if(FTSKILL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
