@@ -124,8 +124,8 @@ constexpr Rule kChamferless[kRuleCount] = {
 };
 }  // namespace rule_table
 
-constexpr const Rule (&kChamferedRules)[kRuleCount] = rule_table::kChamfered;
-constexpr const Rule (&kChamferlessRules)[kRuleCount] = rule_table::kChamferless;
+inline constexpr const Rule (&kChamferedRules)[kRuleCount] = rule_table::kChamfered;
+inline constexpr const Rule (&kChamferlessRules)[kRuleCount] = rule_table::kChamferless;
 
 constexpr const Rule* rules_of(RuleSet r) { return r == RuleSet::kChamfered ? kChamferedRules : kChamferlessRules; }
 
