@@ -1,0 +1,64 @@
+// ports/linux/sim/scene.hpp — parameters of the simulated peg-in-hole cell and the MuJoCo model
+// (MJCF text) built from them. Host only.
+//
+// Geometry (metres inside, millimetres and degrees in the parameters, as an integrator states
+// them). The hole's top surface is the plane z = 0, its axis the world z axis. The hole is any
+// convex cross-section (square, 48-facet circle, square with one corner rounded) made of boxes in
+// the world body: per facet a wall box, a chamfer wedge (a box rotated 45 degrees) and a top box
+// behind the chamfer. Each box lies behind its own facet plane, so the union is exactly the
+// material outside the convex hole whatever the boxes' tangential overlap
+// (../shared/notes/sim-mujoco.md).
+//
+// The robot: slide joints x, y, z and a hinge rz (optionally rx, ry at the wrist), each driven by
+// a position servo of finite stiffness with near-critical damping, so commanded and actual pose
+// differ under contact as on a compliant industrial arm. The peg hangs from the wrist; the
+// wrist-to-peg interface is where the F/T sensor sits (site "ft", the peg's top face centre).
+#pragma once
+
+#include <string>
+
+namespace ftskill::sim {
+
+enum class PegShape { kSquare, kCircle, kRadiusedSquare };
+
+// Parses "square", "circle", "radiused-square". Throws std::invalid_argument naming the value.
+PegShape parse_peg_shape(const std::string& name);
+const char* to_string(PegShape shape);
+
+struct SceneParams {
+  PegShape peg = PegShape::kSquare;
+  double peg_size_mm = 25.0;       // side of the square / diameter of the circle
+  double corner_radius_mm = 12.5;  // radiused-square: radius of the one rounded corner (+x,+y)
+  double peg_length_mm = 50.0;     // three-quarter depth = 0.75 of this
+  double clearance_mm = 0.1;       // diametral (hole size - peg size)
+  double chamfer_mm = 5.0;         // 45-degree chamfer width; 0 = chamferless
+  double hole_depth_mm = 45.0;     // below the top surface; must exceed three-quarter depth
+  double friction = 0.3;           // Coulomb coefficient, aluminium on aluminium (lubricated-ish)
+  int circle_facets = 48;          // facets of a round hole (and of the rounded corner: facets/4)
+  double start_height_mm = 4.5;    // peg bottom above the top surface at the start of an episode
+  double density_kg_m3 = 2700.0;   // aluminium
+
+  // Robot servos (finite stiffness: the arm is compliant).
+  double k_translation_n_per_m = 5.0e4;
+  double k_rz_nm_per_rad = 100.0;
+  bool compliant_tilt = false;     // add rx, ry hinges at the wrist
+  double k_tilt_nm_per_rad = 200.0;
+  double damping_ratio = 1.0;
+
+  // Solver (../shared/notes/sim-mujoco.md: options that held at 0.1 mm clearance).
+  double timestep_s = 0.0005;
+
+  double three_quarter_depth_mm() const { return 0.75 * peg_length_mm; }
+
+  // Throws std::invalid_argument with a message naming the parameter, its value and the valid
+  // range when any parameter is outside it (e.g. "clearance_mm = -0.1: must be > 0 and < 5").
+  void validate() const;
+};
+
+// The MJCF text of the scene. Calls validate() first (so it throws like it).
+std::string build_mjcf(const SceneParams& p);
+
+// Masses of the moving bodies, for the servo damping and gravity compensation.
+double peg_mass_kg(const SceneParams& p);
+
+}  // namespace ftskill::sim
