@@ -1,0 +1,59 @@
+// tests/doubles/flash_storage_fake.hpp — a Storage with real NOR-flash semantics and a power cut
+// at a chosen step, for proving that images survive power loss.
+//
+// Semantics: erase(block) sets the block to 0xFF; program() ANDs the data into the bytes
+// (new = old & data) and refuses misaligned offsets or lengths (kInvalidArgument) and ranges
+// past the end (kOutOfRange). Every erase() and program() call is one "step", counted from 0.
+// cut_power_at_step(k) makes step k fail half way: an erase leaves the first half of the block
+// erased and the second half scrambled; a program leaves the first half of its bytes programmed
+// and the rest ANDed with a scramble pattern (as a cell interrupted mid-write). That step and
+// every later call (reads too) return kIoError until power_on().
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "platform/storage.hpp"
+
+namespace ftskill::test {
+
+class FlashStorageFake final : public Storage {
+ public:
+  FlashStorageFake(std::size_t blocks, std::size_t block_size, std::size_t program_unit);
+
+  std::size_t size() const override { return bytes_.size(); }
+  std::size_t block_size() const override { return block_size_; }
+  std::size_t program_unit() const override { return program_unit_; }
+  Status read(std::size_t offset, std::uint8_t* out, std::size_t len) const override;
+  Status erase(std::size_t block) override;
+  Status program(std::size_t offset, const std::uint8_t* data, std::size_t len) override;
+
+  static constexpr std::size_t kNever = static_cast<std::size_t>(-1);
+  void cut_power_at_step(std::size_t step) { cut_at_ = step; }
+  void power_on() {
+    powered_ = true;
+    cut_at_ = kNever;
+  }
+  bool powered() const { return powered_; }
+  std::size_t steps() const { return steps_; }  // erase + program calls so far
+  std::size_t erases() const { return erases_; }
+  std::size_t programs() const { return programs_; }
+  void reset_counts() { steps_ = erases_ = programs_ = 0; }
+
+  // Direct access for tests: the raw bytes, and a bit flip to corrupt a stored image.
+  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+  void set_bytes(const std::vector<std::uint8_t>& b) { bytes_ = b; }
+  void flip_bit(std::size_t offset, int bit) { bytes_[offset] ^= static_cast<std::uint8_t>(1u << bit); }
+
+ private:
+  bool cut_now();
+  std::vector<std::uint8_t> bytes_;
+  std::size_t block_size_;
+  std::size_t program_unit_;
+  std::size_t steps_ = 0, erases_ = 0, programs_ = 0;
+  std::size_t cut_at_ = kNever;
+  bool powered_ = true;
+};
+
+}  // namespace ftskill::test

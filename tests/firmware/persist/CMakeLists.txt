@@ -1,0 +1,3 @@
+# Two-slot flash image: format, newest-valid selection, power cut at every step of a save.
+ftskill_add_cpputest(test_persist SOURCES persist_test.cpp ${PROJECT_SOURCE_DIR}/tests/doubles/flash_storage_fake.cpp
+  LINK fw_persist fw_artmap)
