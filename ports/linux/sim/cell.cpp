@@ -153,6 +153,8 @@ SettleResult Cell::settle(int max_steps, int still_steps) {
   return r;
 }
 
+void Cell::refresh() { mj_forward(model_, data_); }
+
 Wrench Cell::contact_wrench() const {
   // Sum of contact forces on the peg's geoms, world frame, moment about the sensor site.
   const mjtNum* o = data_->site_xpos + 3 * ft_site_;

@@ -74,6 +74,9 @@ class Cell {
   SettleResult settle(int max_steps = 2000, int still_steps = 8);
   // True when the joints are currently still (same thresholds as settle()).
   bool still() const;
+  // Recompute kinematics and contacts for the current state (mj_forward), as settle() does at its
+  // end: after stepping by hand, call it before reading the wrench.
+  void refresh();
 
   // Contact wrench on the peg, tool frame (see the conventions above). From the current contacts.
   Wrench contact_wrench() const;
