@@ -1,0 +1,1 @@
+ftskill_driver(bxcan SOURCES bxcan.cpp)
