@@ -1,0 +1,1 @@
+ftskill_driver(socketcan SOURCES socketcan.cpp HOST_ONLY)

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_socketcan SOURCES socketcan_test.cpp LINK drv_socketcan)
