@@ -1,0 +1,94 @@
+// ports/linux/capture/dbc.hpp — a DBC (Vector CANdb++) reader and signal decoder (host-only).
+//
+//   Dbc db = parse_dbc_file("docs/ftskill.dbc");      // throws DbcError "FILE:LINE:COL: ..."
+//   const DbcMessage* m = db.find(0x181, false);
+//   double v = m->signals[0].decode(frame.data, frame.len);
+//
+// Understood: VERSION, NS_ (skipped), BS_, BU_, BO_ (id, name, length, transmitter), SG_ (start
+// bit, length, @1 Intel / @0 Motorola, + unsigned / - signed, (factor,offset), [min|max], "unit",
+// receivers; multiplexor markers are read and refused: multiplexing is not supported), CM_ on
+// messages and signals, VAL_ (value descriptions), SIG_VALTYPE_ (1 = IEEE float, 2 = double),
+// BA_DEF_/BA_DEF_DEF_/BA_ (numbers and strings, kept as text per message/signal). Every other
+// statement ending in ';' is skipped. Extended ids carry bit 31 in BO_ as DBC files do.
+// Bit numbering follows the DBC convention: Intel start = least significant bit; Motorola start
+// = most significant bit, counted 7..0 within byte 0, 15..8 within byte 1 and so on.
+// Cost: parsing O(file); decode O(1) for signals within the first 8 bytes, O(length) beyond.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace ftskill::capture {
+
+class DbcError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct DbcSignal {
+  std::string name;
+  unsigned start_bit = 0;
+  unsigned length = 1;
+  bool little_endian = true;   // @1 (Intel)
+  bool is_signed = false;
+  int float_kind = 0;          // 0 integer, 1 float32, 2 float64 (SIG_VALTYPE_)
+  double factor = 1.0, offset = 0.0, minimum = 0.0, maximum = 0.0;
+  std::string unit;
+  std::vector<std::string> receivers;
+  std::string comment;
+  std::map<std::int64_t, std::string> values;   // VAL_
+  std::map<std::string, std::string> attributes;  // BA_ ... SG_
+
+  // True when the signal's bits lie within `len` bytes.
+  bool fits(std::size_t len) const;
+  // The raw value (sign-extended when signed; bit pattern for floats). Requires fits(len).
+  std::int64_t raw(const std::uint8_t* data, std::size_t len) const;
+  // raw * factor + offset (or the float's value).
+  double decode(const std::uint8_t* data, std::size_t len) const;
+  double physical(std::int64_t raw_value) const;
+  // The VAL_ text of a raw value, or nullptr.
+  const char* value_name(std::int64_t raw_value) const;
+
+  unsigned lowest_byte = 0, highest_byte = 0;  // bytes touched (computed by the parser)
+  unsigned be_msb = 0;                          // Motorola: MSB position counted from bit 0 of byte 0 as the MSB
+};
+
+struct DbcMessage {
+  std::uint32_t id = 0;  // without the extended flag
+  bool extended = false;
+  std::string name;
+  unsigned length = 0;
+  std::string transmitter;
+  std::string comment;
+  std::vector<DbcSignal> signals;
+  std::map<std::string, std::string> attributes;  // BA_ ... BO_
+
+  // Index of signal `name`, or -1.
+  int signal_index(const std::string& signal_name) const;
+};
+
+class Dbc {
+ public:
+  std::string version;
+  std::vector<std::string> nodes;
+  std::vector<DbcMessage> messages;
+  std::map<std::string, std::string> attribute_defaults;
+
+  const DbcMessage* find(std::uint32_t id, bool extended) const;
+  const DbcMessage* find(const std::string& name) const;
+  int index_of(std::uint32_t id, bool extended) const;  // -1 when unknown
+  void build_index();
+
+ private:
+  std::unordered_map<std::uint32_t, int> by_key_;
+};
+
+// Parses DBC text; `name` appears in error messages ("name:line:column: what").
+Dbc parse_dbc(const std::string& text, const std::string& name);
+Dbc parse_dbc_file(const std::string& path);
+
+}  // namespace ftskill::capture

@@ -1,0 +1,534 @@
+// ports/linux/capture/frame_source.cpp — streaming capture readers (see frame_source.hpp).
+#include "capture/frame_source.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <string_view>
+
+#include "capture/candump_reader.hpp"
+
+namespace ftskill::capture {
+
+const char* to_string(IssueKind k) {
+  switch (k) {
+    case IssueKind::kMalformed: return "malformed";
+    case IssueKind::kTruncated: return "truncated";
+    case IssueKind::kCorruptRecord: return "corrupt";
+    case IssueKind::kUnsupportedLink: return "unsupported_link_type";
+    case IssueKind::kTimeBackwards: return "time_backwards";
+    case IssueKind::kUnreadable: return "unreadable";
+  }
+  return "unknown";
+}
+
+void IssueLog::add(IssueKind kind, const std::string& file, std::uint64_t where, bool where_is_line,
+                   std::string message) {
+  ++total_;
+  ++counts_[static_cast<int>(kind)];
+  if (kept_.size() < limit_) kept_.push_back({kind, file, where, where_is_line, std::move(message)});
+}
+
+// ---------------------------------------------------------------------------------------------
+ByteInput::ByteInput(int fd, bool owns_fd) : fd_(fd), owns_(owns_fd), buf_(kBufferSize) {}
+ByteInput::~ByteInput() {
+  if (owns_ && fd_ >= 0) ::close(fd_);
+}
+
+bool ByteInput::refill() {
+  if (eof_) return false;
+  if (pos_ > 0) {
+    std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
+    end_ -= pos_;
+    pos_ = 0;
+  }
+  if (end_ == buf_.size()) return true;  // full: the caller has what fits
+  for (;;) {
+    const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
+    if (n > 0) {
+      end_ += static_cast<std::size_t>(n);
+      return true;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) read_error_ = true;
+    eof_ = true;
+    return false;
+  }
+}
+
+bool ByteInput::ensure(std::size_t n) {
+  while (available() < n) {
+    if (!refill()) return false;
+  }
+  return true;
+}
+
+namespace {
+
+std::uint16_t rd16(const std::uint8_t* p, bool big) {
+  return big ? static_cast<std::uint16_t>(p[0] << 8 | p[1]) : static_cast<std::uint16_t>(p[1] << 8 | p[0]);
+}
+std::uint32_t rd32(const std::uint8_t* p, bool big) {
+  return big ? (std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | p[3])
+             : (std::uint32_t{p[3]} << 24 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[1]} << 8 | p[0]);
+}
+
+// Shared by the readers: file name, issue log, time order check.
+class SourceBase : public FrameSource {
+ public:
+  SourceBase(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues)
+      : in_(std::move(in)), name_(std::move(name)), source_(source), issues_(issues) {}
+  std::uint64_t bytes_read() const override { return in_->offset(); }
+
+ protected:
+  void issue(IssueKind k, std::uint64_t where, bool is_line, std::string msg) {
+    issues_.add(k, name_, where, is_line, std::move(msg));
+  }
+  // Flags a record older than its predecessor (it is still delivered).
+  void check_order(const CaptureFrame& f, std::uint64_t where, bool is_line) {
+    if (have_last_ && f.time_ns < last_ns_) {
+      issue(IssueKind::kTimeBackwards, where, is_line,
+            "timestamp goes backwards by " + std::to_string(static_cast<double>(last_ns_ - f.time_ns) * 1e-9) + " s");
+    }
+    have_last_ = true;
+    last_ns_ = f.time_ns;
+  }
+  void finish_read_error() {
+    if (in_->read_error()) issue(IssueKind::kUnreadable, in_->offset(), false, std::string("read error: ") + std::strerror(errno));
+  }
+
+  std::unique_ptr<ByteInput> in_;
+  std::string name_;
+  std::uint16_t source_;
+  IssueLog& issues_;
+  bool have_last_ = false;
+  std::int64_t last_ns_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+class CandumpSource final : public SourceBase {
+ public:
+  using SourceBase::SourceBase;
+  const char* format() const override { return "candump"; }
+  const std::string& interface_name(std::uint16_t i) const override { return names_.at(i); }
+
+  bool next(CaptureFrame& out) override {
+    for (;;) {
+      const char* line = nullptr;
+      std::size_t len = 0;
+      if (!next_line(line, len)) {
+        finish_read_error();
+        return false;
+      }
+      ++line_no_;
+      std::string_view iface;
+      CandumpLineError err;
+      const CandumpLineResult r = parse_candump_line(line, line + len, out, iface, err);
+      if (r == CandumpLineResult::kBlank) continue;
+      if (r == CandumpLineResult::kError) {
+        issue(IssueKind::kMalformed, line_no_, true,
+              "column " + std::to_string(err.column) + ": " + err.what + ": '" + printable(line, len) + "'");
+        continue;
+      }
+      out.source = source_;
+      out.iface = intern(iface);
+      out.record = line_no_;
+      check_order(out, line_no_, true);
+      return true;
+    }
+  }
+
+ private:
+  static std::string printable(const char* p, std::size_t n) {
+    std::string s;
+    for (std::size_t i = 0; i < n && i < 80; ++i) s += (p[i] >= 32 && p[i] < 127) ? p[i] : '?';
+    if (n > 80) s += "...";
+    return s;
+  }
+
+  // The next line without its '\n'. A line longer than the buffer is reported and skipped.
+  bool next_line(const char*& line, std::size_t& len) {
+    for (;;) {
+      const auto* start = reinterpret_cast<const char*>(in_->data());
+      const std::size_t avail = in_->available();
+      const void* nl = avail ? std::memchr(start, '\n', avail) : nullptr;
+      if (nl != nullptr) {
+        len = static_cast<std::size_t>(static_cast<const char*>(nl) - start);
+        line = start;
+        in_->consume(len + 1);
+        return true;
+      }
+      if (avail == ByteInput::kBufferSize) {  // no newline in a full buffer
+        ++line_no_;
+        issue(IssueKind::kMalformed, line_no_, true, "line longer than 1 MiB skipped");
+        in_->consume(avail);
+        skip_rest_of_line();
+        continue;
+      }
+      if (!in_->refill()) {
+        if (in_->available() == 0) return false;
+        line = reinterpret_cast<const char*>(in_->data());
+        len = in_->available();
+        in_->consume(len);
+        return true;
+      }
+    }
+  }
+  void skip_rest_of_line() {
+    for (;;) {
+      if (in_->available() == 0 && !in_->refill()) return;
+      const void* nl = std::memchr(in_->data(), '\n', in_->available());
+      if (nl != nullptr) {
+        in_->consume(static_cast<std::size_t>(static_cast<const std::uint8_t*>(nl) - in_->data()) + 1);
+        return;
+      }
+      in_->consume(in_->available());
+    }
+  }
+  std::uint16_t intern(std::string_view name) {
+    if (last_ < names_.size() && names_[last_] == name) return static_cast<std::uint16_t>(last_);
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      if (names_[i] == name) {
+        last_ = i;
+        return static_cast<std::uint16_t>(i);
+      }
+    }
+    if (names_.size() >= kMaxInterfaces) {  // bounded: later names share the last slot
+      return static_cast<std::uint16_t>(kMaxInterfaces - 1);
+    }
+    names_.emplace_back(name);
+    if (names_.size() == kMaxInterfaces) names_.back() = "(other)";
+    last_ = names_.size() - 1;
+    return static_cast<std::uint16_t>(last_);
+  }
+
+  static constexpr std::size_t kMaxInterfaces = 64;
+  std::vector<std::string> names_;
+  std::size_t last_ = 0;
+  std::uint64_t line_no_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The 8-byte SocketCAN header + data of LINKTYPE_CAN_SOCKETCAN. Returns null or what is wrong.
+const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f) {
+  if (caplen < 8) return "record shorter than the 8-byte SocketCAN header";
+  const std::uint32_t word = rd32(p, true);
+  const std::uint8_t len = p[4];
+  const std::uint8_t flags = p[5];
+  f.fd = (flags & 0x04u) != 0 || len > 8 || caplen == 72;
+  f.fd_flags = flags & 0x03u;
+  f.extended = (word & 0x80000000u) != 0;
+  f.kind = (word & 0x20000000u) ? FrameKind::kError : (word & 0x40000000u) ? FrameKind::kRemote : FrameKind::kData;
+  f.id = word & (f.extended || f.kind == FrameKind::kError ? 0x1FFFFFFFu : 0x7FFu);
+  if (f.kind == FrameKind::kError) f.extended = false;
+  if (len > CaptureFrame::kMaxData) return "data length above 64";
+  if (!f.fd && len > 8) return "classic frame with more than 8 data bytes";
+  f.len = len;
+  if (f.kind == FrameKind::kRemote) return nullptr;
+  if (static_cast<std::size_t>(len) + 8 > caplen) return "record holds fewer data bytes than its length says";
+  std::memcpy(f.data, p + 8, len);
+  return nullptr;
+}
+
+class PcapSource final : public SourceBase {
+ public:
+  PcapSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues)
+      : SourceBase(std::move(in), std::move(name), source, issues) {
+    const std::uint8_t* h = in_->data();
+    const std::uint32_t magic = rd32(h, false);
+    big_ = (magic == 0xD4C3B2A1u || magic == 0x4D3CB2A1u);
+    const std::uint32_t m = rd32(h, big_);
+    nanos_ = (m == 0xA1B23C4Du);
+    snaplen_ = rd32(h + 16, big_);
+    const std::uint32_t link = rd32(h + 20, big_) & 0x0FFFFFFu;
+    in_->consume(24);
+    if (link != 227) {
+      issue(IssueKind::kUnsupportedLink, 20, false,
+            "link type " + std::to_string(link) + " is not LINKTYPE_CAN_SOCKETCAN (227); file skipped");
+      done_ = true;
+    }
+  }
+  const char* format() const override { return "pcap"; }
+  const std::string& interface_name(std::uint16_t) const override { return iface_; }
+
+  bool next(CaptureFrame& out) override {
+    while (!done_) {
+      const std::uint64_t at = in_->offset();
+      if (!in_->ensure(16)) {
+        if (in_->available() > 0) {
+          issue(IssueKind::kTruncated, at, false,
+                "file ends inside the header of record " + std::to_string(record_ + 1) + " at byte " +
+                    std::to_string(at + in_->available()));
+        }
+        finish_read_error();
+        done_ = true;
+        return false;
+      }
+      const std::uint8_t* h = in_->data();
+      const std::uint32_t sec = rd32(h, big_), frac = rd32(h + 4, big_), incl = rd32(h + 8, big_);
+      ++record_;
+      if (incl > 262144u || (snaplen_ >= 16 && incl > snaplen_ && incl > 72)) {
+        issue(IssueKind::kCorruptRecord, at, false,
+              "record " + std::to_string(record_) + " claims " + std::to_string(incl) +
+                  " bytes; the rest of the file cannot be framed");
+        done_ = true;
+        return false;
+      }
+      if (!in_->ensure(16 + incl)) {
+        issue(IssueKind::kTruncated, at, false,
+              "file ends inside record " + std::to_string(record_) + " (needs " + std::to_string(incl) +
+                  " bytes, " + std::to_string(in_->available() - 16) + " left) at byte " +
+                  std::to_string(at + in_->available()));
+        finish_read_error();
+        done_ = true;
+        return false;
+      }
+      const char* bad = decode_socketcan(in_->data() + 16, incl, out);
+      in_->consume(16 + incl);
+      if (bad != nullptr) {
+        issue(IssueKind::kMalformed, at, false, "record " + std::to_string(record_) + ": " + bad);
+        continue;
+      }
+      out.time_ns = static_cast<std::int64_t>(sec) * 1000000000LL + static_cast<std::int64_t>(frac) * (nanos_ ? 1 : 1000);
+      out.direction = Direction::kUnknown;
+      out.source = source_;
+      out.iface = 0;
+      out.record = record_;
+      check_order(out, at, false);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  bool big_ = false, nanos_ = false, done_ = false;
+  std::uint32_t snaplen_ = 0;
+  std::uint64_t record_ = 0;
+  std::string iface_ = "pcap";
+};
+
+// ---------------------------------------------------------------------------------------------
+class PcapngSource final : public SourceBase {
+ public:
+  using SourceBase::SourceBase;
+  const char* format() const override { return "pcapng"; }
+  const std::string& interface_name(std::uint16_t i) const override { return i < names_.size() ? names_[i] : unknown_; }
+
+  bool next(CaptureFrame& out) override {
+    while (!done_) {
+      const std::uint64_t at = in_->offset();
+      if (!in_->ensure(12)) {
+        if (in_->available() > 0) truncated(at, "a block header");
+        finish_read_error();
+        done_ = true;
+        return false;
+      }
+      const std::uint8_t* b = in_->data();
+      std::uint32_t type = rd32(b, big_);
+      if (rd32(b, false) == 0x0A0D0D0Au) {  // section header: sets the byte order
+        const std::uint32_t bom = rd32(b + 8, false);
+        if (bom == 0x1A2B3C4Du) big_ = false;
+        else if (bom == 0x4D3C2B1Au) big_ = true;
+        else return corrupt(at, "section header with a bad byte-order magic");
+        type = 0x0A0D0D0Au;
+        section_base_ = static_cast<std::uint16_t>(names_.size());
+        links_in_section_ = 0;
+      }
+      const std::uint32_t total = rd32(b + 4, big_);
+      if (total < 12 || total % 4 != 0) return corrupt(at, "block length " + std::to_string(total) + " is invalid");
+      ++block_;
+      if (total > ByteInput::kBufferSize) {  // too big for a CAN packet: skip it in pieces
+        if (type == 6 || type == 3 || type == 2) return corrupt(at, "packet block of " + std::to_string(total) + " bytes");
+        if (!skip(total)) return truncated(at, "a block");
+        continue;
+      }
+      if (!in_->ensure(total)) return truncated(at, "block " + std::to_string(block_));
+      const std::uint8_t* body = in_->data() + 8;
+      const std::size_t body_len = total - 12;
+      bool got = false;
+      if (type == 1) {
+        interface_block(body, body_len, at);
+      } else if (type == 6 && body_len >= 20) {
+        got = packet(rd32(body, big_), rd32(body + 4, big_), rd32(body + 8, big_), rd32(body + 12, big_), body + 20,
+                     body_len - 20, at, out, true);
+      } else if (type == 2 && body_len >= 20) {
+        got = packet(rd16(body, big_), rd32(body + 4, big_), rd32(body + 8, big_), rd32(body + 12, big_), body + 20,
+                     body_len - 20, at, out, true);
+      } else if (type == 3 && body_len >= 4) {
+        const std::uint32_t orig = rd32(body, big_);
+        got = packet(0, 0, 0, orig < body_len - 4 ? orig : static_cast<std::uint32_t>(body_len - 4), body + 4,
+                     body_len - 4, at, out, false);
+      } else if (type == 6 || type == 2 || type == 3) {
+        issue(IssueKind::kMalformed, at, false, "packet block " + std::to_string(block_) + " too short");
+      }
+      in_->consume(total);
+      if (got) return true;
+    }
+    return false;
+  }
+
+ private:
+  struct Iface {
+    std::uint16_t link = 0;
+    bool decimal = true;
+    std::uint8_t resol = 6;
+    std::int64_t offset_s = 0;
+    bool reported = false;
+  };
+
+  bool truncated(std::uint64_t at, const std::string& what) {
+    issue(IssueKind::kTruncated, at, false,
+          "file ends inside " + what + " at byte " + std::to_string(at + in_->available()));
+    finish_read_error();
+    done_ = true;
+    return false;
+  }
+  bool corrupt(std::uint64_t at, const std::string& what) {
+    issue(IssueKind::kCorruptRecord, at, false, what + "; the rest of the file cannot be framed");
+    done_ = true;
+    return false;
+  }
+  bool skip(std::uint64_t n) {
+    while (n > 0) {
+      if (in_->available() == 0 && !in_->refill()) return false;
+      const std::size_t k = n < in_->available() ? static_cast<std::size_t>(n) : in_->available();
+      in_->consume(k);
+      n -= k;
+    }
+    return true;
+  }
+
+  void interface_block(const std::uint8_t* body, std::size_t len, std::uint64_t at) {
+    if (len < 8) {
+      issue(IssueKind::kMalformed, at, false, "interface block too short");
+      return;
+    }
+    Iface f;
+    f.link = rd16(body, big_);
+    std::string name = "if" + std::to_string(links_in_section_);
+    std::size_t o = 8;
+    while (o + 4 <= len) {
+      const std::uint16_t code = rd16(body + o, big_), olen = rd16(body + o + 2, big_);
+      o += 4;
+      if (code == 0 || o + olen > len) break;
+      if (code == 2 && olen > 0) name.assign(reinterpret_cast<const char*>(body + o), strnlen(reinterpret_cast<const char*>(body + o), olen));
+      if (code == 9 && olen >= 1) {
+        f.decimal = (body[o] & 0x80u) == 0;
+        f.resol = body[o] & 0x7Fu;
+      }
+      if (code == 14 && olen >= 8) {
+        f.offset_s = static_cast<std::int64_t>(big_ ? (std::uint64_t{rd32(body + o, true)} << 32 | rd32(body + o + 4, true))
+                                                    : (std::uint64_t{rd32(body + o + 4, false)} << 32 | rd32(body + o, false)));
+      }
+      o += (olen + 3u) & ~3u;
+    }
+    if (names_.size() < 64) {
+      ifaces_.push_back(f);
+      names_.push_back(name);
+    }
+    ++links_in_section_;
+  }
+
+  bool packet(std::uint32_t if_id, std::uint32_t ts_hi, std::uint32_t ts_lo, std::uint32_t caplen,
+              const std::uint8_t* data, std::size_t room, std::uint64_t at, CaptureFrame& out, bool has_time) {
+    const std::size_t idx = section_base_ + static_cast<std::size_t>(if_id);
+    if (if_id >= links_in_section_ || idx >= ifaces_.size()) {
+      issue(IssueKind::kMalformed, at, false, "packet for undeclared interface " + std::to_string(if_id));
+      return false;
+    }
+    Iface& f = ifaces_[idx];
+    if (f.link != 227) {
+      if (!f.reported) {
+        issue(IssueKind::kUnsupportedLink, at, false,
+              "interface " + std::to_string(if_id) + " has link type " + std::to_string(f.link) +
+                  ", not LINKTYPE_CAN_SOCKETCAN (227); its packets are skipped");
+        f.reported = true;
+      }
+      return false;
+    }
+    if (caplen > room) {
+      issue(IssueKind::kMalformed, at, false, "packet longer than its block");
+      return false;
+    }
+    ++record_;
+    const char* bad = decode_socketcan(data, caplen, out);
+    if (bad != nullptr) {
+      issue(IssueKind::kMalformed, at, false, "packet " + std::to_string(record_) + ": " + bad);
+      return false;
+    }
+    if (has_time) {
+      const std::uint64_t ts = (std::uint64_t{ts_hi} << 32) | ts_lo;
+      std::uint64_t ns;
+      if (f.decimal) {
+        ns = ts;
+        if (f.resol <= 9) {
+          for (int i = f.resol; i < 9; ++i) ns *= 10;
+        } else {
+          for (int i = 9; i < f.resol && i < 40; ++i) ns /= 10;
+        }
+      } else {
+        ns = static_cast<std::uint64_t>(static_cast<long double>(ts) * 1e9L / std::ldexp(1.0L, f.resol));
+      }
+      last_ns_packet_ = static_cast<std::int64_t>(ns) + f.offset_s * 1000000000LL;
+    }
+    out.time_ns = last_ns_packet_;
+    out.direction = Direction::kUnknown;
+    out.source = source_;
+    out.iface = static_cast<std::uint16_t>(idx);
+    out.record = record_;
+    check_order(out, at, false);
+    return true;
+  }
+
+  bool big_ = false, done_ = false;
+  std::uint64_t block_ = 0, record_ = 0;
+  std::uint16_t section_base_ = 0;
+  std::uint32_t links_in_section_ = 0;
+  std::int64_t last_ns_packet_ = 0;
+  std::vector<Iface> ifaces_;
+  std::vector<std::string> names_;
+  std::string unknown_ = "?";
+};
+
+class EmptySource final : public FrameSource {
+ public:
+  bool next(CaptureFrame&) override { return false; }
+  const char* format() const override { return "empty"; }
+  const std::string& interface_name(std::uint16_t) const override { return name_; }
+  std::uint64_t bytes_read() const override { return 0; }
+
+ private:
+  std::string name_ = "?";
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> open_capture_fd(int fd, bool owns_fd, const std::string& name, std::uint16_t source,
+                                             IssueLog& issues) {
+  auto in = std::make_unique<ByteInput>(fd, owns_fd);
+  in->ensure(24);  // fewer bytes is fine: a short text file, or a truncated binary one
+  const std::size_t n = in->available();
+  const std::uint8_t* h = in->data();
+  const std::uint32_t magic = n >= 4 ? rd32(h, false) : 0;
+  if (magic == 0xA1B2C3D4u || magic == 0xD4C3B2A1u || magic == 0xA1B23C4Du || magic == 0x4D3CB2A1u) {
+    if (n < 24) {
+      issues.add(IssueKind::kTruncated, name, n, false, "pcap file ends inside its 24-byte header");
+      return std::make_unique<EmptySource>();
+    }
+    return std::make_unique<PcapSource>(std::move(in), name, source, issues);
+  }
+  if (magic == 0x0A0D0D0Au) return std::make_unique<PcapngSource>(std::move(in), name, source, issues);
+  return std::make_unique<CandumpSource>(std::move(in), name, source, issues);
+}
+
+std::unique_ptr<FrameSource> open_capture(const std::string& path, std::uint16_t source, IssueLog& issues) {
+  if (path == "-") return open_capture_fd(0, false, "<stdin>", source, issues);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw CaptureOpenError("cannot open " + path + ": " + std::strerror(errno));
+  return open_capture_fd(fd, true, path, source, issues);
+}
+
+}  // namespace ftskill::capture
