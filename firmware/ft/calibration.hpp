@@ -12,8 +12,8 @@
 // M this is M^-1 w exactly).
 //
 // Cost: apply() is one 6 x 8 matrix-vector product (48 multiply-adds), no allocation, no branch
-// on data. configure() and gauge_counts_for_wrench() factor a fixed-size matrix (Eigen FullPivLU,
-// a few thousand flops); call them at configuration time, not per sample.
+// on data. configure() and gauge_counts_for_wrench() eliminate a 6 x 6 Gram matrix with full
+// pivoting (about 2,000 flops, gauge_counts_for_wrench() in double); configuration-time cost.
 #pragma once
 
 #include <cstdint>
@@ -64,9 +64,6 @@ CalibrationConfig diagonal_calibration(float counts_per_n, float counts_per_nm);
 
 class Calibration {
  public:
-  using Matrix = Eigen::Matrix<float, kAxes, kMaxChannels>;
-  using Counts = Eigen::Matrix<float, kMaxChannels, 1>;
-
   // kOk and loaded, or kInvalidArgument with last_check() saying why (previous one kept).
   [[nodiscard]] Status configure(const CalibrationConfig& config);
   bool configured() const { return configured_; }
@@ -75,17 +72,20 @@ class Calibration {
   const CalibrationConfig& config() const { return config_; }
 
   // counts[0 .. channels) -> sensor-frame wrench. Unused channels are ignored. Before a successful
-  // configure() it returns zeros.
+  // configure() it returns zeros. counts - offsets is exact in float for 24-bit converters.
   Vec6 apply(const std::int32_t* counts) const {
-    Counts c = Counts::Zero();
-    for (int i = 0; i < channels_; ++i) c(i) = static_cast<float>(counts[i]);
-    return matrix_ * (c - offsets_);
+    Vec6 w = Vec6::Zero();
+    for (int c = 0; c < channels_; ++c) {
+      const float x = static_cast<float>(counts[c]) - offsets_[c];
+      for (int r = 0; r < kAxes; ++r) w(r) += columns_[c][r] * x;
+    }
+    return w;
   }
 
  private:
   CalibrationConfig config_{};
-  Matrix matrix_ = Matrix::Zero();
-  Counts offsets_ = Counts::Zero();
+  float columns_[kMaxChannels][kAxes] = {};  // M by columns: one channel's contribution is contiguous
+  float offsets_[kMaxChannels] = {};
   std::uint8_t channels_ = 0;
   bool configured_ = false;
   CalibrationCheck last_check_ = CalibrationCheck::kOk;

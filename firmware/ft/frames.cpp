@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <Eigen/LU>  // determinant()
+
 
 namespace ftskill::ft {
 

@@ -69,6 +69,7 @@ Status FtPipeline::configure(const FtConfig& config) {
   filter_ = filter;
   normaliser_ = normaliser;
   stuck_.configure(h.stuck_window, h.stuck_noise);
+  filter_primed_ = false;
   configured_ = true;
   return Status::kOk;
 }
@@ -136,6 +137,10 @@ FtOutput FtPipeline::finish(const Vec6& sensor_wrench, std::uint16_t faults, std
     case TareEvent::kAbandoned: ++counters_.tare_refusals; break;
     case TareEvent::kDriftWarning: ++counters_.drift_warnings; break;
     case TareEvent::kNone: break;
+  }
+  if (!filter_primed_) {
+    filter_.reset(tool_now);  // no start-up transient from a zero state
+    filter_primed_ = true;
   }
   const Vec6 filtered = filter_.apply(tool_now);
   FtOutput out;

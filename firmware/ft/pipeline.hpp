@@ -9,7 +9,8 @@
 // it does not update the tare, the drift watch or the filter, so a faulted sample never reaches
 // the classifiers nor leaves a trace in the state. Overload is judged on the unfiltered tool
 // wrench, so it is flagged in the same sample. Before the first tare (TareConfig::at_startup)
-// samples are not valid either (tared = false).
+// samples are not valid either (tared = false). The filter state starts at the first unfaulted
+// sample (no start-up transient) and again after every tare.
 //
 // Integration: configure() once from the configuration store; feed process() from the front end
 // (FtAcquisition does) or process_wrench() from a host source that already gives N and N·m.
@@ -152,6 +153,7 @@ class FtPipeline {
   WrenchFilter filter_{};
   Normaliser normaliser_{};
   StuckDetector stuck_{};
+  bool filter_primed_ = false;  // the filter starts from the first valid sample
   bool moving_ = false;
   bool in_contact_ = false;
   FtCounters counters_{};

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_ads131m06 SOURCES ads131m06_test.cpp LINK drv_ads131m06 fw_ft)
