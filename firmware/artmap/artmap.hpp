@@ -44,6 +44,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+#include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __uqsub16
+#endif
 
 #include "core/unorm.hpp"
 #include "platform/status.hpp"
@@ -123,6 +128,51 @@ class SpanSource {
   std::size_t size_;
   std::size_t pos_ = 0;
 };
+
+namespace detail {
+// |x ^ w| = sum of min(x_i, w_i) over d (even) components, two ways with the same result:
+// overlap_packed: two components a step, min(a, b) = a - sat(a - b) lane-wise (one UQSUB16 on a
+// Cortex-M4; no borrow can cross lanes as each lane's result is >= 0); overlap_scalar: plain
+// C++, which host compilers vectorise. The network uses packed where the core has the DSP
+// instructions (__ARM_FEATURE_SIMD32), scalar elsewhere; tests and the QEMU benchmark check that
+// the two agree.
+inline std::uint32_t uqsub16(std::uint32_t a, std::uint32_t b) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return __uqsub16(a, b);
+#else
+  const std::uint32_t lo_a = a & 0xFFFFu, lo_b = b & 0xFFFFu, hi_a = a >> 16, hi_b = b >> 16;
+  return (lo_a > lo_b ? lo_a - lo_b : 0u) | ((hi_a > hi_b ? hi_a - hi_b : 0u) << 16);
+#endif
+}
+template <int D>
+inline std::uint32_t overlap_packed(const Unorm* x, const Unorm* w) {
+  static_assert(D % 2 == 0, "complement-coded dimension is even");
+  std::uint32_t n = 0;
+#pragma GCC unroll 64
+  for (int i = 0; i < D; i += 2) {
+    std::uint32_t a, b;
+    std::memcpy(&a, x + i, sizeof a);
+    std::memcpy(&b, w + i, sizeof b);
+    const std::uint32_t m = a - uqsub16(a, b);
+    n += (m & 0xFFFFu) + (m >> 16);
+  }
+  return n;
+}
+template <int D>
+inline std::uint32_t overlap_scalar(const Unorm* x, const Unorm* w) {
+  std::uint32_t n = 0;
+  for (int i = 0; i < D; ++i) n += x[i] < w[i] ? x[i] : w[i];
+  return n;
+}
+template <int D>
+inline std::uint32_t overlap(const Unorm* x, const Unorm* w) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return overlap_packed<D>(x, w);
+#else
+  return overlap_scalar<D>(x, w);
+#endif
+}
+}  // namespace detail
 
 // Version of the weights export format (see export_weights()).
 constexpr std::uint16_t kExportFormat = 1;
@@ -334,12 +384,10 @@ class FuzzyArtmap {
     return true;
   }
 
-  // |I ^ w|
+  // |I ^ w| (detail::overlap).
   template <int D2>
   static std::uint32_t overlap(const Unorm* in, const Unorm* w) {
-    std::uint32_t n = 0;
-    for (int i = 0; i < D2; ++i) n += in[i] < w[i] ? in[i] : w[i];
-    return n;
+    return detail::overlap<D2>(in, w);
   }
 
   // T(n, s) > T(best_n, best_s), exactly: n (alpha + best_s) > best_n (alpha + s).

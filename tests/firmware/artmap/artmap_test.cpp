@@ -385,3 +385,18 @@ TEST(FuzzyArtmap, AgreesWithTheFloatReferenceOnRandomData) {
     }
   }
 }
+
+TEST(FuzzyArtmap, PackedAndScalarOverlapAgree) {
+  test::Lcg rng(99);
+  for (int n = 0; n < 20000; ++n) {
+    Unorm x[12], w[12];
+    for (int i = 0; i < 12; ++i) {
+      // Include the edges 0 and 32768 (the top bit of a lane) often.
+      const std::uint32_t r = rng.below(8);
+      x[i] = r == 0 ? 0 : (r == 1 ? kUnormOne : static_cast<Unorm>(rng.below(kUnormOne + 1)));
+      const std::uint32_t q = rng.below(8);
+      w[i] = q == 0 ? 0 : (q == 1 ? kUnormOne : static_cast<Unorm>(rng.below(kUnormOne + 1)));
+    }
+    CHECK_EQUAL(artmap::detail::overlap_scalar<12>(x, w), artmap::detail::overlap_packed<12>(x, w));
+  }
+}
