@@ -17,21 +17,49 @@ Unorm deviation_from_zero(Unorm x) {
   return x >= kUnormHalf ? static_cast<Unorm>(x - kUnormHalf) : static_cast<Unorm>(kUnormHalf - x);
 }
 
-}  // namespace
-
-// Seed 000 §4.2.2, the membership code, branch for branch.
-Membership fuzzify(Unorm x, Unorm neg_limit, Unorm med_limit) {
-  FTSKILL_EXPECT(x <= kUnormOne && neg_limit < kUnormHalf && med_limit > kUnormHalf && med_limit <= kUnormOne);
-  if (x < neg_limit) return {kUnormOne, 0, 0};
+// Seed 000 §4.2.2, the membership code, branch for branch. Writes neg, med, pos to g[0..3) and
+// returns the bit mask of the terms that can be non-zero (bit 0 neg, 1 med, 2 pos). Limits are
+// valid by the caller's contract (checked in fuzzify(), guaranteed by configure()).
+inline std::uint32_t grade_of(Unorm x, Unorm neg_limit, Unorm med_limit, Unorm g[3]) {
+  if (x < neg_limit) {
+    g[0] = kUnormOne;
+    g[1] = 0;
+    g[2] = 0;
+    return 0b001u;
+  }
   if (x < kUnormHalf) {
-    const Unorm neg = ratio(kUnormHalf - x, kUnormHalf - neg_limit);
-    return {neg, static_cast<Unorm>(kUnormOne - neg), 0};
+    const Unorm neg = ratio(kUnormHalf - x, kUnormHalf - neg_limit);  // >= 2 LSB: never 0 here
+    g[0] = neg;
+    g[1] = static_cast<Unorm>(kUnormOne - neg);
+    g[2] = 0;
+    return g[1] != 0 ? 0b011u : 0b001u;
+  }
+  if (x == kUnormHalf) {  // zero: the common case of an unloaded axis, exactly med = 1
+    g[0] = 0;
+    g[1] = kUnormOne;
+    g[2] = 0;
+    return 0b010u;
   }
   if (x <= med_limit) {
     const Unorm med = ratio(med_limit - x, med_limit - kUnormHalf);
-    return {0, med, static_cast<Unorm>(kUnormOne - med)};
+    g[0] = 0;
+    g[1] = med;
+    g[2] = static_cast<Unorm>(kUnormOne - med);  // x > 0.5: pos >= 2 LSB
+    return med != 0 ? 0b110u : 0b100u;
   }
-  return {0, 0, kUnormOne};
+  g[0] = 0;
+  g[1] = 0;
+  g[2] = kUnormOne;
+  return 0b100u;
+}
+
+}  // namespace
+
+Membership fuzzify(Unorm x, Unorm neg_limit, Unorm med_limit) {
+  FTSKILL_EXPECT(x <= kUnormOne && neg_limit < kUnormHalf && med_limit > kUnormHalf && med_limit <= kUnormOne);
+  Unorm g[3];
+  (void)grade_of(x, neg_limit, med_limit, g);
+  return {g[0], g[1], g[2]};
 }
 
 bool parse_rule_set(const char* s, RuleSet& out) {
@@ -58,33 +86,91 @@ void Classifier::fuzzify_all(const Pattern& p, Membership out[kComponentCount]) 
   for (int i = kMx; i <= kMz; ++i) out[i] = fuzzify(p[i], thresholds_.moment_neg, thresholds_.moment_med);
 }
 
-void Classifier::activations(const Pattern& p, RuleSet rules, Unorm out[kRuleCount]) const {
-  Membership m[kComponentCount];
-  fuzzify_all(p, m);
-  const Rule* table = rules_of(rules);
-  for (int r = 0; r < kRuleCount; ++r) {
-    Unorm a = kUnormOne;
-    for (int i = 0; i < kComponentCount && a != 0; ++i) {
-      const Term t = table[r].antecedent[i];
-      if (t != Term::kAny) a = unorm_mul(a, m[i].of(t));  // seed 000: "AND" is the product
-    }
-    out[r] = a;
+namespace {
+
+// Each (input, term) pair has a slot: grade index 3 * input + term. A rule is its list of slots
+// (the kAny inputs left out) and the bit mask of those slots; a rule can fire only when every one
+// of its slots may be non-zero, which one mask test decides before any multiply.
+struct CompiledRule {
+  std::uint32_t mask;
+  std::uint8_t slot[kComponentCount];
+  std::uint8_t count;
+};
+
+constexpr CompiledRule compile(const Rule& r) {
+  CompiledRule c{0, {0, 0, 0, 0, 0, 0}, 0};
+  for (int i = 0; i < kComponentCount; ++i) {
+    if (r.antecedent[i] == Term::kAny) continue;
+    const int slot = 3 * i + static_cast<int>(r.antecedent[i]);
+    c.mask |= 1u << slot;
+    c.slot[c.count++] = static_cast<std::uint8_t>(slot);
   }
+  return c;
+}
+
+struct CompiledSet {
+  CompiledRule rule[kRuleCount];
+};
+
+constexpr CompiledSet compile_all(const Rule (&rules)[kRuleCount]) {
+  CompiledSet s{};
+  for (int r = 0; r < kRuleCount; ++r) s.rule[r] = compile(rules[r]);
+  return s;
+}
+
+constexpr CompiledSet kCompiledChamfered = compile_all(kChamferedRules);
+constexpr CompiledSet kCompiledChamferless = compile_all(kChamferlessRules);
+
+struct Grades {
+  Unorm value[3 * kComponentCount];
+  std::uint32_t maybe_nonzero;
+};
+
+Grades grades_of(const Pattern& p, const Thresholds& t) {
+  Grades g;
+  g.maybe_nonzero = 0;
+  for (int i = 0; i < kComponentCount; ++i) {
+    FTSKILL_EXPECT(p[i] <= kUnormOne);
+    const bool force = i < kMx;
+    const std::uint32_t bits = grade_of(p[i], force ? t.force_neg : t.moment_neg, force ? t.force_med : t.moment_med,
+                                        &g.value[3 * i]);
+    g.maybe_nonzero |= bits << (3 * i);
+  }
+  return g;
+}
+
+// The product of the rule's memberships (seed 000: "AND" is the product), in input order.
+Unorm activation_of(const CompiledRule& c, const Grades& g) {
+  if ((c.mask & ~g.maybe_nonzero) != 0) return 0;
+  Unorm a = g.value[c.slot[0]];
+  for (int k = 1; k < c.count; ++k) a = unorm_mul(a, g.value[c.slot[k]]);
+  return a;
+}
+
+const CompiledSet& compiled(RuleSet rules) { return rules == RuleSet::kChamfered ? kCompiledChamfered : kCompiledChamferless; }
+
+}  // namespace
+
+void Classifier::activations(const Pattern& p, RuleSet rules, Unorm out[kRuleCount]) const {
+  const Grades g = grades_of(p, thresholds_);
+  const CompiledSet& set = compiled(rules);
+  for (int r = 0; r < kRuleCount; ++r) out[r] = activation_of(set.rule[r], g);
 }
 
 Classification Classifier::classify(const Pattern& p, RuleSet rules) const {
-  Unorm a[kRuleCount];
-  activations(p, rules, a);
+  const Grades g = grades_of(p, thresholds_);
+  const CompiledSet& set = compiled(rules);
   int best = -1;
   Unorm best_value = 0;
   Unorm second = 0;
   for (int r = 0; r < kRuleCount; ++r) {
-    if (a[r] > best_value) {  // strict: the first listed keeps a tie
+    const Unorm a = activation_of(set.rule[r], g);
+    if (a > best_value) {  // strict: the first listed keeps a tie
       second = best_value;
-      best_value = a[r];
+      best_value = a;
       best = r;
-    } else if (a[r] > second) {
-      second = a[r];
+    } else if (a > second) {
+      second = a;
     }
   }
   if (best < 0) return {MotionPrimitive::kNone, 0, 0, -1};

@@ -226,7 +226,7 @@ TEST(Classifier, FixedPointAgreesWithTheDoubleReference) {
   std::mt19937 rng(20261214);
   std::uniform_int_distribution<int> coin(0, 2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int compared = 0, near_ties = 0, none = 0;
+  int compared = 0, near_ties = 0, none = 0, most_firing = 0;
   double worst = 0;
   for (int n = 0; n < 200000; ++n) {
     const Thresholds t{unorm_from_float(static_cast<float>(0.30 + 0.19 * u(rng))),
@@ -253,6 +253,9 @@ TEST(Classifier, FixedPointAgreesWithTheDoubleReference) {
     Unorm a[kRuleCount];
     c.activations(p, rs, a);
     const auto ref = reference::activations(x, limits_of(t), rs == RuleSet::kChamferless);
+    int firing = 0;
+    for (double v : ref) firing += v > 0 ? 1 : 0;
+    if (firing > most_firing) most_firing = firing;
     for (int r = 0; r < kRuleCount; ++r) {
       const double e = std::abs(to_double(a[r]) - ref[static_cast<std::size_t>(r)]) / kLsb;
       if (e > worst) worst = e;
@@ -276,6 +279,10 @@ TEST(Classifier, FixedPointAgreesWithTheDoubleReference) {
               "worst activation error %.2f LSB (bound %d)\n", compared, near_ties, none, worst, kActivationErrorLsb);
   CHECK(worst <= kActivationErrorLsb);
   CHECK(compared > 100000);
+  // Each input has at most two non-zero terms, so at most 6 of the 12 rules fire together (the
+  // bound behind the worst-case cost in docs/performance.md).
+  CHECK(most_firing <= 6);
+  CHECK(most_firing >= 4);
 }
 
 TEST_GROUP(ChamferDecision){};
