@@ -1,0 +1,2 @@
+# drivers/netft: ATI Net F/T over RDT/UDP as an FtFrontEnd. Host only (POSIX sockets).
+ftskill_driver(netft HOST_ONLY SOURCES netft.cpp)
