@@ -1,0 +1,90 @@
+// firmware/proto/robot_link.hpp — the robot controller's end of the link, for the simulated robot
+// controller (ports/linux/sim), the demo capture and tests. Same codec, same E2E rules, mirrored.
+//
+//   proto::RobotLink robot(bus, proto::RobotLinkConfig{});
+//   loop: robot.poll(now);                  // receives FT_*, sends ROBOT_HEARTBEAT on its period
+//         proto::RobotEvent e; while (robot.next_event(e)) { ... }
+//         robot.send_command(RobotCommandCode::kInsert, 0, 0);
+//         robot.send_ack(e.motion.sequence, AckResult::kDone);   // after executing the motion
+//         robot.send_tool_orientation(0, 0, -16384);
+//
+// FT_MOTION and FT_STOP are CRC- and counter-checked (E2eCounterCheck per message); refused frames
+// are counted, never delivered. A FT_MOTION whose sequence equals the last delivered one is a
+// retransmission (the board missed our ack): it is delivered with `repeated = true` so the
+// controller acknowledges again without moving twice. set_heartbeat_enabled(false) stops the
+// heartbeat (to exercise the board's supervision).
+// Cost: poll O(max_rx_per_poll); no allocation.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "platform/can_bus.hpp"
+#include "platform/status.hpp"
+#include "proto/e2e.hpp"
+#include "proto/messages.hpp"
+
+namespace ftskill::proto {
+
+struct RobotLinkConfig {
+  std::uint8_t node_id = kDefaultNodeId;
+  std::uint32_t heartbeat_period_us = 50000;
+  std::uint8_t max_rx_per_poll = 32;
+};
+
+enum class RobotEventKind : std::uint8_t { kMotion, kStop, kFault, kStatus, kForce, kTorque, kBoardHeartbeat };
+
+struct RobotEvent {
+  RobotEventKind kind;
+  std::uint64_t time_us;
+  bool repeated;  // kMotion: same sequence as the previous motion (a retry)
+  AnyMessage message;
+};
+
+struct RobotLinkCounters {
+  std::uint32_t rx_accepted = 0;
+  std::uint32_t rx_rejected = 0;  // bad id / length / CRC / value
+  std::uint32_t rx_counter_errors = 0;
+  std::uint32_t tx_sent = 0;
+  std::uint32_t tx_failed = 0;
+  std::uint32_t events_dropped = 0;
+};
+
+class RobotLink {
+ public:
+  static constexpr std::size_t kEventCapacity = 32;
+
+  RobotLink(CanBus& bus, const RobotLinkConfig& config);
+  void poll(std::uint64_t now_us);
+  bool next_event(RobotEvent& out);
+
+  Status send_command(RobotCommandCode command, std::uint8_t option, std::uint32_t argument);
+  Status send_ack(std::uint16_t sequence, AckResult result);
+  Status send_tool_orientation(std::int16_t gx, std::int16_t gy, std::int16_t gz);
+  void set_heartbeat_enabled(bool on) { heartbeat_enabled_ = on; }
+  void set_robot_state(std::uint8_t state) { robot_state_ = state; }
+  const RobotLinkCounters& counters() const { return counters_; }
+
+ private:
+  Status send(const CanFrame& f);
+  void emit(const RobotEvent& e);
+
+  CanBus& bus_;
+  RobotLinkConfig config_;
+  E2eCounter command_counter_;
+  E2eCounterCheck motion_check_;
+  E2eCounterCheck stop_check_;
+  bool heartbeat_enabled_ = true;
+  bool started_ = false;
+  std::uint64_t next_heartbeat_us_ = 0;
+  std::uint8_t alive_ = 0;
+  std::uint8_t robot_state_ = 1;
+  bool have_sequence_ = false;
+  std::uint16_t last_sequence_ = 0;
+  RobotEvent events_[kEventCapacity] = {};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  RobotLinkCounters counters_;
+};
+
+}  // namespace ftskill::proto

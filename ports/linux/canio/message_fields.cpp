@@ -1,0 +1,210 @@
+#include "canio/message_fields.hpp"
+
+#include <stdexcept>
+
+namespace ftskill::canio {
+namespace {
+
+using K = proto::MessageKind;
+
+const char* primitive_text(std::int64_t v) {
+  return is_valid_primitive(static_cast<std::uint8_t>(v)) ? to_string(static_cast<MotionPrimitive>(v)) : nullptr;
+}
+const char* command_text(std::int64_t v) {
+  static const char* const names[] = {nullptr, "acquire knowledge base", "insert", "monitor", "stop", "tare",
+                                      "clear knowledge base", "reposition done"};
+  return v >= 1 && v <= 7 ? names[v] : nullptr;
+}
+const char* mode_text(std::int64_t v) {
+  static const char* const names[] = {"idle", "acquiring knowledge base", "inserting", "monitoring", "stopped", "fault", "taring"};
+  return v >= 0 && v < 7 ? names[v] : nullptr;
+}
+const char* zone_text(std::int64_t v) {
+  static const char* const names[] = {"none", "learning", "recall", "error recovery"};
+  return v >= 0 && v < 4 ? names[v] : nullptr;
+}
+const char* reason_text(std::int64_t v) {
+  static const char* const names[] = {"robot command", "insertion complete", "fault", "heartbeat lost",
+                                      "ack timeout", "overload", "sensor fault", "unknown contact state"};
+  return v >= 0 && v < 8 ? names[v] : nullptr;
+}
+const char* phase_text(std::int64_t v) {
+  static const char* const names[] = {"alignment", "insertion", "exploration", "recovery"};
+  return v >= 0 && v < 4 ? names[v] : nullptr;
+}
+const char* fault_text(std::int64_t v) { return proto::to_string(static_cast<proto::FaultCode>(v)); }
+const char* result_text(std::int64_t v) { return v == 0 ? "done" : (v == 1 ? "failed" : nullptr); }
+
+FieldValue field(const char* name, std::int64_t raw, double factor = 1.0, const char* text = nullptr) {
+  return FieldValue{name, raw, static_cast<double>(raw) * factor, text};
+}
+
+}  // namespace
+
+std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
+  switch (m.kind) {
+    case K::kFtFault:
+      return {field("EmcyCode", m.fault.emcy_code), field("ErrorRegister", m.fault.error_register),
+              field("FaultCode", static_cast<std::int64_t>(m.fault.fault_code), 1.0,
+                    fault_text(static_cast<std::int64_t>(m.fault.fault_code))),
+              field("FaultData", m.fault.fault_data)};
+    case K::kFtStop:
+      return {field("Counter", m.stop.counter),
+              field("Reason", static_cast<std::int64_t>(m.stop.reason), 1.0, reason_text(static_cast<std::int64_t>(m.stop.reason))),
+              field("FaultCode", static_cast<std::int64_t>(m.stop.fault_code), 1.0,
+                    fault_text(static_cast<std::int64_t>(m.stop.fault_code))),
+              field("LastSequence", m.stop.last_sequence)};
+    case K::kRobotCommand:
+      return {field("Counter", m.command.counter),
+              field("Command", static_cast<std::int64_t>(m.command.command), 1.0,
+                    command_text(static_cast<std::int64_t>(m.command.command))),
+              field("Option", m.command.option), field("Argument", m.command.argument)};
+    case K::kFtMotion:
+      return {field("Counter", m.motion.counter),
+              field("Primitive", static_cast<std::int64_t>(m.motion.primitive), 1.0,
+                    primitive_text(static_cast<std::int64_t>(m.motion.primitive))),
+              field("Phase", static_cast<std::int64_t>(m.motion.phase), 1.0, phase_text(static_cast<std::int64_t>(m.motion.phase))),
+              field("Step", m.motion.step), field("Sequence", m.motion.sequence)};
+    case K::kRobotMotionAck:
+      return {field("Sequence", m.ack.sequence),
+              field("Result", static_cast<std::int64_t>(m.ack.result), 1.0, result_text(static_cast<std::int64_t>(m.ack.result)))};
+    case K::kRobotToolOrientation:
+      return {field("Gx", m.orientation.gx, 1.0 / 16384), field("Gy", m.orientation.gy, 1.0 / 16384),
+              field("Gz", m.orientation.gz, 1.0 / 16384)};
+    case K::kFtStatus:
+      return {field("Mode", static_cast<std::int64_t>(m.status.mode), 1.0, mode_text(static_cast<std::int64_t>(m.status.mode))),
+              field("Zone", static_cast<std::int64_t>(m.status.zone), 1.0, zone_text(static_cast<std::int64_t>(m.status.zone))),
+              field("Progress", m.status.progress_half_percent, 0.5), field("PkbCount", m.status.pkb_count),
+              field("EkbCount", m.status.ekb_count), field("FaultBits", m.status.fault_bits)};
+    case K::kRobotHeartbeat:
+      return {field("RobotState", m.robot_heartbeat.robot_state), field("Alive", m.robot_heartbeat.alive)};
+    case K::kFtWrenchForce:
+      return {field("Fx", m.force.fx, 0.01), field("Fy", m.force.fy, 0.01), field("Fz", m.force.fz, 0.01),
+              field("Sample", m.force.sample)};
+    case K::kFtWrenchTorque:
+      return {field("Mx", m.torque.mx, 0.001), field("My", m.torque.my, 0.001), field("Mz", m.torque.mz, 0.001),
+              field("Sample", m.torque.sample)};
+    case K::kFtHeartbeat:
+      return {field("NmtState", m.heartbeat.nmt_state),
+              field("Mode", static_cast<std::int64_t>(m.heartbeat.mode), 1.0, mode_text(static_cast<std::int64_t>(m.heartbeat.mode))),
+              field("UptimeS", m.heartbeat.uptime_s)};
+  }
+  return {};
+}
+
+proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector<std::pair<std::string, std::int64_t>>& values) {
+  proto::AnyMessage m{};
+  m.kind = kind;
+  for (const auto& nv : values) {
+    const std::string& n = nv.first;
+    const std::int64_t v = nv.second;
+    bool known = true;
+    switch (kind) {
+      case K::kFtFault:
+        if (n == "EmcyCode") m.fault.emcy_code = static_cast<std::uint16_t>(v);
+        else if (n == "ErrorRegister") m.fault.error_register = static_cast<std::uint8_t>(v);
+        else if (n == "FaultCode") m.fault.fault_code = static_cast<proto::FaultCode>(v);
+        else if (n == "FaultData") m.fault.fault_data = static_cast<std::uint32_t>(v);
+        else known = false;
+        break;
+      case K::kFtStop:
+        if (n == "Counter") m.stop.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Reason") m.stop.reason = static_cast<proto::StopReason>(v);
+        else if (n == "FaultCode") m.stop.fault_code = static_cast<proto::FaultCode>(v);
+        else if (n == "LastSequence") m.stop.last_sequence = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kRobotCommand:
+        if (n == "Counter") m.command.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Command") m.command.command = static_cast<proto::RobotCommandCode>(v);
+        else if (n == "Option") m.command.option = static_cast<std::uint8_t>(v);
+        else if (n == "Argument") m.command.argument = static_cast<std::uint32_t>(v);
+        else known = false;
+        break;
+      case K::kFtMotion:
+        if (n == "Counter") m.motion.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Primitive") m.motion.primitive = static_cast<MotionPrimitive>(v);
+        else if (n == "Phase") m.motion.phase = static_cast<proto::MotionPhase>(v);
+        else if (n == "Step") m.motion.step = static_cast<std::uint16_t>(v);
+        else if (n == "Sequence") m.motion.sequence = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kRobotMotionAck:
+        if (n == "Sequence") m.ack.sequence = static_cast<std::uint16_t>(v);
+        else if (n == "Result") m.ack.result = static_cast<proto::AckResult>(v);
+        else known = false;
+        break;
+      case K::kRobotToolOrientation:
+        if (n == "Gx") m.orientation.gx = static_cast<std::int16_t>(v);
+        else if (n == "Gy") m.orientation.gy = static_cast<std::int16_t>(v);
+        else if (n == "Gz") m.orientation.gz = static_cast<std::int16_t>(v);
+        else known = false;
+        break;
+      case K::kFtStatus:
+        if (n == "Mode") m.status.mode = static_cast<proto::BoardMode>(v);
+        else if (n == "Zone") m.status.zone = static_cast<proto::Zone>(v);
+        else if (n == "Progress") m.status.progress_half_percent = static_cast<std::uint8_t>(v);
+        else if (n == "PkbCount") m.status.pkb_count = static_cast<std::uint8_t>(v);
+        else if (n == "EkbCount") m.status.ekb_count = static_cast<std::uint16_t>(v);
+        else if (n == "FaultBits") m.status.fault_bits = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kRobotHeartbeat:
+        if (n == "RobotState") m.robot_heartbeat.robot_state = static_cast<std::uint8_t>(v);
+        else if (n == "Alive") m.robot_heartbeat.alive = static_cast<std::uint8_t>(v);
+        else known = false;
+        break;
+      case K::kFtWrenchForce:
+        if (n == "Fx") m.force.fx = static_cast<std::int16_t>(v);
+        else if (n == "Fy") m.force.fy = static_cast<std::int16_t>(v);
+        else if (n == "Fz") m.force.fz = static_cast<std::int16_t>(v);
+        else if (n == "Sample") m.force.sample = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kFtWrenchTorque:
+        if (n == "Mx") m.torque.mx = static_cast<std::int16_t>(v);
+        else if (n == "My") m.torque.my = static_cast<std::int16_t>(v);
+        else if (n == "Mz") m.torque.mz = static_cast<std::int16_t>(v);
+        else if (n == "Sample") m.torque.sample = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kFtHeartbeat:
+        if (n == "NmtState") m.heartbeat.nmt_state = static_cast<std::uint8_t>(v);
+        else if (n == "Mode") m.heartbeat.mode = static_cast<proto::BoardMode>(v);
+        else if (n == "UptimeS") m.heartbeat.uptime_s = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+    }
+    if (!known) throw std::invalid_argument(std::string("no field '") + n + "' in " + proto::info(kind).name);
+  }
+  return m;
+}
+
+Status encode_any(const proto::AnyMessage& m, std::uint8_t node, CanFrame& f) {
+  switch (m.kind) {
+    case K::kFtFault: return proto::encode(m.fault, node, f);
+    case K::kFtStop: return proto::encode(m.stop, node, f);
+    case K::kRobotCommand: return proto::encode(m.command, node, f);
+    case K::kFtMotion: return proto::encode(m.motion, node, f);
+    case K::kRobotMotionAck: return proto::encode(m.ack, node, f);
+    case K::kRobotToolOrientation: return proto::encode(m.orientation, node, f);
+    case K::kFtStatus: return proto::encode(m.status, node, f);
+    case K::kRobotHeartbeat: return proto::encode(m.robot_heartbeat, node, f);
+    case K::kFtWrenchForce: return proto::encode(m.force, node, f);
+    case K::kFtWrenchTorque: return proto::encode(m.torque, node, f);
+    case K::kFtHeartbeat: return proto::encode(m.heartbeat, node, f);
+  }
+  return Status::kInvalidArgument;
+}
+
+bool kind_from_name(const std::string& name, proto::MessageKind& out) {
+  for (const proto::MessageInfo& i : proto::kMessages) {
+    if (name == i.name) {
+      out = i.kind;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace ftskill::canio
