@@ -38,7 +38,8 @@
 //   predict          O(N_a x 2M) min/add, 2 64-bit multiplies per category, no allocation.
 //   learn            O(N_b x 2MB) for ARTb, then O(N_a x 2M) plus one O(N_a) pass per
 //                    match-tracking step (at most N_a + 1 steps; usually 1 or 2).
-//   memory           kCapacityA x (4M + 6) + kCapacityB x (4MB + 4) bytes in the object.
+//   memory           kCapacityA x (4M + 10) + kCapacityB x (4MB + 4) bytes in the object (the
+//                    seed's 6 x 6 network with 256 / 16 categories: 9,152 bytes).
 //   Not thread-safe; call from one task. Every function is bounded; none allocates.
 #pragma once
 
