@@ -1,0 +1,189 @@
+-- docs/ftskill.lua — Wireshark/tshark dissector for the ftskill CAN protocol (docs/can-protocol.md).
+--
+--   tshark -X lua_script:docs/ftskill.lua -r capture.pcap                     (LINKTYPE 227)
+--   tshark -X lua_script:docs/ftskill.lua -r capture.log                      (candump log)
+--   tshark -X lua_script:docs/ftskill.lua -r capture.pcap -T fields -e ftskill.message -e ftskill.e2e
+--   Wireshark: copy to ~/.local/lib/wireshark/plugins/ (or Help > About > Folders > Personal Lua Plugins).
+--
+-- Every ftskill frame of nodes 1..15 is named (ftskill.message), its node (ftskill.node) and every
+-- signal decoded as a field ftskill.<message>.<signal> (lower case), with value tables and the
+-- physical value for scaled signals. For FT_MOTION, FT_STOP and ROBOT_COMMAND the E2E CRC is
+-- checked (ftskill.e2e = "ok" or "bad crc"): CRC-8 poly 0x1D, init 0, over Data ID (= CAN id)
+-- low, high, bytes 1..7. Registered on the "can.id" dissector table for each identifier.
+-- The message table below mirrors docs/ftskill.dbc (tests/interop/can checks the output).
+
+local ftskill = Proto("ftskill", "ftskill F/T board CAN protocol")
+
+local messages = {
+  {name = "FT_FAULT", base = 0x080, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "EmcyCode", start = 0, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "ErrorRegister", start = 16, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state"}},
+    {name = "FaultData", start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "FT_STOP", base = 0x090, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Reason", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "robot command", [1] = "insertion complete", [2] = "fault", [3] = "heartbeat lost", [4] = "ack timeout", [5] = "overload", [6] = "sensor fault", [7] = "unknown contact state"}},
+    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state"}},
+    {name = "LastSequence", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "ROBOT_COMMAND", base = 0x0A0, dlc = 8, sender = "ROBOT", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Command", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[1] = "acquire knowledge base", [2] = "insert", [3] = "monitor", [4] = "stop", [5] = "tare", [6] = "clear knowledge base", [7] = "reposition done"}},
+    {name = "Option", start = 24, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Argument", start = 32, length = 32, signed = false, factor = 1.0, unit = "um"},
+  }},
+  {name = "FT_MOTION", base = 0x100, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Primitive", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "X+", [1] = "X-", [2] = "Y+", [3] = "Y-", [4] = "Z+", [5] = "Z-", [6] = "Rz+", [7] = "Rz-", [8] = "X+Y+", [9] = "X+Y-", [10] = "X-Y+", [11] = "X-Y-"}},
+    {name = "Phase", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "alignment", [1] = "insertion", [2] = "exploration", [3] = "recovery"}},
+    {name = "Step", start = 32, length = 16, signed = false, factor = 1.0, unit = "um|mdeg"},
+    {name = "Sequence", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "ROBOT_MOTION_ACK", base = 0x110, dlc = 4, sender = "ROBOT", signals = {
+    {name = "Sequence", start = 0, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "Result", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "done", [1] = "failed"}},
+  }},
+  {name = "ROBOT_TOOL_ORIENTATION", base = 0x180, dlc = 8, sender = "ROBOT", signals = {
+    {name = "Gx", start = 0, length = 16, signed = true, factor = 6.103515625e-05, unit = ""},
+    {name = "Gy", start = 16, length = 16, signed = true, factor = 6.103515625e-05, unit = ""},
+    {name = "Gz", start = 32, length = 16, signed = true, factor = 6.103515625e-05, unit = ""},
+  }},
+  {name = "FT_STATUS", base = 0x190, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Mode", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "acquiring knowledge base", [2] = "inserting", [3] = "monitoring", [4] = "stopped", [5] = "fault", [6] = "taring"}},
+    {name = "Zone", start = 8, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "learning", [2] = "recall", [3] = "error recovery"}},
+    {name = "Progress", start = 16, length = 8, signed = false, factor = 0.5, unit = "%"},
+    {name = "PkbCount", start = 24, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "EkbCount", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "FaultBits", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "ROBOT_HEARTBEAT", base = 0x1A0, dlc = 2, sender = "ROBOT", signals = {
+    {name = "RobotState", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "ready", [2] = "moving", [3] = "fault"}},
+    {name = "Alive", start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "FT_WRENCH_FORCE", base = 0x280, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Fx", start = 0, length = 16, signed = true, factor = 0.01, unit = "N"},
+    {name = "Fy", start = 16, length = 16, signed = true, factor = 0.01, unit = "N"},
+    {name = "Fz", start = 32, length = 16, signed = true, factor = 0.01, unit = "N"},
+    {name = "Sample", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "FT_WRENCH_TORQUE", base = 0x290, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Mx", start = 0, length = 16, signed = true, factor = 0.001, unit = "N.m"},
+    {name = "My", start = 16, length = 16, signed = true, factor = 0.001, unit = "N.m"},
+    {name = "Mz", start = 32, length = 16, signed = true, factor = 0.001, unit = "N.m"},
+    {name = "Sample", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "FT_HEARTBEAT", base = 0x700, dlc = 4, sender = "FTSKILL", signals = {
+    {name = "NmtState", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[4] = "stopped", [5] = "operational", [127] = "pre-operational"}},
+    {name = "Mode", start = 8, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "acquiring knowledge base", [2] = "inserting", [3] = "monitoring", [4] = "stopped", [5] = "fault", [6] = "taring"}},
+    {name = "UptimeS", start = 16, length = 16, signed = false, factor = 1.0, unit = "s"},
+  }},
+}
+
+local f_message = ProtoField.string("ftskill.message", "Message")
+local f_node = ProtoField.uint8("ftskill.node", "Node id")
+local f_e2e = ProtoField.string("ftskill.e2e", "E2E check")
+local fields = { f_message, f_node, f_e2e }
+local by_base = {}
+for _, m in ipairs(messages) do
+  by_base[m.base] = m
+  for _, s in ipairs(m.signals) do
+    local abbr = "ftskill." .. string.lower(m.name) .. "." .. string.lower(s.name)
+    if s.signed then
+      s.field = ProtoField.int32(abbr, s.name, base.DEC, s.values)
+    else
+      s.field = ProtoField.uint32(abbr, s.name, base.DEC, s.values)
+    end
+    table.insert(fields, s.field)
+  end
+end
+ftskill.fields = fields
+
+local can_id_field = Field.new("can.id")
+
+-- Intel (little-endian) signal: bit i of the signal is bit start+i of the payload.
+local function extract(tvb, s)
+  local raw = 0
+  for i = 0, s.length - 1 do
+    local bitpos = s.start + i
+    local byte = tvb(math.floor(bitpos / 8), 1):uint()
+    if math.floor(byte / 2 ^ (bitpos % 8)) % 2 == 1 then raw = raw + 2 ^ i end
+  end
+  if s.signed and raw >= 2 ^ (s.length - 1) then raw = raw - 2 ^ s.length end
+  return raw
+end
+
+local function crc8_j1850_init0(bytes)
+  local crc = 0
+  for _, b in ipairs(bytes) do
+    crc = bit.bxor(crc, b)
+    for _ = 1, 8 do
+      if bit.band(crc, 0x80) ~= 0 then
+        crc = bit.band(bit.bxor(bit.lshift(crc, 1), 0x1D), 0xFF)
+      else
+        crc = bit.band(bit.lshift(crc, 1), 0xFF)
+      end
+    end
+  end
+  return crc
+end
+
+local function find_message(id)
+  for node = 1, 15 do
+    local m = by_base[id - node]
+    if m ~= nil then return m, node end
+  end
+  return nil, nil
+end
+
+function ftskill.dissector(tvb, pinfo, tree)
+  local idf = can_id_field()
+  if idf == nil then return 0 end
+  local id = idf.value
+  local m, node = find_message(id)
+  if m == nil then return 0 end
+  pinfo.cols.protocol = "ftskill"
+  local sub = tree:add(ftskill, tvb(), "ftskill " .. m.name .. " (node " .. node .. ")")
+  sub:add(f_message, m.name)
+  sub:add(f_node, node)
+  if tvb:len() ~= m.dlc then
+    sub:add_expert_info(PI_MALFORMED, PI_ERROR, "wrong length " .. tvb:len() .. ", expected " .. m.dlc)
+    pinfo.cols.info = m.name .. " [wrong length]"
+    return tvb:len()
+  end
+  local info = m.name
+  local e2e = nil
+  for _, s in ipairs(m.signals) do
+    if s.name == "Crc" then
+      local bytes = { id % 256, math.floor(id / 256) }
+      for i = 1, m.dlc - 1 do table.insert(bytes, tvb(i, 1):uint()) end
+      e2e = (crc8_j1850_init0(bytes) == tvb(0, 1):uint()) and "ok" or "bad crc"
+    end
+    local raw = extract(tvb, s)
+    local first = math.floor(s.start / 8)
+    local last = math.floor((s.start + s.length - 1) / 8)
+    local item = sub:add(s.field, tvb(first, last - first + 1), raw)
+    local text = tostring(raw)
+    if s.values ~= nil and s.values[raw] ~= nil then text = s.values[raw] end
+    if s.factor ~= 1.0 then
+      local phys = string.format("%.6g %s", raw * s.factor, s.unit)
+      item:append_text(" (" .. phys .. ")")
+      text = string.format("%.6g", raw * s.factor)
+    end
+    if s.name ~= "Crc" then info = info .. " " .. s.name .. "=" .. text end
+  end
+  if e2e ~= nil then
+    sub:add(f_e2e, e2e)
+    if e2e ~= "ok" then sub:add_expert_info(PI_CHECKSUM, PI_ERROR, "E2E CRC mismatch") end
+  end
+  pinfo.cols.info = info
+  return tvb:len()
+end
+
+local can_table = DissectorTable.get("can.id")
+for _, m in ipairs(messages) do
+  for node = 1, 15 do can_table:add(m.base + node, ftskill) end
+end
