@@ -29,8 +29,10 @@
 // double-precision reference and against fuzzylite 6. So the fixed-point winner equals the exact
 // winner whenever the exact top two activations differ by more than 2 * kActivationErrorLsb LSB.
 //
-// Cost: classify() = 6 divisions + at most 12 x 5 multiplies, no allocation, no recursion, no
-// floating point; measured on the QEMU board image in docs/performance.md ("Fuzzy classifier").
+// Cost: classify() = 6 divisions, 12 bit-mask tests (a rule multiplies only when every one of its
+// terms can be non-zero; each input has at most two non-zero terms, so at most 6 rules fire) and at
+// most 6 x 5 multiplies; no allocation, no recursion, no floating point. Under 900 instructions
+// on the QEMU board image, worst case included (docs/performance.md, "Fuzzy classifier").
 // Thread model: a Classifier is a plain value; concurrent use of one instance needs no lock as
 // long as nobody calls configure() at the same time.
 #pragma once
@@ -151,8 +153,7 @@ class Classifier {
   // Contract: every component <= kUnormOne. Cost: 6 divisions.
   void fuzzify_all(const Pattern& p, Membership out[kComponentCount]) const;
 
-  // Every rule's activation, in the rule set's order. Contract as fuzzify_all. Cost: 6 divisions
-  // + 60 multiplies at most.
+  // Every rule's activation, in the rule set's order. Contract as fuzzify_all. Cost as classify().
   void activations(const Pattern& p, RuleSet rules, Unorm out[kRuleCount]) const;
 
   // The winning rule (maximum activation; first listed wins a tie) or kNone with activation 0.
