@@ -51,7 +51,10 @@ Status FlashStorageFake::program(std::size_t offset, const std::uint8_t* data, s
     }
     return Status::kIoError;
   }
-  for (std::size_t i = 0; i < len; ++i) bytes_[offset + i] &= data[i];
+  for (std::size_t i = 0; i < len; ++i) {
+    const bool stuck = offset + i == stuck_offset_;
+    bytes_[offset + i] = static_cast<std::uint8_t>((bytes_[offset + i] & data[i]) | (stuck ? stuck_mask_ : 0u));
+  }
   return Status::kOk;
 }
 

@@ -45,6 +45,11 @@ class FlashStorageFake final : public Storage {
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }
   void set_bytes(const std::vector<std::uint8_t>& b) { bytes_ = b; }
   void flip_bit(std::size_t offset, int bit) { bytes_[offset] ^= static_cast<std::uint8_t>(1u << bit); }
+  // A worn cell: program() reports success but this bit never clears (erase still sets it).
+  void set_stuck_bit(std::size_t offset, int bit) {
+    stuck_offset_ = offset;
+    stuck_mask_ = static_cast<std::uint8_t>(1u << bit);
+  }
 
  private:
   bool cut_now();
@@ -53,6 +58,8 @@ class FlashStorageFake final : public Storage {
   std::size_t program_unit_;
   std::size_t steps_ = 0, erases_ = 0, programs_ = 0;
   std::size_t cut_at_ = kNever;
+  std::size_t stuck_offset_ = kNever;
+  std::uint8_t stuck_mask_ = 0;
   bool powered_ = true;
 };
 

@@ -126,6 +126,22 @@ TEST(FlashImageStore, CorruptNewestSlotFallsBackToTheOlderImage) {
   CHECK_EQUAL(1u, after.counters().invalid_slots);
 }
 
+TEST(FlashImageStore, SilentlyFailedProgrammingIsCaughtBeforeTheImageBecomesCurrent) {
+  FlashImageStore store(flash);
+  (void)store.mount();
+  const auto old_image = payload_of(40, 1);
+  CHECK_TRUE(ok(save_bytes(store, old_image)));  // slot 0
+  flash.set_stuck_bit(2048 + 32 + 5, 0);        // a cell of slot 1's payload that will not program
+  auto next = payload_of(40, 2);
+  next[5] = 0xFE;                               // needs that bit cleared
+  CHECK_EQUAL(static_cast<int>(Status::kCorrupt), static_cast<int>(save_bytes(store, next)));
+  CHECK_EQUAL(1u, store.counters().verify_failures);
+  CHECK_EQUAL(0, store.current().slot);          // still the old image
+  for (std::size_t i = 0; i < 4; ++i) CHECK_EQUAL(0xFF, flash.bytes()[2048 + 28 + i]);  // no commit mark
+  FlashImageStore after(flash);
+  CHECK_TRUE(old_image == boot_and_load(after));
+}
+
 TEST(FlashImageStore, SequenceNumbersCompareAcrossTheWrap) {
   // Build two committed images by hand with sequences 0xFFFFFFFF and 0 (newer after the wrap).
   FlashImageStore store(flash);
