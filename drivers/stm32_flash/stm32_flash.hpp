@@ -21,8 +21,9 @@
 //   std::uint32_t read32(std::uint32_t address);  void write32(std::uint32_t address, std::uint32_t v);
 // MmioBus (below) on the board; a fake register block in the tests. Cost: erase blocks for the
 // sector erase time (RM0090: 1-2 s typical for 128 KB at x32, run from RAM or accept the stall);
-// program: one bus write and a BSY poll a word. Flash reads stall while an operation runs: on
-// the board call these outside the control loop.
+// program: one bus write and a BSY poll a word. Flash reads stall while an operation runs (one
+// bank: instruction fetches too): on the board call these outside the control loop, with the
+// watchdog timeout above the erase time (the core cannot kick it while stalled).
 #pragma once
 
 #include <cstddef>
