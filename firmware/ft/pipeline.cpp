@@ -70,13 +70,14 @@ Status FtPipeline::configure(const FtConfig& config) {
   normaliser_ = normaliser;
   stuck_.configure(h.stuck_window, h.stuck_noise);
   filter_primed_ = false;
+  last_compensated_.setZero();
   configured_ = true;
   return Status::kOk;
 }
 
 Status FtPipeline::request_tare() {
   if (!configured_) return Status::kNotSupported;
-  const Status s = tare_.request(moving_, in_contact_);
+  const Status s = tare_.request(moving_, in_contact_ || tare_.shows_contact(last_compensated_));
   if (!ok(s)) ++counters_.tare_refusals;
   return s;
 }
@@ -121,6 +122,7 @@ FtOutput FtPipeline::finish(const Vec6& sensor_wrench, std::uint16_t faults, std
   faults |= check_limits(tool, config_.overload);
   if (faults != 0) return faulted(tool, faults, timestamp_us);
 
+  last_compensated_ = compensated;
   const TareEvent event = tare_.update(compensated, moving_, in_contact_);
   Vec6 tool_now = tool;
   switch (event) {

@@ -17,7 +17,8 @@
 // set_robot_state() and set_gravity_direction() come from the robot side (CAN), request_tare()
 // from a command. Thread model: one thread (the acquisition task). No allocation, no exceptions.
 // Cost: process() is O(channels x 6) + O(6 biquads); see docs/performance.md for instruction
-// counts. Memory: sizeof(FtPipeline) (about 1 KiB: config copies and filter state).
+// counts. Memory: sizeof(FtPipeline) is about 1.6 KiB (a copy of the configuration, the stages'
+// state); FtAcquisition adds about 150 B.
 #pragma once
 
 #include <cstdint>
@@ -154,6 +155,7 @@ class FtPipeline {
   Normaliser normaliser_{};
   StuckDetector stuck_{};
   bool filter_primed_ = false;  // the filter starts from the first valid sample
+  Vec6 last_compensated_ = Vec6::Zero();  // of the last unfaulted sample: does it show contact?
   bool moving_ = false;
   bool in_contact_ = false;
   FtCounters counters_{};

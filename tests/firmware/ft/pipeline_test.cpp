@@ -222,6 +222,20 @@ TEST(Pipeline, TareRequestRefusedWhileTheRobotMoves) {
   CHECK_TRUE(ok(p.request_tare()));
 }
 
+TEST(Pipeline, TareRequestRefusedWhileTheWrenchShowsContact) {
+  FtConfig c = plain_config();
+  c.tare.at_startup = true;
+  c.tare.window_samples = 4;
+  CHECK_TRUE(ok(p.configure(c)));
+  for (int k = 0; k < 4; ++k) (void)p.process(sample_of(0, 0, 0, 0, 0, 0));
+  CHECK_EQUAL(1u, p.counters().tares);
+  (void)p.process(sample_of(0, 0, -6.0f, 0, 0, 0));  // pressing on a part, the robot says nothing
+  CHECK_TRUE(p.request_tare() == Status::kRefused);
+  CHECK_TRUE(p.tare().refusal() == TareRefusal::kInContact);
+  (void)p.process(sample_of(0, 0, 0, 0, 0, 0));
+  CHECK_TRUE(ok(p.request_tare()));
+}
+
 TEST(Pipeline, GravityCompensationFollowsTheRobotAndTareKeepsIt) {
   FtConfig c = plain_config();
   c.tool_load.mass_kg = 1.0f;
