@@ -1,27 +1,67 @@
-// firmware/app/application.hpp — the firmware core as both ports run it.
+// firmware/app/application.hpp — the firmware core as both ports run it: F/T acquisition, the CAN
+// link, the neural network controller with its Fuzzy ARTMAP, fuzzy rules and knowledge base, and
+// their persistence, as tasks of one cooperative scheduler.
 //
-// The composition roots (ports/stm32f405/main.cpp, ports/linux) build one Application from their
-// concrete Clock, console and Watchdog and then call step() forever. Everything the board does
-// runs as a task of the scheduler owned here; the task table is constant (kTaskSpecs) and checked
-// at compile time.
+// Integration. The composition root (ports/stm32f405/main.cpp, ports/linux/commands/run.cpp, the
+// simulation) owns the concrete platform objects and builds ONE Application from them:
 //
-// Tasks (priority 0 is the most urgent):
-//   safety     1 ms, budget 200 us, priority 0 — the safe-state supervisor; later issues add the
-//                                                 force/torque limits, sensor faults and heartbeat
-//                                                 supervision here, ahead of everything else.
-//   heartbeat 100 ms, budget 100 us, priority 2 — counts the board's alive heartbeat.
-//   report   1000 ms, budget 2000 us, priority 3 — writes the task counters to the console.
+//   static ftskill::Application app(clock, console, &watchdog, can_bus, ft_front_end, storage, config);
+//   for (;;) { if (!app.step()) idle_until(app.next_release_us()); }
 //
-// Cost: step() is one scheduler pass (O(tasks)) plus at most one task. No allocation.
+// Everything the board does runs as a task of the scheduler owned here; the task table is constant
+// (kTaskSpecs) and checked at compile time. Only the platform interfaces are seen, so the board,
+// QEMU and the host run the same code; on the same inputs at the same times (a simulated or
+// instruction-counted clock) they send the same CAN frames, byte for byte (integers decide
+// everything after the F/T pipeline).
+//
+// Tasks (priority 0 is the most urgent; all 1 ms tasks are released on the same tick and run in
+// priority order, so a frame decided in tick k leaves at the start of tick k+1):
+//   safety     1 ms  prio 0  CAN link poll (receive, E2E, robot heartbeat and motion-ack supervision,
+//                            transmit in priority order), robot commands and acks to the controller,
+//                            latched F/T faults to the controller.
+//   ft         1 ms  prio 1  FtAcquisition::step(): newest raw sample through the F/T pipeline.
+//   control    1 ms  prio 2  the newest F/T output to the controller (safety screen first, then
+//                            Fig. 3 / acquisition), its actions to the link (FT_MOTION, FT_STOP,
+//                            FT_FAULT).
+//   telemetry 10 ms  prio 3  FT_WRENCH_FORCE / FT_WRENCH_TORQUE.
+//   status   100 ms  prio 3  FT_STATUS (mode, zone, progress, KB and ARTMAP counts, fault bits).
+//   heartbeat 100 ms prio 4  the board's alive count (FT_HEARTBEAT itself is sent by the link).
+//   persist  100 ms  prio 5  saves KB + ARTMAP weights after learning, only while nothing moves.
+//   report     1 s   prio 6  task and module counters to the console (when enabled).
+//
+// Boot (in the constructor, bounded): configure the F/T pipeline (a refused configuration is a
+// sensor fault at the first safety run), load the newest valid persisted image (KB + weights); if
+// there is none, load the GVN-PKB and pre-train the ARTMAP on it (seed 000: 2 epochs).
+//
+// Robot commands (ROBOT_COMMAND): acquire -> clear the KB, run the ACQ-PKB acquisition, then
+// re-train the ARTMAP on the acquired base (2 epochs) and save; insert (option 0 detect / 1
+// chamfered / 2 chamferless, argument depth in um -> end condition) -> insertion; stop -> stop;
+// tare -> request a tare; clear KB -> empty KB and ARTMAP (idle only); reposition done -> leave
+// error recovery (resume the insertion) or clear a latched fault (back to idle).
+//
+// Cost: step() is one scheduler pass plus at most one task; the control task is bounded by one
+// ARTMAP prediction and one learning step (docs/performance.md). No allocation. Memory: the
+// object holds the ARTMAP (kArtaCapacity categories), the KB, the pipeline, the link queues and a
+// persistence staging buffer; the board image's map states the total.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "artmap/artmap.hpp"
+#include "ft/acquisition.hpp"
+#include "ft/pipeline.hpp"
+#include "fuzzy/fuzzy.hpp"
+#include "kb/kb.hpp"
+#include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
+#include "platform/ft_front_end.hpp"
 #include "platform/serial_port.hpp"
+#include "platform/storage.hpp"
 #include "platform/watchdog.hpp"
+#include "proto/board_link.hpp"
 #include "sched/scheduler.hpp"
+#include "skill/controller.hpp"
 
 namespace ftskill {
 
@@ -32,18 +72,64 @@ struct TaskSpec {
   std::uint8_t priority;
 };
 
+constexpr int kArtaCapacity = 256;  // issue 9: the budget is stated with 256 ARTa categories
+constexpr int kArtbCapacity = 16;   // 12 primitives fit with room
+using ControllerNetwork = artmap::FuzzyArtmap<6, kArtaCapacity, kArtbCapacity, 6>;
+
+// A development calibration: channel i is axis i, 1 count = 1 mN (forces) or 0.1 mN·m (moments),
+// zero offsets. Real boards load their sensor's matrix; the host sources (replay, simulation)
+// produce counts on this scale. Stuck-signal check off (a simulated sensor may be noise-free).
+ft::FtConfig development_ft_config();
+
+struct ApplicationConfig {
+  bool report_to_console = true;
+  proto::BoardLinkConfig link{};
+  ft::FtConfig ft = development_ft_config();
+  ft::AcquisitionConfig acquisition{};
+  skill::ControllerSettings controller{};
+  skill::AcquisitionSettings exploration{};
+  artmap::Config artmap{};
+  fuzzy::Thresholds fuzzy = fuzzy::kDefaultThresholds;
+  fuzzy::ChamferDecisionConfig chamfer = fuzzy::kDefaultChamferDecision;
+  bool pretrain_given_pkb = true;  // no persisted image at boot: GVN-PKB + pre-training
+  bool persist = true;             // save after learning and acquisition
+};
+
+// What the constructor found.
+struct BootReport {
+  Status ft_config = Status::kOk;
+  bool loaded_image = false;       // KB + weights came from storage
+  Status load = Status::kEmpty;    // why not (kEmpty: storage blank; kCorrupt: no valid slot)
+  bool given_pkb = false;          // GVN-PKB loaded and pre-trained
+  std::uint32_t pretrained_pairs = 0;
+};
+
+struct ApplicationCounters {
+  std::uint32_t percepts = 0;           // F/T outputs given to the controller
+  std::uint32_t motions_queued = 0;
+  std::uint32_t motions_refused = 0;    // the link refused a motion (inhibited, busy, full)
+  std::uint32_t stops_queued = 0;
+  std::uint32_t faults_queued = 0;
+  std::uint32_t frames_refused = 0;     // stop/fault/status/wrench the link could not queue
+  std::uint32_t commands = 0;
+  std::uint32_t commands_refused = 0;   // refused by the controller in its current mode
+  std::uint32_t saves = 0;
+  std::uint32_t save_failures = 0;
+  std::uint32_t learned_since_save = 0;
+  std::uint32_t sensor_faults = 0;      // latched F/T faults seen by the safety task
+};
+
 class Application {
  public:
   static constexpr TaskSpec kTaskSpecs[] = {
-      {"safety", 1000, 200, 0},
-      {"heartbeat", 100000, 100, 2},
-      {"report", 1000000, 2000, 3},
+      {"safety", 1000, 200, 0},   {"ft", 1000, 200, 1},          {"control", 1000, 400, 2},
+      {"telemetry", 10000, 200, 3}, {"status", 100000, 200, 3},   {"heartbeat", 100000, 100, 4},
+      {"persist", 100000, 100000, 5}, {"report", 1000000, 2000, 6},
   };
   static constexpr std::size_t kTaskCount = sizeof(kTaskSpecs) / sizeof(kTaskSpecs[0]);
 
-  // report_to_console: whether the periodic report task writes to the console (the QEMU smoke
-  // run and `ftskill run --quiet` print only the final report).
-  Application(const Clock& clock, SerialPort& console, Watchdog* watchdog, bool report_to_console = true);
+  Application(const Clock& clock, SerialPort& console, Watchdog* watchdog, CanBus& can, FtFrontEnd& front_end,
+              Storage& storage, const ApplicationConfig& config);
 
   Application(const Application&) = delete;
   Application& operator=(const Application&) = delete;
@@ -53,24 +139,80 @@ class Application {
   bool step() { return scheduler_.run_once(); }
   std::uint64_t next_release_us() const { return scheduler_.next_release_us(); }
 
-  // Write one line per task with its counters to the console:
+  // Console report, one line per task and per module:
+  //   uptime_ms=N passes=N idle=N
   //   task NAME runs=N overruns=N skipped=N worst_us=N budget_us=N period_us=N
+  //   skill mode=M zone=Z fault=F z_minus=N alignment=N motions=N learned=N learned_total=N ...
+  //   kb entries=N kind=K artmap categories_a=N categories_b=N refused=N
+  //   link tx=N rx=N rx_rejected=N heartbeat_losses=N motion_timeouts=N
+  //   ft samples=N valid=N faulted=N
   void write_report();
 
   const SchedulerCore& scheduler() const { return scheduler_; }
   std::uint32_t heartbeats() const { return heartbeats_; }
+  const BootReport& boot() const { return boot_; }
+  const ApplicationCounters& counters() const { return counters_; }
+  const skill::NeuralNetworkController& controller() const { return controller_; }
+  const proto::BoardLink& link() const { return link_; }
+  const ft::FtAcquisition& acquisition() const { return acquisition_; }
+  const kb::KnowledgeBase& knowledge_base() const { return kb_; }
+  const ControllerNetwork& network() const { return network_; }
+  // The FT_STATUS this board would send now (also what the status task queues).
+  proto::FtStatus status_frame() const;
 
  private:
   static void safety_entry(void* self);
+  static void ft_entry(void* self);
+  static void control_entry(void* self);
+  static void telemetry_entry(void* self);
+  static void status_entry(void* self);
   static void heartbeat_entry(void* self);
+  static void persist_entry(void* self);
   static void report_entry(void* self);
+
+  void safety();
+  void control();
+  void handle(const proto::LinkEvent& e);
+  void command(const proto::RobotCommand& c, std::uint64_t now_us);
+  void drain_actions(std::uint64_t now_us);
+  void after_acquisition();
+  void pretrain_from_kb();
+  [[nodiscard]] Status save();
+  [[nodiscard]] Status load();
   void write_line(const char* text, std::size_t len);
+
+  // Seams of the controller onto the modules.
+  static MotionPrimitive network_predict(void* self, const skill::Pattern& p);
+  static Status network_learn(void* self, const skill::Pattern& p, MotionPrimitive m);
+  static MotionPrimitive rules_classify(void* self, const skill::Pattern& p, bool chamfered);
+  static bool rules_chamfered(void* self, const skill::Pattern& p);
+  static Status kb_store(void* self, const skill::Pattern& p, MotionPrimitive m, skill::KnowledgeOrigin origin);
+  static bool kb_pair(void* self, std::size_t i, skill::Pattern& p, MotionPrimitive& m);
 
   const Clock& clock_;
   SerialPort& console_;
-  bool report_to_console_;
+  Storage& storage_;
+  ApplicationConfig config_;
+  proto::BoardLink link_;
+  ft::FtPipeline pipeline_;
+  ft::FtAcquisition acquisition_;
+  fuzzy::Classifier classifier_;
+  kb::KnowledgeBase kb_;
+  ControllerNetwork network_;
+  skill::NeuralNetworkController controller_;
+
+  BootReport boot_;
+  ApplicationCounters counters_;
   std::uint32_t heartbeats_ = 0;
-  std::uint32_t safety_checks_ = 0;
+  std::uint32_t last_outputs_ = 0;
+  std::uint16_t wrench_sample_ = 0;
+  std::uint16_t link_sequence_ = 0;        // the link's sequence of the motion in flight
+  std::uint16_t controller_sequence_ = 0;  // the controller's sequence of the same motion
+  bool motion_pending_ack_ = false;
+  bool link_reported_ = false;  // the link already sent FT_STOP + FT_FAULT for the current event
+  bool dirty_ = false;          // learning not yet saved
+  bool sensor_fault_latched_ = false;
+
   TaskConfig tasks_[kTaskCount];
   Scheduler<kTaskCount> scheduler_;
 };

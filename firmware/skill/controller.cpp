@@ -217,8 +217,12 @@ bool NeuralNetworkController::accumulate(const Percept& p) {
   return true;
 }
 
-Status NeuralNetworkController::start_insertion(std::uint64_t) {
+Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRequest& request) {
   if (status_.mode != Mode::kIdle && status_.mode != Mode::kDone) return Status::kRefused;
+  status_.end_z_minus_motions =
+      request.end_z_minus_motions != 0 ? request.end_z_minus_motions : settings_.end_z_minus_motions;
+  status_.chamfer_decided = request.rules != RuleChoice::kDetect;
+  if (status_.chamfer_decided) status_.chamfered = request.rules == RuleChoice::kChamfered;
   status_.mode = Mode::kInsertion;
   status_.z_minus_motions = 0;
   status_.alignment_motions = 0;
@@ -302,7 +306,9 @@ void NeuralNetworkController::on_motion_ack(std::uint16_t sequence, bool accepte
 
 void NeuralNetworkController::on_fault(FaultCode code, std::uint64_t now_us) {
   if (status_.mode == Mode::kFault || code == FaultCode::kNone) return;
-  trip(code, Mode::kFault, now_us);
+  const bool limit = code == FaultCode::kForceLimit || code == FaultCode::kTorqueLimit || code == FaultCode::kMeritLimit;
+  if (limit && status_.mode == Mode::kErrorRecovery) return;
+  trip(code, limit ? Mode::kErrorRecovery : Mode::kFault, now_us);
 }
 
 void NeuralNetworkController::on_tick(std::uint64_t now_us) {
@@ -370,7 +376,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     pending_ = false;
   }
 
-  if (status_.z_minus_motions >= settings_.end_z_minus_motions) {
+  if (status_.z_minus_motions >= status_.end_z_minus_motions) {
     finish(Mode::kInsertion);
     return;
   }

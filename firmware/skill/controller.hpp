@@ -110,6 +110,13 @@ struct AcquisitionSettings {
   std::uint64_t timeout_us = 300000000; // the whole routine (300 s)
 };
 
+// How the rule set (chamfered / chamferless) of an insertion is chosen; ROBOT_COMMAND insert option.
+enum class RuleChoice : std::uint8_t { kDetect = 0, kChamfered = 1, kChamferless = 2 };
+struct InsertionRequest {
+  RuleChoice rules = RuleChoice::kDetect;  // kDetect: decided by the rules at the first contact
+  std::uint16_t end_z_minus_motions = 0;   // 0: ControllerSettings::end_z_minus_motions
+};
+
 enum class Mode : std::uint8_t {
   kIdle = 0,
   kInsertion = 1,
@@ -239,6 +246,7 @@ struct ControllerStatus {
   std::uint8_t acquisition_misses = 0;  // primitives the rules named no motion for
   std::uint8_t acquisition_mismatches = 0;  // rules named another motion than the offset's
   std::uint16_t acquisition_motions = 0;
+  std::uint16_t end_z_minus_motions = 0;  // end condition of the current insertion
 };
 
 class NeuralNetworkController {
@@ -253,7 +261,7 @@ class NeuralNetworkController {
 
   // Commands. kRefused when the current mode does not allow it (e.g. start while moving, or in
   // fault); nothing changes then.
-  [[nodiscard]] Status start_insertion(std::uint64_t now_us);          // idle or done -> insertion
+  [[nodiscard]] Status start_insertion(std::uint64_t now_us, const InsertionRequest& request = {});  // idle/done -> insertion
   [[nodiscard]] Status start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a);
   [[nodiscard]] Status reposition_done(std::uint64_t now_us);          // error recovery -> insertion
   [[nodiscard]] Status clear_fault(std::uint64_t now_us);              // fault -> idle
@@ -263,7 +271,8 @@ class NeuralNetworkController {
   // The robot finished (accepted = true) or refused (false) motion `sequence`. An acknowledgement
   // for no motion in flight is counted and ignored; a refusal is a kMotionRejected fault.
   void on_motion_ack(std::uint16_t sequence, bool accepted, std::uint64_t now_us);
-  // A fault found outside the controller (sensor, heartbeat, link, contract): stop and latch.
+  // A fault found outside the controller (sensor, heartbeat, link, contract): stop and latch
+  // (kFault). The limit codes (force, torque, merit) enter error recovery instead, as on_percept.
   void on_fault(FaultCode code, std::uint64_t now_us);
   // One filtered sample: safety check, then the behaviour of the current mode.
   void on_percept(const Percept& p);

@@ -46,7 +46,12 @@ function(ftskill_board_image name)
     VERBATIM)
 endfunction()
 
-ftskill_board_image(${image} SOURCES main.cpp LINK fw_app)
+if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  set(image_drivers drv_slcan)
+else()
+  set(image_drivers drv_bxcan drv_ads131m06 drv_stm32_flash)
+endif()
+ftskill_board_image(${image} SOURCES main.cpp LINK fw_app ${image_drivers})
 
 # Probes for the build's own rules: built only by the tests in tests/build (via this tree).
 ftskill_board_image(probe-heap EXCLUDE_FROM_ALL SOURCES probes/heap_probe.cpp LINK fw_core)

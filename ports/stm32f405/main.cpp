@@ -1,14 +1,39 @@
 // ports/stm32f405/main.cpp — composition root of the board image and its QEMU variant.
 //
 // The only place that knows every concrete type: it builds the static driver instances and hands
-// them to the firmware core by reference. FTSKILL_RUN_TICKS > 0 (the QEMU smoke image) bounds the
-// run: after that many SysTick ticks it prints the task counters and the stack high-water mark on
-// the console and exits through semihosting.
+// them to the firmware core (ftskill::Application) by reference. The same Application runs on the
+// host (ports/linux/commands/run.cpp, the simulation).
+//
+// Board (FTSKILL_QEMU=0):
+//   CAN      bxCAN1 on PB8 (RX) / PB9 (TX), AF9, 500 kbit/s from APB1 = 42 MHz, automatic bus-off
+//            recovery (drivers/bxcan); serviced from the safety task through CanBus::receive/send.
+//   F/T      TI ADS131M06 on SPI1: PA5 SCK, PA6 MISO, PA7 MOSI (AF5), PA4 chip select (GPIO),
+//            DRDY on PB0 (EXTI0, falling edge, active low); SPI mode 1 at 10.5 MHz (APB2 / 8);
+//            OSR 4096 -> 1 kSPS at 8.192 MHz CLKIN (drivers/ads131m06).
+//   storage  flash sectors 10 and 11 (drivers/stm32_flash) for the knowledge base and weights.
+// QEMU variant (FTSKILL_QEMU=1, netduinoplus2): QEMU has no bxCAN, SPI ADC or flash controller, so
+//   CAN      SLCAN on USART2 (PA2 TX / PA3 RX, 115200 8N1): connect it with a second -serial
+//            (e.g. -serial pty) and drive it from the host (drivers/slcan SlcanAdapter);
+//   F/T      a quiet front end: zero load, one sample a millisecond (gauge samples over a USART
+//            are not implemented yet);
+//   storage  none (kNotSupported): the GVN-PKB is loaded and pre-trained at every boot.
+// FTSKILL_RUN_TICKS > 0 (the QEMU smoke image) bounds the run: after that many SysTick ticks it
+// prints the task and module counters and the stack high-water mark on the console and exits
+// through semihosting.
 #include <cstdint>
 
 #include "app/application.hpp"
 #include "board.hpp"
 #include "core/text_writer.hpp"
+#include "mmio.hpp"
+
+#if FTSKILL_QEMU
+#include "slcan/slcan.hpp"
+#else
+#include "ads131m06/ads131m06.hpp"
+#include "bxcan/bxcan.hpp"
+#include "stm32_flash/stm32_flash.hpp"
+#endif
 
 #ifndef FTSKILL_RUN_TICKS
 #define FTSKILL_RUN_TICKS 0
@@ -48,16 +73,184 @@ void print_banner() {
   }
 }
 
+using board::reg;
+constexpr std::uint32_t kGpiobBase = 0x40020400u;
+constexpr std::uint32_t kGpioOdr = 0x14;
+constexpr std::uint32_t kGpioAfrl = 0x20;
+
+#if FTSKILL_QEMU
+
+// USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1, non-blocking both ways.
+class Usart2 final : public SerialPort {
+ public:
+  static constexpr std::uint32_t kBase = 0x40004400u;
+  void start() {
+    reg(board::kRccAhb1enr) |= 1u << 0;   // GPIOA
+    reg(board::kRccApb1enr) |= 1u << 17;  // USART2
+    volatile std::uint32_t& moder = reg(board::kGpioaBase + board::kGpioModer);
+    moder = (moder & ~(0xFu << 4)) | (0xAu << 4);  // PA2, PA3 alternate function
+    volatile std::uint32_t& afrl = reg(board::kGpioaBase + kGpioAfrl);
+    afrl = (afrl & ~(0xFFu << 8)) | (0x77u << 8);  // AF7
+    reg(kBase + board::kUsartBrr) = (board::kApb1Hz + 115200u / 2) / 115200u;
+    reg(kBase + board::kUsartCr1) = (1u << 13) | (1u << 3) | (1u << 2);  // UE, TE, RE
+  }
+  std::size_t write(const std::uint8_t* data, std::size_t len) override {
+    std::size_t n = 0;
+    while (n < len && (reg(kBase + board::kUsartSr) & (1u << 7)) != 0) reg(kBase + board::kUsartDr) = data[n++];  // TXE
+    return n;
+  }
+  std::size_t read(std::uint8_t* out, std::size_t max) override {
+    std::size_t n = 0;
+    while (n < max && (reg(kBase + board::kUsartSr) & (1u << 5)) != 0) {  // RXNE
+      out[n++] = static_cast<std::uint8_t>(reg(kBase + board::kUsartDr) & 0xFFu);
+    }
+    return n;
+  }
+};
+
+// Zero load, one sample a millisecond of the board clock.
+class QuietFrontEnd final : public FtFrontEnd {
+ public:
+  explicit QuietFrontEnd(const Clock& clock) : clock_(clock) {}
+  bool data_ready() const override { return clock_.now_us() >= next_us_; }
+  Status read(RawGaugeSample& out) override {
+    if (!data_ready()) return Status::kEmpty;
+    out = RawGaugeSample{};
+    out.timestamp_us = clock_.now_us();
+    out.channels = 6;
+    out.sequence = sequence_++;
+    next_us_ = (clock_.now_us() / 1000u + 1u) * 1000u;
+    return Status::kOk;
+  }
+
+ private:
+  const Clock& clock_;
+  std::uint64_t next_us_ = 0;
+  std::uint32_t sequence_ = 0;
+};
+
+// No non-volatile memory under QEMU.
+class NoStorage final : public Storage {
+ public:
+  std::size_t size() const override { return 0; }
+  std::size_t block_size() const override { return 1; }
+  std::size_t program_unit() const override { return 1; }
+  Status read(std::size_t, std::uint8_t*, std::size_t) const override { return Status::kNotSupported; }
+  Status erase(std::size_t) override { return Status::kNotSupported; }
+  Status program(std::size_t, const std::uint8_t*, std::size_t) override { return Status::kNotSupported; }
+};
+
+Usart2 g_usart2;
+slcan::SlcanBus g_can(g_usart2, g_clock);
+QuietFrontEnd g_front_end(g_clock);
+NoStorage g_storage;
+
+void start_peripherals() {
+  g_usart2.start();
+  (void)g_can.open(500000);
+}
+
+#else  // the real board
+
+// SPI1 master, mode 1 (CPOL 0, CPHA 1), 8-bit frames, software chip select on PA4. Polled; every
+// wait is bounded (kTimeout). 10.5 MHz: a 24-byte ADS131M06 frame takes about 20 us.
+class Spi1 final : public SpiBus {
+ public:
+  static constexpr std::uint32_t kBase = 0x40013000u;
+  static constexpr std::uint32_t kCr1 = 0x00, kSr = 0x08, kDr = 0x0C;
+  static constexpr std::uint32_t kPollLimit = 10000;
+  void start() {
+    reg(board::kRccAhb1enr) |= 1u << 0;   // GPIOA
+    reg(board::kRccApb2enr) |= 1u << 12;  // SPI1
+    volatile std::uint32_t& moder = reg(board::kGpioaBase + board::kGpioModer);
+    moder = (moder & ~(0xFFu << 8)) | (0xA9u << 8);  // PA4 output, PA5..PA7 alternate function
+    volatile std::uint32_t& afrl = reg(board::kGpioaBase + kGpioAfrl);
+    afrl = (afrl & ~(0xFFFu << 20)) | (0x555u << 20);  // AF5
+    deselect();
+    reg(kBase + kCr1) = (1u << 9) | (1u << 8) | (2u << 3) | (1u << 2) | (1u << 0);  // SSM SSI BR=/8 MSTR CPHA
+    reg(kBase + kCr1) |= 1u << 6;                                                   // SPE
+  }
+  Status transfer(const std::uint8_t* tx, std::uint8_t* rx, std::size_t len) override {
+    select();
+    Status s = Status::kOk;
+    for (std::size_t i = 0; i < len && ok(s); ++i) {
+      if (!wait(1u << 1)) s = Status::kTimeout;  // TXE
+      if (ok(s)) reg(kBase + kDr) = tx != nullptr ? tx[i] : 0u;
+      if (ok(s) && !wait(1u << 0)) s = Status::kTimeout;  // RXNE
+      if (ok(s)) {
+        const auto b = static_cast<std::uint8_t>(reg(kBase + kDr) & 0xFFu);
+        if (rx != nullptr) rx[i] = b;
+      }
+    }
+    for (std::uint32_t n = 0; n < kPollLimit && (reg(kBase + kSr) & (1u << 7)) != 0; ++n) {
+    }  // BSY
+    deselect();
+    return s;
+  }
+
+ private:
+  static void select() { reg(board::kGpioaBase + kGpioOdr) &= ~(1u << 4); }
+  static void deselect() { reg(board::kGpioaBase + kGpioOdr) |= 1u << 4; }
+  static bool wait(std::uint32_t flag) {
+    for (std::uint32_t n = 0; n < kPollLimit; ++n) {
+      if ((reg(kBase + kSr) & flag) != 0) return true;
+    }
+    return false;
+  }
+};
+
+Spi1 g_spi;
+ads131m06::Ads131m06 g_front_end(g_spi, g_clock);
+bxcan::BxCan g_can(*reinterpret_cast<bxcan::BxCanRegisters*>(0x40006400u), g_clock);
+stm32::MmioBus g_flash_bus;
+stm32::Stm32Flash<stm32::MmioBus> g_storage(g_flash_bus);
+
+void start_peripherals() {
+  // CAN1 on PB8 / PB9 (AF9).
+  reg(board::kRccAhb1enr) |= 1u << 1;   // GPIOB
+  reg(board::kRccApb1enr) |= 1u << 25;  // CAN1
+  volatile std::uint32_t& moder = reg(kGpiobBase + board::kGpioModer);
+  moder = (moder & ~(0xFu << 16)) | (0xAu << 16);
+  volatile std::uint32_t& afrh = reg(kGpiobBase + board::kGpioAfrh);
+  afrh = (afrh & ~0xFFu) | 0x99u;
+  bxcan::BxCanConfig can{};
+  can.pclk_hz = board::kApb1Hz;
+  (void)g_can.init(can);  // a failure leaves the controller silent; the link then reports bus errors
+
+  // ADS131M06 on SPI1, DRDY on PB0 -> EXTI0 falling edge.
+  g_spi.start();
+  reg(board::kRccApb2enr) |= 1u << 14;                                   // SYSCFG
+  reg(0x40013808u) = (reg(0x40013808u) & ~0xFu) | 0x1u;                  // SYSCFG_EXTICR1: EXTI0 = port B
+  reg(0x40013C00u) |= 1u;                                                // EXTI_IMR
+  reg(0x40013C0Cu) |= 1u;                                                // EXTI_FTSR
+  reg(0xE000E100u) = 1u << 6;                                            // NVIC ISER0: EXTI0 (IRQ 6)
+  ads131m06::Config adc{};
+  adc.osr = ads131m06::Osr::k4096;  // 1 kSPS: one sample per acquisition period
+  (void)g_front_end.init(adc);      // a failure shows as data-ready timeouts: a sensor fault
+}
+
+#endif
+
 }  // namespace
+
+#if !FTSKILL_QEMU
+extern "C" void EXTI0_IRQHandler() {
+  reg(0x40013C14u) = 1u;  // EXTI_PR: clear
+  g_front_end.notify_data_ready();
+}
+#endif
 
 int board_main() {
   board::clock_init();
   g_console.start();
   g_clock.start();
   print_banner();
+  start_peripherals();
   (void)g_watchdog.start(100);  // 100 ms: ten safety periods of slack, far beyond any task budget
 
-  static Application app(g_clock, g_console, &g_watchdog, FTSKILL_RUN_TICKS == 0);
+  static ApplicationConfig config;
+  config.report_to_console = FTSKILL_RUN_TICKS == 0;
+  static Application app(g_clock, g_console, &g_watchdog, g_can, g_front_end, g_storage, config);
   for (;;) {
     if (FTSKILL_RUN_TICKS > 0 && g_clock.now_us() >= static_cast<std::uint64_t>(FTSKILL_RUN_TICKS) * 1000u) break;
     if (!app.step()) __asm__ volatile("wfi");

@@ -1,9 +1,14 @@
 # Boots the QEMU variant of the board image on netduinoplus2, lets it run its fixed number of
 # SysTick ticks, and checks the task counters it prints on USART1 and its semihosting exit code.
+# -icount shift=0: virtual time follows executed instructions (1 ns each), so task run times do
+# not depend on the host's load or on QEMU translating code the first time it runs; budgets are
+# then checked in instructions (0.2 ms = 200,000 instructions), not Cortex-M4 cycles.
+# The whole firmware core runs: F/T acquisition on a quiet front end, the controller idle with
+# the GVN-PKB pre-trained at boot (16 entries, 12 ARTMAP categories), CAN as SLCAN on USART2.
 #   cmake -DQEMU=qemu-system-arm -DELF=image.elf -DTICKS=2000 -P qemu_boot_test.cmake
 execute_process(
   COMMAND ${QEMU} -M netduinoplus2 -nographic -monitor none -serial stdio
-          -semihosting-config enable=on,target=native -kernel ${ELF}
+          -icount shift=0 -semihosting-config enable=on,target=native -kernel ${ELF}
   OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc TIMEOUT 60)
 message("${out}")
 if(NOT rc EQUAL 0)
@@ -18,7 +23,8 @@ endif()
 
 # Each task must have been released TICKS*1000/period times (+1: all are due at start); the
 # releases it did not run are counted as skipped, never lost.
-foreach(spec "safety;1000" "heartbeat;100000" "report;1000000")
+foreach(spec "safety;1000" "ft;1000" "control;1000" "telemetry;10000" "status;100000" "heartbeat;100000"
+             "persist;100000" "report;1000000")
   list(GET spec 0 name)
   list(GET spec 1 period)
   if(NOT out MATCHES "task ${name} runs=([0-9]+) overruns=([0-9]+) skipped=([0-9]+) worst_us=([0-9]+)")
@@ -40,6 +46,15 @@ foreach(spec "safety;1000" "heartbeat;100000" "report;1000000")
     message(FATAL_ERROR "task ${name}: ${overruns} overruns in an idle run")
   endif()
 endforeach()
+if(NOT out MATCHES "skill mode=idle zone=none fault=none ")
+  message(FATAL_ERROR "the controller is not idle and fault-free after an idle run")
+endif()
+if(NOT out MATCHES "kb entries=16 kind=given artmap categories_a=12 ")
+  message(FATAL_ERROR "the GVN-PKB was not loaded and pre-trained at boot")
+endif()
+if(NOT out MATCHES "ft samples=([0-9]+) valid=([0-9]+) faulted=0 tares=1")
+  message(FATAL_ERROR "the F/T pipeline did not tare and run fault-free")
+endif()
 if(NOT out MATCHES "stack used=([0-9]+) of ([0-9]+)")
   message(FATAL_ERROR "no stack high-water mark")
 endif()

@@ -2,17 +2,32 @@
 // port, on a simulated clock (default: as fast as the CPU allows, deterministic) or in real time.
 //
 //   ftskill run [--clock sim|realtime] [--duration SECONDS] [--json FILE] [--quiet]
-// Prints the board's console (task counters) and, with --json, writes
+//               [--can sim] [--ft zero] [--storage FILE]
+//     --can sim       the board on an in-process CAN bus of its own (no robot: it sends its
+//                     heartbeat and status and waits for commands)
+//     --ft zero       a quiet sensor: zero load, one sample a millisecond on the run's clock
+//     --storage FILE  keep the knowledge base and ARTMAP weights in FILE (NOR-flash semantics,
+//                     created if missing); default: a blank in-memory partition
+// Prints the board's console (task counters, controller, KB, link and F/T counters) and, with
+// --json, writes
 //   {"clock": "sim", "duration_s": 2.0, "tasks": [{"name", "runs", "overruns", "skipped",
-//    "worst_us", "budget_us", "period_us"}], "passes": N, "idle_passes": N}
+//    "worst_us", "budget_us", "period_us"}], "passes": N, "idle_passes": N,
+//    "controller": {"mode", "zone", "fault", "z_minus_motions", "alignment_motions", "motions",
+//                   "patterns_learned", "learn_refused"},
+//    "boot": {"given_pkb", "loaded_image", "pretrained_pairs"}, "kb_entries": N,
+//    "artmap_categories": N, "can_frames_sent": N}
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "app/application.hpp"
+#include "can_sim/can_sim.hpp"
+#include "file_storage/file_storage.hpp"
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
 #include "host/stdio_console.hpp"
@@ -24,10 +39,61 @@ struct RunOptions {
   double duration_s = 2.0;
   std::string json_path;
   bool quiet = false;
+  std::string can = "sim";
+  std::string ft = "zero";
+  std::string storage_path;
 };
 
-template <typename C>
-void write_json(const RunOptions& o, const ftskill::Application& app) {
+// A blank NOR partition in memory: 4 blocks of 16 KiB, 4-byte program unit (the board's layout).
+class MemoryStorage final : public ftskill::Storage {
+ public:
+  std::size_t size() const override { return bytes_.size(); }
+  std::size_t block_size() const override { return kBlock; }
+  std::size_t program_unit() const override { return 4; }
+  ftskill::Status read(std::size_t offset, std::uint8_t* out, std::size_t len) const override {
+    if (offset > bytes_.size() || len > bytes_.size() - offset) return ftskill::Status::kOutOfRange;
+    for (std::size_t i = 0; i < len; ++i) out[i] = bytes_[offset + i];
+    return ftskill::Status::kOk;
+  }
+  ftskill::Status erase(std::size_t block) override {
+    if (block >= bytes_.size() / kBlock) return ftskill::Status::kOutOfRange;
+    for (std::size_t i = 0; i < kBlock; ++i) bytes_[block * kBlock + i] = 0xFF;
+    return ftskill::Status::kOk;
+  }
+  ftskill::Status program(std::size_t offset, const std::uint8_t* data, std::size_t len) override {
+    if (offset % 4 != 0 || len % 4 != 0) return ftskill::Status::kInvalidArgument;
+    if (offset > bytes_.size() || len > bytes_.size() - offset) return ftskill::Status::kOutOfRange;
+    for (std::size_t i = 0; i < len; ++i) bytes_[offset + i] &= data[i];
+    return ftskill::Status::kOk;
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 16 * 1024;
+  std::vector<std::uint8_t> bytes_ = std::vector<std::uint8_t>(4 * kBlock, 0xFF);
+};
+
+// Zero load: counts 0 on six channels, one sample a millisecond of the given clock.
+class QuietFrontEnd final : public ftskill::FtFrontEnd {
+ public:
+  explicit QuietFrontEnd(const ftskill::Clock& clock) : clock_(clock) {}
+  bool data_ready() const override { return clock_.now_us() >= next_us_; }
+  ftskill::Status read(ftskill::RawGaugeSample& out) override {
+    if (!data_ready()) return ftskill::Status::kEmpty;
+    out = ftskill::RawGaugeSample{};
+    out.timestamp_us = clock_.now_us();
+    out.channels = 6;
+    out.sequence = sequence_++;
+    next_us_ = (clock_.now_us() / 1000 + 1) * 1000;
+    return ftskill::Status::kOk;
+  }
+
+ private:
+  const ftskill::Clock& clock_;
+  std::uint64_t next_us_ = 0;
+  std::uint32_t sequence_ = 0;
+};
+
+void write_json(const RunOptions& o, const ftskill::Application& app, std::uint64_t frames_sent) {
   nlohmann::json j;
   j["clock"] = o.clock;
   j["duration_s"] = o.duration_s;
@@ -40,31 +106,66 @@ void write_json(const RunOptions& o, const ftskill::Application& app) {
     j["tasks"].push_back({{"name", c.name}, {"runs", s.runs}, {"overruns", s.overruns}, {"skipped", s.skipped},
                           {"worst_us", s.worst_run_us}, {"budget_us", c.budget_us}, {"period_us", c.period_us}});
   }
+  const auto& s = app.controller().status();
+  j["controller"] = {{"mode", ftskill::skill::to_string(s.mode)},
+                     {"zone", ftskill::skill::to_string(s.last_zone)},
+                     {"fault", ftskill::skill::to_string(s.fault)},
+                     {"z_minus_motions", s.z_minus_motions},
+                     {"alignment_motions", s.alignment_motions},
+                     {"motions", s.motions},
+                     {"patterns_learned", s.patterns_learned_total},
+                     {"learn_refused", s.learn_refused}};
+  j["boot"] = {{"given_pkb", app.boot().given_pkb},
+               {"loaded_image", app.boot().loaded_image},
+               {"pretrained_pairs", app.boot().pretrained_pairs}};
+  j["kb_entries"] = app.knowledge_base().size();
+  j["artmap_categories"] = app.network().categories_a();
+  j["can_frames_sent"] = frames_sent;
   std::ofstream out(o.json_path);
   if (!out) throw ftskill::host::CommandError(ftskill::host::kExitIoError, "--json: cannot write " + o.json_path);
   out << j.dump(2) << "\n";
 }
 
-int run(const RunOptions& o) {
+template <typename ClockT, typename Idle>
+void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
   using namespace ftskill;
   host::StdioConsole console(stdout);
+  can_sim::SimCanNetwork network(clock);
+  CanBus& can = network.endpoint(0);
+  QuietFrontEnd front_end(clock);
+
+  MemoryStorage memory;
+  FileStorage file(4, 16 * 1024, 4);
+  Storage* storage = &memory;
+  if (!o.storage_path.empty()) {
+    const Status s = file.open(o.storage_path);
+    if (!ok(s)) {
+      throw host::CommandError(host::kExitIoError,
+                               "--storage: cannot use " + o.storage_path + ": " + to_string(s) +
+                                   " (a new file is created; an existing one must be 64 KiB)");
+    }
+    storage = &file;
+  }
+
+  ApplicationConfig config;
+  config.report_to_console = !o.quiet;
+  auto app = std::make_unique<Application>(clock, console, nullptr, can, front_end, *storage, config);
   const auto end_us = static_cast<std::uint64_t>(o.duration_s * 1e6);
+  while (clock.now_us() < end_us) {
+    if (!app->step()) idle(app->next_release_us());
+  }
+  app->write_report();
+  if (!o.json_path.empty()) write_json(o, *app, can.counters().tx_frames);
+}
+
+int run(const RunOptions& o) {
+  using namespace ftskill;
   if (o.clock == "sim") {
     host::SimulatedClock clock;
-    Application app(clock, console, nullptr, !o.quiet);
-    while (clock.now_us() < end_us) {
-      if (!app.step()) clock.advance_to_us(app.next_release_us());
-    }
-    app.write_report();
-    if (!o.json_path.empty()) write_json<host::SimulatedClock>(o, app);
+    run_on(o, clock, [&](std::uint64_t t) { clock.advance_to_us(t); });
   } else {
     host::MonotonicClock clock;
-    Application app(clock, console, nullptr, !o.quiet);
-    while (clock.now_us() < end_us) {
-      if (!app.step()) clock.sleep_until_us(app.next_release_us());
-    }
-    app.write_report();
-    if (!o.json_path.empty()) write_json<host::MonotonicClock>(o, app);
+    run_on(o, clock, [&](std::uint64_t t) { clock.sleep_until_us(t); });
   }
   return host::kExitOk;
 }
@@ -78,7 +179,12 @@ void register_run(CLI::App& app) {
       ->check(CLI::IsMember({"sim", "realtime"}))->capture_default_str();
   cmd->add_option("--duration", opts->duration_s, "seconds of firmware time to run")
       ->check(CLI::Range(0.001, 86400.0))->capture_default_str();
-  cmd->add_option("--json", opts->json_path, "write the task counters as JSON to FILE");
+  cmd->add_option("--json", opts->json_path, "write the counters as JSON to FILE");
   cmd->add_flag("--quiet", opts->quiet, "print only the final report");
+  cmd->add_option("--can", opts->can, "CAN transport: sim (an in-process bus)")
+      ->check(CLI::IsMember({"sim"}))->capture_default_str();
+  cmd->add_option("--ft", opts->ft, "F/T source: zero (a quiet sensor)")
+      ->check(CLI::IsMember({"zero"}))->capture_default_str();
+  cmd->add_option("--storage", opts->storage_path, "keep the KB and ARTMAP weights in FILE (64 KiB, NOR semantics)");
   cmd->callback([opts]() { ftskill::host::run_command("run", [&] { return run(*opts); }); });
 }

@@ -1,13 +1,23 @@
-// firmware/app: the task table both ports run, and its console report.
+// firmware/app: the whole core over CAN — task table, boot (GVN-PKB), insertion, acquisition and the
+// safety paths, against a scripted robot on a CanBusSpy and a scripted gauge front end.
+#include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "app/application.hpp"
+#include "doubles/can_bus_spy.hpp"
 #include "doubles/fake_clock.hpp"
+#include "firmware/skill/fake_cell.hpp"
+#include "proto/messages.hpp"
 
 #include "CppUTest/TestHarness.h"
 
+using namespace ftskill;
+
 namespace {
-struct ConsoleCapture final : ftskill::SerialPort {
+
+struct ConsoleCapture final : SerialPort {
   std::size_t write(const std::uint8_t* data, std::size_t len) override {
     text.append(reinterpret_cast<const char*>(data), len);
     return len;
@@ -15,30 +25,331 @@ struct ConsoleCapture final : ftskill::SerialPort {
   std::size_t read(std::uint8_t*, std::size_t) override { return 0; }
   std::string text;
 };
+
+// A NOR-flash partition in RAM (Storage semantics: erase to 0xFF, program clears bits).
+struct RamStorage final : Storage {
+  std::vector<std::uint8_t> bytes = std::vector<std::uint8_t>(64 * 1024, 0xFF);
+  std::size_t size() const override { return bytes.size(); }
+  std::size_t block_size() const override { return 16 * 1024; }
+  std::size_t program_unit() const override { return 4; }
+  Status read(std::size_t offset, std::uint8_t* out, std::size_t len) const override {
+    if (offset + len > bytes.size()) return Status::kOutOfRange;
+    for (std::size_t i = 0; i < len; ++i) out[i] = bytes[offset + i];
+    return Status::kOk;
+  }
+  Status erase(std::size_t block) override {
+    if ((block + 1) * block_size() > bytes.size()) return Status::kOutOfRange;
+    for (std::size_t i = 0; i < block_size(); ++i) bytes[block * block_size() + i] = 0xFF;
+    return Status::kOk;
+  }
+  Status program(std::size_t offset, const std::uint8_t* data, std::size_t len) override {
+    if (offset % 4 != 0 || len % 4 != 0) return Status::kInvalidArgument;
+    if (offset + len > bytes.size()) return Status::kOutOfRange;
+    for (std::size_t i = 0; i < len; ++i) bytes[offset + i] &= data[i];
+    return Status::kOk;
+  }
+};
+
+// Gauge counts of the cell's wrench on the development calibration (1 mN, 0.1 mN·m per count).
+struct CellFrontEnd final : FtFrontEnd {
+  const Clock& clock;
+  const test::CellModel& cell;
+  std::uint64_t next_us = 0;
+  std::uint32_t sequence = 0;
+  bool stalled = false;
+  CellFrontEnd(const Clock& c, const test::CellModel& m) : clock(c), cell(m) {}
+  bool data_ready() const override { return !stalled && clock.now_us() >= next_us; }
+  Status read(RawGaugeSample& out) override {
+    if (!data_ready()) return Status::kEmpty;
+    double f[3], m[3];
+    cell.wrench(f, m);
+    out = RawGaugeSample{};
+    out.timestamp_us = clock.now_us();
+    out.channels = 6;
+    for (int i = 0; i < 3; ++i) {
+      out.counts[i] = static_cast<std::int32_t>(std::lround(f[i] * 1000.0));
+      out.counts[3 + i] = static_cast<std::int32_t>(std::lround(m[i] * 10000.0));
+    }
+    out.sequence = sequence++;
+    next_us = clock.now_us() + 1000;
+    return Status::kOk;
+  }
+};
+
+// The robot controller: heartbeat every 20 ms, executes FT_MOTION at once and acknowledges it
+// 2 ms later, stops on FT_STOP.
+struct ScriptedRobot {
+  test::CanBusSpy& bus;
+  test::CellModel& cell;
+  std::size_t seen = 0;
+  bool heartbeat = true;
+  std::uint8_t alive = 0;
+  std::uint8_t command_counter = 0;
+  std::uint64_t next_heartbeat_us = 0;
+  bool ack_due = false;
+  std::uint16_t ack_sequence = 0;
+  std::uint64_t ack_at_us = 0;
+  std::vector<proto::FtMotion> motions;
+  std::vector<proto::FtStop> stops;
+  std::vector<proto::FtFault> faults;
+  std::vector<proto::FtStatus> statuses;
+  std::size_t motions_after_stop = 0;  // FT_MOTION frames sent after the first FT_STOP
+
+  ScriptedRobot(test::CanBusSpy& b, test::CellModel& c) : bus(b), cell(c) {}
+
+  void send_command(proto::RobotCommandCode code, std::uint64_t now, std::uint8_t option = 0, std::uint32_t arg = 0) {
+    proto::RobotCommand c{command_counter, code, option, arg};
+    command_counter = static_cast<std::uint8_t>((command_counter + 1) % 15);
+    CanFrame f;
+    CHECK_TRUE(ok(proto::encode(c, proto::kDefaultNodeId, f)));
+    bus.inject(f, now);
+  }
+
+  void tick(std::uint64_t now) {
+    if (heartbeat && now >= next_heartbeat_us) {
+      CanFrame f;
+      CHECK_TRUE(ok(proto::encode(proto::RobotHeartbeat{1, alive++}, proto::kDefaultNodeId, f)));
+      bus.inject(f, now);
+      next_heartbeat_us = now + 20000;
+    }
+    for (; seen < bus.sent.size(); ++seen) {
+      proto::AnyMessage m;
+      if (proto::decode_any(bus.sent[seen], proto::kDefaultNodeId, m) != proto::DecodeResult::kOk) continue;
+      if (m.kind == proto::MessageKind::kFtMotion && !stops.empty()) ++motions_after_stop;
+      if (m.kind == proto::MessageKind::kFtMotion) {
+        const bool retry = !motions.empty() && motions.back().sequence == m.motion.sequence;
+        if (!retry) {
+          motions.push_back(m.motion);
+          cell.apply(m.motion.primitive, m.motion.step);
+        }
+        ack_due = true;
+        ack_sequence = m.motion.sequence;
+        ack_at_us = now + 2000;
+      } else if (m.kind == proto::MessageKind::kFtStop) {
+        stops.push_back(m.stop);
+        ack_due = false;
+      } else if (m.kind == proto::MessageKind::kFtFault) {
+        faults.push_back(m.fault);
+      } else if (m.kind == proto::MessageKind::kFtStatus) {
+        statuses.push_back(m.status);
+      }
+    }
+    if (ack_due && now >= ack_at_us) {
+      CanFrame f;
+      CHECK_TRUE(ok(proto::encode(proto::RobotMotionAck{ack_sequence, proto::AckResult::kDone}, proto::kDefaultNodeId, f)));
+      bus.inject(f, now);
+      ack_due = false;
+    }
+  }
+};
+
+struct Cell {
+  test::FakeClock clock;
+  ConsoleCapture console;
+  test::CanBusSpy bus;
+  RamStorage storage;
+  test::CellModel model;
+  CellFrontEnd front_end{clock, model};
+  ScriptedRobot robot{bus, model};
+  ApplicationConfig config;
+
+  Cell() {
+    config.report_to_console = false;
+    model.x_um = 0;
+    model.z_um = 500;
+  }
+
+  // Run the application and the robot in 1 ms steps until `until_us` or the predicate holds.
+  template <typename Pred>
+  void run(Application& app, std::uint64_t until_us, Pred done) {
+    while (clock.now_us() < until_us) {
+      robot.tick(clock.now_us());
+      while (app.step()) {
+      }
+      if (done()) return;
+      clock.set_us(app.next_release_us());
+    }
+  }
+  void run(Application& app, std::uint64_t until_us) {
+    run(app, until_us, [] { return false; });
+  }
+};
+
 }  // namespace
 
-TEST_GROUP(Application){};
+TEST_GROUP(Application){Cell cell;};
 
 TEST(Application, RunsItsTasksAtTheirPeriodsAndReportsCounters) {
-  ftskill::test::FakeClock clock;
-  ConsoleCapture console;
-  ftskill::Application app(clock, console, nullptr, false);
-  while (clock.now_us() < 1000000) {
-    if (!app.step()) clock.set_us(app.next_release_us());
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.robot.heartbeat = false;
+  while (cell.clock.now_us() < 1000000) {
+    if (!app.step()) cell.clock.set_us(app.next_release_us());
   }
   CHECK_EQUAL(1000u, app.scheduler().status(0).runs);
+  CHECK_EQUAL(1000u, app.scheduler().status(1).runs);
+  CHECK_EQUAL(1000u, app.scheduler().status(2).runs);
+  CHECK_EQUAL(100u, app.scheduler().status(3).runs);
   CHECK_EQUAL(10u, app.heartbeats());
-  CHECK_TRUE(console.text.empty());  // periodic report off
+  CHECK_TRUE(cell.console.text.empty());  // periodic report off
 
   app.write_report();
-  CHECK_TRUE(console.text.find("task safety runs=1000 overruns=0 skipped=0") != std::string::npos);
-  CHECK_TRUE(console.text.find("task heartbeat runs=10 ") != std::string::npos);
-  CHECK_TRUE(console.text.find("uptime_ms=1000 ") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("task safety runs=1000 overruns=0 skipped=0") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("task heartbeat runs=10 ") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("uptime_ms=1000 ") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("skill mode=idle ") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("kb entries=16 kind=given") != std::string::npos);
 }
 
 TEST(Application, SafetyTaskIsTheMostUrgent) {
-  for (std::size_t i = 1; i < ftskill::Application::kTaskCount; ++i) {
-    CHECK_TRUE(ftskill::Application::kTaskSpecs[i].priority > ftskill::Application::kTaskSpecs[0].priority);
+  for (std::size_t i = 1; i < Application::kTaskCount; ++i) {
+    CHECK_TRUE(Application::kTaskSpecs[i].priority > Application::kTaskSpecs[0].priority);
   }
-  STRCMP_EQUAL("safety", ftskill::Application::kTaskSpecs[0].name);
+  STRCMP_EQUAL("safety", Application::kTaskSpecs[0].name);
+}
+
+TEST(Application, BootsWithTheGivenPkbPretrainedWhenStorageIsBlank) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(app.boot().given_pkb);
+  CHECK_FALSE(app.boot().loaded_image);
+  CHECK_EQUAL(16u, app.knowledge_base().size());
+  CHECK_EQUAL(32u, app.boot().pretrained_pairs);  // 16 pairs x 2 epochs (seed 000)
+  CHECK_TRUE(app.network().categories_a() >= 12);
+  CHECK_TRUE(ok(app.boot().ft_config));
+}
+
+TEST(Application, RefusedFtConfigurationIsASensorFault) {
+  cell.config.ft.calibration.channels = 3;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(ok(app.boot().ft_config));
+  cell.run(app, 20000);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_FALSE(cell.robot.faults.empty());
+}
+
+TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
+  cell.model.x_um = -300;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);  // tare (256 samples) and heartbeat supervision armed
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
+  cell.run(app, cell.clock.now_us() + 200000);
+  const skill::ControllerStatus& s = app.controller().status();
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
+  CHECK_EQUAL(140u, s.z_minus_motions);
+  CHECK_TRUE(s.alignment_motions >= 1);
+  CHECK_EQUAL(static_cast<std::size_t>(s.motions), cell.robot.motions.size());
+  DOUBLES_EQUAL(0.0, cell.model.x_um, 50.0);
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::StopReason::kInsertionComplete), static_cast<int>(cell.robot.stops[0].reason));
+  CHECK_TRUE(cell.robot.faults.empty());
+  // Status frames told the robot what was going on.
+  bool saw_inserting = false;
+  for (const auto& st : cell.robot.statuses) saw_inserting = saw_inserting || st.mode == proto::BoardMode::kInserting;
+  CHECK_TRUE(saw_inserting);
+  CHECK_EQUAL(200, cell.robot.statuses.back().progress_half_percent);
+}
+
+TEST(Application, InsertArgumentSetsTheDepth) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us(), 0, 1050);  // 1.05 mm
+  cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
+  CHECK_EQUAL(11u, app.controller().status().z_minus_motions);
+}
+
+TEST(Application, LostRobotHeartbeatStopsMotionOutput) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 300000);
+  const std::size_t motions = cell.robot.motions.size();
+  CHECK_TRUE(motions > 0);
+  cell.robot.heartbeat = false;
+  cell.run(app, cell.clock.now_us() + 1000000);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kHeartbeatLost), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::StopReason::kHeartbeatLost), static_cast<int>(cell.robot.stops[0].reason));
+  CHECK_EQUAL(0u, cell.robot.motions_after_stop);
+  const std::size_t after = cell.robot.motions.size();
+  cell.run(app, cell.clock.now_us() + 1000000);
+  CHECK_EQUAL(after, cell.robot.motions.size());
+}
+
+TEST(Application, OverLimitForceSendsStopAndFaultThenSilence) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 200000);
+  cell.model.extra_fz_N = 45;
+  cell.run(app, cell.clock.now_us() + 50000);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kErrorRecovery), static_cast<int>(app.controller().status().mode));
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::StopReason::kOverload), static_cast<int>(cell.robot.stops[0].reason));
+  CHECK_EQUAL(1u, cell.robot.faults.size());
+  CHECK_EQUAL(static_cast<int>(proto::FaultCode::kForceOverload), static_cast<int>(cell.robot.faults[0].fault_code));
+  const std::size_t motions = cell.robot.motions.size();
+  cell.run(app, cell.clock.now_us() + 500000);
+  CHECK_EQUAL(motions, cell.robot.motions.size());
+  CHECK_EQUAL(0u, cell.robot.motions_after_stop);
+  CHECK_EQUAL(1u, cell.robot.faults.size());
+  // Reposition: the insertion resumes.
+  cell.model.extra_fz_N = 0;
+  cell.run(app, cell.clock.now_us() + 100000);  // the filtered wrench settles first
+  cell.robot.send_command(proto::RobotCommandCode::kRepositionDone, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.controller().status().mode));
+  CHECK_TRUE(cell.robot.motions.size() > motions);
+}
+
+TEST(Application, StalledSensorIsASensorFault) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 100000);
+  cell.front_end.stalled = true;
+  cell.run(app, cell.clock.now_us() + 100000);
+  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::StopReason::kSensorFault), static_cast<int>(cell.robot.stops[0].reason));
+}
+
+TEST(Application, AcquiresTheKnowledgeBaseOverCanAndRetrainsTheNetwork) {
+  cell.model.hole_depth_um = 2000;
+  cell.model.k_rot_Nm_per_um = 0.004;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kAcquireKnowledgeBase, cell.clock.now_us());
+  cell.run(app, 300000000, [&] { return app.controller().status().mode != skill::Mode::kAcquisition &&
+                                        cell.clock.now_us() > 500000; });
+  const skill::ControllerStatus& s = app.controller().status();
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.knowledge_base().kind()));
+  CHECK_EQUAL(static_cast<std::size_t>(s.acquired_pairs), app.knowledge_base().size());
+  CHECK_TRUE(app.knowledge_base().size() >= 6);
+  for (const auto& m : cell.robot.motions) CHECK_EQUAL(static_cast<int>(proto::MotionPhase::kExploration), static_cast<int>(m.phase));
+  DOUBLES_EQUAL(0.0, cell.model.x_um, 1e-9);
+  DOUBLES_EQUAL(500.0, cell.model.z_um, 1e-9);
+  CHECK_TRUE(app.network().categories_a() >= 1);
+  CHECK_TRUE(cell.robot.faults.empty());
+}
+
+TEST(Application, SameInputsGiveTheSameFramesByteForByte) {
+  std::vector<CanFrame> first;
+  for (int run = 0; run < 2; ++run) {
+    Cell c;
+    c.model.x_um = -300;
+    Application app(c.clock, c.console, nullptr, c.bus, c.front_end, c.storage, c.config);
+    c.run(app, 400000);
+    c.robot.send_command(proto::RobotCommandCode::kInsert, c.clock.now_us());
+    c.run(app, 3000000);
+    if (run == 0) {
+      first = c.bus.sent;
+    } else {
+      CHECK_EQUAL(first.size(), c.bus.sent.size());
+      for (std::size_t i = 0; i < first.size(); ++i) CHECK_TRUE(first[i] == c.bus.sent[i]);
+    }
+  }
+  CHECK_TRUE(first.size() > 100);
 }

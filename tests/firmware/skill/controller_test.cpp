@@ -152,6 +152,21 @@ TEST(Insertion, EndConditionIsASetting) {
   CHECK_EQUAL(7u, c.status().z_minus_motions);
 }
 
+TEST(Insertion, RequestCanFixTheRuleSetAndTheDepth) {
+  rig.robot.cell.x_um = -300;
+  auto c = rig.make();  // empty network: the rules answer, with the rule set the request fixed
+  InsertionRequest r;
+  r.rules = RuleChoice::kChamferless;
+  r.end_z_minus_motions = 12;
+  CHECK_TRUE(ok(c.start_insertion(0, r)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  CHECK_EQUAL(12u, c.status().z_minus_motions);
+  CHECK_EQUAL(12u, c.status().end_z_minus_motions);
+  CHECK_FALSE(c.status().chamfered);
+  CHECK_EQUAL(0, rig.rules.chamfer_calls);  // not decided at contact: fixed by the request
+  CHECK_TRUE(c.status().fuzzy_fallbacks >= 1);
+}
+
 TEST(Insertion, RecallsCorrectionAtContactAndLearnsThePairThatClearedIt) {
   rig.robot.cell.x_um = -300;
   rig.teach(-300, -100, MotionPrimitive::kXPlus);
@@ -248,6 +263,20 @@ TEST(Insertion, ForceOverLimitStopsRaisesFaultAndWaitsForReposition) {
   rig.robot.run(c, t, t + 60000000, [&] { return c.status().mode == Mode::kDone; });
   CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
   CHECK_TRUE(rig.robot.count(ActionKind::kMotion) > motions_before);
+}
+
+TEST(Insertion, ExternalLimitFaultEntersErrorRecoveryOtherFaultsLatch) {
+  auto c = rig.make();
+  c.on_fault(FaultCode::kForceLimit, 0);
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  c.on_fault(FaultCode::kTorqueLimit, 1);  // already stopped for a limit: no second frame pair
+  Action a;
+  std::size_t n = 0;
+  while (c.take_action(a)) ++n;
+  CHECK_EQUAL(2u, n);
+  c.on_fault(FaultCode::kSensorFault, 2);  // a sensor fault escalates to a latched fault
+  CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.reposition_done(3)));
 }
 
 TEST(Insertion, TorqueLimitIsTheMomentMagnitude) {
