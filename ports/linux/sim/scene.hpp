@@ -35,7 +35,7 @@ struct SceneParams {
   double hole_depth_mm = 45.0;     // below the top surface; must exceed three-quarter depth
   double friction = 0.3;           // Coulomb coefficient, aluminium on aluminium (lubricated-ish)
   int circle_facets = 48;          // facets of a round hole (and of the rounded corner: facets/4)
-  double start_height_mm = 4.5;    // peg bottom above the top surface at the start of an episode
+  double start_height_mm = 4.0;    // peg bottom above the top surface at the start of an episode
   double density_kg_m3 = 2700.0;   // aluminium
 
   // Robot servos (finite stiffness: the arm is compliant).

@@ -5,3 +5,34 @@ ftskill_add_cpputest(test_linux_sim
   LINK ftskill_sim fw_ft fw_proto drv_can_sim ftskill_host)
 # The host benchmark lives in tests/bench/sim (tests/CMakeLists.txt does not walk tests/bench).
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/bench/sim ${CMAKE_BINARY_DIR}/tests/bench/sim)
+
+# `ftskill sim` command line (the contract): options, errors, JSON, deterministic captures.
+set(sim_cli ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
+set(sim_out ${CMAKE_CURRENT_BINARY_DIR})
+file(WRITE ${sim_out}/centred.csv "dx_mm,dy_mm,drz_deg\n0,0,0\n")
+file(WRITE ${sim_out}/bad_row.csv "0.7,0.8,0.8\n0.7,abc,0.8\n")
+function(sim_cli_test name rc out)
+  string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;sim;${ARGN}")
+  add_test(NAME cli.sim.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${rc} "-DEXPECT_OUT=${out}"
+                                        -P ${sim_cli})
+endfunction()
+sim_cli_test(unknown_peg_names_the_option nonzero "--peg" --peg hexagon)
+sim_cli_test(bad_chamfer_names_the_option nonzero "--chamfer" --chamfer wide)
+sim_cli_test(bad_clearance_names_the_parameter nonzero "clearance_mm" --clearance -0.1)
+sim_cli_test(bad_offsets_row_names_file_and_line nonzero "bad_row.csv:2: column 2" --offsets ${sim_out}/bad_row.csv)
+sim_cli_test(offsets_and_monte_carlo_exclude_each_other nonzero "excludes" --offsets ${sim_out}/centred.csv --monte-carlo 3)
+sim_cli_test(bad_max_offset_names_the_option nonzero "--max-offset" --monte-carlo 2 --max-offset 1,2)
+sim_cli_test(unwritable_json_fails_before_running nonzero "cannot write /nonexistent/x.json"
+  --offsets ${sim_out}/centred.csv --json /nonexistent/x.json)
+sim_cli_test(centred_insertion_succeeds 0 "summary: success 1/1" --offsets ${sim_out}/centred.csv --quiet)
+add_test(NAME cli.sim.json_has_the_contract_fields
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--offsets|${sim_out}/centred.csv|--quiet|--json|${sim_out}/centred.json"
+          -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/centred.json
+          "-DFILE_MATCH=\"offset\": \\[[^]]*\\].*\"success\": true.*\"summary\".*\"mean_alignment_motions\".*\"success_rate\": 1.0.*\"total_new_patterns\""
+          -P ${sim_cli})
+add_test(NAME cli.sim.same_seed_gives_identical_candump_capture
+  COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DFORMAT=log
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_determinism.cmake)
+add_test(NAME cli.sim.same_seed_gives_identical_pcap_capture
+  COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DFORMAT=pcap
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_determinism.cmake)

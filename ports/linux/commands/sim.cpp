@@ -1,0 +1,410 @@
+// `ftskill sim`: the seed's peg-in-hole experiments in the simulated cell, with the firmware core
+// (firmware/app Application, the board's code) in the loop over CAN frames and raw gauge samples.
+//
+//   ftskill sim [--peg square|circle|radiused-square] [--chamfer MM|none] [--clearance MM]
+//               [--friction MU] [--kb acq|gvn|FILE] [--learning on|off]
+//               [--offsets FILE.csv | --monte-carlo N --seed S --max-offset DX,DY,DRZ]
+//               [--noise N,NM] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
+//               [--trace FILE.csv] [--quiet]
+//
+// Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
+// circle). `--kb acq` first acquires the ACQ-PKB from scratch in the same scene; `--kb gvn` uses
+// the given PKB the board boots with. stdout: one table row per insertion and a summary; stderr: a
+// progress line per insertion (unless --quiet). Exit 0 when every insertion succeeded, 1 when one
+// failed, 2 bad command line, 3 bad input file, 4 unwritable output.
+//
+// JSON (a contract; extend, never rename):
+//   {"scene": {...}, "kb": "gvn", "learning": true, "acquisition": {...} (with --kb acq),
+//    "insertions": [{"offset": [dx, dy, drz], "success", "new_patterns", "alignment_motions",
+//                    "total_motions", "peak_force_n", "peak_torque_nm", "sim_time_s",
+//                    "stop", "final_xy_error_mm", "final_rz_deg"}],
+//    "summary": {"insertions", "successes", "success_rate", "mean_alignment_motions",
+//                "total_new_patterns", "mean_total_motions", "max_peak_force_n",
+//                "max_peak_torque_nm"},
+//    "performance": {"wall_s", "insertions_per_s", "physics_share", "firmware_share"}}
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "host/exit_code.hpp"
+#include "sim/capture_writer.hpp"
+#include "sim/experiment.hpp"
+
+namespace {
+
+using ftskill::host::CommandError;
+using ftskill::host::kExitBadInput;
+using ftskill::host::kExitIoError;
+using ftskill::host::kExitUsage;
+using ftskill::sim::Offset;
+
+struct SimOptions {
+  std::string peg = "square";
+  std::string chamfer = "5";
+  double clearance_mm = 0.1;
+  double friction = 0.3;
+  std::string kb = "gvn";
+  std::string learning = "on";
+  std::string offsets_path;
+  int monte_carlo = 0;
+  std::uint64_t seed = 1;
+  std::string max_offset = "1.5,1.5,1.5";
+  std::string noise = "0.02,0.002";
+  std::string full_scale = "0,0";
+  std::string capture_path;
+  std::string plots_dir;
+  std::string json_path;
+  std::string trace_path;
+  bool quiet = false;
+};
+
+// seed 000 Table I / II (the same 16 offsets) and Table III (circle).
+const Offset kTableOne[16] = {{0.7, 0.8, 0.8},   {-0.8, 1.1, -0.8}, {-0.7, -0.5, 0.8}, {0.8, -0.9, -0.8},
+                              {0.7, 0.8, -0.8},  {-0.8, 1.1, 0.8},  {-0.7, -0.5, -0.8}, {0.8, -0.9, 0.8},
+                              {0.7, 0.8, 0.8},   {-0.8, 1.1, -0.8}, {-0.7, -0.5, 0.8}, {0.8, -0.9, -0.8},
+                              {0.7, 0.8, -0.8},  {-0.8, 1.1, 0.8},  {-0.7, -0.5, -0.8}, {0.8, -0.9, 0.8}};
+const Offset kTableThreeCircle[10] = {{0.7, 0.8, 0},  {-0.8, 1.1, 0}, {0.8, -0.9, 0}, {0.8, -0.9, 0},
+                                      {-0.8, 1.1, 0}, {0.8, -0.9, 0}, {1.4, 1.6, 0},  {1.6, -1.8, 0},
+                                      {1.4, 1.6, 0},  {-1.4, -1, 0}};
+
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double d = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d)) {
+      throw CommandError(kExitUsage, what + ": '" + item + "' is not a number");
+    }
+    v.push_back(d);
+  }
+  if (v.size() != count) {
+    throw CommandError(kExitUsage, what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" +
+                                       text + "'");
+  }
+  return v;
+}
+
+std::vector<Offset> read_offsets(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CommandError(kExitBadInput, "--offsets: cannot read " + path);
+  std::vector<Offset> out;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (n == 1 && line.find("dx") != std::string::npos) continue;  // header dx_mm,dy_mm,drz_deg
+    std::stringstream ss(line);
+    std::string cell;
+    double v[3];
+    int k = 0;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      const double d = std::strtod(cell.c_str(), &end);
+      while (end != nullptr && (*end == ' ' || *end == '\t')) ++end;
+      if (k >= 3 || cell.empty() || end == cell.c_str() || *end != '\0' || !std::isfinite(d)) {
+        throw CommandError(kExitBadInput, path + ":" + std::to_string(n) + ": column " + std::to_string(k + 1) +
+                                              ": expected dx_mm,dy_mm,drz_deg, got '" + line + "'");
+      }
+      v[k++] = d;
+    }
+    if (k != 3) {
+      throw CommandError(kExitBadInput, path + ":" + std::to_string(n) + ": expected 3 columns dx_mm,dy_mm,drz_deg, got " +
+                                            std::to_string(k));
+    }
+    if (std::fabs(v[0]) > 5 || std::fabs(v[1]) > 5 || std::fabs(v[2]) > 10) {
+      throw CommandError(kExitBadInput, path + ":" + std::to_string(n) +
+                                            ": offset outside the cell's range (|dx|,|dy| <= 5 mm, |drz| <= 10 deg)");
+    }
+    out.push_back({v[0], v[1], v[2]});
+  }
+  if (out.empty()) throw CommandError(kExitBadInput, path + ": no offsets");
+  return out;
+}
+
+// Uniform offsets from a seeded splitmix64 (the same N, seed and range give the same list).
+std::vector<Offset> monte_carlo_offsets(int n, std::uint64_t seed, const std::vector<double>& max) {
+  std::uint64_t state = seed * 0x9E3779B97F4A7C15ull + 0x1234567ull;
+  auto uniform = [&state] {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0)) * 2.0 - 1.0;
+  };
+  std::vector<Offset> out;
+  for (int i = 0; i < n; ++i) {
+    const double dx = uniform() * max[0], dy = uniform() * max[1], drz = uniform() * max[2];
+    out.push_back({std::round(dx * 1000) / 1000, std::round(dy * 1000) / 1000, std::round(drz * 1000) / 1000});
+  }
+  return out;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw CommandError(kExitIoError, "cannot write " + path);
+  out << text;
+}
+
+// PNG plots with gnuplot (pngcairo or png terminal): data files and a script in DIR.
+void write_plots(const std::string& dir, const std::vector<ftskill::sim::InsertionOutcome>& runs,
+                 const std::string& title) {
+  ::mkdir(dir.c_str(), 0755);
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw CommandError(kExitIoError, "--plots: cannot create " + dir);
+  std::ostringstream per, path;
+  per << "# insertion peak_force_n peak_torque_nm final_rz_deg final_xy_error_mm alignment_motions\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    per << i + 1 << ' ' << runs[i].peak_force_n << ' ' << runs[i].peak_torque_nm << ' ' << std::fabs(runs[i].final_rz_deg)
+        << ' ' << runs[i].final_xy_error_mm << ' ' << runs[i].alignment_motions << '\n';
+    path << "# insertion " << i + 1 << "\n" << runs[i].offset.dx_mm << ' ' << runs[i].offset.dy_mm << "\n";
+    for (const auto& m : runs[i].trace) path << m.x_mm << ' ' << m.y_mm << '\n';
+    path << "\n\n";
+  }
+  write_text(dir + "/insertions.dat", per.str());
+  write_text(dir + "/xy_path.dat", path.str());
+  std::ostringstream g;
+  g << "set terminal pngcairo size 900,520 noenhanced\n"
+    << "set grid\nset key off\nset style fill solid 0.6\nset boxwidth 0.7\n"
+    << "set xlabel 'insertion'\nset xtics 1\n"
+    << "set output '" << dir << "/total_force.png'\nset title '" << title
+    << ": peak total force per insertion (seed 000 Fig. 10)'\nset ylabel 'N'\n"
+    << "plot '" << dir << "/insertions.dat' using 1:2 with boxes\n"
+    << "set output '" << dir << "/total_torque.png'\nset title '" << title
+    << ": peak total torque per insertion (seed 000 Fig. 11)'\nset ylabel 'N m'\n"
+    << "plot '" << dir << "/insertions.dat' using 1:3 with boxes\n"
+    << "set output '" << dir << "/residual_angle.png'\nset title '" << title
+    << ": residual angle at the end (seed 000 Fig. 12)'\nset ylabel 'deg'\n"
+    << "plot '" << dir << "/insertions.dat' using 1:4 with linespoints pt 7\n"
+    << "set output '" << dir << "/xy_error.png'\nset title '" << title
+    << ": |x| + |y| at the end (seed 000 Fig. 13)'\nset ylabel 'mm'\n"
+    << "plot '" << dir << "/insertions.dat' using 1:5 with linespoints pt 7\n"
+    << "set output '" << dir << "/xy_path.png'\nset size ratio -1\nset xtics auto\nset title '" << title
+    << ": XY path of the peg, start to end'\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
+    << "plot '" << dir << "/xy_path.dat' using 1:2 with linespoints pt 7 ps 0.4 lc variable, "
+    << "0 lc rgb 'white' notitle\n";
+  write_text(dir + "/plots.gp", g.str());
+  const std::string cmd = "gnuplot '" + dir + "/plots.gp' 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw CommandError(kExitIoError, "--plots: gnuplot failed on " + dir + "/plots.gp");
+}
+
+int run_sim(const SimOptions& o) {
+  using namespace ftskill::sim;
+  ExperimentSettings s;
+  try {
+    s.scene.peg = parse_peg_shape(o.peg);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsage, std::string("--peg: ") + e.what());
+  }
+  if (o.chamfer == "none") {
+    s.scene.chamfer_mm = 0.0;
+  } else {
+    s.scene.chamfer_mm = parse_numbers(o.chamfer, 1, "--chamfer (MM or none)")[0];
+  }
+  s.scene.clearance_mm = o.clearance_mm;
+  s.scene.friction = o.friction;
+  try {
+    s.scene.validate();
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsage, std::string("scene: ") + e.what());
+  }
+  const std::vector<double> noise = parse_numbers(o.noise, 2, "--noise");
+  if (noise[0] < 0 || noise[1] < 0) throw CommandError(kExitUsage, "--noise: must be >= 0");
+  s.noise_n = noise[0];
+  s.noise_nm = noise[1];
+  const std::vector<double> fs = parse_numbers(o.full_scale, 2, "--full-scale");
+  if (fs[0] < 0 || fs[1] < 0) throw CommandError(kExitUsage, "--full-scale: must be >= 0 (0 = firmware default)");
+  s.full_scale_n = fs[0];
+  s.full_scale_nm = fs[1];
+  s.seed = o.seed;
+  s.learning = o.learning == "on";
+  if (o.kb != "acq" && o.kb != "gvn") {
+    throw CommandError(kExitBadInput, "--kb " + o.kb +
+                                          ": loading a knowledge-base file needs the firmware core to accept one "
+                                          "(Application has no KB loading yet); use acq or gvn");
+  }
+
+  std::vector<Offset> offsets;
+  if (!o.offsets_path.empty()) {
+    offsets = read_offsets(o.offsets_path);
+  } else if (o.monte_carlo > 0) {
+    const std::vector<double> max = parse_numbers(o.max_offset, 3, "--max-offset");
+    if (max[0] < 0 || max[1] < 0 || max[2] < 0 || max[0] > 5 || max[1] > 5 || max[2] > 10) {
+      throw CommandError(kExitUsage, "--max-offset: each component must be in [0, 5] mm, [0, 5] mm, [0, 10] deg");
+    }
+    offsets = monte_carlo_offsets(o.monte_carlo, o.seed, max);
+  } else if (s.scene.peg == PegShape::kCircle) {
+    offsets.assign(std::begin(kTableThreeCircle), std::end(kTableThreeCircle));
+  } else {
+    offsets.assign(std::begin(kTableOne), std::end(kTableOne));
+  }
+
+  std::unique_ptr<CaptureWriter> capture;
+  if (!o.capture_path.empty()) {
+    try {
+      capture = std::make_unique<CaptureWriter>(o.capture_path);
+    } catch (const std::runtime_error& e) {
+      throw CommandError(kExitIoError, std::string("--capture: ") + e.what());
+    }
+  }
+  if (!o.json_path.empty()) {  // fail early, before minutes of simulation
+    std::ofstream probe(o.json_path);
+    if (!probe) throw CommandError(kExitIoError, "--json: cannot write " + o.json_path);
+  }
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  Experiment ex(s, capture.get());
+  nlohmann::json j;
+  j["scene"] = {{"peg", to_string(s.scene.peg)},     {"peg_size_mm", s.scene.peg_size_mm},
+                {"clearance_mm", s.scene.clearance_mm}, {"chamfer_mm", s.scene.chamfer_mm},
+                {"friction", s.scene.friction},       {"hole_depth_mm", s.scene.hole_depth_mm},
+                {"peg_length_mm", s.scene.peg_length_mm}, {"start_height_mm", s.scene.start_height_mm},
+                {"three_quarter_depth_mm", s.scene.three_quarter_depth_mm()}};
+  j["kb"] = o.kb;
+  j["learning"] = s.learning;
+  j["seed"] = o.seed;
+  std::printf("ftskill sim: %s peg, %s, clearance %.3f mm, friction %.2f, %s, learning %s, %zu insertions\n",
+              to_string(s.scene.peg),
+              s.scene.chamfer_mm > 0 ? ("chamfer " + std::to_string(s.scene.chamfer_mm).substr(0, 4) + " mm").c_str()
+                                     : "chamferless",
+              s.scene.clearance_mm, s.scene.friction, o.kb == "acq" ? "ACQ-PKB acquired here" : "GVN-PKB",
+              o.learning.c_str(), offsets.size());
+  std::vector<MotionSample> acquisition_trace;
+  if (o.kb == "acq") {
+    const AcquisitionOutcome a = ex.acquire_pkb();
+    j["acquisition"] = {{"ok", a.ok},         {"message", a.message},     {"pkb_entries", a.pkb_entries},
+                        {"motions", a.motions}, {"sim_time_s", a.sim_time_s}, {"chamfered", a.chamfered}};
+    std::printf("ACQ-PKB: %s, %d entries, %d motions, %.1f s simulated, %s rules\n", a.ok ? "acquired" : "FAILED",
+                a.pkb_entries, a.motions, a.sim_time_s, a.chamfered ? "chamfered" : "chamferless");
+    acquisition_trace = a.trace;
+    if (!a.ok) {
+      std::fprintf(stderr, "ftskill sim: ACQ-PKB acquisition failed: %s\n", a.message.c_str());
+    }
+  }
+  std::printf("%4s  %-22s %-7s %8s %9s %7s %8s %9s %7s\n", "#", "offset (mm, mm, deg)", "result", "new_pat",
+              "alignment", "total", "peak_F_N", "peak_M_Nm", "time_s");
+  std::vector<InsertionOutcome> runs;
+  int successes = 0, new_patterns = 0;
+  double sum_align = 0, sum_total = 0, max_f = 0, max_m = 0;
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    InsertionOutcome r = ex.insert(offsets[i]);
+    successes += r.success ? 1 : 0;
+    new_patterns += r.new_patterns;
+    sum_align += r.alignment_motions;
+    sum_total += r.total_motions;
+    max_f = std::fmax(max_f, r.peak_force_n);
+    max_m = std::fmax(max_m, r.peak_torque_nm);
+    char off[64];
+    std::snprintf(off, sizeof off, "(%.2f, %.2f, %.2f)", r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg);
+    std::printf("%4zu  %-22s %-7s %8d %9d %7d %8.2f %9.3f %7.2f\n", i + 1, off, r.success ? "ok" : "FAILED",
+                r.new_patterns, r.alignment_motions, r.total_motions, r.peak_force_n, r.peak_torque_nm, r.sim_time_s);
+    if (!o.quiet) {
+      std::fprintf(stderr, "sim: %zu/%zu %s %s stop=%s motions=%d success %d/%zu\n", i + 1, offsets.size(), off,
+                   r.success ? "ok" : "FAILED", r.stop.c_str(), r.total_motions, successes, i + 1);
+    }
+    j["insertions"].push_back({{"offset", {r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg}},
+                               {"success", r.success},
+                               {"new_patterns", r.new_patterns},
+                               {"alignment_motions", r.alignment_motions},
+                               {"total_motions", r.total_motions},
+                               {"peak_force_n", r.peak_force_n},
+                               {"peak_torque_nm", r.peak_torque_nm},
+                               {"sim_time_s", r.sim_time_s},
+                               {"stop", r.stop},
+                               {"final_xy_error_mm", r.final_xy_error_mm},
+                               {"final_rz_deg", r.final_rz_deg}});
+    runs.push_back(std::move(r));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double n = static_cast<double>(runs.size());
+  const auto& share = ex.time_share();
+  const double busy = share.physics_s + share.firmware_s;
+  j["summary"] = {{"insertions", runs.size()},
+                  {"successes", successes},
+                  {"success_rate", successes / n},
+                  {"mean_alignment_motions", sum_align / n},
+                  {"total_new_patterns", new_patterns},
+                  {"mean_total_motions", sum_total / n},
+                  {"max_peak_force_n", max_f},
+                  {"max_peak_torque_nm", max_m}};
+  j["performance"] = {{"wall_s", wall},
+                      {"insertions_per_s", n / wall},
+                      {"physics_share", busy > 0 ? share.physics_s / busy : 0.0},
+                      {"firmware_share", busy > 0 ? share.firmware_s / busy : 0.0}};
+  std::printf("summary: success %d/%zu (%.1f %%), mean alignment motions %.1f, mean total motions %.1f, new patterns "
+              "%d, max peak force %.2f N, max peak torque %.3f N m\n",
+              successes, runs.size(), 100.0 * successes / n, sum_align / n, sum_total / n, new_patterns, max_f, max_m);
+  std::printf("performance: %.2f s wall, %.2f insertions/s, physics %.0f %% / firmware core %.0f %% of the loop\n", wall,
+              n / wall, busy > 0 ? 100.0 * share.physics_s / busy : 0.0, busy > 0 ? 100.0 * share.firmware_s / busy : 0.0);
+  if (!o.json_path.empty()) write_text(o.json_path, j.dump(2) + "\n");
+  if (!o.trace_path.empty()) {
+    std::ostringstream t;
+    t << "insertion,motion,primitive,x_mm,y_mm,rz_deg,depth_mm,fx_n,fy_n,fz_n,mx_nm,my_nm,mz_nm\n";
+    for (std::size_t i = 0; i <= runs.size(); ++i) {  // insertion 0: the ACQ-PKB acquisition
+      const std::vector<MotionSample>& tr = i == 0 ? acquisition_trace : runs[i - 1].trace;
+      for (std::size_t k = 0; k < tr.size(); ++k) {
+        const MotionSample& m = tr[k];
+        t << i << ',' << k + 1 << ',' << ftskill::to_string(m.primitive) << ',' << m.x_mm << ',' << m.y_mm << ','
+          << m.rz_deg << ',' << m.depth_mm << ',' << m.wrench.fx << ',' << m.wrench.fy << ',' << m.wrench.fz << ','
+          << m.wrench.mx << ',' << m.wrench.my << ',' << m.wrench.mz << '\n';
+      }
+    }
+    write_text(o.trace_path, t.str());
+    // rows of insertion 0 are the acquisition (with --kb acq)
+  }
+  if (!o.plots_dir.empty()) {
+    std::string title = std::string(to_string(s.scene.peg)) + ", " + (o.kb == "acq" ? "ACQ-PKB" : "GVN-PKB");
+    write_plots(o.plots_dir, runs, title);
+  }
+  return successes == static_cast<int>(runs.size()) ? ftskill::host::kExitOk : ftskill::host::kExitFailure;
+}
+
+}  // namespace
+
+void register_sim(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* cmd = app.add_subcommand("sim", "Run the seed's peg-in-hole experiments in the simulated cell");
+  cmd->add_option("--peg", o->peg, "square, circle or radiused-square")
+      ->check(CLI::IsMember({"square", "circle", "radiused-square"}))
+      ->capture_default_str();
+  cmd->add_option("--chamfer", o->chamfer, "45-degree chamfer width in mm, or none")->capture_default_str();
+  cmd->add_option("--clearance", o->clearance_mm, "diametral clearance in mm")->capture_default_str();
+  cmd->add_option("--friction", o->friction, "Coulomb friction coefficient")->capture_default_str();
+  cmd->add_option("--kb", o->kb, "acq (acquire the ACQ-PKB here first), gvn (given PKB) or FILE")->capture_default_str();
+  cmd->add_option("--learning", o->learning, "on-line learning on or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  auto* offsets = cmd->add_option("--offsets", o->offsets_path, "CSV of offsets, rows dx_mm,dy_mm,drz_deg");
+  auto* mc = cmd->add_option("--monte-carlo", o->monte_carlo, "N random offsets (uniform within --max-offset)")
+                 ->check(CLI::Range(1, 100000));
+  mc->excludes(offsets);
+  offsets->excludes(mc);
+  cmd->add_option("--seed", o->seed, "seed of the random offsets and the sensor noise")->capture_default_str();
+  cmd->add_option("--max-offset", o->max_offset, "DX,DY,DRZ: half-ranges of the random offsets (mm, mm, deg)")
+      ->capture_default_str();
+  cmd->add_option("--noise", o->noise, "N,NM: sensor noise sigma on force and moment axes")->capture_default_str();
+  cmd->add_option("--full-scale", o->full_scale,
+                  "N,NM: normalisation full scale the board uses (0,0 = firmware default 40 N, 2 N m)")
+      ->capture_default_str();
+  cmd->add_option("--capture", o->capture_path, "write every CAN frame: FILE.log (candump) or FILE.pcap");
+  cmd->add_option("--plots", o->plots_dir, "write PNG plots (gnuplot) into DIR");
+  cmd->add_option("--json", o->json_path, "write the results as JSON to FILE");
+  cmd->add_option("--trace", o->trace_path, "write every executed motion (pose, settled wrench) as CSV to FILE");
+  cmd->add_flag("--quiet", o->quiet, "no progress lines on stderr");
+  cmd->callback([o]() { ftskill::host::run_command("sim", [&] { return run_sim(*o); }); });
+}

@@ -1,0 +1,142 @@
+// ports/linux/sim/experiment.hpp — one simulated work cell with the firmware core in the loop:
+// the host composition root of `ftskill sim`.
+//
+//   SimulatedClock ─┬─ Application (firmware/app: the same core as the board image)
+//                   │     ├─ FtFrontEnd  = SimFtFrontEnd (raw gauge counts from the cell)
+//                   │     ├─ CanBus      = in-process bus endpoint 0 (drivers/can_sim)
+//                   │     └─ Storage     = RamStorage (blank flash at every run)
+//                   ├─ SimRobotController on endpoint 1 (robot side of docs/can-protocol.md)
+//                   │     └─ Cell (MuJoCo): the robot, the peg and the hole
+//                   └─ capture listener on endpoint 2 (CaptureWriter, optional)
+//
+// Lockstep: the clock moves by one physics timestep (0.5 ms) per tick; each tick the robot handles
+// its frames and runs the physics up to now, then the board runs every task that is due. The board
+// sees the world only through CAN frames and raw gauge samples. Same settings and seed -> the same
+// frames at the same times (byte-identical capture).
+//
+// Board configuration the simulation sets (ApplicationConfig): the sensor's calibration is the
+// application's development calibration (the front end inverts it); the tool load is the peg
+// (mass, centre of mass, gravity direction from ROBOT_TOOL_ORIENTATION); the tool frame's origin is
+// the peg tip (fuzzy rules need moments about the TCP, firmware/fuzzy/fuzzy.hpp); the insertion step
+// is 0.3 mm so that the seed's 140 Z- motions are three-quarter depth from the start height.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/application.hpp"
+#include "can_sim/can_sim.hpp"
+#include "host/host_clock.hpp"
+#include "sim/capture_writer.hpp"
+#include "sim/cell.hpp"
+#include "sim/ram_storage.hpp"
+#include "sim/robot_controller.hpp"
+#include "sim/sim_ft_front_end.hpp"
+
+namespace ftskill::sim {
+
+struct ExperimentSettings {
+  SceneParams scene;
+  double noise_n = 0.02;          // sensor noise, sigma on each force axis (N)
+  double noise_nm = 0.002;        // on each moment axis (N·m)
+  std::uint64_t seed = 1;
+  bool learning = true;
+  // Normalisation full scale given to the board (seed 000 §4.2.2: "normalizing to the maximum
+  // experienced contact force"); 0 keeps the firmware's default (40 N, 2 N·m).
+  double full_scale_n = 0.0;
+  double full_scale_nm = 0.0;
+  double insertion_timeout_s = 120.0;  // simulated time an insertion may take
+  double acquisition_timeout_s = 600.0;
+  RobotControllerConfig robot{};
+};
+
+struct MotionSample {
+  MotionPrimitive primitive = MotionPrimitive::kNone;
+  double x_mm = 0, y_mm = 0, rz_deg = 0, depth_mm = 0;
+  double force_n = 0, torque_nm = 0;  // total (seed 000 Eqs. 3, 4), settled, on the peg
+  Wrench wrench;                      // the settled contact wrench, sensor frame (Cell conventions)
+};
+
+struct InsertionOutcome {
+  Offset offset;
+  bool success = false;      // the board reported completion AND the peg is at three-quarter depth
+  bool completed = false;    // FT_STOP reason "insertion complete" received
+  bool inserted = false;     // ground truth from the physics
+  std::string stop;          // the stop reason the robot received ("none" if none)
+  int new_patterns = 0;
+  int alignment_motions = 0;
+  int total_motions = 0;
+  double peak_force_n = 0, peak_torque_nm = 0;
+  double sim_time_s = 0;
+  double final_xy_error_mm = 0;  // |x| + |y| at the end (seed 000 Fig. 13)
+  double final_rz_deg = 0;       // residual angle at the end (seed 000 Fig. 12)
+  std::vector<MotionSample> trace;
+};
+
+struct AcquisitionOutcome {
+  bool ok = false;
+  std::string message;
+  int pkb_entries = 0;
+  int motions = 0;
+  double sim_time_s = 0;
+  bool chamfered = true;
+  std::vector<MotionSample> trace;
+};
+
+struct TimeShare {
+  double physics_s = 0;   // wall time in the robot controller and the physics
+  double firmware_s = 0;  // wall time in the firmware core (Application::step)
+};
+
+// The board's console in the simulation: discarded (the report goes to JSON instead).
+class NullConsole final : public SerialPort {
+ public:
+  std::size_t write(const std::uint8_t*, std::size_t len) override { return len; }
+  std::size_t read(std::uint8_t*, std::size_t) override { return 0; }
+};
+
+class Experiment {
+ public:
+  // Throws std::invalid_argument for bad scene parameters, std::runtime_error when the board does
+  // not boot (F/T configuration refused).
+  Experiment(const ExperimentSettings& settings, CaptureWriter* capture);
+
+  // ACQ-PKB from scratch (seed 000 §4.2.2): the peg at the insertion centre, ROBOT_COMMAND acquire;
+  // runs until the board's controller is done (or faults, or the time limit).
+  AcquisitionOutcome acquire_pkb();
+  // One insertion from the offset: reset the cell, ROBOT_COMMAND insert, run to FT_STOP.
+  InsertionOutcome insert(const Offset& offset);
+
+  const Application& board() const { return *app_; }
+  const SimRobotController& robot() const { return robot_; }
+  const Cell& cell() const { return cell_; }
+  const TimeShare& time_share() const { return share_; }
+  std::uint64_t now_us() const { return clock_.now_us(); }
+
+ private:
+  void tick();
+  bool run_until(const std::function<bool()>& done, double timeout_s);
+  void bring_board_to_idle();
+
+  ExperimentSettings settings_;
+  CaptureWriter* capture_;
+  host::SimulatedClock clock_;
+  can_sim::SimCanNetwork network_{clock_};
+  Cell cell_;
+  std::unique_ptr<SimFtFrontEnd> front_end_;
+  RamStorage storage_{8, 16384, 8};
+  NullConsole console_;
+  std::unique_ptr<Application> app_;
+  SimRobotController robot_;
+  std::vector<MotionSample>* trace_ = nullptr;
+  TimeShare share_;
+};
+
+// The ApplicationConfig the simulation gives the board (see the file comment).
+ApplicationConfig simulation_board_config(const ExperimentSettings& s);
+
+}  // namespace ftskill::sim
