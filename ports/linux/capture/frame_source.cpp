@@ -233,6 +233,48 @@ const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureF
   return nullptr;
 }
 
+constexpr std::uint32_t kLinkSocketCan = 227;
+constexpr std::uint32_t kLinkUpperPdu = 252;  // LINKTYPE_WIRESHARK_UPPER_PDU: what tshark writes for candump input
+bool link_supported(std::uint32_t link) { return link == kLinkSocketCan || link == kLinkUpperPdu; }
+
+// LINKTYPE_WIRESHARK_UPPER_PDU: tags (type u16 BE, length u16 BE, value), tag 0 ends them; tag 12
+// names the dissector of the payload: "can-hostendian" (SocketCAN header with the id word in the
+// writer's byte order, taken as little-endian) or "can-bigendian".
+const char* decode_upper_pdu(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f) {
+  std::size_t o = 0;
+  bool little = false, known = false;
+  for (;;) {
+    if (o + 4 > caplen) return "exported-PDU tags run past the record";
+    const std::uint16_t type = rd16(p + o, true), len = rd16(p + o + 2, true);
+    o += 4;
+    if (type == 0) break;
+    if (o + len > caplen) return "exported-PDU tag runs past the record";
+    if (type == 12) {
+      const std::string_view name(reinterpret_cast<const char*>(p + o), strnlen(reinterpret_cast<const char*>(p + o), len));
+      if (name == "can-hostendian") little = known = true;
+      else if (name == "can-bigendian") known = true;
+      else return "exported PDU for a dissector other than can-hostendian/can-bigendian";
+    }
+    o += len;
+  }
+  if (!known) return "exported PDU without a CAN dissector name";
+  if (!little) return decode_socketcan(p + o, caplen - o, f);
+  if (caplen - o < 8) return "record shorter than the 8-byte SocketCAN header";
+  std::uint8_t hdr[72];
+  const std::size_t n = caplen - o < sizeof hdr ? caplen - o : sizeof hdr;
+  std::memcpy(hdr, p + o, n);
+  const std::uint32_t word = rd32(hdr, false);
+  hdr[0] = static_cast<std::uint8_t>(word >> 24);
+  hdr[1] = static_cast<std::uint8_t>(word >> 16);
+  hdr[2] = static_cast<std::uint8_t>(word >> 8);
+  hdr[3] = static_cast<std::uint8_t>(word);
+  return decode_socketcan(hdr, n, f);
+}
+
+const char* decode_link(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, CaptureFrame& f) {
+  return link == kLinkUpperPdu ? decode_upper_pdu(p, caplen, f) : decode_socketcan(p, caplen, f);
+}
+
 class PcapSource final : public SourceBase {
  public:
   PcapSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues)
@@ -243,11 +285,11 @@ class PcapSource final : public SourceBase {
     const std::uint32_t m = rd32(h, big_);
     nanos_ = (m == 0xA1B23C4Du);
     snaplen_ = rd32(h + 16, big_);
-    const std::uint32_t link = rd32(h + 20, big_) & 0x0FFFFFFu;
+    link_ = rd32(h + 20, big_) & 0x0FFFFFFu;
     in_->consume(24);
-    if (link != 227) {
+    if (!link_supported(link_)) {
       issue(IssueKind::kUnsupportedLink, 20, false,
-            "link type " + std::to_string(link) + " is not LINKTYPE_CAN_SOCKETCAN (227); file skipped");
+            "link type " + std::to_string(link_) + " is not LINKTYPE_CAN_SOCKETCAN (227); file skipped");
       done_ = true;
     }
   }
@@ -270,7 +312,7 @@ class PcapSource final : public SourceBase {
       const std::uint8_t* h = in_->data();
       const std::uint32_t sec = rd32(h, big_), frac = rd32(h + 4, big_), incl = rd32(h + 8, big_);
       ++record_;
-      if (incl > 262144u || (snaplen_ >= 16 && incl > snaplen_ && incl > 72)) {
+      if (incl > 262144u) {
         issue(IssueKind::kCorruptRecord, at, false,
               "record " + std::to_string(record_) + " claims " + std::to_string(incl) +
                   " bytes; the rest of the file cannot be framed");
@@ -286,7 +328,7 @@ class PcapSource final : public SourceBase {
         done_ = true;
         return false;
       }
-      const char* bad = decode_socketcan(in_->data() + 16, incl, out);
+      const char* bad = decode_link(link_, in_->data() + 16, incl, out);
       in_->consume(16 + incl);
       if (bad != nullptr) {
         issue(IssueKind::kMalformed, at, false, "record " + std::to_string(record_) + ": " + bad);
@@ -305,7 +347,7 @@ class PcapSource final : public SourceBase {
 
  private:
   bool big_ = false, nanos_ = false, done_ = false;
-  std::uint32_t snaplen_ = 0;
+  std::uint32_t snaplen_ = 0, link_ = 0;
   std::uint64_t record_ = 0;
   std::string iface_ = "pcap";
 };
@@ -440,7 +482,7 @@ class PcapngSource final : public SourceBase {
       return false;
     }
     Iface& f = ifaces_[idx];
-    if (f.link != 227) {
+    if (!link_supported(f.link)) {
       if (!f.reported) {
         issue(IssueKind::kUnsupportedLink, at, false,
               "interface " + std::to_string(if_id) + " has link type " + std::to_string(f.link) +
@@ -454,7 +496,7 @@ class PcapngSource final : public SourceBase {
       return false;
     }
     ++record_;
-    const char* bad = decode_socketcan(data, caplen, out);
+    const char* bad = decode_link(f.link, data, caplen, out);
     if (bad != nullptr) {
       issue(IssueKind::kMalformed, at, false, "packet " + std::to_string(record_) + ": " + bad);
       return false;

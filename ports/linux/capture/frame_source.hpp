@@ -12,7 +12,9 @@
 //           if_tsresol and if_tsoffset honoured.
 //   candump anything else: can-utils log lines `(sec.frac) IFACE FRAME [R|T]` (see candump_reader).
 // In LINKTYPE_CAN_SOCKETCAN the 32-bit id/flags word is big-endian whatever the file's byte order
-// (as libpcap writes it); the flags are CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG.
+// (as libpcap writes it); the flags are CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG. Link type 252
+// (LINKTYPE_WIRESHARK_UPPER_PDU) is read too when its dissector tag is "can-hostendian" (id word
+// little-endian) or "can-bigendian": that is what `tshark -r FILE.log -w FILE.pcap[ng]` writes.
 //
 // Guarantees: memory is one 1 MiB read buffer a source plus its interface names, whatever the
 // file size; a bad record is reported to the IssueLog and skipped; a truncated or unframeable

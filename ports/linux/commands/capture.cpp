@@ -103,7 +103,7 @@ int run(const CaptureOptions& o) {
     }
     struct stat st {};
     if (path != "-" && ::stat(path.c_str(), &st) == 0) total_bytes += static_cast<std::uint64_t>(st.st_size);
-    files.push_back({path, "", 0, 0});
+    files.push_back({path == "-" ? "<stdin>" : path, "", 0, 0});
   }
 
   AnalysisOptions ao;

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Compares `ftskill capture --json` output with the truth file of gen_session.py.
 
-  compare_truth.py REPORT.json TRUTH.json [--frames-scale N]
+  compare_truth.py REPORT.json TRUTH.json [--relative]
+--relative: insertion start times are compared relative to the first one (for converters such as
+asc2log that re-base the clock).
 Exits 1 naming every field that differs. Forces are compared to 1e-3 N (the capture carries 0.01 N).
 """
 import json
@@ -11,6 +13,7 @@ import sys
 def main():
     rep = json.load(open(sys.argv[1]))
     tru = json.load(open(sys.argv[2]))
+    relative = "--relative" in sys.argv[3:]
     bad = []
 
     def eq(what, got, want, tol=None):
@@ -47,7 +50,11 @@ def main():
         eq(n + "torque mean", got["torque_nm"]["mean"], want["torque_mean"], 1e-4)
         eq(n + "x_mm", got["path"]["x_mm"], want["x_mm"], 1e-9)
         eq(n + "y_mm", got["path"]["y_mm"], want["y_mm"], 1e-9)
-        eq(n + "start", got["start_time"], want["start"], 2e-6)
+        if relative:
+            eq(n + "start (relative)", got["start_time"] - ins[0]["start_time"],
+               want["start"] - tru["insertions"][0]["start"], 2e-6)
+        else:
+            eq(n + "start", got["start_time"], want["start"], 2e-6)
     for b in bad:
         print("MISMATCH " + b)
     print("%d insertions compared, %d mismatches" % (len(ins), len(bad)))

@@ -1,0 +1,194 @@
+#!/usr/bin/python3
+"""Interop tests of `ftskill capture` against captures written by tools nobody here wrote.
+
+  interop_test.py CASE FTSKILL WORKDIR
+Cases:
+  python_can_writer   python-can 4.1 reads a generated session and writes it again with its own
+                      CanutilsLogWriter (direction suffixes), plus remote, extended, FD and error
+                      frames; the report must match the session's truth and python-can's counts.
+  asc_round_trip      can-utils log2asc then asc2log; the insertions must survive (times re-based).
+  text2pcap           Wireshark's text2pcap makes pcap and pcapng (linktype 227) from a hex dump.
+  tshark_converted    tshark -r LOG -w FILE.pcap / FILE.pcapng (tshark writes exported-PDU 252).
+  tshark_fields       tshark -T fields -e can.id counts per identifier equal the report's counts.
+  byte_orders         pcap LE/BE x us/ns and pcapng LE/BE written from the specifications.
+  broken_files        hand-broken pcap/pcapng/log copies: exit 3, the problem named, frames kept.
+Every case generates its session with tests/data/capture/gen_session.py.
+"""
+import collections
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+GEN = os.path.join(ROOT, "tests", "data", "capture", "gen_session.py")
+TO_PCAP = os.path.join(HERE, "log_to_pcap.py")
+COMPARE = os.path.join(HERE, "compare_truth.py")
+PY = "/usr/bin/python3"
+
+
+def run(cmd, ok=(0,), **kw):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    if p.returncode not in ok:
+        raise SystemExit("FAILED (%d): %s\n%s%s" % (p.returncode, " ".join(cmd), p.stdout, p.stderr))
+    return p
+
+
+def session(work, name, *extra):
+    log = os.path.join(work, name + ".log")
+    truth = os.path.join(work, name + ".truth.json")
+    run([PY, GEN, "--out", log, "--truth", truth] + list(extra))
+    return log, truth
+
+
+def analyse(ftskill, work, path, ok=(0, 1)):
+    out = os.path.join(work, os.path.basename(path) + ".json")
+    p = run([ftskill, "capture", path, "--quiet", "--json", out], ok=ok)
+    return json.load(open(out)), out, p
+
+
+def compare(report_path, truth, *flags):
+    p = run([PY, COMPARE, report_path, truth] + list(flags), ok=(0, 1))
+    print(p.stdout)
+    if p.returncode != 0:
+        raise SystemExit("report differs from the truth")
+
+
+def case_python_can_writer(ftskill, work):
+    import can
+    log, truth = session(work, "pc_src", "--insertions", "2", "--seed", "11", "--fail-every", "2")
+    out = os.path.join(work, "pc_written.log")
+    w = can.CanutilsLogWriter(out, channel="can0")
+    n = 0
+    last = 0.0
+    for msg in can.CanutilsLogReader(log):
+        w.on_message_received(msg)
+        last = msg.timestamp
+        n += 1
+    extra = [
+        can.Message(timestamp=last + 0.5, arbitration_id=0x123, is_remote_frame=True, dlc=4, is_extended_id=False),
+        can.Message(timestamp=last + 0.6, arbitration_id=0x1ABCDEF0, data=[1, 2, 3], is_extended_id=True),
+        can.Message(timestamp=last + 0.7, arbitration_id=0x124, is_fd=True, bitrate_switch=True, data=list(range(12)),
+                    is_extended_id=False),
+        can.Message(timestamp=last + 0.8, arbitration_id=0x4, is_error_frame=True, data=[0, 4, 0, 0, 0, 0, 0, 0]),
+        can.Message(timestamp=last + 0.9, arbitration_id=0x7E5, data=[9], is_extended_id=False, is_rx=False),
+    ]
+    for m in extra:
+        w.on_message_received(m)
+    w.stop()
+    rep, path, _ = analyse(ftskill, work, out)
+    t = json.load(open(truth))
+    t["frames"] += len(extra)
+    t["unknown_frames"] += 4  # remote 0x123, extended, FD 0x124 and 0x7E5 are not in the DBC
+    t["error_frames"] += 1
+    fixed = os.path.join(work, "pc.truth.json")
+    json.dump(t, open(fixed, "w"))
+    compare(path, fixed)
+    assert rep["frames"]["remote"] == 1, rep["frames"]
+    assert rep["frames"]["fd"] == 1, rep["frames"]
+    assert rep["errors"]["bus"].get("bus_error") == 1, rep["errors"]["bus"]
+    counts = collections.Counter(m.arbitration_id for m in can.CanutilsLogReader(out) if not m.is_error_frame)
+    for name, e in rep["by_name"].items():
+        assert e["frames"] == counts.get(int(e["id"], 16), 0), (name, e["frames"], counts.get(int(e["id"], 16)))
+
+
+def case_asc_round_trip(ftskill, work):
+    log, truth = session(work, "asc_src", "--insertions", "2", "--seed", "12", "--fail-every", "2")
+    asc = os.path.join(work, "round.asc")
+    back = os.path.join(work, "round_back.log")
+    run(["log2asc", "-I", log, "-O", asc, "can0"])
+    run(["asc2log", "-I", asc, "-O", back])
+    _, path, _ = analyse(ftskill, work, back)
+    compare(path, truth, "--relative")
+
+
+def case_text2pcap(ftskill, work):
+    log, truth = session(work, "t2p_src", "--insertions", "2", "--seed", "13", "--fail-every", "2")
+    dump = os.path.join(work, "t2p.txt")
+    run([PY, TO_PCAP, log, dump, "--text2pcap"])
+    for fmt in ("pcap", "pcapng"):
+        out = os.path.join(work, "t2p." + fmt)
+        run(["text2pcap", "-q", "-F", fmt, "-l", "227", "-t", "%s.%f", dump, out])
+        rep, path, _ = analyse(ftskill, work, out)
+        assert rep["files"][0]["format"] == fmt, rep["files"]
+        compare(path, truth)
+
+
+def case_tshark_converted(ftskill, work):
+    log, truth = session(work, "ts_src", "--insertions", "2", "--seed", "14", "--fail-every", "2",
+                         "--inject", "crc,repeat,errorframe")
+    for fmt in ("pcap", "pcapng"):
+        out = os.path.join(work, "ts." + fmt)
+        run(["tshark", "-r", log, "-F", fmt, "-w", out])
+        _, path, _ = analyse(ftskill, work, out)
+        compare(path, truth)
+
+
+def case_tshark_fields(ftskill, work):
+    log, _ = session(work, "tf_src", "--insertions", "2", "--seed", "15", "--inject", "unknown,badlen")
+    pcap = os.path.join(work, "tf.pcap")
+    run([PY, TO_PCAP, log, pcap])
+    p = run(["tshark", "-r", pcap, "-T", "fields", "-e", "can.id"])
+    counts = collections.Counter(int(x) for x in p.stdout.split())
+    rep, _, _ = analyse(ftskill, work, pcap)
+    for name, e in rep["by_name"].items():
+        assert e["frames"] == counts.get(int(e["id"], 16), 0), (name, e["frames"], counts.get(int(e["id"], 16)))
+    for idtext, n in rep["unknown_ids"].items():
+        assert counts[int(idtext, 16)] == n, (idtext, n)
+    assert sum(counts.values()) == rep["frames"]["total"], (sum(counts.values()), rep["frames"]["total"])
+
+
+def case_byte_orders(ftskill, work):
+    log, truth = session(work, "bo_src", "--insertions", "2", "--seed", "16", "--fail-every", "2")
+    variants = [("le_us.pcap", []), ("be_us.pcap", ["--big-endian"]), ("le_ns.pcap", ["--nanoseconds"]),
+                ("be_ns.pcap", ["--big-endian", "--nanoseconds"]), ("le.pcapng", ["--format", "pcapng"]),
+                ("be.pcapng", ["--format", "pcapng", "--big-endian"])]
+    for name, flags in variants:
+        out = os.path.join(work, name)
+        run([PY, TO_PCAP, log, out] + flags)
+        _, path, _ = analyse(ftskill, work, out)
+        compare(path, truth)
+
+
+def case_broken_files(ftskill, work):
+    log, truth = session(work, "br_src", "--insertions", "1", "--seed", "17")
+    t = json.load(open(truth))
+    total = t["frames"]
+    pcap = os.path.join(work, "br_cut.pcap")
+    run([PY, TO_PCAP, log, pcap, "--truncate", "3"])
+    rep, _, p = analyse(ftskill, work, pcap, ok=(3,))
+    assert rep["frames"]["total"] == total - 1, rep["frames"]
+    assert "file ends inside record %d" % total in p.stderr + json.dumps(rep["errors"]["capture"]), p.stderr
+    ng = os.path.join(work, "br_cut.pcapng")
+    run([PY, TO_PCAP, log, ng, "--format", "pcapng", "--truncate", "10"])
+    rep, _, _ = analyse(ftskill, work, ng, ok=(3,))
+    assert rep["frames"]["total"] == total - 1, rep["frames"]
+    assert rep["errors"]["capture"]["truncated"] == 1
+    # every 500th line damaged: each reported with its number, every other frame read
+    lines = open(log).read().splitlines(True)
+    damaged = os.path.join(work, "br_damaged.log")
+    bad = []
+    with open(damaged, "w") as f:
+        for i, line in enumerate(lines, 1):
+            if i % 500 == 0:
+                f.write(line.replace("#", "#Z", 1))
+                bad.append(i)
+            else:
+                f.write(line)
+    rep, _, _ = analyse(ftskill, work, damaged, ok=(3,))
+    assert rep["frames"]["total"] == total - len(bad), (rep["frames"]["total"], total, len(bad))
+    got = [i["line"] for i in rep["errors"]["capture"]["issues"] if i["kind"] == "malformed"]
+    assert got == bad, (got, bad)
+
+
+def main():
+    case, ftskill, work = sys.argv[1], sys.argv[2], sys.argv[3]
+    work = os.path.join(work, case)
+    os.makedirs(work, exist_ok=True)
+    globals()["case_" + case](ftskill, work)
+    print("interop %s: ok" % case)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,10 @@
+# ftskill capture LOG --json OUT, then compare_truth.py OUT TRUTH (cmake -P).
+execute_process(COMMAND ${FTSKILL} capture ${LOG} --quiet --json ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc GREATER 1)
+  message(FATAL_ERROR "ftskill capture failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND /usr/bin/python3 ${COMPARE} ${OUT} ${TRUTH} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the report differs from the truth")
+endif()

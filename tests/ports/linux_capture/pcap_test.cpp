@@ -1,0 +1,289 @@
+// tests/ports/linux_capture/pcap_test.cpp — pcap and pcapng readers (LINKTYPE_CAN_SOCKETCAN),
+// both byte orders, truncation, and the time-ordered merge of several files.
+#include <string>
+#include <vector>
+
+#include "capture/merged_capture.hpp"
+#include "capture_test_support.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace ftskill::capture;
+using namespace capture_test;
+
+TEST_GROUP(Pcap){};
+
+TEST(Pcap, ReadsLittleEndianMicrosecondFile) {
+  std::string f = pcap_header(false, false);
+  f += pcap_record(false, 1700000000, 250000, socketcan(0x101, {1, 2, 3}));
+  f += pcap_record(false, 1700000001, 5, socketcan(0x80000000u | 0x1ABCDEF0u, {9}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  STRCMP_EQUAL("pcap", r.format.c_str());
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(2u, r.frames.size());
+  CHECK_EQUAL(1700000000250000000LL, r.frames[0].time_ns);
+  CHECK_EQUAL(0x101u, r.frames[0].id);
+  CHECK_EQUAL(3, r.frames[0].len);
+  CHECK_EQUAL(3, r.frames[0].data[2]);
+  CHECK(r.frames[1].extended);
+  CHECK_EQUAL(0x1ABCDEF0u, r.frames[1].id);
+  CHECK_EQUAL(1700000001000005000LL, r.frames[1].time_ns);
+  CHECK_EQUAL(2u, r.frames[1].record);
+}
+
+TEST(Pcap, ReadsBigEndianNanosecondFile) {
+  std::string f = pcap_header(true, true);
+  f += pcap_record(true, 10, 123456789, socketcan(0x7FF, {0xAA, 0xBB}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(10123456789LL, r.frames[0].time_ns);
+  CHECK_EQUAL(0x7FFu, r.frames[0].id);
+  CHECK_EQUAL(0xBB, r.frames[0].data[1]);
+}
+
+TEST(Pcap, DecodesRemoteErrorAndFdFrames) {
+  std::string f = pcap_header(false, false);
+  f += pcap_record(false, 1, 0, socketcan(0x40000000u | 0x123u, {}));
+  f += pcap_record(false, 2, 0, socketcan(0x20000000u | 0x40u, {0, 0, 0, 0, 0, 0, 0, 0}));
+  std::string fd;
+  put32(fd, 0x124, true);
+  fd += static_cast<char>(12);
+  fd += static_cast<char>(0x05);  // FDF | BRS
+  fd += std::string(2, '\0');
+  for (int i = 0; i < 64; ++i) fd += static_cast<char>(i);
+  f += pcap_record(false, 3, 0, fd);
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(3u, r.frames.size());
+  CHECK(r.frames[0].kind == FrameKind::kRemote);
+  CHECK(r.frames[1].kind == FrameKind::kError);
+  CHECK_EQUAL(error_class::kBusOff, r.frames[1].id);
+  CHECK(r.frames[2].fd);
+  CHECK_EQUAL(1, r.frames[2].fd_flags);
+  CHECK_EQUAL(12, r.frames[2].len);
+  CHECK_EQUAL(11, r.frames[2].data[11]);
+}
+
+TEST(Pcap, ReportsWhereATruncatedFileEnds) {
+  std::string f = pcap_header(false, false);
+  f += pcap_record(false, 1, 0, socketcan(0x101, {1}));
+  const std::size_t second = f.size();
+  f += pcap_record(false, 2, 0, socketcan(0x102, {2}));
+  f.resize(f.size() - 5);
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kTruncated));
+  CHECK_EQUAL(second, issues.kept()[0].where);
+  CHECK(issues.kept()[0].message.find("record 2") != std::string::npos);
+  CHECK(issues.kept()[0].message.find(std::to_string(f.size())) != std::string::npos);
+}
+
+TEST(Pcap, ReportsAFileEndingInsideARecordHeader) {
+  std::string f = pcap_header(false, false) + pcap_record(false, 1, 0, socketcan(0x101, {1})) + "\x01\x02\x03";
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kTruncated));
+}
+
+TEST(Pcap, ReportsATruncatedFileHeader) {
+  IssueLog issues;
+  const auto r = read_all(pcap_header(false, false).substr(0, 10), issues);
+  CHECK_EQUAL(0u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kTruncated));
+}
+
+TEST(Pcap, RefusesOtherLinkTypes) {
+  IssueLog issues;
+  const auto r = read_all(pcap_header(false, false, 1) + pcap_record(false, 1, 0, std::string(60, 'x')), issues);
+  CHECK_EQUAL(0u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kUnsupportedLink));
+}
+
+TEST(Pcap, AnImpossibleRecordLengthStopsTheFileAsCorrupt) {
+  std::string f = pcap_header(false, false) + pcap_record(false, 1, 0, socketcan(0x101, {1}));
+  put32(f, 1, false);
+  put32(f, 0, false);
+  put32(f, 0x7FFFFFFF, false);
+  put32(f, 16, false);
+  f += socketcan(0x102, {});
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kCorruptRecord));
+}
+
+TEST(Pcap, ABadRecordIsSkippedAndTheNextOneRead) {
+  std::string f = pcap_header(false, false);
+  f += pcap_record(false, 1, 0, std::string("\x00\x00\x01\x01", 4));  // shorter than the header
+  f += pcap_record(false, 2, 0, socketcan(0x102, {2}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(0x102u, r.frames[0].id);
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+}
+
+TEST(Pcap, ReadsTsharksExportedPduRecords) {
+  // tshark -r x.log -w x.pcap writes LINKTYPE_WIRESHARK_UPPER_PDU with "can-hostendian".
+  std::string rec;
+  put16(rec, 12, true);
+  put16(rec, 16, true);
+  rec += std::string("can-hostendian\0\0", 16);
+  put16(rec, 0, true);
+  put16(rec, 0, true);
+  put32(rec, 0x1A1, false);
+  rec += std::string("\x02\x00\x00\x00\x02\xFC\x00\x00\x00\x00\x00\x00", 12);
+  IssueLog issues;
+  const auto r = read_all(pcap_header(false, false, 252) + pcap_record(false, 5, 0, rec), issues);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(0x1A1u, r.frames[0].id);
+  CHECK_EQUAL(2, r.frames[0].len);
+  CHECK_EQUAL(0xFC, r.frames[0].data[1]);
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+std::string block(std::uint32_t type, const std::string& body, bool big) {
+  std::string b;
+  std::string padded = body;
+  while (padded.size() % 4) padded += '\0';
+  put32(b, type, big);
+  put32(b, static_cast<std::uint32_t>(padded.size() + 12), big);
+  b += padded;
+  put32(b, static_cast<std::uint32_t>(padded.size() + 12), big);
+  return b;
+}
+std::string shb(bool big) {
+  std::string body;
+  put32(body, 0x1A2B3C4D, big);
+  put16(body, 1, big);
+  put16(body, 0, big);
+  put32(body, 0xFFFFFFFF, big);
+  put32(body, 0xFFFFFFFF, big);
+  return block(0x0A0D0D0A, body, big);
+}
+std::string idb(bool big, std::uint16_t link, int tsresol = -1) {
+  std::string body;
+  put16(body, link, big);
+  put16(body, 0, big);
+  put32(body, 0, big);
+  if (tsresol >= 0) {
+    put16(body, 9, big);
+    put16(body, 1, big);
+    body += static_cast<char>(tsresol);
+    body += std::string(3, '\0');
+  }
+  put16(body, 2, big);
+  put16(body, 4, big);
+  body += "can7";
+  put16(body, 0, big);
+  put16(body, 0, big);
+  return block(1, body, big);
+}
+std::string epb(bool big, std::uint32_t iface, std::uint64_t ts, const std::string& pkt) {
+  std::string body;
+  put32(body, iface, big);
+  put32(body, static_cast<std::uint32_t>(ts >> 32), big);
+  put32(body, static_cast<std::uint32_t>(ts), big);
+  put32(body, static_cast<std::uint32_t>(pkt.size()), big);
+  put32(body, static_cast<std::uint32_t>(pkt.size()), big);
+  return block(6, body + pkt, big);
+}
+}  // namespace
+
+TEST_GROUP(Pcapng){};
+
+TEST(Pcapng, ReadsBothByteOrdersAndInterfaceNames) {
+  for (bool big : {false, true}) {
+    const std::string f = shb(big) + idb(big, 227) + epb(big, 0, 1700000000123456ull, socketcan(0x191, {1, 2}));
+    IssueLog issues;
+    const auto r = read_all(f, issues);
+    STRCMP_EQUAL("pcapng", r.format.c_str());
+    CHECK_EQUAL(0u, issues.total());
+    CHECK_EQUAL(1u, r.frames.size());
+    CHECK_EQUAL(0x191u, r.frames[0].id);
+    CHECK_EQUAL(1700000000123456000LL, r.frames[0].time_ns);
+  }
+}
+
+TEST(Pcapng, HonoursTheTimestampResolution) {
+  const std::string f = shb(false) + idb(false, 227, 9) + epb(false, 0, 1700000000123456789ull, socketcan(0x101, {})) +
+                        idb(false, 227, 0x80 | 10) + epb(false, 1, 2048, socketcan(0x102, {}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(2u, r.frames.size());
+  CHECK_EQUAL(1700000000123456789LL, r.frames[0].time_ns);
+  CHECK_EQUAL(2000000000LL, r.frames[1].time_ns);  // 2048 / 2^10 s
+  CHECK_EQUAL(1u, issues.count(IssueKind::kTimeBackwards));
+}
+
+TEST(Pcapng, SkipsPacketsOfNonCanInterfacesReportingOnce) {
+  const std::string f = shb(false) + idb(false, 1) + idb(false, 227) + epb(false, 0, 1, std::string(20, 'x')) +
+                        epb(false, 0, 2, std::string(20, 'x')) + epb(false, 1, 3, socketcan(0x101, {7}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(7, r.frames[0].data[0]);
+  CHECK_EQUAL(1u, issues.count(IssueKind::kUnsupportedLink));
+}
+
+TEST(Pcapng, ReportsWhereATruncatedBlockStarts) {
+  std::string f = shb(false) + idb(false, 227) + epb(false, 0, 1, socketcan(0x101, {}));
+  const std::size_t at = f.size();
+  f += epb(false, 0, 2, socketcan(0x102, {}));
+  f.resize(f.size() - 6);
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kTruncated));
+  CHECK_EQUAL(at, issues.kept()[0].where);
+}
+
+TEST(Pcapng, APacketForAnUndeclaredInterfaceIsReported) {
+  const std::string f = shb(false) + idb(false, 227) + epb(false, 3, 1, socketcan(0x101, {}));
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(0u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+}
+
+TEST(Pcapng, ABadBlockLengthStopsTheFileAsCorrupt) {
+  std::string f = shb(false) + idb(false, 227);
+  put32(f, 6, false);
+  put32(f, 13, false);  // not a multiple of 4
+  f += std::string(8, '\0');
+  IssueLog issues;
+  const auto r = read_all(f, issues);
+  CHECK_EQUAL(0u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kCorruptRecord));
+}
+
+TEST_GROUP(MergedCapture){};
+
+TEST(MergedCapture, MergesFilesInTimeOrderWithTiesToTheFirstFile) {
+  TempFile a("(1.0) can0 101#01\n(3.0) can0 101#03\n(5.0) can0 101#05\n");
+  TempFile b("(2.0) can1 102#02\n(3.0) can1 102#33\n(9.0) can1 102#09\n");
+  IssueLog issues;
+  MergedCapture m;
+  m.add(open_capture(a.path(), 0, issues), a.path());
+  m.add(open_capture(b.path(), 1, issues), b.path());
+  std::vector<std::uint8_t> order;
+  std::vector<std::uint16_t> sources;
+  CaptureFrame f;
+  while (m.next(f)) {
+    order.push_back(f.data[0]);
+    sources.push_back(f.source);
+  }
+  const std::vector<std::uint8_t> want = {1, 2, 3, 0x33, 5, 9};
+  CHECK(order == want);
+  CHECK_EQUAL(0, sources[2]);
+  CHECK_EQUAL(1, sources[3]);
+  CHECK_EQUAL(0u, issues.total());
+}
