@@ -1,1 +1,1 @@
-ftskill_firmware_module(app SOURCES application.cpp DEPENDS core sched skill ft fuzzy kb artmap proto)
+ftskill_firmware_module(app SOURCES application.cpp DEPENDS core sched skill ft fuzzy kb artmap proto persist)

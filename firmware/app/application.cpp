@@ -127,7 +127,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
                          FtFrontEnd& front_end, Storage& storage, const ApplicationConfig& config)
     : clock_(clock),
       console_(console),
-      storage_(storage),
+      store_(storage),
       config_(config),
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
@@ -557,14 +557,40 @@ void Application::write_report() {
 }
 
 // ---- persistence --------------------------------------------------------------------------------
-// Until firmware/persist (two-slot image over Storage) is wired in, nothing is stored: load()
-// reports an empty store (so the GVN-PKB path runs) and save() reports kNotSupported.
 
 Status Application::save() {
-  (void)storage_;
-  return Status::kNotSupported;
+  const Result<std::size_t> n = kb_.serialise(kb_image_, sizeof kb_image_);
+  if (!n.ok()) return n.status();
+  return store_.save(kPersistLayout, [&](persist::ImageWriter& w) {
+    std::uint8_t length[4];
+    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    Status s = w.write(length, sizeof length);
+    if (ok(s)) s = w.write(kb_image_, n.value());
+    if (ok(s)) s = network_.export_weights(w);
+    return s;
+  });
 }
 
-Status Application::load() { return Status::kEmpty; }
+Status Application::load() {
+  const Status m = store_.mount();
+  if (!ok(m)) return m;
+  return store_.load([&](persist::ImageReader& r, const persist::ImageInfo& info) {
+    if (info.layout != kPersistLayout) return Status::kCorrupt;
+    std::uint8_t length[4];
+    Status s = r.read(length, sizeof length);
+    if (!ok(s)) return s;
+    const std::uint32_t n = persist::detail::get32(length);
+    if (n > sizeof kb_image_) return Status::kCorrupt;
+    s = r.read(kb_image_, n);
+    if (!ok(s)) return s;
+    if (kb_.parse(kb_image_, n) != kb::ImageError::kOk) return Status::kCorrupt;
+    s = network_.import_weights(r);
+    if (!ok(s)) {
+      kb_.clear();
+      network_.clear();
+    }
+    return s;
+  });
+}
 
 }  // namespace ftskill

@@ -30,8 +30,11 @@
 //   report     1 s   prio 6  task and module counters to the console (when enabled).
 //
 // Boot (in the constructor, bounded): configure the F/T pipeline (a refused configuration is a
-// sensor fault at the first safety run), load the newest valid persisted image (KB + weights); if
-// there is none, load the GVN-PKB and pre-train the ARTMAP on it (seed 000: 2 epochs).
+// sensor fault at the first safety run), mount the two-slot image store (firmware/persist) and
+// load the newest valid image (KB + weights, layout kPersistLayout); if there is none (blank,
+// corrupt, another layout, or a Storage without room), load the GVN-PKB and pre-train the ARTMAP
+// on it (seed 000: 2 epochs). Saves go to the other slot and become current only when verified,
+// so a reset during a save loads the previous image.
 //
 // Robot commands (ROBOT_COMMAND): acquire -> clear the KB, run the ACQ-PKB acquisition, then
 // re-train the ARTMAP on the acquired base (2 epochs) and save; insert (option 0 detect / 1
@@ -53,6 +56,7 @@
 #include "ft/pipeline.hpp"
 #include "fuzzy/fuzzy.hpp"
 #include "kb/kb.hpp"
+#include "persist/persist.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
 #include "platform/ft_front_end.hpp"
@@ -74,6 +78,9 @@ struct TaskSpec {
 
 constexpr int kArtaCapacity = 256;  // issue 9: the budget is stated with 256 ARTa categories
 constexpr int kArtbCapacity = 16;   // 12 primitives fit with room
+// Layout id of the persisted payload: u32 KB image length, the KB image (firmware/kb format), then
+// the ARTMAP weights (FuzzyArtmap::export_weights). A new payload layout gets a new id.
+constexpr std::uint16_t kPersistLayout = 0x0601;
 using ControllerNetwork = artmap::FuzzyArtmap<6, kArtaCapacity, kArtbCapacity, 6>;
 
 // A development calibration: channel i is axis i, 1 count = 1 mN (forces) or 0.1 mN·m (moments),
@@ -191,7 +198,7 @@ class Application {
 
   const Clock& clock_;
   SerialPort& console_;
-  Storage& storage_;
+  persist::FlashImageStore store_;
   ApplicationConfig config_;
   proto::BoardLink link_;
   ft::FtPipeline pipeline_;
@@ -212,6 +219,7 @@ class Application {
   bool link_reported_ = false;  // the link already sent FT_STOP + FT_FAULT for the current event
   bool dirty_ = false;          // learning not yet saved
   bool sensor_fault_latched_ = false;
+  std::uint8_t kb_image_[kb::kMaxImageSize] = {};  // staging for the KB part of a save or load
 
   TaskConfig tasks_[kTaskCount];
   Scheduler<kTaskCount> scheduler_;

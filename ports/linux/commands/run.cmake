@@ -1,2 +1,3 @@
-# `ftskill run` runs the whole firmware core: the in-process CAN bus and the file-backed storage.
-target_link_libraries(ftskill_commands PUBLIC drv_can_sim drv_file_storage)
+# `ftskill run` runs the whole firmware core: CAN through canio (sim, SocketCAN, SLCAN, captures),
+# F/T from a quiet source or a replayed trace, storage in a file.
+target_link_libraries(ftskill_commands PUBLIC ftskill_canio drv_file_storage drv_ft_replay)

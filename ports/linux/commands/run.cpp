@@ -2,12 +2,20 @@
 // port, on a simulated clock (default: as fast as the CPU allows, deterministic) or in real time.
 //
 //   ftskill run [--clock sim|realtime] [--duration SECONDS] [--json FILE] [--quiet]
-//               [--can sim] [--ft zero] [--storage FILE]
-//     --can sim       the board on an in-process CAN bus of its own (no robot: it sends its
-//                     heartbeat and status and waits for commands)
-//     --ft zero       a quiet sensor: zero load, one sample a millisecond on the run's clock
+//               [--can sim|socketcan:IFACE|slcan:DEVICE] [--bitrate N] [--capture FILE]
+//               [--ft zero|replay:FILE] [--ft-config FILE] [--storage FILE]
+//     --can           sim: the board on an in-process CAN bus of its own (no robot: it sends its
+//                     heartbeat and status and waits for commands); socketcan:IFACE or
+//                     slcan:DEVICE: a real bus, so a robot controller (or python-can) drives it
+//                     (ports/linux/canio)
+//     --capture FILE  every frame sent and received, as a candump log (*.log) or pcap (*.pcap)
+//     --ft            zero: a quiet sensor, zero load, one sample a millisecond on the run's clock;
+//                     replay:FILE: a recorded raw-counts trace (drivers/ft_replay CSV), one
+//                     record per 1 ms acquisition period, then data-ready timeouts (a sensor fault)
+//     --ft-config     the F/T pipeline configuration (TOML, drivers/ft_replay/ft_config.hpp) over
+//                     the development calibration (1 count = 1 mN or 0.1 mN·m)
 //     --storage FILE  keep the knowledge base and ARTMAP weights in FILE (NOR-flash semantics,
-//                     created if missing); default: a blank in-memory partition
+//                     64 KiB, created if missing); default: a blank in-memory partition
 // Prints the board's console (task counters, controller, KB, link and F/T counters) and, with
 // --json, writes
 //   {"clock": "sim", "duration_s": 2.0, "tasks": [{"name", "runs", "overruns", "skipped",
@@ -26,8 +34,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/application.hpp"
-#include "can_sim/can_sim.hpp"
+#include "canio/canio.hpp"
+#include "canio/capture.hpp"
 #include "file_storage/file_storage.hpp"
+#include "ft_replay/ft_config.hpp"
+#include "ft_replay/ft_replay.hpp"
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
 #include "host/stdio_console.hpp"
@@ -40,7 +51,10 @@ struct RunOptions {
   std::string json_path;
   bool quiet = false;
   std::string can = "sim";
+  std::uint32_t bitrate = 500000;
+  std::string capture_path;
   std::string ft = "zero";
+  std::string ft_config_path;
   std::string storage_path;
 };
 
@@ -130,9 +144,45 @@ template <typename ClockT, typename Idle>
 void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
   using namespace ftskill;
   host::StdioConsole console(stdout);
-  can_sim::SimCanNetwork network(clock);
-  CanBus& can = network.endpoint(0);
-  QuietFrontEnd front_end(clock);
+  const canio::CanSpec spec = canio::parse_can_spec(o.can);
+
+  // Options are checked before anything is opened: bad input fails with nothing started.
+  ApplicationConfig config;
+  config.report_to_console = !o.quiet;
+  if (!o.ft_config_path.empty()) {
+    try {
+      config.ft = ft_replay::read_ft_config_file(o.ft_config_path, config.ft);
+    } catch (const std::exception& e) {
+      throw host::CommandError(host::kExitBadInput, std::string("--ft-config: ") + e.what());
+    }
+  }
+  std::unique_ptr<ft_replay::Trace> trace;
+  if (o.ft.rfind("replay:", 0) == 0) {
+    try {
+      trace = std::make_unique<ft_replay::Trace>(ft_replay::read_trace_file(o.ft.substr(7)));
+    } catch (const ft_replay::TraceError& e) {
+      throw host::CommandError(host::kExitBadInput, std::string("--ft: ") + e.what());
+    }
+    if (trace->kind != ft_replay::TraceKind::kCounts) {
+      throw host::CommandError(host::kExitBadInput, "--ft: " + o.ft.substr(7) +
+                                                        " is a wrench trace; replay needs raw gauge counts");
+    }
+  } else if (o.ft != "zero") {
+    throw host::CommandError(host::kExitUsage, "--ft: expected zero or replay:FILE, got '" + o.ft + "'");
+  }
+  QuietFrontEnd quiet(clock);
+  std::unique_ptr<ft_replay::ReplaySource> replay;
+  if (trace) replay = std::make_unique<ft_replay::ReplaySource>(*trace);
+  FtFrontEnd& front_end = replay ? static_cast<FtFrontEnd&>(*replay) : static_cast<FtFrontEnd&>(quiet);
+
+  auto opened = canio::open_can(spec, clock, o.bitrate);
+  std::unique_ptr<canio::CaptureWriter> capture;
+  std::unique_ptr<canio::CapturingCanBus> tap;
+  if (!o.capture_path.empty()) {
+    capture = canio::open_capture(o.capture_path, opened->capture_interface());
+    tap = std::make_unique<canio::CapturingCanBus>(opened->bus(), *capture, clock);
+  }
+  CanBus& can = tap ? static_cast<CanBus&>(*tap) : opened->bus();
 
   MemoryStorage memory;
   FileStorage file(4, 16 * 1024, 4);
@@ -147,14 +197,14 @@ void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
     storage = &file;
   }
 
-  ApplicationConfig config;
-  config.report_to_console = !o.quiet;
   auto app = std::make_unique<Application>(clock, console, nullptr, can, front_end, *storage, config);
   const auto end_us = static_cast<std::uint64_t>(o.duration_s * 1e6);
   while (clock.now_us() < end_us) {
+    opened->service();
     if (!app->step()) idle(app->next_release_us());
   }
   app->write_report();
+  if (capture) capture->flush();
   if (!o.json_path.empty()) write_json(o, *app, can.counters().tx_frames);
 }
 
@@ -181,10 +231,12 @@ void register_run(CLI::App& app) {
       ->check(CLI::Range(0.001, 86400.0))->capture_default_str();
   cmd->add_option("--json", opts->json_path, "write the counters as JSON to FILE");
   cmd->add_flag("--quiet", opts->quiet, "print only the final report");
-  cmd->add_option("--can", opts->can, "CAN transport: sim (an in-process bus)")
-      ->check(CLI::IsMember({"sim"}))->capture_default_str();
-  cmd->add_option("--ft", opts->ft, "F/T source: zero (a quiet sensor)")
-      ->check(CLI::IsMember({"zero"}))->capture_default_str();
+  cmd->add_option("--can", opts->can, "CAN transport: sim, socketcan:IFACE or slcan:DEVICE")->capture_default_str();
+  cmd->add_option("--bitrate", opts->bitrate, "CAN bit rate (slcan)")->capture_default_str();
+  cmd->add_option("--capture", opts->capture_path, "capture every frame to FILE (*.log candump, *.pcap)");
+  cmd->add_option("--ft", opts->ft, "F/T source: zero (a quiet sensor) or replay:FILE (raw counts CSV)")
+      ->capture_default_str();
+  cmd->add_option("--ft-config", opts->ft_config_path, "F/T pipeline configuration (TOML)");
   cmd->add_option("--storage", opts->storage_path, "keep the KB and ARTMAP weights in FILE (64 KiB, NOR semantics)");
   cmd->callback([opts]() { ftskill::host::run_command("run", [&] { return run(*opts); }); });
 }

@@ -353,3 +353,47 @@ TEST(Application, SameInputsGiveTheSameFramesByteForByte) {
   }
   CHECK_TRUE(first.size() > 100);
 }
+
+TEST(Application, SavesWhatItLearnedAndTheNextBootLoadsIt) {
+  cell.model.x_um = -300;
+  std::size_t kb_entries = 0;
+  std::uint16_t categories = 0;
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 400000);
+    cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+    cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
+    CHECK_EQUAL(0u, app.counters().saves);  // never while moving
+    cell.run(app, cell.clock.now_us() + 300000);
+    CHECK_TRUE(app.controller().status().patterns_learned_total >= 1);
+    CHECK_EQUAL(1u, app.counters().saves);
+    CHECK_EQUAL(0u, app.counters().save_failures);
+    CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(app.knowledge_base().kind()));
+    kb_entries = app.knowledge_base().size();
+    categories = app.network().categories_a();
+    CHECK_EQUAL(17u, kb_entries);  // the GVN-PKB plus the learned pair: the EKB
+  }
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(again.boot().loaded_image);
+  CHECK_FALSE(again.boot().given_pkb);
+  CHECK_EQUAL(kb_entries, again.knowledge_base().size());
+  CHECK_EQUAL(categories, again.network().categories_a());
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(again.knowledge_base().kind()));
+}
+
+TEST(Application, CorruptImageFallsBackToTheGivenPkb) {
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 400000);
+    cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+    cell.run(app, cell.clock.now_us() + 300000);
+    CHECK_EQUAL(1u, app.counters().saves);
+  }
+  // Damage every byte of both slots' payload area a little: no valid image remains.
+  for (std::size_t i = 40; i < cell.storage.bytes.size(); i += 4096) cell.storage.bytes[i] ^= 0x01;
+  for (std::size_t s = 0; s < 2; ++s) cell.storage.bytes[s * cell.storage.bytes.size() / 2 + 33] ^= 0x10;
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(again.boot().loaded_image);
+  CHECK_TRUE(again.boot().given_pkb);
+  CHECK_EQUAL(16u, again.knowledge_base().size());
+}
