@@ -196,8 +196,7 @@ void write_plots(const std::string& dir, const std::vector<ftskill::sim::Inserti
     << "plot '" << dir << "/insertions.dat' using 1:5 with linespoints pt 7\n"
     << "set output '" << dir << "/xy_path.png'\nset size ratio -1\nset xtics auto\nset title '" << title
     << ": XY path of the peg, start to end'\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\n"
-    << "plot '" << dir << "/xy_path.dat' using 1:2 with linespoints pt 7 ps 0.4 lc variable, "
-    << "0 lc rgb 'white' notitle\n";
+    << "plot '" << dir << "/xy_path.dat' using 1:2:(column(-2) + 1) with linespoints pt 7 ps 0.4 lc variable\n";
   write_text(dir + "/plots.gp", g.str());
   const std::string cmd = "gnuplot '" + dir + "/plots.gp' 2>&1";
   if (std::system(cmd.c_str()) != 0) throw CommandError(kExitIoError, "--plots: gnuplot failed on " + dir + "/plots.gp");
@@ -292,6 +291,13 @@ int run_sim(const SimOptions& o) {
     std::printf("ACQ-PKB: %s, %d entries, %d motions, %.1f s simulated, %s rules\n", a.ok ? "acquired" : "FAILED",
                 a.pkb_entries, a.motions, a.sim_time_s, a.chamfered ? "chamfered" : "chamferless");
     acquisition_trace = a.trace;
+    // The acquired base itself, for whoever tunes the skill: normalised pattern and motion.
+    const auto& kb = ex.board().knowledge_base();
+    for (std::size_t i = 0; i < kb.size(); ++i) {
+      nlohmann::json e = nlohmann::json::array();
+      for (int k = 0; k < 6; ++k) e.push_back(kb.entry(i).pattern[static_cast<std::size_t>(k)] / 32768.0);
+      j["acquisition"]["entries"].push_back({{"pattern", e}, {"motion", ftskill::to_string(kb.entry(i).motion)}});
+    }
     if (!a.ok) {
       std::fprintf(stderr, "ftskill sim: ACQ-PKB acquisition failed: %s\n", a.message.c_str());
     }
