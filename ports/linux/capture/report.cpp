@@ -355,7 +355,10 @@ double PlotWriter::t(std::int64_t ns) {
   return static_cast<double>(ns - origin_ns_) * 1e-9;
 }
 void PlotWriter::on_wrench(std::int64_t ns, const double*, const double*, double tf, double tm, double merit) {
-  std::fprintf(wrench_, "%.6f %.4f %.5f %.4f\n", t(ns), tf, tm, merit);
+  const double now = t(ns);
+  if (wrench_rows_ > 0 && now - last_wrench_s_ > 0.5) std::fputs("\n", wrench_);  // no line across a silence
+  last_wrench_s_ = now;
+  std::fprintf(wrench_, "%.6f %.4f %.5f %.4f\n", now, tf, tm, merit);
   ++wrench_rows_;
 }
 void PlotWriter::on_zone(std::int64_t ns, int z) {
@@ -409,7 +412,7 @@ std::vector<std::string> PlotWriter::finish(const AnalysisResult& r, const Dbc& 
   std::string gp =
       "# Written by `ftskill capture --plots`; run `gnuplot plots.gp` in this folder to redraw.\n"
       "set terminal pngcairo size 1200,600 noenhanced\n"
-      "set grid\nset key outside right\nset style fill transparent solid 0.18 noborder\n"
+      "set grid\nset key outside right\nset style fill transparent solid 0.3 noborder\n"
       "set xlabel 'time since the first frame plotted [s]'\n";
   const std::string empty = "set label 1 'no data in the capture' at graph 0.4, graph 0.5\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
   gp += "set output 'force_torque.png'\n"

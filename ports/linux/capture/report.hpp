@@ -105,6 +105,7 @@ class PlotWriter final : public AnalysisObserver {
   std::int64_t last_t_ = 0;
   std::uint64_t wrench_rows_ = 0, zone_rows_[4] = {};
   int path_blocks_ = 0;
+  double last_wrench_s_ = 0.0;
   double t(std::int64_t ns);
 };
 

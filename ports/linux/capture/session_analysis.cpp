@@ -412,7 +412,9 @@ void SessionAnalysis::on_stop(const CaptureFrame& f) {
   ins.stop_reason = reason;
   std::string outcome = reason == kReasonComplete ? "complete" : value_name(stop_, 0, reason);
   const int code = static_cast<int>(value(stop_, 1, f));
-  if (reason != kReasonComplete && code != 0) outcome += " (" + value_name(stop_, 1, code) + ")";
+  if (reason != kReasonComplete && code != 0 && value_name(stop_, 1, code) != outcome) {
+    outcome += " (" + value_name(stop_, 1, code) + ")";
+  }
   close(f.time_ns, outcome);
 }
 
@@ -505,6 +507,20 @@ void SessionAnalysis::on_fault(const CaptureFrame& f) {
 }
 
 void SessionAnalysis::finish() {
+  // A heartbeat that stops for good leaves no gap between two frames: compare with the capture's end.
+  for (Heartbeat* hb : {&robot_hb_, &board_hb_}) {
+    const double silent = static_cast<double>(r_.last_ns - hb->last_ns) * kNsToS;
+    if (hb->seen && silent > hb->timeout_s) {
+      ++r_.heartbeat_gaps;
+      ++r_.events_total;
+      if (r_.events.size() < kKeptEvents) {
+        r_.events.push_back({hb->last_ns, "heartbeat_gap",
+                             dbc_.messages[static_cast<std::size_t>(hb->msg)].name + " silent for the last " +
+                                 fmt_ms(silent) + " of the capture (timeout " + fmt_ms(hb->timeout_s) + ")",
+                             0, 0});
+      }
+    }
+  }
   if (cur_ >= 0) {
     const std::int64_t end = r_.insertions[static_cast<std::size_t>(cur_)].end_ns;
     close(end > r_.last_ns ? end : r_.last_ns, "unfinished");

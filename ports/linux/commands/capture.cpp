@@ -60,7 +60,7 @@ class Progress {
     print(frames, bytes, false);
   }
   void done(std::uint64_t frames, std::uint64_t bytes) {
-    if (enabled_ && printed_) print(frames, bytes, true);
+    if (enabled_) print(frames, bytes, true);
   }
 
  private:
@@ -72,11 +72,10 @@ class Progress {
                  static_cast<double>(bytes) / 1e6, pct, static_cast<double>(frames) / 1e6, s,
                  s > 0 ? static_cast<double>(frames) / 1e6 / s : 0.0, (tty_ && !final) ? "" : "\n");
     std::fflush(stderr);
-    printed_ = true;
   }
   bool enabled_;
   std::uint64_t total_;
-  bool tty_, printed_ = false;
+  bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

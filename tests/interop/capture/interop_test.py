@@ -12,6 +12,7 @@ Cases:
   tshark_fields       tshark -T fields -e can.id counts per identifier equal the report's counts.
   byte_orders         pcap LE/BE x us/ns and pcapng LE/BE written from the specifications.
   broken_files        hand-broken pcap/pcapng/log copies: exit 3, the problem named, frames kept.
+  own_writers         `ftskill can demo` and `ftskill sim --capture` (candump and pcap).
 Every case generates its session with tests/data/capture/gen_session.py.
 """
 import collections
@@ -82,6 +83,7 @@ def case_python_can_writer(ftskill, work):
     t["frames"] += len(extra)
     t["unknown_frames"] += 4  # remote 0x123, extended, FD 0x124 and 0x7E5 are not in the DBC
     t["error_frames"] += 1
+    t["heartbeat_gaps"] += 2  # both heartbeats are silent for the 0.9 s the extra frames add at the end
     fixed = os.path.join(work, "pc.truth.json")
     json.dump(t, open(fixed, "w"))
     compare(path, fixed)
@@ -180,6 +182,44 @@ def case_broken_files(ftskill, work):
     assert rep["frames"]["total"] == total - len(bad), (rep["frames"]["total"], total, len(bad))
     got = [i["line"] for i in rep["errors"]["capture"]["issues"] if i["kind"] == "malformed"]
     assert got == bad, (got, bad)
+
+
+def case_own_writers(ftskill, work):
+    """Captures written by ftskill itself: `ftskill can demo` (ports/linux/canio's candump and pcap
+    writers) and `ftskill sim --capture` (the simulation); the report must agree with what the
+    writer says it did."""
+    for ext in ("log", "pcap"):
+        cap = os.path.join(work, "demo." + ext)
+        p = run([ftskill, "can", "demo", "--capture", cap])
+        said = dict(kv.split("=", 1) for kv in p.stdout.split() if "=" in kv)
+        rep, _, _ = analyse(ftskill, work, cap)
+        assert rep["frames"]["total"] == int(said["frames"]), (rep["frames"], said)
+        ins = rep["insertions"]
+        assert len(ins) == 1, ins
+        assert ins[0]["motions"]["acks_done"] == int(said["motions_acked"]), (ins[0]["motions"], said)
+        assert ins[0]["motions"]["retries"] == int(said["retries"]), (ins[0]["motions"], said)
+        if said["heartbeat_loss"] == "yes":
+            assert ins[0]["outcome"].startswith("heartbeat lost"), ins[0]["outcome"]
+            assert rep["errors"]["heartbeat_gaps"] >= 1
+        assert rep["errors"]["e2e"]["crc_failures"] == 0 and rep["errors"]["e2e"]["repeats"] == 0
+    offsets = os.path.join(work, "offsets.csv")
+    open(offsets, "w").write("0.5,0.3,0\n-0.3,0.4,0\n")
+    reports = []
+    for ext in ("log", "pcap"):
+        cap = os.path.join(work, "sim." + ext)
+        simj = os.path.join(work, "sim_" + ext + ".json")
+        run([ftskill, "sim", "--offsets", offsets, "--capture", cap, "--json", simj, "--quiet"], ok=(0, 1))
+        sim = json.load(open(simj))
+        rep, _, _ = analyse(ftskill, work, cap)
+        assert len(rep["insertions"]) == len(sim["insertions"]), (len(rep["insertions"]), len(sim["insertions"]))
+        for got, want in zip(rep["insertions"], sim["insertions"]):
+            assert got["motions"]["total"] == want["total_motions"], (got["motions"], want)
+            assert got["alignment_motions"] == want["alignment_motions"], (got["alignment_motions"], want)
+            assert (got["outcome"] == "complete") == want["success"], (got["outcome"], want)
+            assert got["force_n"]["peak"] + 0.01 >= want["peak_force_n"], (got["force_n"], want["peak_force_n"])
+        reports.append(rep)
+    strip = lambda r: {k: v for k, v in r.items() if k != "files"}
+    assert strip(reports[0]) == strip(reports[1]), "the candump and pcap captures of one run disagree"
 
 
 def main():

@@ -150,6 +150,21 @@ TEST(SessionAnalysisBus, FlagsRobotHeartbeatGapsBeyondTheTimeoutOnly) {
   CHECK(a.result().events[0].message.find("151.0 ms") != std::string::npos);
 }
 
+TEST(SessionAnalysisBus, FlagsAHeartbeatThatStopsBeforeTheEndOfTheCapture) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  a.add(encoded(proto::RobotHeartbeat{1, 0}, 0));
+  a.add(encoded(proto::RobotHeartbeat{1, 1}, 50 * kMs));
+  a.add(encoded(proto::FtWrenchForce{0, 0, 0, 1}, 140 * kMs));  // 90 ms after: not yet late
+  a.finish();
+  CHECK_EQUAL(0u, a.result().heartbeat_gaps);
+  SessionAnalysis b(protocol_dbc(), AnalysisOptions{});
+  b.add(encoded(proto::RobotHeartbeat{1, 0}, 0));
+  b.add(encoded(proto::FtWrenchForce{0, 0, 0, 1}, 300 * kMs));
+  b.finish();
+  CHECK_EQUAL(1u, b.result().heartbeat_gaps);
+  CHECK(b.result().events[0].message.find("of the capture") != std::string::npos);
+}
+
 TEST(SessionAnalysisBus, BoardHeartbeatTimeoutIsTwiceItsCycleTime) {
   SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
   a.add(encoded(proto::FtHeartbeat{proto::kNmtOperational, proto::BoardMode::kIdle, 0}, 0));

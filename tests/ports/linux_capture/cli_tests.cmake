@@ -81,6 +81,8 @@ capture_cli_test(plots_renders_four_pngs RC 1
   ARGS ${cap_out}/faulty.log --quiet --plots ${cap_out}/plots
   PNGS ${cap_out}/plots/force_torque.png ${cap_out}/plots/merit.png ${cap_out}/plots/motions.png
        ${cap_out}/plots/xy_path.png)
+capture_cli_test(progress_line_on_stderr RC 0 ARGS ${cap_out}/clean.log --quiet --progress
+  OUT "capture: [0-9.]+ MB \\(100%\\), [0-9.]+ M frames, [0-9.]+ s, [0-9.]+ M frames/s")
 capture_cli_test(merges_files_in_time_order RC 0 ARGS ${cap_out}/clean.log ${cap_data}/foreign_device.log
   OUT "2 file\\(s\\).*foreign_device.log +candump +3 frames")
 
