@@ -70,8 +70,8 @@ SelectionDecision select_pattern_motion(const SelectionInput& in, const Controll
   const std::uint64_t before = static_cast<std::uint64_t>(in.merit_before_milli) * s.learn_ratio_permille;
   if (!(after < before)) return {Zone::kRecall, false};
   // §3.2.1: never learn along the insertion direction, nor from free space.
-  const bool learn = is_valid_primitive(static_cast<std::uint8_t>(in.motion)) && !is_along_z(in.motion) &&
-                     in.merit_before_milli >= s.contact_merit_milli;
+  const bool learn = s.online_learning && is_valid_primitive(static_cast<std::uint8_t>(in.motion)) &&
+                     !is_along_z(in.motion) && in.merit_before_milli >= s.contact_merit_milli;
   return {Zone::kLearning, learn};
 }
 

@@ -98,6 +98,7 @@ struct ControllerSettings {
   std::uint32_t motion_timeout_us = 2000000;  // robot must acknowledge a motion within this
   std::uint16_t max_insertion_motions = 1000; // bounded insertion: more is a fault
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
+  bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
 
 struct AcquisitionSettings {
@@ -204,8 +205,8 @@ struct SelectionDecision {
   bool learn;  // close SW: learn the pair and add it to the EKB
 };
 // Zone: error recovery if either merit >= merit_limit; learning if Eq. (1) holds; else recall.
-// learn is true only in the learning zone, for a motion not along Z (neither Z+ nor Z-), and when
-// the arm was not in free space (merit_before >= contact_merit). Integer and exact:
+// learn is true only in the learning zone, for a motion not along Z (neither Z+ nor Z-), when the
+// arm was not in free space (merit_before >= contact_merit) and online_learning is set. Integer and exact:
 // F_after x 1000 < ratio x F_before in 64 bits. O(1).
 SelectionDecision select_pattern_motion(const SelectionInput& in, const ControllerSettings& s);
 

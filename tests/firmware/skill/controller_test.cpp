@@ -87,6 +87,13 @@ TEST(PatternMotionSelection, ErrorRecoveryAtOrAboveTheLimit) {
               static_cast<int>(select_pattern_motion({s.merit_limit_milli - 1, 0, MotionPrimitive::kXPlus}, s).zone));
 }
 
+TEST(PatternMotionSelection, LearningCanBeSwitchedOff) {
+  s.online_learning = false;
+  const SelectionDecision d = select_pattern_motion({10000, 0, MotionPrimitive::kXPlus}, s);
+  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(d.zone));
+  CHECK_FALSE(d.learn);
+}
+
 TEST(PatternMotionSelection, ZeroBeforeIsNeverALearningZone) {
   CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(select_pattern_motion({0, 0, MotionPrimitive::kXPlus}, s).zone));
 }
