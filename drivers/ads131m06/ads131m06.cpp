@@ -102,7 +102,7 @@ Status Ads131m06::write_register(std::uint8_t address, std::uint16_t value) {
   return frame_word16(rx, 0) == wreg_ack(address) ? Status::kOk : Status::kIoError;
 }
 
-Status Ads131m06::read(RawGaugeSample& out) {
+Status Ads131m06::read_sample(RawGaugeSample& out) {
   const std::uint32_t edges = drdy_edges_;
   if (edges == consumed_edges_) return Status::kEmpty;
   const std::uint32_t pending = edges - consumed_edges_;

@@ -120,12 +120,15 @@ class Ads131m06 final : public FtFrontEnd {
   void notify_data_ready() { drdy_edges_ = drdy_edges_ + 1u; }
 
   bool data_ready() const override { return drdy_edges_ != consumed_edges_; }
-  Status read(RawGaugeSample& out) override;
+  // Inline on purpose: a class without an out-of-line virtual has its vtable (and, in RTTI
+  // builds such as the sanitizer tests, its typeinfo) emitted where it is used.
+  Status read(RawGaugeSample& out) override { return read_sample(out); }
 
   const Counters& counters() const { return counters_; }
   std::uint16_t device_id() const { return device_id_; }
 
  private:
+  Status read_sample(RawGaugeSample& out);
   // One frame: command word (plus up to one data word) out, the 24-byte response in.
   Status exchange(std::uint16_t command, std::uint16_t data, std::uint8_t (&rx)[kFrameBytes]);
 
