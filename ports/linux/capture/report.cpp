@@ -356,7 +356,7 @@ double PlotWriter::t(std::int64_t ns) {
 }
 void PlotWriter::on_wrench(std::int64_t ns, const double*, const double*, double tf, double tm, double merit) {
   const double now = t(ns);
-  if (wrench_rows_ > 0 && now - last_wrench_s_ > 0.5) std::fputs("\n", wrench_);  // no line across a silence
+  if (wrench_rows_ > 0 && now - last_wrench_s_ > 0.25) std::fputs("\n", wrench_);  // no line across a silence
   last_wrench_s_ = now;
   std::fprintf(wrench_, "%.6f %.4f %.5f %.4f\n", now, tf, tm, merit);
   ++wrench_rows_;

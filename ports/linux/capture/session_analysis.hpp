@@ -26,8 +26,9 @@
 //   latest wrench telemetry frame (what the board reacted to); "every wrench -> next correction"
 //   the same measured from every telemetry frame in between (count, mean, min, max); "correction
 //   -> ack" from the latest transmission of a Sequence to the ROBOT_MOTION_ACK carrying it.
-// Memory: constant in the number of frames (per insertion a fixed-size record; lists of events
-// keep their first `kKeptEvents` entries and count the rest). Cost: O(signals of the message) a
+// Memory: constant in the number of frames; per insertion a fixed-size record of about 9 KB (mostly
+// its two latency histograms); lists of events keep their first `kKeptEvents` entries and count
+// the rest. Cost: O(signals of the message) a
 // frame, no allocation in the steady state.
 #pragma once
 
