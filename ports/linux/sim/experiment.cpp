@@ -48,7 +48,7 @@ ApplicationConfig simulation_board_config(const ExperimentSettings& s) {
     if (s.full_scale_n > 0) c.ft.normalisation.full_scale[i] = static_cast<float>(s.full_scale_n);
     if (s.full_scale_nm > 0) c.ft.normalisation.full_scale[3 + i] = static_cast<float>(s.full_scale_nm);
   }
-  if (!s.learning) c.controller.learn_ratio_permille = 1;  // see docs/experiments.md: no off switch yet
+  c.controller.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
   return c;
 }
 

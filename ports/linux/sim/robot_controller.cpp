@@ -82,12 +82,9 @@ void SimRobotController::finish_move(bool settled) {
   moving_ = false;
   has_last_sequence_ = true;
   last_sequence_ = current_.sequence;
-  last_result_ = settled ? proto::AckResult::kDone : proto::AckResult::kFailed;
-  if (settled) {
-    ++counters_.motions_executed;
-  } else {
-    ++counters_.motions_failed;
-  }
+  last_result_ = proto::AckResult::kDone;
+  ++counters_.motions_executed;
+  if (!settled) ++counters_.motions_unsettled;
   proto::RobotMotionAck ack{};
   ack.sequence = current_.sequence;
   ack.result = last_result_;

@@ -11,9 +11,11 @@
 //   - accepts FT_MOTION (CRC, E2E counter check, value ranges; refusals counted per reason) and
 //     executes each as ONE incremental move of the servo set-points in the tool frame (primitive
 //     direction x step: um for X/Y/Z, millidegrees for Rz), steps the physics in lockstep with the
-//     clock until the arm is still, then sends ROBOT_MOTION_ACK (done; "failed" when the arm did
-//     not settle within max_move_steps or a move arrives while one is running). A retry of the
-//     sequence it executed last is acknowledged again without moving twice;
+//     clock until the arm is still or the move's time is up (max_move_steps: a real controller
+//     reports "done" when its interpolation ends, whatever the compliance still does; such moves
+//     are counted as unsettled), then sends ROBOT_MOTION_ACK done. "failed" answers a move that
+//     arrives while one is running. A retry of the sequence it executed last is acknowledged
+//     again without moving twice;
 //   - on FT_STOP stops executing motions (until the next command it sends) and records the reason.
 //
 // Lockstep (ArduPilot SITL style): the caller owns the simulated clock and calls advance(now) after
@@ -38,13 +40,15 @@ struct RobotControllerConfig {
   std::uint8_t node_id = proto::kDefaultNodeId;
   std::uint32_t heartbeat_period_us = 50000;
   std::uint32_t orientation_period_us = 100000;
-  int max_move_steps = 4000;  // physics steps before a move is acknowledged as failed
+  int max_move_steps = 240;   // physics steps (120 ms at 0.5 ms) after which a move is reported done;
+                              // well inside the board's 200 ms acknowledgement timeout
   int still_steps = 8;        // consecutive still steps that end a move
 };
 
 struct RobotCounters {
   std::uint32_t motions_executed = 0;
   std::uint32_t motions_failed = 0;
+  std::uint32_t motions_unsettled = 0;   // reported done at max_move_steps, arm still moving
   std::uint32_t retries_reacknowledged = 0;
   std::uint32_t frames_refused = 0;      // decode failures of board frames addressed to us
   std::uint32_t counter_refused = 0;     // E2E counter repeated / wrong sequence
