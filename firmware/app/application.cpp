@@ -127,6 +127,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
                          FtFrontEnd& front_end, Storage& storage, const ApplicationConfig& config)
     : clock_(clock),
       console_(console),
+      watchdog_(watchdog),
       store_(storage),
       config_(config),
       link_(can, config.link),
@@ -489,6 +490,7 @@ void Application::persist_entry(void* self) {
   // Never while the robot moves under our control: a flash erase stalls the CPU.
   if (!app->dirty_ || !app->config_.persist || m == skill::Mode::kInsertion || m == skill::Mode::kAcquisition) return;
   app->dirty_ = false;
+  if (app->watchdog_ != nullptr) app->watchdog_->kick();
   if (ok(app->save())) {
     ++app->counters_.saves;
     app->counters_.learned_since_save = 0;

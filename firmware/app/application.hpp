@@ -27,6 +27,9 @@
 //   status   100 ms  prio 3  FT_STATUS (mode, zone, progress, KB and ARTMAP counts, fault bits).
 //   heartbeat 100 ms prio 4  the board's alive count (FT_HEARTBEAT itself is sent by the link).
 //   persist  100 ms  prio 5  saves KB + ARTMAP weights after learning, only while nothing moves.
+//                            A save blocks for the erase of one slot (STM32F4: 1-2 s for a 128 KiB
+//                            sector); the watchdog is kicked just before it, so the port must start
+//                            the watchdog with a timeout longer than one erase.
 //   report     1 s   prio 6  task and module counters to the console (when enabled).
 //
 // Boot (in the constructor, bounded): configure the F/T pipeline (a refused configuration is a
@@ -198,6 +201,7 @@ class Application {
 
   const Clock& clock_;
   SerialPort& console_;
+  Watchdog* watchdog_;
   persist::FlashImageStore store_;
   ApplicationConfig config_;
   proto::BoardLink link_;

@@ -237,7 +237,8 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
 
 Status NeuralNetworkController::start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a) {
   if (status_.mode != Mode::kIdle && status_.mode != Mode::kDone) return Status::kRefused;
-  if (a.offset_um <= 0 || a.offset_mdeg <= 0 || a.descent_step_um <= 0 || a.max_descent_steps == 0) {
+  if (a.offset_um <= 0 || a.offset_mdeg <= 0 || a.descent_step_um <= 0 || a.max_descent_steps == 0 ||
+      a.record_merit_milli == 0 || a.guard_merit_milli < a.record_merit_milli) {
     return Status::kInvalidArgument;
   }
   acq_ = a;
@@ -452,7 +453,7 @@ void NeuralNetworkController::acquisition_begin_primitive(std::uint64_t now_us) 
 
 void NeuralNetworkController::acquisition_record() {
   const auto intended = static_cast<MotionPrimitive>(status_.acquisition_index);
-  const bool contact = measured_merit_ >= settings_.contact_merit_milli || window_guard_hit_;
+  const bool contact = measured_merit_ >= settings_.contact_merit_milli || window_guard_hit_;  // Z-: free space
   status_.in_contact = contact;
   if (contact && !status_.chamfer_decided) {
     status_.chamfered = rules_.chamfered(rules_.context, measured_);
@@ -486,7 +487,7 @@ void NeuralNetworkController::acquisition_decide(std::uint64_t now_us) {
       acq_step_ = AcqStep::kDescend;
       [[fallthrough]];
     case AcqStep::kDescend: {
-      const bool contact = measured_merit_ >= settings_.contact_merit_milli || window_guard_hit_;
+      const bool contact = measured_merit_ >= acq_.record_merit_milli || window_guard_hit_;
       if (!contact) {
         if (descent_steps_ >= acq_.max_descent_steps) {
           trip(FaultCode::kNoContact, Mode::kFault, now_us);

@@ -12,7 +12,8 @@
 //   Enhanced Knowledge Base (EKB) grows from the primitive one.
 //   Acquisition (§4.2.2, issue 5 point 4): from the insertion centre, for each of the twelve
 //   primitives p: move to an offset from which p is the correction (the opposite direction of p,
-//   by a configured distance or angle), descend to contact under a force guard, record the settled
+//   by a configured distance or angle), descend until the contact presses with record_merit (or a
+//   sample reaches the force guard), record the settled
 //   normalised pattern, let the fuzzy rules name the motion, store the pair, retreat back to the
 //   start. The first contact decides chamfered or chamferless rules. Bounded: each descent has a
 //   step limit, each motion an acknowledgement timeout, the whole routine a time limit; any of
@@ -106,8 +107,12 @@ struct AcquisitionSettings {
   std::int32_t offset_mdeg = 2000;      // Rz offset
   std::int32_t descent_step_um = 100;   // Z- step of the guarded descent
   std::uint16_t max_descent_steps = 200;
-  // Force guard: a sample at or above this merit ends the descent (contact), well below F_limit.
-  std::uint32_t guard_merit_milli = 10000;
+  // The descent presses until the settled merit reaches record_merit_milli, then records: the
+  // pattern must be clearly "pos"/"neg" for the fuzzy rules (their default limits 0.4/0.6 are 8 N
+  // at a 40 N full scale), so a first touch at contact_merit is too light to name anything.
+  std::uint32_t record_merit_milli = 8000;
+  // Force guard: a sample at or above this merit ends the descent at once, well below F_limit.
+  std::uint32_t guard_merit_milli = 15000;
   std::uint64_t timeout_us = 300000000; // the whole routine (300 s)
 };
 

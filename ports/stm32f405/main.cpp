@@ -246,7 +246,13 @@ int board_main() {
   g_clock.start();
   print_banner();
   start_peripherals();
+#if FTSKILL_QEMU
   (void)g_watchdog.start(100);  // 100 ms: ten safety periods of slack, far beyond any task budget
+#else
+  // A persisted save erases one 128 KiB flash sector (1-2 s typical, 4 s max per the datasheet)
+  // with the CPU stalled; the watchdog must outlast it. Saves happen only while nothing moves.
+  (void)g_watchdog.start(4000);
+#endif
 
   static ApplicationConfig config;
   config.report_to_console = FTSKILL_RUN_TICKS == 0;

@@ -571,7 +571,7 @@ TEST(Acquisition, ForceLimitAbortsAndIsNotResumed) {
 }
 
 TEST(Acquisition, GuardEndsTheDescentBeforeTheLimit) {
-  rig.robot.cell.k_z_N_per_um = 0.12;  // 12 N after one step into contact: over the 10 N guard
+  rig.robot.cell.k_z_N_per_um = 0.2;  // 20 N after one step into contact: over the 15 N guard
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_acquisition(0, acq)));
   rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
@@ -597,8 +597,30 @@ TEST(Acquisition, RulesThatNameNothingAreCountedAsMisses) {
   CHECK_EQUAL(0u, rig.sink.entries.size());
 }
 
+TEST(Acquisition, RecordsOnlyOnceTheContactPressesWithTheRecordForce) {
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_acquisition(0, acq)));
+  rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
+  // X+ pair: at 0.02 N/um the settled merit first reaches 8 N 0.4 mm into the contact.
+  test::CellModel at = rig.robot.cell;
+  at.x_um = -acq.offset_um;
+  at.z_um = -400;
+  const Pattern expected = test::percept_of(at, 0).pattern;
+  for (int i = 0; i < 6; ++i) CHECK_EQUAL(expected.v[i], rig.sink.entries[0].p.v[i]);
+  // Retreat: by the whole descent, 500 um of free space plus 400 um of pressing.
+  for (const Action& a : rig.robot.actions) {
+    if (a.kind == ActionKind::kMotion && a.purpose == MotionPurpose::kAcquisitionRetreat) {
+      CHECK_EQUAL(900, a.amount);
+      break;
+    }
+  }
+}
+
 TEST(Acquisition, InvalidSettingsAreRefused) {
   auto c = rig.make();
+  acq.guard_merit_milli = acq.record_merit_milli - 1;
+  CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
+  acq = AcquisitionSettings{};
   acq.offset_um = 0;
   CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
