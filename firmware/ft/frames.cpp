@@ -35,6 +35,18 @@ Status ToolLoad::set_gravity_direction(float x, float y, float z) {
   return Status::kOk;
 }
 
+Status ToolLoad::set_sensor_orientation(float qw, float qx, float qy, float qz) {
+  if (!from_robot_) return Status::kRefused;
+  const float n2 = qw * qw + qx * qx + qy * qy + qz * qz;
+  if (!std::isfinite(n2) || !(n2 > 1e-12f)) return Status::kInvalidArgument;
+  const float s = 2.0f / n2;  // unnormalised quaternion: R = I + s (...) stays a rotation
+  // R^T e_z is the third row of R; gravity is minus that.
+  const float gx = -(s * (qx * qz - qw * qy));
+  const float gy = -(s * (qy * qz + qw * qx));
+  const float gz = -(1.0f - s * (qx * qx + qy * qy));
+  return set_gravity_direction(gx, gy, gz);
+}
+
 void ToolLoad::update_load() {
   const Vec3 f = (mass_kg_ * kStandardGravity) * gravity_;
   load_.head<3>() = f;

@@ -38,6 +38,11 @@ class ToolLoad {
   // New gravity direction in the sensor frame (normalised here). kInvalidArgument for a zero
   // or non-finite vector; kRefused when the configuration says the direction is fixed. O(1).
   [[nodiscard]] Status set_gravity_direction(float x, float y, float z);
+  // The same from the sensor's orientation in a world frame whose z points up: the unit
+  // quaternion (w, x, y, z) rotating sensor coordinates into world coordinates (normalised here).
+  // Gravity in the sensor frame is then R^T (0, 0, -1). kInvalidArgument for a zero or non-finite
+  // quaternion; kRefused when the direction is fixed. O(1).
+  [[nodiscard]] Status set_sensor_orientation(float qw, float qx, float qy, float qz);
   const Vec3& gravity_direction() const { return gravity_; }
   // The tool's own load as the sensor sees it now.
   const Vec6& load() const { return load_; }

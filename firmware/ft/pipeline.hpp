@@ -128,6 +128,10 @@ class FtPipeline {
   }
   // Gravity direction in the sensor frame (from the robot's tool orientation); see ToolLoad.
   [[nodiscard]] Status set_gravity_direction(float x, float y, float z) { return tool_load_.set_gravity_direction(x, y, z); }
+  // Or from the sensor's orientation quaternion (sensor -> world, world z up); see ToolLoad.
+  [[nodiscard]] Status set_sensor_orientation(float qw, float qx, float qy, float qz) {
+    return tool_load_.set_sensor_orientation(qw, qx, qy, qz);
+  }
   // Start a tare from the next sample. kRefused with tare().refusal() saying why (moving,
   // in_contact: the robot says so or the wrench shows it); a request during a tare restarts its
   // window; kNotSupported before configure().

@@ -129,6 +129,25 @@ TEST(ToolLoad, CompensationCancelsTheToolUnderAnyOrientation) {
   CHECK_TRUE(load.set_gravity_direction(NAN, 0, 1) == Status::kInvalidArgument);
 }
 
+TEST(ToolLoad, SensorOrientationQuaternionGivesGravityInTheSensorFrame) {
+  ToolLoadConfig cfg;
+  cfg.mass_kg = 1.0f;
+  cfg.gravity_from_robot = true;
+  ToolLoad load;
+  CHECK_TRUE(ok(load.configure(cfg)));
+  const Eigen::Quaternionf qs[] = {Eigen::Quaternionf::Identity(),
+                                   Eigen::Quaternionf(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized())),
+                                   Eigen::Quaternionf(Eigen::AngleAxisf(3.0f, Eigen::Vector3f::UnitX()))};
+  for (const Eigen::Quaternionf& q : qs) {
+    // Oracle: Eigen's rotation matrix of the quaternion.
+    const Eigen::Vector3f expected = q.toRotationMatrix().transpose() * Eigen::Vector3f(0, 0, -1);
+    // Scaled by 2: the module must normalise.
+    CHECK_TRUE(ok(load.set_sensor_orientation(2 * q.w(), 2 * q.x(), 2 * q.y(), 2 * q.z())));
+    for (int i = 0; i < 3; ++i) DOUBLES_EQUAL(expected(i), load.gravity_direction()(i), 1e-5);
+  }
+  CHECK_TRUE(load.set_sensor_orientation(0, 0, 0, 0) == Status::kInvalidArgument);
+}
+
 TEST(ToolLoad, RefusesNegativeMassAndZeroDirection) {
   ToolLoadConfig neg;
   neg.mass_kg = -1.0f;
