@@ -13,13 +13,14 @@
 #include "capture/frame_source.hpp"
 #include "capture/session_analysis.hpp"
 
-#ifndef FTSKILL_SOURCE_DIR
-#define FTSKILL_SOURCE_DIR "."
-#endif
-
 namespace {
+// docs/ftskill.dbc, found from this file's own path (tests/fuzz/ -> the repository root).
 const ftskill::capture::Dbc& dbc() {
-  static const ftskill::capture::Dbc db = ftskill::capture::parse_dbc_file(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
+  static const ftskill::capture::Dbc db = [] {
+    std::string here = __FILE__;
+    here = here.substr(0, here.find_last_of('/') + 1);
+    return ftskill::capture::parse_dbc_file(here + "../../docs/ftskill.dbc");
+  }();
   return db;
 }
 }  // namespace
@@ -36,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ::lseek(fd, 0, SEEK_SET);
   IssueLog issues;
-  auto src = open_capture_fd(fd, true, "fuzz", 0, issues);
+  auto src = open_capture_fd(fd, true, "fuzz", 0, issues, 4096);  // small buffer: many boundary crossings
   SessionAnalysis analysis(dbc(), AnalysisOptions{});
   CaptureFrame f;
   std::uint64_t frames = 0;

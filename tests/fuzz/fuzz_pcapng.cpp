@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ::lseek(fd, 0, SEEK_SET);
   IssueLog issues;
-  auto src = open_capture_fd(fd, true, "fuzz", 0, issues);
+  auto src = open_capture_fd(fd, true, "fuzz", 0, issues, 4096);  // small buffer: many boundary crossings
   CaptureFrame f;
   while (src->next(f)) {
     if (f.len > CaptureFrame::kMaxData) std::abort();

@@ -33,7 +33,8 @@ void IssueLog::add(IssueKind kind, const std::string& file, std::uint64_t where,
 }
 
 // ---------------------------------------------------------------------------------------------
-ByteInput::ByteInput(int fd, bool owns_fd) : fd_(fd), owns_(owns_fd), buf_(kBufferSize) {}
+ByteInput::ByteInput(int fd, bool owns_fd, std::size_t capacity)
+    : fd_(fd), owns_(owns_fd), cap_(capacity < 256 ? 256 : capacity), buf_(new std::uint8_t[cap_]) {}
 ByteInput::~ByteInput() {
   if (owns_ && fd_ >= 0) ::close(fd_);
 }
@@ -41,13 +42,13 @@ ByteInput::~ByteInput() {
 bool ByteInput::refill() {
   if (eof_) return false;
   if (pos_ > 0) {
-    std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
+    std::memmove(buf_.get(), buf_.get() + pos_, end_ - pos_);
     end_ -= pos_;
     pos_ = 0;
   }
-  if (end_ == buf_.size()) return true;  // full: the caller has what fits
+  if (end_ == cap_) return true;  // full: the caller has what fits
   for (;;) {
-    const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
+    const ssize_t n = ::read(fd_, buf_.get() + end_, cap_ - end_);
     if (n > 0) {
       end_ += static_cast<std::size_t>(n);
       return true;
@@ -60,6 +61,7 @@ bool ByteInput::refill() {
 }
 
 bool ByteInput::ensure(std::size_t n) {
+  if (n > cap_) return false;
   while (available() < n) {
     if (!refill()) return false;
   }
@@ -161,9 +163,9 @@ class CandumpSource final : public SourceBase {
         in_->consume(len + 1);
         return true;
       }
-      if (avail == ByteInput::kBufferSize) {  // no newline in a full buffer
+      if (avail == in_->capacity()) {  // no newline in a full buffer
         ++line_no_;
-        issue(IssueKind::kMalformed, line_no_, true, "line longer than 1 MiB skipped");
+        issue(IssueKind::kMalformed, line_no_, true, "line longer than " + std::to_string(in_->capacity()) + " bytes skipped");
         in_->consume(avail);
         skip_rest_of_line();
         continue;
@@ -312,7 +314,7 @@ class PcapSource final : public SourceBase {
       const std::uint8_t* h = in_->data();
       const std::uint32_t sec = rd32(h, big_), frac = rd32(h + 4, big_), incl = rd32(h + 8, big_);
       ++record_;
-      if (incl > 262144u) {
+      if (incl > 262144u || 16 + incl > in_->capacity()) {
         issue(IssueKind::kCorruptRecord, at, false,
               "record " + std::to_string(record_) + " claims " + std::to_string(incl) +
                   " bytes; the rest of the file cannot be framed");
@@ -382,7 +384,7 @@ class PcapngSource final : public SourceBase {
       const std::uint32_t total = rd32(b + 4, big_);
       if (total < 12 || total % 4 != 0) return corrupt(at, "block length " + std::to_string(total) + " is invalid");
       ++block_;
-      if (total > ByteInput::kBufferSize) {  // too big for a CAN packet: skip it in pieces
+      if (total > in_->capacity()) {  // too big for a CAN packet: skip it in pieces
         if (type == 6 || type == 3 || type == 2) return corrupt(at, "packet block of " + std::to_string(total) + " bytes");
         if (!skip(total)) return truncated(at, "a block");
         continue;
@@ -549,8 +551,8 @@ class EmptySource final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> open_capture_fd(int fd, bool owns_fd, const std::string& name, std::uint16_t source,
-                                             IssueLog& issues) {
-  auto in = std::make_unique<ByteInput>(fd, owns_fd);
+                                             IssueLog& issues, std::size_t buffer) {
+  auto in = std::make_unique<ByteInput>(fd, owns_fd, buffer);
   in->ensure(24);  // fewer bytes is fine: a short text file, or a truncated binary one
   const std::size_t n = in->available();
   const std::uint8_t* h = in->data();

@@ -16,7 +16,7 @@
 // (LINKTYPE_WIRESHARK_UPPER_PDU) is read too when its dissector tag is "can-hostendian" (id word
 // little-endian) or "can-bigendian": that is what `tshark -r FILE.log -w FILE.pcap[ng]` writes.
 //
-// Guarantees: memory is one 1 MiB read buffer a source plus its interface names, whatever the
+// Guarantees: memory is one read buffer a source (1 MiB) plus its interface names, whatever the
 // file size; a bad record is reported to the IssueLog and skipped; a truncated or unframeable
 // binary file is reported with the byte offset where it stops being readable and ends the source;
 // next() never throws for bad content. Only open_capture throws (CaptureOpenError) when the file
@@ -38,15 +38,17 @@ namespace ftskill::capture {
 class ByteInput {
  public:
   static constexpr std::size_t kBufferSize = 1u << 20;
-  ByteInput(int fd, bool owns_fd);
+  // capacity >= 256: the longest line or block this input can hold at once.
+  ByteInput(int fd, bool owns_fd, std::size_t capacity = kBufferSize);
   ~ByteInput();
   ByteInput(const ByteInput&) = delete;
   ByteInput& operator=(const ByteInput&) = delete;
 
-  // Makes at least n bytes readable at data() (n <= kBufferSize); false when the input ends first
+  std::size_t capacity() const { return cap_; }
+  // Makes at least n bytes readable at data() (n <= capacity()); false when the input ends first
   // (then available() says how many there are).
   bool ensure(std::size_t n);
-  const std::uint8_t* data() const { return buf_.data() + pos_; }
+  const std::uint8_t* data() const { return buf_.get() + pos_; }
   std::size_t available() const { return end_ - pos_; }
   void consume(std::size_t n) { pos_ += n; offset_ += n; }
   // Bytes consumed since the start of the input.
@@ -58,7 +60,8 @@ class ByteInput {
  private:
   int fd_;
   bool owns_;
-  std::vector<std::uint8_t> buf_;
+  std::size_t cap_;
+  std::unique_ptr<std::uint8_t[]> buf_;
   std::size_t pos_ = 0, end_ = 0;
   std::uint64_t offset_ = 0;
   bool eof_ = false;
@@ -86,8 +89,9 @@ class CaptureOpenError : public std::runtime_error {
 // every frame. Issues found while reading go to `issues` (which must outlive the source).
 std::unique_ptr<FrameSource> open_capture(const std::string& path, std::uint16_t source, IssueLog& issues);
 
-// The same over an already open descriptor (tests, fuzzing): `name` is used in issue messages.
+// The same over an already open descriptor (tests, fuzzing): `name` is used in issue messages;
+// `buffer` is the read buffer's size (lines longer than it are skipped as malformed).
 std::unique_ptr<FrameSource> open_capture_fd(int fd, bool owns_fd, const std::string& name, std::uint16_t source,
-                                             IssueLog& issues);
+                                             IssueLog& issues, std::size_t buffer = ByteInput::kBufferSize);
 
 }  // namespace ftskill::capture
