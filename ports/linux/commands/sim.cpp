@@ -4,7 +4,7 @@
 //   ftskill sim [--peg square|circle|radiused-square] [--chamfer MM|none] [--clearance MM]
 //               [--friction MU] [--kb acq|gvn|FILE] [--learning on|off]
 //               [--offsets FILE.csv | --monte-carlo N --seed S --max-offset DX,DY,DRZ]
-//               [--noise N,NM] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
+//               [--noise N,NM] [--full-scale N,NM] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
 //               [--trace FILE.csv] [--quiet]
 //
 // Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
@@ -61,7 +61,10 @@ struct SimOptions {
   std::uint64_t seed = 1;
   std::string max_offset = "1.5,1.5,1.5";
   std::string noise = "0.02,0.002";
-  std::string full_scale = "0,0";
+  // The built-in scene's contact forces at the acquisition's first touch are 1-3 N and 0.02-0.06
+  // N·m; the firmware's default full scale (40 N, 2 N·m, the safety limits) flattens every pattern
+  // to 0.5 +- 0.03 (docs/experiments.md).
+  std::string full_scale = "2,0.04";
   std::string capture_path;
   std::string plots_dir;
   std::string json_path;
@@ -405,7 +408,7 @@ void register_sim(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--noise", o->noise, "N,NM: sensor noise sigma on force and moment axes")->capture_default_str();
   cmd->add_option("--full-scale", o->full_scale,
-                  "N,NM: normalisation full scale the board uses (0,0 = firmware default 40 N, 2 N m)")
+                  "N,NM: normalisation full scale the board uses (0,0 = the firmware's default 40 N, 2 N m)")
       ->capture_default_str();
   cmd->add_option("--capture", o->capture_path, "write every CAN frame: FILE.log (candump) or FILE.pcap");
   cmd->add_option("--plots", o->plots_dir, "write PNG plots (gnuplot) into DIR");
