@@ -50,7 +50,9 @@ target_include_directories(ftskill_eigen SYSTEM INTERFACE ${EIGEN3_INCLUDE_DIR})
 # module keeps its exceptions.
 add_library(ftskill_firmware_rules INTERFACE)
 target_link_libraries(ftskill_firmware_rules INTERFACE ftskill_warnings ftskill_eigen)
-target_compile_options(ftskill_firmware_rules INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+# -ffp-contract=off: no fused multiply-add, so the board and the host round every float operation
+# the same way and send byte-identical frames (issue 9's replay equivalence).
+target_compile_options(ftskill_firmware_rules INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -ffp-contract=off>)
 if(FTSKILL_BOARD)
   target_compile_options(ftskill_firmware_rules INTERFACE -Wdouble-promotion)
   target_compile_definitions(ftskill_firmware_rules INTERFACE NDEBUG)
@@ -63,7 +65,8 @@ if(FTSKILL_BOARD)
 endif()
 
 if(FTSKILL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # vptr checks need RTTI, which board-capable libraries do not have (-fno-rtti): leave them out.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
