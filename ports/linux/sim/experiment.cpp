@@ -135,8 +135,10 @@ void Experiment::bring_board_to_idle() {
 
 AcquisitionOutcome Experiment::acquire_pkb() {
   AcquisitionOutcome out;
-  bring_board_to_idle();
+  robot_.new_episode();
   cell_.reset({0, 0, 0});
+  bring_board_to_idle();
+  run_until([] { return false; }, 0.05);
   robot_.new_episode();
   const std::uint64_t t0 = clock_.now_us();
   const std::uint32_t motions0 = robot_.counters().motions_executed;
@@ -167,16 +169,18 @@ AcquisitionOutcome Experiment::acquire_pkb() {
   } else {
     out.message = "ok";
   }
-  // Back to the start pose for what follows.
-  bring_board_to_idle();
   return out;
 }
 
 InsertionOutcome Experiment::insert(const Offset& offset) {
   InsertionOutcome out;
   out.offset = offset;
-  bring_board_to_idle();
+  // As an operator would: reposition the arm first (free space above the part), then clear the
+  // board (stop / reposition done), and let any FT_STOP that answers it pass before starting.
+  robot_.new_episode();
   cell_.reset(offset);
+  bring_board_to_idle();
+  run_until([] { return false; }, 0.05);
   robot_.new_episode();
   trace_ = &out.trace;
   const std::uint64_t t0 = clock_.now_us();
