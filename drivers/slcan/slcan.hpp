@@ -105,7 +105,8 @@ class SlcanAdapter {
   static constexpr std::size_t kMaxBytesPerPoll = 256;
   static constexpr std::size_t kMaxFramesPerPoll = 16;
 
-  SlcanAdapter(SerialPort& port, CanBus& bus, const Clock& clock) : port_(port), bus_(bus), clock_(clock), tx_(port) {}
+  // Timestamps of Z1 lines come from the bus's receive timestamps.
+  SlcanAdapter(SerialPort& port, CanBus& bus) : port_(port), bus_(bus), tx_(port) {}
 
   // Serves commands from the port and forwards frames from the bus. Bounded per call.
   void poll();
@@ -124,7 +125,6 @@ class SlcanAdapter {
 
   SerialPort& port_;
   CanBus& bus_;
-  const Clock& clock_;
   SerialTx tx_;
   SlcanLineAssembler lines_;
   bool open_ = false;

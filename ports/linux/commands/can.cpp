@@ -190,7 +190,7 @@ int adapter_command(const CanOptions& o) {
     tap = std::make_unique<canio::CapturingCanBus>(net.endpoint(0), *cap, clock, epoch);
     adapter_bus = tap.get();
   }
-  ftskill::slcan::SlcanAdapter adapter(pty, *adapter_bus, clock);
+  ftskill::slcan::SlcanAdapter adapter(pty, *adapter_bus);
   std::unique_ptr<proto::BoardLink> board;
   if (o.mode == "board") {
     proto::BoardLinkConfig c;

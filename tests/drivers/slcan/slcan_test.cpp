@@ -193,7 +193,7 @@ TEST_GROUP(SlcanAdapter) {
 };
 
 TEST(SlcanAdapter, AnswersTheLawicelCommandSet) {
-  SlcanAdapter adapter(port, spy, clock);
+  SlcanAdapter adapter(port, spy);
   port.incoming = "S6\rO\rS8\rV\rN\rF\rZ1\rC\rQ\r";
   adapter.poll();
   STRCMP_EQUAL("\r\r\aV1013\rNFT01\rF00\r\r\r\a", port.written.c_str());
@@ -203,7 +203,7 @@ TEST(SlcanAdapter, AnswersTheLawicelCommandSet) {
 }
 
 TEST(SlcanAdapter, TransmitsOnlyWhenOpenAndAcknowledgesWithZ) {
-  SlcanAdapter adapter(port, spy, clock);
+  SlcanAdapter adapter(port, spy);
   port.incoming = "t1012C301\rO\rt1012C301\rT000001230\rt10\r";
   adapter.poll();
   STRCMP_EQUAL("\a\rz\rZ\r\a", port.written.c_str());
@@ -213,7 +213,7 @@ TEST(SlcanAdapter, TransmitsOnlyWhenOpenAndAcknowledgesWithZ) {
 }
 
 TEST(SlcanAdapter, BusRefusalIsABelAndSetsTheStatusFlag) {
-  SlcanAdapter adapter(port, spy, clock);
+  SlcanAdapter adapter(port, spy);
   spy.next_send_result = CanSendResult::kQueueFull;
   port.incoming = "O\rt1010\rF\r";
   adapter.poll();
@@ -221,7 +221,7 @@ TEST(SlcanAdapter, BusRefusalIsABelAndSetsTheStatusFlag) {
 }
 
 TEST(SlcanAdapter, ForwardsBusFramesWithTimestampsWhenAsked) {
-  SlcanAdapter adapter(port, spy, clock);
+  SlcanAdapter adapter(port, spy);
   port.incoming = "O\rZ1\r";
   adapter.poll();
   port.written.clear();
@@ -234,7 +234,7 @@ TEST(SlcanAdapter, ForwardsBusFramesWithTimestampsWhenAsked) {
 TEST(SlcanAdapter, HostEndAndAdapterEndTalkOverANullModem) {
   test::SerialPair cable;
   can_sim::SimCanNetwork net(clock);
-  SlcanAdapter adapter(cable.b, net.endpoint(0), clock);
+  SlcanAdapter adapter(cable.b, net.endpoint(0));
   SlcanBus host(cable.a, clock);
   can_sim::SimCanEndpoint& robot = net.endpoint(1);
   CHECK_TRUE(host.open(500000) == Status::kOk);

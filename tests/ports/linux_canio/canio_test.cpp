@@ -149,7 +149,7 @@ TEST(Canio, SlcanOverAPtyReachesTheSimulatedBus) {
   test::FakeClock clock;
   PtyEndpoint pty;  // adapter end
   can_sim::SimCanNetwork net(clock);
-  slcan::SlcanAdapter adapter(pty, net.endpoint(0), clock);
+  slcan::SlcanAdapter adapter(pty, net.endpoint(0));
   can_sim::SimCanEndpoint& robot = net.endpoint(1);  // connected before any frame flows
   auto host_end = open_can(parse_can_spec("slcan:" + pty.slave_path()), clock, 1000000);
   for (int i = 0; i < 20; ++i) {
