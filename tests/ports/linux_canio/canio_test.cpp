@@ -11,6 +11,7 @@
 #include "canio/message_fields.hpp"
 #include "canio/serial.hpp"
 #include "doubles/fake_clock.hpp"
+#include "firmware/proto/dbc_reader.hpp"
 #include "host/exit_code.hpp"
 #include "slcan/slcan.hpp"
 
@@ -220,4 +221,41 @@ TEST(Canio, MessageFieldsRoundTripThroughTheEncoder) {
   STRCMP_EQUAL("X+Y-", fields[1].text);
   CHECK_EQUAL(42, fields[4].raw);
   CHECK_THROWS(std::invalid_argument, message_from_fields(proto::MessageKind::kFtMotion, {{"Speed", 1}}));
+}
+
+
+namespace {
+const std::vector<test::DbcMessage>& dbc_messages() {
+  static const std::vector<test::DbcMessage> m = test::read_dbc(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
+  return m;
+}
+const bool kDbcLoaded = !dbc_messages().empty();  // before CppUTest's leak check
+}  // namespace
+
+TEST(Canio, FieldNamesOfTheHostToolsAreTheDbcSignalNamesInOrder) {
+  for (const test::DbcMessage& m : dbc_messages()) {
+    proto::MessageKind kind;
+    CHECK_TRUE(kind_from_name(m.name, kind));
+    proto::AnyMessage msg{};
+    msg.kind = kind;
+    const auto fields = fields_of(msg);
+    std::vector<std::string> want;
+    for (const test::DbcSignal& s : m.signals) {
+      if (s.name != "Crc") want.push_back(s.name);
+    }
+    CHECK_EQUAL(want.size(), fields.size());
+    for (std::size_t i = 0; i < want.size() && i < fields.size(); ++i) STRCMP_EQUAL(want[i].c_str(), fields[i].name);
+    for (const test::DbcSignal& s : m.signals) {
+      if (s.name == "Crc") continue;
+      for (const FieldValue& f : fields) {
+        if (want.size() == fields.size() && s.name == f.name) {
+          // physical = raw * DBC factor, checked on raw 1
+          proto::AnyMessage one = message_from_fields(kind, {{s.name, 1}});
+          for (const FieldValue& g : fields_of(one)) {
+            if (s.name == g.name) DOUBLES_EQUAL(s.factor, g.physical, 1e-12);
+          }
+        }
+      }
+    }
+  }
 }
