@@ -44,11 +44,13 @@ CandumpLineResult parse_candump_line(const char* begin, const char* end, Capture
   std::int64_t sec = 0;
   int digits = 0;
   while (p < end && *p >= '0' && *p <= '9') {
-    if (++digits > 12) return fail(error, line, p, "timestamp seconds out of range");
+    // int64 nanoseconds hold 9223372036 s (the year 2262): more is not a capture time.
+    if (++digits > 10) return fail(error, line, p, "timestamp seconds out of range");
     sec = sec * 10 + (*p - '0');
     ++p;
   }
   if (digits == 0) return fail(error, line, p, "expected digits in the timestamp");
+  if (sec > 9223372035LL) return fail(error, line, begin, "timestamp seconds out of range");
   std::int64_t ns = 0;
   if (p < end && *p == '.') {
     ++p;

@@ -466,6 +466,7 @@ class PcapngSource final : public SourceBase {
       if (code == 14 && olen >= 8) {
         f.offset_s = static_cast<std::int64_t>(big_ ? (std::uint64_t{rd32(body + o, true)} << 32 | rd32(body + o + 4, true))
                                                     : (std::uint64_t{rd32(body + o + 4, false)} << 32 | rd32(body + o, false)));
+        if (f.offset_s > 4000000000LL || f.offset_s < -4000000000LL) f.offset_s = 0;  // not a real offset
       }
       o += (olen + 3u) & ~3u;
     }
@@ -516,7 +517,13 @@ class PcapngSource final : public SourceBase {
       } else {
         ns = static_cast<std::uint64_t>(static_cast<long double>(ts) * 1e9L / std::ldexp(1.0L, f.resol));
       }
-      last_ns_packet_ = static_cast<std::int64_t>(ns) + f.offset_s * 1000000000LL;
+      // Kept within [0, 8e18] ns so differences of capture times never overflow.
+      const std::int64_t t = ns > 4000000000000000000ull ? -1 : static_cast<std::int64_t>(ns) + f.offset_s * 1000000000LL;
+      if (t < 0) {
+        issue(IssueKind::kMalformed, at, false, "packet " + std::to_string(record_) + ": timestamp out of range");
+        return false;
+      }
+      last_ns_packet_ = t;
     }
     out.time_ns = last_ns_packet_;
     out.direction = Direction::kUnknown;

@@ -126,6 +126,7 @@ TEST(CandumpLine, NamesTheColumnOfEachError) {
       {"(1.0) can0 123#00 X", 19},         // bad direction
       {"(1.0) can0", 11},                  // no frame
       {"(.5) can0 123#00", 2},             // no seconds
+      {"(22222222244.0) can0 123#00", 12},  // seconds beyond int64 nanoseconds (found by fuzz_candump)
   };
   for (const auto& c : cases) {
     const Parsed p = parse(c.line);
