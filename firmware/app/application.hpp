@@ -164,6 +164,10 @@ class Application {
   const ApplicationCounters& counters() const { return counters_; }
   const skill::NeuralNetworkController& controller() const { return controller_; }
   const proto::BoardLink& link() const { return link_; }
+  // The safe-state path of the ports (contract violation, CPU fault): FT_STOP and FT_FAULT with
+  // kContractViolation go to the bus at once, then motion stays inhibited. See
+  // proto::BoardLink::emergency_stop().
+  void emergency_stop(std::uint32_t data) { link_.emergency_stop(proto::FaultCode::kContractViolation, data, clock_.now_us()); }
   const ft::FtAcquisition& acquisition() const { return acquisition_; }
   const kb::KnowledgeBase& knowledge_base() const { return kb_; }
   const ControllerNetwork& network() const { return network_; }

@@ -274,6 +274,13 @@ Status BoardLink::queue_stop(StopReason reason, FaultCode code) {
   return push(TxClass::kSafety, f);
 }
 
+void BoardLink::emergency_stop(FaultCode code, std::uint32_t data, std::uint64_t now_us) {
+  queue_.purge(TxClass::kStatus);
+  queue_.purge(TxClass::kTelemetry);
+  stop_with_fault(StopReason::kFault, code, data);  // purges motion, inhibits
+  transmit(now_us);
+}
+
 Status BoardLink::queue_fault(FaultCode code, std::uint32_t data) {
   CanFrame f;
   const Status s = encode(make_fault(code, data), config_.node_id, f);

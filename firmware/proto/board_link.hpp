@@ -131,6 +131,11 @@ class BoardLink {
   Status queue_stop(StopReason reason, FaultCode code);
   // FT_FAULT with the code's EMCY class. kFull when the safety class is full (counted).
   Status queue_fault(FaultCode code, std::uint32_t data);
+  // The safe-state path (a contract violation, a CPU fault): drops every queued motion, status and
+  // telemetry frame, queues FT_STOP (reason kFault) and FT_FAULT with code and data, and hands the
+  // safety frames to the bus at once, without waiting for the next poll(). Callable with
+  // interrupts off; bounded by the queue's safety capacity. Motion stays inhibited.
+  void emergency_stop(FaultCode code, std::uint32_t data, std::uint64_t now_us);
   // FT_STATUS; the link ORs its own latched fault bits into status.fault_bits. kInvalidArgument
   // for out-of-range fields, kFull when the status class is full (counted).
   Status queue_status(const FtStatus& status);

@@ -52,6 +52,11 @@ else()
   set(image_drivers drv_bxcan drv_ads131m06 drv_stm32_flash)
 endif()
 ftskill_board_image(${image} SOURCES main.cpp LINK fw_app ${image_drivers})
+if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  # The same image with a contract violation at 300 ms: the safe-state test below.
+  ftskill_board_image(${image}-contract-test SOURCES main.cpp LINK fw_app ${image_drivers})
+  target_compile_definitions(${image}-contract-test PRIVATE FTSKILL_INJECT_CONTRACT_VIOLATION_AT_MS=300)
+endif()
 
 # Probes for the build's own rules: built only by the tests in tests/build (via this tree).
 ftskill_board_image(probe-heap EXCLUDE_FROM_ALL SOURCES probes/heap_probe.cpp LINK fw_core)
@@ -72,6 +77,10 @@ add_test(NAME board.image.size_within_budget
 
 if(FTSKILL_TARGET STREQUAL "netduinoplus2")
   find_program(QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+  add_test(NAME board.qemu.contract_violation_stops_motion
+    COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}-contract-test>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/contract-test
+            -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_safe_state_test.cmake)
   add_test(NAME board.qemu.boots_runs_scheduler_and_reports
     COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}>
             -DTICKS=${FTSKILL_QEMU_RUN_TICKS}

@@ -164,10 +164,37 @@ void record_fault(std::uint32_t kind, std::uint32_t pc, std::uint32_t lr) {
   }
 }
 
+namespace {
+void (*g_safe_state_hook)(void*, std::uint32_t) = nullptr;
+void* g_safe_state_context = nullptr;
+volatile bool g_in_safe_state = false;
+}  // namespace
+
+void set_safe_state_hook(void (*hook)(void*, std::uint32_t), void* context) {
+  g_safe_state_hook = hook;
+  g_safe_state_context = context;
+}
+
+void busy_wait_us(std::uint32_t us) {
+  // Count SysTick reload periods by hand: its interrupt is masked here.
+  std::uint32_t last = reg(kSysTickVal);
+  std::uint64_t elapsed_cycles = 0;
+  const std::uint64_t target = static_cast<std::uint64_t>(us) * (kSysclkHz / 1000000u);
+  for (std::uint32_t guard = 0; elapsed_cycles < target && guard < 100000000u; ++guard) {
+    const std::uint32_t now = reg(kSysTickVal);
+    elapsed_cycles += now <= last ? last - now : last + (kSysTickReload + 1u) - now;
+    last = now;
+  }
+}
+
 [[noreturn]] void enter_safe_state() {
   __asm__ volatile("cpsid i" ::: "memory");
-  // Motion outputs off. Until the CAN driver lands the board has no motion output to silence;
-  // the CAN issue adds the stop frame and bus silence here, ahead of everything else.
+  // Motion outputs off first: FT_STOP + FT_FAULT through the hook, once.
+  if (!g_in_safe_state && g_safe_state_hook != nullptr) {
+    g_in_safe_state = true;
+    FaultRecord record{};
+    g_safe_state_hook(g_safe_state_context, last_fault(record) ? record.kind : kFaultContract);
+  }
 #if FTSKILL_QEMU
   FaultRecord f{};
   if (last_fault(f)) {

@@ -79,9 +79,14 @@ bool last_fault(FaultRecord& out);
 void clear_fault();
 void record_fault(std::uint32_t kind, std::uint32_t pc, std::uint32_t lr);
 
-// The one safe-state path: motion outputs off (later: stop frame, then CAN silence), then reset
-// (QEMU variant: print the fault and exit through semihosting with a failure code).
+// The one safe-state path: interrupts off, the hook (the composition root registers one that sends
+// FT_STOP + FT_FAULT on the bus, then waits up to 2 ms for them to leave), then reset (QEMU
+// variant: print the fault and exit through semihosting with a failure code). A fault inside the
+// hook skips the hook the second time round.
 [[noreturn]] void enter_safe_state();
+void set_safe_state_hook(void (*hook)(void* context, std::uint32_t fault_kind), void* context);
+// Busy wait with interrupts off (SysTick down-counter), bounded by us.
+void busy_wait_us(std::uint32_t us);
 
 // Semihosting exit (QEMU variant only; on the real board it resets).
 [[noreturn]] void exit_run(int code);

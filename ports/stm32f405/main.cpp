@@ -24,6 +24,7 @@
 
 #include "app/application.hpp"
 #include "board.hpp"
+#include "core/contract.hpp"
 #include "core/text_writer.hpp"
 #include "mmio.hpp"
 
@@ -233,6 +234,18 @@ void start_peripherals() {
 
 }  // namespace
 
+// The safe-state hook (board::enter_safe_state): FT_STOP + FT_FAULT (contract violation, data =
+// fault kind) straight to the bus, then 5 ms for them to leave before the reset.
+void safe_state_hook(void* app, std::uint32_t fault_kind) {
+  static_cast<Application*>(app)->emergency_stop(fault_kind);
+  for (int i = 0; i < 50; ++i) {
+#if FTSKILL_QEMU
+    g_can.service();  // SLCAN: push the buffered lines to USART2
+#endif
+    board::busy_wait_us(100);
+  }
+}
+
 #if !FTSKILL_QEMU
 extern "C" void EXTI0_IRQHandler() {
   reg(0x40013C14u) = 1u;  // EXTI_PR: clear
@@ -257,8 +270,13 @@ int board_main() {
   static ApplicationConfig config;
   config.report_to_console = FTSKILL_RUN_TICKS == 0;
   static Application app(g_clock, g_console, &g_watchdog, g_can, g_front_end, g_storage, config);
+  board::set_safe_state_hook(&safe_state_hook, &app);
   for (;;) {
     if (FTSKILL_RUN_TICKS > 0 && g_clock.now_us() >= static_cast<std::uint64_t>(FTSKILL_RUN_TICKS) * 1000u) break;
+#ifdef FTSKILL_INJECT_CONTRACT_VIOLATION_AT_MS
+    // Test image only (board.qemu.contract_violation_stops_motion): prove the safe-state path.
+    FTSKILL_EXPECT(g_clock.now_us() < FTSKILL_INJECT_CONTRACT_VIOLATION_AT_MS * 1000ull);
+#endif
     if (!app.step()) __asm__ volatile("wfi");
   }
 

@@ -297,6 +297,25 @@ TEST(BoardLink, StopPurgesQueuedMotionSoNothingFollowsIt) {
   CHECK_TRUE(link->queue_motion(MotionPrimitive::kZMinus, MotionPhase::kInsertion, 100).status() == Status::kRefused);
 }
 
+TEST(BoardLink, EmergencyStopSendsStopAndFaultAtOnceAndDropsEverythingElse) {
+  start_insertion();
+  bus.next_send_result = CanSendResult::kQueueFull;  // status, telemetry and a motion wait in the queue
+  CHECK_TRUE(ok(link->queue_wrench(Wrench{}, 1)));
+  CHECK_TRUE(ok(link->queue_status(FtStatus{})));
+  motion();
+  bus.next_send_result = CanSendResult::kSent;
+  link->emergency_stop(FaultCode::kContractViolation, 5, now);  // no poll(): the safe-state path
+  const std::vector<MessageKind> expected = {MessageKind::kFtStop, MessageKind::kFtFault};
+  CHECK_TRUE(kinds(bus.sent) == expected);
+  FtFault fault{};
+  CHECK_TRUE(decode(bus.sent[1], kNode, fault) == DecodeResult::kOk);
+  CHECK_TRUE(fault.fault_code == FaultCode::kContractViolation);
+  CHECK_EQUAL(5u, fault.fault_data);
+  link->poll(now);  // nothing else follows
+  CHECK_EQUAL(2u, bus.sent.size());
+  CHECK_TRUE(link->queue_motion(MotionPrimitive::kZMinus, MotionPhase::kInsertion, 100).status() == Status::kRefused);
+}
+
 TEST(BoardLink, FullTelemetryClassRefusesAndCountsDrops) {
   bus.next_send_result = CanSendResult::kQueueFull;
   int accepted = 0;
