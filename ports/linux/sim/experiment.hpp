@@ -128,7 +128,7 @@ class Experiment {
   can_sim::SimCanNetwork network_{clock_};
   Cell cell_;
   std::unique_ptr<SimFtFrontEnd> front_end_;
-  RamStorage storage_{4, 16384, 4};  // the geometry `ftskill run` uses (persist: program unit <= 4)
+  RamStorage storage_{4, 16384, 4};  // the geometry `ftskill run` uses
   NullConsole console_;
   std::unique_ptr<Application> app_;
   SimRobotController robot_;
