@@ -1,12 +1,21 @@
 #!/usr/bin/env bash
-# The main job: builds the host program and runs the firmware core in the host port on the
-# simulated clock, printing the board console. Installs what it needs first.
-# (Later issues grow this into the simulated assembly session on the built-in scene.)
+# The main job: builds the host program and runs the seed's experiments (seed 000 §4.3, Tables I,
+# II, III, the chamferless case and a Monte-Carlo run) in the simulated cell on the built-in
+# scenes, with the firmware core in the loop, and prints each table beside the seed's numbers.
+# Writes JSON, candump captures and PNG plots into out/experiments (docs/experiments.md).
+# Installs what it needs first. FTSKILL_MONTE_CARLO=N sets the Monte-Carlo size (default 100;
+# the documented full run is 500).
 set -euo pipefail
 cd "$(dirname "$0")"
 bash cmake/install-deps.sh
 cmake --preset host >/dev/null
 cmake --build --preset host -j "$(nproc)" --target ftskill
 mkdir -p out
-./build/host/bin/ftskill run --clock sim --duration 5 --quiet --json out/run.json
-echo "main-job: counters written to out/run.json"
+# Exit status 1 of the experiments means an insertion failed: report it, do not hide it.
+status=0
+ports/linux/sim/seed_experiments.sh build/host/bin/ftskill out/experiments "${FTSKILL_MONTE_CARLO:-100}" || status=$?
+echo "main-job: results in out/experiments (JSON, captures, plots/)"
+if [ "$status" -ne 0 ]; then
+  echo "main-job: some insertions failed (see the tables above and docs/experiments.md)"
+fi
+exit "$status"
