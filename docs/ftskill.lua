@@ -64,6 +64,12 @@ local messages = {
     {name = "RobotState", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "ready", [2] = "moving", [3] = "fault"}},
     {name = "Alive", start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
   }},
+  {name = "FT_PROGRESS", base = 0x1B0, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Motions", start = 0, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "AlignmentMotions", start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "PatternsLearned", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "ZMinusMotions", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
   {name = "FT_WRENCH_FORCE", base = 0x280, dlc = 8, sender = "FTSKILL", signals = {
     {name = "Fx", start = 0, length = 16, signed = true, factor = 0.01, unit = "N"},
     {name = "Fy", start = 16, length = 16, signed = true, factor = 0.01, unit = "N"},

@@ -368,6 +368,7 @@ void Application::drain_actions(std::uint64_t now) {
           ++counters_.stops_queued;
           if (!ok(link_.queue_stop(stop_reason(a.fault), proto_fault(a.fault)))) ++counters_.frames_refused;
         }
+        queue_status_now();  // the final counts of the run it ended, right behind the stop
         break;
       case skill::ActionKind::kFault:
         if (!link_reported_) {
@@ -389,6 +390,7 @@ void Application::drain_actions(std::uint64_t now) {
           if (!ok(link_.queue_stop(proto::StopReason::kInsertionComplete, proto::FaultCode::kNone))) {
             ++counters_.frames_refused;
           }
+          queue_status_now();  // the final counts of the insertion, right behind the stop
         }
         dirty_ = true;
         break;
@@ -476,11 +478,22 @@ proto::FtStatus Application::status_frame() const {
   return f;
 }
 
-void Application::status_entry(void* self) {
-  auto* app = static_cast<Application*>(self);
-  app->link_.set_mode(board_mode(app->controller_.status().mode));
-  if (!ok(app->link_.queue_status(app->status_frame()))) ++app->counters_.frames_refused;
+proto::FtProgress Application::progress_frame() const {
+  const skill::ControllerStatus& s = controller_.status();
+  proto::FtProgress f{};
+  f.motions = s.motions;
+  f.alignment_motions = s.alignment_motions;
+  f.patterns_learned = s.patterns_learned;
+  f.z_minus_motions = s.z_minus_motions;
+  return f;
 }
+
+void Application::queue_status_now() {
+  link_.set_mode(board_mode(controller_.status().mode));
+  if (!ok(link_.queue_status(status_frame(), progress_frame()))) ++counters_.frames_refused;
+}
+
+void Application::status_entry(void* self) { static_cast<Application*>(self)->queue_status_now(); }
 
 void Application::heartbeat_entry(void* self) { ++static_cast<Application*>(self)->heartbeats_; }
 

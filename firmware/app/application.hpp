@@ -24,7 +24,9 @@
 //                            Fig. 3 / acquisition), its actions to the link (FT_MOTION, FT_STOP,
 //                            FT_FAULT).
 //   telemetry 10 ms  prio 3  FT_WRENCH_FORCE / FT_WRENCH_TORQUE.
-//   status   100 ms  prio 3  FT_STATUS (mode, zone, progress, KB and ARTMAP counts, fault bits).
+//   status   100 ms  prio 3  FT_STATUS (mode, zone, progress, KB and ARTMAP counts, fault bits)
+//                            and FT_PROGRESS (motions, alignment motions, patterns learned, Z-
+//                            motions of the insertion); the pair also follows every FT_STOP.
 //   heartbeat 100 ms prio 4  the board's alive count (FT_HEARTBEAT itself is sent by the link).
 //   persist  100 ms  prio 5  saves KB + ARTMAP weights after learning, only while nothing moves.
 //                            A save blocks for the erase of one slot (STM32F4: 1-2 s for a 128 KiB
@@ -173,6 +175,9 @@ class Application {
   const ControllerNetwork& network() const { return network_; }
   // The FT_STATUS this board would send now (also what the status task queues).
   proto::FtStatus status_frame() const;
+  // The FT_PROGRESS the status task queues with it: the controller's counts of the current (or
+  // last) insertion.
+  proto::FtProgress progress_frame() const;
 
  private:
   static void safety_entry(void* self);
@@ -189,6 +194,9 @@ class Application {
   void handle(const proto::LinkEvent& e);
   void command(const proto::RobotCommand& c, std::uint64_t now_us);
   void drain_actions(std::uint64_t now_us);
+  // FT_STATUS + FT_PROGRESS now: every status period, and once more when a stop or the end of an
+  // insertion is queued, so the robot (and a capture) gets the final counts of every run.
+  void queue_status_now();
   void after_acquisition();
   void pretrain_from_kb();
   [[nodiscard]] Status save();

@@ -297,6 +297,24 @@ Status BoardLink::queue_status(const FtStatus& status) {
   return push(TxClass::kStatus, f);
 }
 
+Status BoardLink::queue_status(const FtStatus& status, const FtProgress& progress) {
+  FtStatus m = status;
+  m.fault_bits = static_cast<std::uint16_t>(m.fault_bits | fault_bits_);
+  CanFrame status_frame;
+  CanFrame progress_frame;
+  if (encode(m, config_.node_id, status_frame) != Status::kOk ||
+      encode(progress, config_.node_id, progress_frame) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  if (queue_.free_slots(TxClass::kStatus) < 2) {
+    queue_.count_drop(TxClass::kStatus);
+    fault_bits_ |= kFaultBitTxDropped;
+    return Status::kFull;
+  }
+  (void)push(TxClass::kStatus, status_frame);
+  return push(TxClass::kStatus, progress_frame);
+}
+
 Status BoardLink::queue_wrench(const Wrench& wrench, std::uint16_t sample) {
   if (queue_.free_slots(TxClass::kTelemetry) < 2) {
     queue_.count_drop(TxClass::kTelemetry);

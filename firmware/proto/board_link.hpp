@@ -9,7 +9,7 @@
 //   to move the robot:         auto seq = link.queue_motion(MotionPrimitive::kZMinus,
 //                                                           proto::MotionPhase::kInsertion, 100);
 //   to stop:                   link.queue_stop(proto::StopReason::kOverload, proto::FaultCode::kForceOverload);
-//   periodically:              link.queue_status(status); link.queue_wrench(wrench, sample);
+//   periodically:              link.queue_status(status, progress); link.queue_wrench(wrench, sample);
 //
 // poll(now) does, in this order:
 //   1. bus-off watch: a transition into bus-off raises kBusOff, stops the motion in flight and
@@ -139,6 +139,10 @@ class BoardLink {
   // FT_STATUS; the link ORs its own latched fault bits into status.fault_bits. kInvalidArgument
   // for out-of-range fields, kFull when the status class is full (counted).
   Status queue_status(const FtStatus& status);
+  // FT_STATUS as above followed by FT_PROGRESS, both or neither: kFull (counted, nothing queued)
+  // when the status class has fewer than two free slots, kInvalidArgument (nothing queued) when
+  // either message is out of range. The status task sends this pair every period.
+  Status queue_status(const FtStatus& status, const FtProgress& progress);
   // FT_WRENCH_FORCE and FT_WRENCH_TORQUE with the same sample number, both or neither (kFull).
   Status queue_wrench(const Wrench& wrench, std::uint16_t sample);
   // The mode FT_HEARTBEAT reports.

@@ -204,6 +204,20 @@ Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out) {
   return Status::kOk;
 }
 
+Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (static_cast<std::uint32_t>(m.alignment_motions) + m.z_minus_motions != m.motions ||
+      !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  put16(&f.data[0], m.motions);
+  put16(&f.data[2], m.alignment_motions);
+  put16(&f.data[4], m.patterns_learned);
+  put16(&f.data[6], m.z_minus_motions);
+  out = f;
+  return Status::kOk;
+}
+
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
@@ -333,6 +347,20 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out) {
   return DecodeResult::kOk;
 }
 
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  const std::uint16_t motions = get16(&f.data[0]);
+  const std::uint16_t alignment = get16(&f.data[2]);
+  const std::uint16_t z_minus = get16(&f.data[6]);
+  if (static_cast<std::uint32_t>(alignment) + z_minus != motions) return DecodeResult::kBadValue;
+  out.motions = motions;
+  out.alignment_motions = alignment;
+  out.patterns_learned = get16(&f.data[4]);
+  out.z_minus_motions = z_minus;
+  return DecodeResult::kOk;
+}
+
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
@@ -385,6 +413,7 @@ DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out
     case MessageKind::kRobotToolOrientation: return decode(f, node_id, out.orientation);
     case MessageKind::kFtStatus: return decode(f, node_id, out.status);
     case MessageKind::kRobotHeartbeat: return decode(f, node_id, out.robot_heartbeat);
+    case MessageKind::kFtProgress: return decode(f, node_id, out.progress);
     case MessageKind::kFtWrenchForce: return decode(f, node_id, out.force);
     case MessageKind::kFtWrenchTorque: return decode(f, node_id, out.torque);
     case MessageKind::kFtHeartbeat: return decode(f, node_id, out.heartbeat);

@@ -17,6 +17,7 @@
 //   ROBOT_TOOL_ORIENTATION  0x180   8   no   robot->board  gravity direction in the tool frame (Q14)
 //   FT_STATUS               0x190   8   no   board->robot  mode, zone, progress, KB counts, fault bits
 //   ROBOT_HEARTBEAT         0x1A0   2   no   robot->board  robot state, alive counter (supervised)
+//   FT_PROGRESS             0x1B0   8   no   board->robot  insertion counts: motions, alignment, learned, Z-
 //   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
 //   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
 //   FT_HEARTBEAT            0x700   4   no   board->robot  NMT state, mode, uptime (CANopen style id)
@@ -57,11 +58,12 @@ enum class MessageKind : std::uint8_t {
   kRobotToolOrientation,
   kFtStatus,
   kRobotHeartbeat,
+  kFtProgress,
   kFtWrenchForce,
   kFtWrenchTorque,
   kFtHeartbeat,
 };
-constexpr std::size_t kMessageCount = 11;
+constexpr std::size_t kMessageCount = 12;
 
 enum class Direction : std::uint8_t { kBoardToRobot, kRobotToBoard };
 
@@ -84,6 +86,7 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MessageKind::kRobotToolOrientation, "ROBOT_TOOL_ORIENTATION", 0x180, 8, false, Direction::kRobotToBoard},
     {MessageKind::kFtStatus, "FT_STATUS", 0x190, 8, false, Direction::kBoardToRobot},
     {MessageKind::kRobotHeartbeat, "ROBOT_HEARTBEAT", 0x1A0, 2, false, Direction::kRobotToBoard},
+    {MessageKind::kFtProgress, "FT_PROGRESS", 0x1B0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtHeartbeat, "FT_HEARTBEAT", 0x700, 4, false, Direction::kBoardToRobot},
@@ -275,6 +278,18 @@ struct FtStatus {
   std::uint16_t fault_bits;            // FaultBit
 };
 
+// Counts of the current insertion (of the last one once it ended; all 0 before the first), sent
+// with every FT_STATUS. motions = alignment_motions + z_minus_motions; decode() refuses a frame
+// where it does not hold (a corrupted or foreign frame), encode() refuses such a message. The
+// counts restart at 0 with each insertion and saturate at 65535.
+struct FtProgress {
+  static constexpr MessageKind kKind = MessageKind::kFtProgress;
+  std::uint16_t motions;            // corrective and Z- motions sent in this insertion
+  std::uint16_t alignment_motions;  // of them, alignment (everything but Z-)
+  std::uint16_t patterns_learned;   // pattern-motion pairs learned on line in this insertion
+  std::uint16_t z_minus_motions;    // of them, Z- (the end condition counts these)
+};
+
 struct RobotHeartbeat {
   static constexpr MessageKind kKind = MessageKind::kRobotHeartbeat;
   std::uint8_t robot_state;  // 0 idle, 1 ready, 2 moving, 3 fault; others refused
@@ -324,6 +339,7 @@ Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out);
@@ -337,6 +353,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMotion& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientation& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out);
@@ -354,6 +371,7 @@ struct AnyMessage {
   RobotToolOrientation orientation;
   FtStatus status;
   RobotHeartbeat robot_heartbeat;
+  FtProgress progress;
   FtWrenchForce force;
   FtWrenchTorque torque;
   FtHeartbeat heartbeat;

@@ -69,6 +69,7 @@ void RobotLink::poll(std::uint64_t now_us) {
         break;
       case MessageKind::kFtFault: e.kind = RobotEventKind::kFault; break;
       case MessageKind::kFtStatus: e.kind = RobotEventKind::kStatus; break;
+      case MessageKind::kFtProgress: e.kind = RobotEventKind::kProgress; break;
       case MessageKind::kFtWrenchForce: e.kind = RobotEventKind::kForce; break;
       case MessageKind::kFtWrenchTorque: e.kind = RobotEventKind::kTorque; break;
       case MessageKind::kFtHeartbeat: e.kind = RobotEventKind::kBoardHeartbeat; break;

@@ -32,7 +32,9 @@ struct RobotLinkConfig {
   std::uint8_t max_rx_per_poll = 32;
 };
 
-enum class RobotEventKind : std::uint8_t { kMotion, kStop, kFault, kStatus, kForce, kTorque, kBoardHeartbeat };
+enum class RobotEventKind : std::uint8_t {
+  kMotion, kStop, kFault, kStatus, kProgress, kForce, kTorque, kBoardHeartbeat
+};
 
 struct RobotEvent {
   RobotEventKind kind;

@@ -1,9 +1,9 @@
 // firmware/proto/tx_queue.hpp — bounded transmit queue with four priority classes.
 //
 // Classes, served strictly in this order: kSafety (FT_FAULT, FT_STOP) > kMotion (FT_MOTION) >
-// kStatus (FT_STATUS, FT_HEARTBEAT) > kTelemetry (FT_WRENCH_*). Each class is a FIFO ring of
-// compile-time capacity; push() on a full class refuses the frame (Status::kFull), counts the drop
-// for that class and never overwrites a queued frame. Within a class the order is FIFO.
+// kStatus (FT_STATUS, FT_PROGRESS, FT_HEARTBEAT) > kTelemetry (FT_WRENCH_*). Each class is a FIFO
+// ring of compile-time capacity; push() on a full class refuses the frame (Status::kFull), counts
+// the drop for that class and never overwrites a queued frame. Within a class the order is FIFO.
 // Cost: push/front/pop O(1), purge O(capacity); no allocation. Not thread-safe (one caller).
 #pragma once
 

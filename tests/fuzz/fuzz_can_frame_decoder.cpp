@@ -21,6 +21,7 @@ ftskill::Status encode_any(const ftskill::proto::AnyMessage& m, std::uint8_t nod
     case K::kRobotToolOrientation: return encode(m.orientation, node, f);
     case K::kFtStatus: return encode(m.status, node, f);
     case K::kRobotHeartbeat: return encode(m.robot_heartbeat, node, f);
+    case K::kFtProgress: return encode(m.progress, node, f);
     case K::kFtWrenchForce: return encode(m.force, node, f);
     case K::kFtWrenchTorque: return encode(m.torque, node, f);
     case K::kFtHeartbeat: return encode(m.heartbeat, node, f);

@@ -87,7 +87,14 @@ DemoResult run_demo(CaptureWriter& capture, const DemoOptions& options) {
       st.progress_half_percent = static_cast<std::uint8_t>(inserting ? (next_primitive * 4 > 200 ? 200 : next_primitive * 4) : 0);
       st.pkb_count = 12;
       st.ekb_count = static_cast<std::uint16_t>(next_primitive);
-      (void)board.queue_status(st);
+      // The demo's counts: the first 12 motions are alignment, the rest count as insertion (Z-).
+      proto::FtProgress pr{};
+      pr.motions = static_cast<std::uint16_t>(next_primitive);
+      const int alignment = next_primitive < kMotionPrimitiveCount ? next_primitive : kMotionPrimitiveCount;
+      pr.alignment_motions = static_cast<std::uint16_t>(alignment);
+      pr.z_minus_motions = static_cast<std::uint16_t>(pr.motions - pr.alignment_motions);
+      pr.patterns_learned = static_cast<std::uint16_t>(next_primitive / 4);
+      (void)board.queue_status(st, pr);
     }
     board.poll(t);  // send what was queued in this step
 

@@ -78,6 +78,9 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
               field("EkbCount", m.status.ekb_count), field("FaultBits", m.status.fault_bits)};
     case K::kRobotHeartbeat:
       return {field("RobotState", m.robot_heartbeat.robot_state), field("Alive", m.robot_heartbeat.alive)};
+    case K::kFtProgress:
+      return {field("Motions", m.progress.motions), field("AlignmentMotions", m.progress.alignment_motions),
+              field("PatternsLearned", m.progress.patterns_learned), field("ZMinusMotions", m.progress.z_minus_motions)};
     case K::kFtWrenchForce:
       return {field("Fx", m.force.fx, 0.01), field("Fy", m.force.fy, 0.01), field("Fz", m.force.fz, 0.01),
               field("Sample", m.force.sample)};
@@ -154,6 +157,13 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         else if (n == "Alive") m.robot_heartbeat.alive = static_cast<std::uint8_t>(v);
         else known = false;
         break;
+      case K::kFtProgress:
+        if (n == "Motions") m.progress.motions = static_cast<std::uint16_t>(v);
+        else if (n == "AlignmentMotions") m.progress.alignment_motions = static_cast<std::uint16_t>(v);
+        else if (n == "PatternsLearned") m.progress.patterns_learned = static_cast<std::uint16_t>(v);
+        else if (n == "ZMinusMotions") m.progress.z_minus_motions = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
       case K::kFtWrenchForce:
         if (n == "Fx") m.force.fx = static_cast<std::int16_t>(v);
         else if (n == "Fy") m.force.fy = static_cast<std::int16_t>(v);
@@ -190,6 +200,7 @@ Status encode_any(const proto::AnyMessage& m, std::uint8_t node, CanFrame& f) {
     case K::kRobotToolOrientation: return proto::encode(m.orientation, node, f);
     case K::kFtStatus: return proto::encode(m.status, node, f);
     case K::kRobotHeartbeat: return proto::encode(m.robot_heartbeat, node, f);
+    case K::kFtProgress: return proto::encode(m.progress, node, f);
     case K::kFtWrenchForce: return proto::encode(m.force, node, f);
     case K::kFtWrenchTorque: return proto::encode(m.torque, node, f);
     case K::kFtHeartbeat: return proto::encode(m.heartbeat, node, f);

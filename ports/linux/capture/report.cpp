@@ -66,8 +66,15 @@ nlohmann::json insertion_json(const Insertion& in, const Dbc& dbc) {
                   {"by_phase", phase},           {"retries", in.retries},
                   {"acks_done", in.acks_done},   {"acks_failed", in.acks_failed},
                   {"unacknowledged", in.unacknowledged}};
-  j["alignment_motions"] = in.motions_by_phase[0];
+  j["alignment_motions"] = in.alignment_motions();
   j["patterns_learned"] = in.patterns_learned();
+  j["counts_from"] = in.have_progress ? "FT_PROGRESS" : "frames";
+  if (in.have_progress) {
+    j["board_counts"] = {{"motions", in.board_motions},
+                         {"alignment_motions", in.board_alignment},
+                         {"patterns_learned", in.board_learned},
+                         {"z_minus_motions", in.board_z_minus}};
+  }
   j["knowledge_base"] = {{"ekb_first", in.ekb_first}, {"ekb_last", in.ekb_last}, {"pkb_first", in.pkb_first},
                          {"pkb_last", in.pkb_last}, {"seen", in.have_kb}};
   nlohmann::json zones = nlohmann::json::object(), ztime = nlohmann::json::object(), zseq = nlohmann::json::array();
@@ -253,7 +260,7 @@ void write_table(std::FILE* out, const AnalysisResult& r, const Dbc& dbc, const 
     std::fprintf(out, "%3d %-7s %10.3f %8.3f %-28.28s %6llu %5llu %5llu %5llu %5lld %-22s %6s %7.2f %7.2f %7.3f %7.3f %13s %13s\n",
                  in.number, in.kind.c_str(), static_cast<double>(in.start_ns - r.first_ns) * 1e-9,
                  static_cast<double>(in.end_ns - in.start_ns) * 1e-9, in.outcome.c_str(),
-                 static_cast<unsigned long long>(in.motions), static_cast<unsigned long long>(in.motions_by_phase[0]),
+                 static_cast<unsigned long long>(in.motions), static_cast<unsigned long long>(in.alignment_motions()),
                  static_cast<unsigned long long>(in.motions_by_phase[1]), static_cast<unsigned long long>(in.retries),
                  static_cast<long long>(in.patterns_learned()), zones, faults.c_str(), in.force.max, in.force.mean(),
                  in.torque.max, in.torque.mean(), react, ack);
@@ -319,7 +326,7 @@ void CsvWriter::finish(const AnalysisResult& r) {
     for (const auto& x : in.faults) faults += (faults.empty() ? "" : " ") + std::to_string(x.code);
     std::fprintf(f, "%d,%s,%.6f,%.6f,\"%s\",%llu,%llu,%llu,%llu,%lld,%llu,%llu,%llu,\"%s\",%.4f,%.4f,%.5f,%.5f,%.4f,%.3f,%.3f\n",
                  in.number, in.kind.c_str(), secs(in.start_ns), secs(in.end_ns), in.outcome.c_str(),
-                 static_cast<unsigned long long>(in.motions), static_cast<unsigned long long>(in.motions_by_phase[0]),
+                 static_cast<unsigned long long>(in.motions), static_cast<unsigned long long>(in.alignment_motions()),
                  static_cast<unsigned long long>(in.motions_by_phase[1]), static_cast<unsigned long long>(in.retries),
                  static_cast<long long>(in.patterns_learned()), static_cast<unsigned long long>(in.zone_entries[1]),
                  static_cast<unsigned long long>(in.zone_entries[2]), static_cast<unsigned long long>(in.zone_entries[3]),

@@ -1,6 +1,7 @@
 // ports/linux/capture/session_analysis.cpp — see session_analysis.hpp.
 #include "capture/session_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -81,6 +82,11 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
   ack_ = role("ROBOT_MOTION_ACK", {"Sequence", "Result"});
   stop_ = role("FT_STOP", {"Reason", "FaultCode", "LastSequence"});
   status_ = role("FT_STATUS", {"Mode", "Zone", "Progress", "PkbCount", "EkbCount", "FaultBits"});
+  // FT_PROGRESS is newer than the rest: a DBC without it is no reason for a note.
+  const auto is_progress = [](const DbcMessage& m) { return m.name == "FT_PROGRESS"; };
+  if (std::any_of(dbc.messages.begin(), dbc.messages.end(), is_progress)) {
+    progress_ = role("FT_PROGRESS", {"Motions", "AlignmentMotions", "PatternsLearned", "ZMinusMotions"});
+  }
   force_ = role("FT_WRENCH_FORCE", {"Fx", "Fy", "Fz", "Sample"});
   torque_ = role("FT_WRENCH_TORQUE", {"Mx", "My", "Mz", "Sample"});
   fault_ = role("FT_FAULT", {"EmcyCode", "ErrorRegister", "FaultCode", "FaultData"});
@@ -195,6 +201,7 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   if (mi == force_.msg) on_wrench(f, true);
   else if (mi == torque_.msg) on_wrench(f, false);
   else if (mi == status_.msg) on_status(f);
+  else if (mi == progress_.msg) on_progress(f);
   else if (mi == motion_.msg) on_motion(f);
   else if (mi == ack_.msg) on_ack(f);
   else if (mi == command_.msg) on_command(f);
@@ -321,6 +328,7 @@ void SessionAnalysis::close(std::int64_t t, const std::string& outcome) {
   if (last_zone_ >= 0 && last_zone_ < 4) ins.zone_time_s[static_cast<std::size_t>(last_zone_)] += static_cast<double>(t - last_status_ns_) * kNsToS;
   ins.unacknowledged += outstanding_.size();
   outstanding_.clear();
+  last_closed_ = cur_;
   cur_ = -1;
   status_latched_ = true;
 }
@@ -456,6 +464,18 @@ void SessionAnalysis::on_status(const CaptureFrame& f) {
   last_status_ns_ = f.time_ns;
   last_zone_ = zone;
   last_mode_ = mode;
+}
+
+void SessionAnalysis::on_progress(const CaptureFrame& f) {
+  const int target = cur_ >= 0 ? cur_ : last_closed_;
+  if (target < 0) return;
+  Insertion& ins = r_.insertions[static_cast<std::size_t>(target)];
+  if (ins.kind != "insert") return;
+  ins.have_progress = true;
+  ins.board_motions = static_cast<unsigned>(value(progress_, 0, f));
+  ins.board_alignment = static_cast<unsigned>(value(progress_, 1, f));
+  ins.board_learned = static_cast<unsigned>(value(progress_, 2, f));
+  ins.board_z_minus = static_cast<unsigned>(value(progress_, 3, f));
 }
 
 void SessionAnalysis::on_wrench(const CaptureFrame& f, bool force) {

@@ -19,6 +19,11 @@
 //   acquisition), or, when the capture starts in the middle, by the first FT_STATUS with Mode
 //   inserting or FT_MOTION; closed by FT_STOP (the outcome is its Reason), by FT_STATUS leaving
 //   the mode, by a new command, or by the end of the capture ("unfinished").
+// - Board counts: FT_PROGRESS (when the DBC and the capture have it) gives the board's motions,
+//   alignment motions, patterns learned and Z- motions of the insertion. A frame belongs to the
+//   open insertion, or, when none is open, to the last one closed (the board keeps the counts
+//   after the end and sends them once more right behind FT_STOP); acquisitions ignore it (the
+//   counts are of the last insertion). The last such frame wins.
 // - Forces: total force and total torque are seed 000 Eqs. (3) and (4) of each telemetry frame;
 //   the merit figure is Eq. (2), F = sqrt(|f|^2 + S |m|^2) with S = 100 for N·m (DESIGN.md §4.1),
 //   from the force and torque frames of the same Sample.
@@ -116,7 +121,19 @@ struct Insertion {
   RunningStats every_wrench_to_correction;
   double x_um = 0.0, y_um = 0.0, z_um = 0.0, rz_mdeg = 0.0;  // path rebuilt from the corrections
 
-  std::int64_t patterns_learned() const { return static_cast<std::int64_t>(ekb_last) - ekb_first; }
+  // FT_PROGRESS, the board's own counts of this insertion (the last frame that belongs to it).
+  bool have_progress = false;
+  unsigned board_motions = 0, board_alignment = 0, board_learned = 0, board_z_minus = 0;
+
+  // Patterns learned: FT_PROGRESS PatternsLearned when the capture has it, else the growth of
+  // FT_STATUS EkbCount (older captures; the count of ARTMAP categories, which stays put when
+  // learning only refines existing categories).
+  std::int64_t patterns_learned() const {
+    return have_progress ? static_cast<std::int64_t>(board_learned) : static_cast<std::int64_t>(ekb_last) - ekb_first;
+  }
+  // Alignment motions: FT_PROGRESS AlignmentMotions when present, else FT_MOTION frames of phase
+  // alignment with a new Sequence.
+  std::uint64_t alignment_motions() const { return have_progress ? board_alignment : motions_by_phase[0]; }
   bool failed() const;
 };
 
@@ -203,6 +220,7 @@ class SessionAnalysis {
   void on_ack(const CaptureFrame& f);
   void on_stop(const CaptureFrame& f);
   void on_status(const CaptureFrame& f);
+  void on_progress(const CaptureFrame& f);
   void on_wrench(const CaptureFrame& f, bool force);
   void on_fault(const CaptureFrame& f);
   std::string value_name(const Role& r, int k, double v) const;
@@ -214,9 +232,10 @@ class SessionAnalysis {
   std::vector<std::int16_t> std_index_;  // standard id -> message index, -1
   std::vector<E2eState> e2e_state_;
   std::vector<double> values_;
-  Role command_, motion_, ack_, stop_, status_, force_, torque_, fault_;
+  Role command_, motion_, ack_, stop_, status_, progress_, force_, torque_, fault_;
   Heartbeat robot_hb_, board_hb_;
   int cur_ = -1;  // index of the open insertion in r_.insertions
+  int last_closed_ = -1;  // index of the insertion closed last (FT_PROGRESS after its end)
   bool cur_saw_active_ = false;  // the open insertion has seen its mode in FT_STATUS
   bool status_latched_ = false;  // after a close: FT_STATUS must leave the active mode first
   int last_mode_ = -1, last_zone_ = -1;

@@ -93,6 +93,9 @@ struct ScriptedRobot {
   std::vector<proto::FtStop> stops;
   std::vector<proto::FtFault> faults;
   std::vector<proto::FtStatus> statuses;
+  std::vector<proto::FtProgress> progresses;
+  std::vector<proto::FtProgress> progresses_after_stop;  // FT_PROGRESS frames after the first FT_STOP
+  std::size_t status_not_followed_by_progress = 0;
   std::size_t motions_after_stop = 0;  // FT_MOTION frames sent after the first FT_STOP
 
   ScriptedRobot(test::CanBusSpy& b, test::CellModel& c) : bus(b), cell(c) {}
@@ -132,6 +135,15 @@ struct ScriptedRobot {
         faults.push_back(m.fault);
       } else if (m.kind == proto::MessageKind::kFtStatus) {
         statuses.push_back(m.status);
+        proto::AnyMessage next{};
+        const bool followed =
+            seen + 1 < bus.sent.size() &&
+            proto::decode_any(bus.sent[seen + 1], proto::kDefaultNodeId, next) == proto::DecodeResult::kOk &&
+            next.kind == proto::MessageKind::kFtProgress;
+        if (!followed) ++status_not_followed_by_progress;
+      } else if (m.kind == proto::MessageKind::kFtProgress) {
+        progresses.push_back(m.progress);
+        if (!stops.empty()) progresses_after_stop.push_back(m.progress);
       }
     }
     if (ack_due && now >= ack_at_us) {
@@ -248,6 +260,19 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   for (const auto& st : cell.robot.statuses) saw_inserting = saw_inserting || st.mode == proto::BoardMode::kInserting;
   CHECK_TRUE(saw_inserting);
   CHECK_EQUAL(200, cell.robot.statuses.back().progress_half_percent);
+  // Every FT_STATUS came with its FT_PROGRESS, and the pair right behind FT_STOP carried the final
+  // counts of the insertion (issue 6: motions, alignment motions, patterns learned).
+  CHECK_FALSE(cell.robot.progresses.empty());
+  CHECK_EQUAL(0u, cell.robot.status_not_followed_by_progress);
+  CHECK_FALSE(cell.robot.progresses_after_stop.empty());
+  const proto::FtProgress& last = cell.robot.progresses_after_stop.front();
+  CHECK_EQUAL(cell.robot.motions.size(), static_cast<std::size_t>(last.motions));
+  CHECK_EQUAL(s.alignment_motions, last.alignment_motions);
+  CHECK_EQUAL(s.patterns_learned, last.patterns_learned);
+  CHECK_EQUAL(140u, last.z_minus_motions);
+  std::size_t alignment_frames = 0;
+  for (const auto& m : cell.robot.motions) alignment_frames += m.phase == proto::MotionPhase::kAlignment ? 1 : 0;
+  CHECK_EQUAL(alignment_frames, static_cast<std::size_t>(last.alignment_motions));
 }
 
 TEST(Application, InsertArgumentSetsTheDepth) {

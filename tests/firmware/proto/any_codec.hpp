@@ -66,6 +66,11 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
       {K::kRobotHeartbeat,
        {{"RobotState", FTSKILL_FIELD(robot_heartbeat, robot_state, std::uint8_t)},
         {"Alive", FTSKILL_FIELD(robot_heartbeat, alive, std::uint8_t)}}},
+      {K::kFtProgress,
+       {{"Motions", FTSKILL_FIELD(progress, motions, std::uint16_t)},
+        {"AlignmentMotions", FTSKILL_FIELD(progress, alignment_motions, std::uint16_t)},
+        {"PatternsLearned", FTSKILL_FIELD(progress, patterns_learned, std::uint16_t)},
+        {"ZMinusMotions", FTSKILL_FIELD(progress, z_minus_motions, std::uint16_t)}}},
       {K::kFtWrenchForce,
        {{"Fx", FTSKILL_FIELD(force, fx, std::int16_t)},
         {"Fy", FTSKILL_FIELD(force, fy, std::int16_t)},
@@ -96,6 +101,7 @@ inline Status encode_any(const proto::AnyMessage& m, std::uint8_t node, CanFrame
     case K::kRobotToolOrientation: return proto::encode(m.orientation, node, f);
     case K::kFtStatus: return proto::encode(m.status, node, f);
     case K::kRobotHeartbeat: return proto::encode(m.robot_heartbeat, node, f);
+    case K::kFtProgress: return proto::encode(m.progress, node, f);
     case K::kFtWrenchForce: return proto::encode(m.force, node, f);
     case K::kFtWrenchTorque: return proto::encode(m.torque, node, f);
     case K::kFtHeartbeat: return proto::encode(m.heartbeat, node, f);

@@ -332,6 +332,36 @@ TEST(BoardLink, FullTelemetryClassRefusesAndCountsDrops) {
   CHECK(sent.fault_bits & kFaultBitTxDropped);  // the link's latched bits go out in FT_STATUS
 }
 
+TEST(BoardLink, StatusWithProgressQueuesBothInOrderOrNeither) {
+  bus.next_send_result = CanSendResult::kQueueFull;
+  const FtProgress p{12, 5, 3, 7};
+  CHECK_TRUE(ok(link->queue_status(FtStatus{}, p)));
+  CHECK_TRUE(ok(link->queue_status(FtStatus{}, p)));  // status class: 4 slots, two per pair
+  CHECK_TRUE(link->queue_status(FtStatus{}, p) == Status::kFull);
+  CHECK_EQUAL(1u, link->tx_dropped(TxClass::kStatus));
+  CHECK(link->fault_bits() & kFaultBitTxDropped);
+  FtStatus bad_status{};
+  bad_status.progress_half_percent = 201;
+  CHECK_TRUE(link->queue_status(bad_status, p) == Status::kInvalidArgument);
+  CHECK_TRUE(link->queue_status(FtStatus{}, FtProgress{12, 5, 3, 6}) == Status::kInvalidArgument);
+  bus.next_send_result = CanSendResult::kSent;
+  link->poll(now);
+  const std::vector<MessageKind> expected = {MessageKind::kFtStatus, MessageKind::kFtProgress, MessageKind::kFtStatus,
+                                             MessageKind::kFtProgress};
+  CHECK_TRUE(kinds(bus.sent) == expected);
+  FtProgress back{};
+  CHECK_TRUE(decode(bus.sent[1], kNode, back) == DecodeResult::kOk);
+  CHECK_EQUAL(12, back.motions);
+  CHECK_EQUAL(5, back.alignment_motions);
+  CHECK_EQUAL(3, back.patterns_learned);
+  CHECK_EQUAL(7, back.z_minus_motions);
+  CHECK_TRUE(ok(link->queue_status(FtStatus{}, p)));
+  link->poll(now);
+  FtStatus st{};
+  CHECK_TRUE(decode(bus.sent[4], kNode, st) == DecodeResult::kOk);
+  CHECK(st.fault_bits & kFaultBitTxDropped);  // the link's latched bits, as with queue_status(status)
+}
+
 TEST(BoardLink, BusOffIsReportedAndRecoveryQueuesFaultWithCount) {
   start_insertion();
   bus.bus_off_state = true;

@@ -62,6 +62,10 @@ std::map<std::string, std::int64_t> random_raw(const DbcMessage& m, std::mt19937
     v["Gy"] = std::lround(y / len * 16384);
     v["Gz"] = std::lround(z / len * 16384);
   }
+  if (m.name == "FT_PROGRESS") {  // the decoder refuses Motions != AlignmentMotions + ZMinusMotions
+    v["ZMinusMotions"] = std::uniform_int_distribution<std::int64_t>(0, 65535 - v["AlignmentMotions"])(rng);
+    v["Motions"] = v["AlignmentMotions"] + v["ZMinusMotions"];
+  }
   return v;
 }
 

@@ -144,3 +144,48 @@ TEST(Messages, DecodeAnyRefusesFramesOfOtherNodesAndForeignIds) {
   CHECK_TRUE(m.kind == MessageKind::kFtHeartbeat);
   CHECK_EQUAL(5, m.heartbeat.uptime_s);
 }
+
+TEST(Messages, ProgressSitsBetweenTheRobotHeartbeatAndTheTelemetry) {
+  CHECK_EQUAL(0x1B0u, info(MessageKind::kFtProgress).base_id);
+  CHECK_TRUE(info(MessageKind::kRobotHeartbeat).base_id + kMaxNodeId < info(MessageKind::kFtProgress).base_id);
+  CHECK_TRUE(info(MessageKind::kFtProgress).base_id + kMaxNodeId < info(MessageKind::kFtWrenchForce).base_id);
+  MessageKind k;
+  std::uint8_t node = 0;
+  CHECK_TRUE(identify_any_node(0x1BF, k, node));
+  CHECK_TRUE(k == MessageKind::kFtProgress);
+  CHECK_EQUAL(15, node);
+}
+
+TEST(Messages, ProgressRoundTripsLittleEndianOnEveryNode) {
+  const FtProgress m{300, 160, 1025, 140};
+  for (std::uint8_t node = kMinNodeId; node <= kMaxNodeId; ++node) {
+    CanFrame f;
+    CHECK_TRUE(ok(encode(m, node, f)));
+    CHECK_EQUAL(0x1B0u + node, f.id);
+    CHECK_EQUAL(8, f.dlc);
+    const std::uint8_t want[8] = {0x2C, 0x01, 0xA0, 0x00, 0x01, 0x04, 0x8C, 0x00};
+    for (int i = 0; i < 8; ++i) CHECK_EQUAL(want[i], f.data[i]);
+    AnyMessage any{};
+    CHECK_TRUE(decode_any(f, node, any) == DecodeResult::kOk);
+    CHECK_TRUE(any.kind == MessageKind::kFtProgress);
+    CHECK_EQUAL(300, any.progress.motions);
+    CHECK_EQUAL(160, any.progress.alignment_motions);
+    CHECK_EQUAL(1025, any.progress.patterns_learned);
+    CHECK_EQUAL(140, any.progress.z_minus_motions);
+  }
+}
+
+TEST(Messages, ProgressWhoseMotionsAreNotAlignmentPlusZMinusIsRefused) {
+  CanFrame f;
+  f.id = 0x55;
+  CHECK_TRUE(encode(FtProgress{10, 4, 0, 5}, 1, f) == Status::kInvalidArgument);
+  CHECK_EQUAL(0x55u, f.id);
+  CHECK_TRUE(encode(FtProgress{65535, 65535, 0, 1}, 1, f) == Status::kInvalidArgument);  // no wrap
+  CHECK_TRUE(ok(encode(FtProgress{9, 4, 2, 5}, 1, f)));
+  f.data[2] = 5;  // alignment 5 + Z- 5 != 9
+  FtProgress out{};
+  CHECK_TRUE(decode(f, 1, out) == DecodeResult::kBadValue);
+  f.data[2] = 4;
+  f.dlc = 7;
+  CHECK_TRUE(decode(f, 1, out) == DecodeResult::kWrongLength);
+}

@@ -66,7 +66,7 @@ def check_canmatrix_dbc(args):
     db = canmatrix.formats.loadp_flat(dbc)
     names = sorted(f.name for f in db.frames)
     expected = sorted(["FT_FAULT", "FT_STOP", "ROBOT_COMMAND", "FT_MOTION", "ROBOT_MOTION_ACK",
-                       "ROBOT_TOOL_ORIENTATION", "FT_STATUS", "ROBOT_HEARTBEAT", "FT_WRENCH_FORCE",
+                       "ROBOT_TOOL_ORIENTATION", "FT_STATUS", "ROBOT_HEARTBEAT", "FT_PROGRESS", "FT_WRENCH_FORCE",
                        "FT_WRENCH_TORQUE", "FT_HEARTBEAT"])
     if names != expected:
         fail("canmatrix sees %s" % names)

@@ -215,6 +215,9 @@ def case_own_writers(ftskill, work):
         for got, want in zip(rep["insertions"], sim["insertions"]):
             assert got["motions"]["total"] == want["total_motions"], (got["motions"], want)
             assert got["alignment_motions"] == want["alignment_motions"], (got["alignment_motions"], want)
+            # FT_PROGRESS: the board's own counts, EkbCount growth no longer stands in for them
+            assert got["counts_from"] == "FT_PROGRESS", got.get("counts_from")
+            assert got["patterns_learned"] == want["new_patterns"], (got["patterns_learned"], want)
             assert (got["outcome"] == "complete") == want["success"], (got["outcome"], want)
             assert got["force_n"]["peak"] + 0.01 >= want["peak_force_n"], (got["force_n"], want["peak_force_n"])
         reports.append(rep)

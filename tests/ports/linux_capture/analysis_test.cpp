@@ -344,6 +344,55 @@ TEST(SessionAnalysisInsertion, ANewCommandSupersedesAnOpenInsertion) {
   CHECK_EQUAL(50 * kMs, a.result().insertions[0].end_ns);
 }
 
+TEST(SessionAnalysisInsertion, BoardCountsFromFtProgressReplaceTheEkbGrowthAndTheFrameCount) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  using proto::MotionPhase;
+  a.add(encoded(proto::RobotCommand{0, proto::RobotCommandCode::kInsert, 1, 0}, 0));
+  // EkbCount stays 40: learning refined categories, the board learned 2 pairs (FT_PROGRESS).
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kInserting, proto::Zone::kLearning, 0, 12, 40, 0}, 10 * kMs));
+  a.add(encoded(proto::FtProgress{0, 0, 0, 0}, 10 * kMs));
+  a.add(encoded(motion(0, MotionPrimitive::kXPlus, MotionPhase::kAlignment, 1), 20 * kMs));
+  a.add(encoded(proto::RobotMotionAck{1, proto::AckResult::kDone}, 25 * kMs));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kInserting, proto::Zone::kLearning, 10, 12, 40, 0}, 110 * kMs));
+  a.add(encoded(proto::FtProgress{3, 2, 1, 1}, 110 * kMs));  // one alignment motion missed by the capture
+  a.add(encoded(proto::FtStop{0, proto::StopReason::kInsertionComplete, proto::FaultCode::kNone, 3}, 150 * kMs));
+  // The pair behind FT_STOP: the final counts, after the insertion closed.
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kIdle, proto::Zone::kLearning, 200, 12, 40, 0}, 151 * kMs));
+  a.add(encoded(proto::FtProgress{5, 3, 2, 2}, 151 * kMs));
+  // An acquisition afterwards: FT_PROGRESS still carries the insertion's counts, it is ignored.
+  a.add(encoded(proto::RobotCommand{1, proto::RobotCommandCode::kAcquireKnowledgeBase, 0, 0}, 300 * kMs));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kAcquiringKnowledgeBase, proto::Zone::kNone, 0, 12, 40, 0}, 310 * kMs));
+  a.add(encoded(proto::FtProgress{5, 3, 2, 2}, 310 * kMs));
+  a.finish();
+  const AnalysisResult& r = a.result();
+  CHECK_EQUAL(2u, r.insertions.size());
+  const Insertion& in = r.insertions[0];
+  STRCMP_EQUAL("complete", in.outcome.c_str());
+  CHECK_TRUE(in.have_progress);
+  CHECK_EQUAL(2, in.patterns_learned());  // not the EkbCount growth (0)
+  CHECK_EQUAL(3u, in.alignment_motions());  // not the one FT_MOTION of phase alignment captured
+  CHECK_EQUAL(1u, in.motions_by_phase[0]);
+  CHECK_EQUAL(5u, in.board_motions);
+  CHECK_EQUAL(2u, in.board_z_minus);
+  const Insertion& acq = r.insertions[1];
+  STRCMP_EQUAL("acquire", acq.kind.c_str());
+  CHECK_FALSE(acq.have_progress);
+}
+
+TEST(SessionAnalysisInsertion, WithoutFtProgressCountsComeFromEkbAndMotionFrames) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  a.add(encoded(proto::RobotCommand{0, proto::RobotCommandCode::kInsert, 1, 0}, 0));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kInserting, proto::Zone::kLearning, 0, 12, 40, 0}, 10 * kMs));
+  a.add(encoded(motion(0, MotionPrimitive::kXPlus, proto::MotionPhase::kAlignment, 1), 20 * kMs));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kInserting, proto::Zone::kLearning, 10, 12, 44, 0}, 110 * kMs));
+  a.add(encoded(proto::FtStop{0, proto::StopReason::kInsertionComplete, proto::FaultCode::kNone, 1}, 150 * kMs));
+  a.finish();
+  const Insertion& in = a.result().insertions.at(0);
+  CHECK_FALSE(in.have_progress);
+  CHECK_EQUAL(4, in.patterns_learned());
+  CHECK_EQUAL(1u, in.alignment_motions());
+}
+
 TEST_GROUP(LatencyStats){};
 
 TEST(LatencyStats, PercentilesAreWithinTheBucketWidth) {
