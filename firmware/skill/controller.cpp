@@ -69,9 +69,11 @@ SelectionDecision select_pattern_motion(const SelectionInput& in, const Controll
   const std::uint64_t after = static_cast<std::uint64_t>(in.merit_after_milli) * 1000u;
   const std::uint64_t before = static_cast<std::uint64_t>(in.merit_before_milli) * s.learn_ratio_permille;
   if (!(after < before)) return {Zone::kRecall, false};
-  // §3.2.1: never learn along the insertion direction, nor from free space.
+  // §3.2.1: never learn along the insertion direction, nor from free space, nor below the minimum
+  // force value at which on-line learning starts.
   const bool learn = s.online_learning && is_valid_primitive(static_cast<std::uint8_t>(in.motion)) &&
-                     !is_along_z(in.motion) && in.merit_before_milli >= s.contact_merit_milli;
+                     !is_along_z(in.motion) && in.merit_before_milli >= s.contact_merit_milli &&
+                     in.merit_before_milli >= s.learn_min_merit_milli;
   return {Zone::kLearning, learn};
 }
 

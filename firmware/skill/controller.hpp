@@ -89,6 +89,13 @@ struct ControllerSettings {
   // --- not numbers of the seed (ours, documented in docs/controller.md) ---
   // F at or above this is contact; below it the arm is in free space (1 N).
   std::uint32_t contact_merit_milli = 1000;
+  // Seed §3.2.1: on-line learning starts once "a minimum force value has been reached" (no number
+  // given). Pattern-Motion Selection learns a pair only when F_before is at least this; the default
+  // is the contact threshold. A cell should set it to the firmness its PKB was recorded at
+  // (AcquisitionSettings::record_merit_milli; `ftskill sim` does): in the simulated cell a lighter
+  // contact's pattern mixes a saturated lateral force with a residual Mz, and learned as a
+  // translation it took over the ACQ-PKB's rotation states (Table II 14/16 at 1 N, 16/16 at 8 N).
+  std::uint32_t learn_min_merit_milli = 1000;
   std::int32_t insertion_step_um = 100;   // Z- step (free space and predicted Z-)
   std::int32_t alignment_step_um = 100;   // DESIGN.md §4.2: 0.1 mm
   std::int32_t alignment_step_mdeg = 100; // DESIGN.md §4.2: 0.1 deg

@@ -49,6 +49,8 @@ ApplicationConfig simulation_board_config(const ExperimentSettings& s) {
     if (s.full_scale_nm > 0) c.ft.normalisation.full_scale[3 + i] = static_cast<float>(s.full_scale_nm);
   }
   c.controller.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
+  // Seed §3.2.1 "minimum force value" of on-line learning: the firmness the PKB is recorded at.
+  c.controller.learn_min_merit_milli = c.exploration.record_merit_milli;
   return c;
 }
 

@@ -73,8 +73,19 @@ TEST(PatternMotionSelection, NeverLearnsMotionsAlongZ) {
 }
 
 TEST(PatternMotionSelection, NeverLearnsFromFreeSpace) {
+  s.learn_min_merit_milli = s.contact_merit_milli;  // isolate the free-space exclusion
   CHECK_FALSE(select_pattern_motion({s.contact_merit_milli - 1, 0, MotionPrimitive::kXPlus}, s).learn);
   CHECK_TRUE(select_pattern_motion({s.contact_merit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
+}
+
+TEST(PatternMotionSelection, LearnsOnlyFromAContactAtTheMinimumForceValue) {
+  // seed 000 §3.2.1: learning starts once a minimum force value is reached; a light contact that a
+  // correction cleared is in the learning zone but is not learned.
+  s.learn_min_merit_milli = 8000;
+  const SelectionDecision light = select_pattern_motion({s.learn_min_merit_milli - 1, 0, MotionPrimitive::kXPlus}, s);
+  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(light.zone));
+  CHECK_FALSE(light.learn);
+  CHECK_TRUE(select_pattern_motion({s.learn_min_merit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
 }
 
 TEST(PatternMotionSelection, ErrorRecoveryAtOrAboveTheLimit) {
