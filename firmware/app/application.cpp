@@ -120,6 +120,7 @@ ft::FtConfig development_ft_config() {
     c.calibration.matrix[axis][axis] = axis < 3 ? 0.001f : 0.0001f;
   }
   c.health.stuck_window = 0;
+  c.filter.sample_rate_hz = static_cast<float>(Application::kFtRateHz);
   return c;
 }
 

@@ -72,6 +72,10 @@
 #include "sched/scheduler.hpp"
 #include "skill/controller.hpp"
 
+#ifndef FTSKILL_FT_RATE_HZ
+#define FTSKILL_FT_RATE_HZ 1000
+#endif
+
 namespace ftskill {
 
 struct TaskSpec {
@@ -133,8 +137,17 @@ struct ApplicationCounters {
 
 class Application {
  public:
+  // F/T acquisition rate (issue 3: 1 kHz default, up to 8 kHz). A build setting, because the task
+  // table is constant: -DFTSKILL_FT_RATE_HZ=1000|2000|4000|8000. development_ft_config() sets the
+  // low-pass sample rate to match; the board's ADS131M06 runs at the same rate (main.cpp).
+  static constexpr std::uint32_t kFtRateHz = FTSKILL_FT_RATE_HZ;
+  static constexpr std::uint32_t kFtPeriodUs = 1000000u / kFtRateHz;
+  static_assert(kFtRateHz == 1000 || kFtRateHz == 2000 || kFtRateHz == 4000 || kFtRateHz == 8000,
+                "FTSKILL_FT_RATE_HZ must be 1000, 2000, 4000 or 8000");
+
   static constexpr TaskSpec kTaskSpecs[] = {
-      {"safety", 1000, 200, 0},   {"ft", 1000, 200, 1},          {"control", 1000, 400, 2},
+      {"safety", 1000, 200, 0},   {"ft", kFtPeriodUs, kFtPeriodUs < 200 ? kFtPeriodUs : 200, 1},
+      {"control", 1000, 400, 2},
       {"telemetry", 10000, 200, 3}, {"status", 100000, 200, 3},   {"heartbeat", 100000, 100, 4},
       {"persist", 100000, 100000, 5}, {"report", 1000000, 2000, 6},
   };

@@ -226,7 +226,11 @@ void start_peripherals() {
   reg(0x40013C0Cu) |= 1u;                                                // EXTI_FTSR
   reg(0xE000E100u) = 1u << 6;                                            // NVIC ISER0: EXTI0 (IRQ 6)
   ads131m06::Config adc{};
-  adc.osr = ads131m06::Osr::k4096;  // 1 kSPS: one sample per acquisition period
+  // One sample per acquisition period: f_DATA = 8.192 MHz / (2 OSR).
+  adc.osr = Application::kFtRateHz == 8000u   ? ads131m06::Osr::k512
+            : Application::kFtRateHz == 4000u ? ads131m06::Osr::k1024
+            : Application::kFtRateHz == 2000u ? ads131m06::Osr::k2048
+                                              : ads131m06::Osr::k4096;
   (void)g_front_end.init(adc);      // a failure shows as data-ready timeouts: a sensor fault
 }
 

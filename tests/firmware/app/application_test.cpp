@@ -198,7 +198,7 @@ TEST(Application, RunsItsTasksAtTheirPeriodsAndReportsCounters) {
     if (!app.step()) cell.clock.set_us(app.next_release_us());
   }
   CHECK_EQUAL(1000u, app.scheduler().status(0).runs);
-  CHECK_EQUAL(1000u, app.scheduler().status(1).runs);
+  CHECK_EQUAL(Application::kFtRateHz, app.scheduler().status(1).runs);
   CHECK_EQUAL(1000u, app.scheduler().status(2).runs);
   CHECK_EQUAL(100u, app.scheduler().status(3).runs);
   CHECK_EQUAL(10u, app.heartbeats());
