@@ -77,5 +77,9 @@ function(ftskill_add_cpputest name)
             -DOUTPUT=${list_file} "-DLABELS=${T_LABELS}"
             -P ${PROJECT_SOURCE_DIR}/cmake/cpputest_discover.cmake
     VERBATIM)
+  if(NOT EXISTS ${list_file})
+    # Until the suite is built, ctest sees no entries for it (rather than failing to include).
+    file(WRITE ${list_file} "# ${name}: filled in after each build\n")
+  endif()
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${list_file})
 endfunction()

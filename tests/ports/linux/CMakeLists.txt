@@ -1,18 +1,4 @@
 # The `ftskill` program's command-line contract: options, exit codes, messages, JSON fields.
-function(ftskill_cli_test name)
-  cmake_parse_arguments(C "" "RC;OUT;FILE;FILE_MATCH" "ARGS" ${ARGN})
-  set(extra "")
-  if(C_FILE)
-    list(APPEND extra -DEXPECT_FILE=${C_FILE} "-DFILE_MATCH=${C_FILE_MATCH}")
-  endif()
-  if(DEFINED C_OUT)
-    list(APPEND extra "-DEXPECT_OUT=${C_OUT}")
-  endif()
-  string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;${C_ARGS}")
-  add_test(NAME cli.${name}
-    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${C_RC} ${extra}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
-endfunction()
 
 ftskill_cli_test(version_prints_the_project_version RC 0 ARGS --version OUT "ftskill ${PROJECT_VERSION}")
 ftskill_cli_test(help_lists_the_run_subcommand RC 0 ARGS --help OUT "run +Run the firmware core")
