@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fuzzy/fuzzy.hpp"
+#include "host/csv_fields.hpp"
 #include "host/exit_code.hpp"
 
 namespace {
@@ -44,20 +45,8 @@ struct ClassifyOptions {
   double m_mmed = ftskill::unorm_to_float(fuzzy::kDefaultThresholds.moment_med);
 };
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
+using ftskill::host::trim;
+std::vector<std::string> split(const std::string& line) { return ftskill::host::split_csv(line); }
 
 bool is_header(const std::vector<std::string>& fields) {
   static const char* names[6] = {"fx", "fy", "fz", "mx", "my", "mz"};

@@ -31,6 +31,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "host/csv_fields.hpp"
 #include "host/exit_code.hpp"
 #include "kb/given_pkb.hpp"
 #include "kb/kb.hpp"
@@ -54,20 +55,8 @@ struct KbOptions {
   std::string source;
 };
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
+using ftskill::host::trim;
+std::vector<std::string> split(const std::string& line) { return ftskill::host::split_csv(line); }
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
