@@ -30,21 +30,11 @@
 #include <string>
 
 #include "ft/pipeline.hpp"
+#include "ft_replay/file_error.hpp"
 
 namespace ftskill::ft_replay {
 
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(const std::string& where, std::size_t line, std::size_t column, const std::string& what)
-      : std::runtime_error(where + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what),
-        line_(line), column_(column) {}
-  std::size_t line() const { return line_; }
-  std::size_t column() const { return column_; }
-
- private:
-  std::size_t line_;
-  std::size_t column_;
-};
+using ConfigError = FileError;  // drivers/ft_replay/file_error.hpp
 
 // Parse TOML text; `name` prefixes messages. Starts from `base` (defaults unless given).
 ft::FtConfig parse_ft_config(const std::string& text, const std::string& name, const ft::FtConfig& base = ft::FtConfig{});

@@ -18,23 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "ft_replay/file_error.hpp"
 #include "platform/ft_front_end.hpp"
 #include "platform/wrench.hpp"
 
 namespace ftskill::ft_replay {
 
-class TraceError : public std::runtime_error {
- public:
-  TraceError(const std::string& where, std::size_t line, std::size_t column, const std::string& what)
-      : std::runtime_error(where + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + what),
-        line_(line), column_(column) {}
-  std::size_t line() const { return line_; }
-  std::size_t column() const { return column_; }
-
- private:
-  std::size_t line_;
-  std::size_t column_;
-};
+using TraceError = FileError;  // drivers/ft_replay/file_error.hpp
 
 enum class TraceKind { kCounts, kWrench };
 
