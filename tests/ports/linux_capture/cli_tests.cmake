@@ -44,7 +44,7 @@ function(capture_cli_test name)
   string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;capture;${C_ARGS}")
   add_test(NAME cli.capture.${name}
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${C_RC} ${extra}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/capture_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
   set_tests_properties(cli.capture.${name} PROPERTIES FIXTURES_REQUIRED "capture_sessions;capture_pcaps")
 endfunction()
 

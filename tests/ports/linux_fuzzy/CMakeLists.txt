@@ -24,7 +24,7 @@ function(fuzzy_cli_test name)
   string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;${C_ARGS}")
   add_test(NAME cli.${name}
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${C_RC} ${extra}
-            -P ${fuzzy_cli_dir}/cli_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
   if(C_FIXTURES_SETUP)
     set_tests_properties(cli.${name} PROPERTIES FIXTURES_SETUP "${C_FIXTURES_SETUP}")
   endif()
