@@ -33,3 +33,6 @@ foreach(area firmware drivers ports build)
     ftskill_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/${area})
   endif()
 endforeach()
+
+# Host figures of the QEMU benchmarks that have no host bench of their own.
+add_subdirectory(bench/controller)
