@@ -44,7 +44,9 @@ if(NOT EIGEN3_INCLUDE_DIR)
 endif()
 # ftskill_eigen: public to users of a module (headers may use Eigen fixed-size types).
 add_library(ftskill_eigen INTERFACE)
-target_compile_definitions(ftskill_eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG)
+# EIGEN_DONT_VECTORIZE: the board has no SIMD, and SSE reductions on the host would sum in another
+# order; scalar code on both rounds the same operations in the same order (issue 9's replay).
+target_compile_definitions(ftskill_eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE)
 target_include_directories(ftskill_eigen SYSTEM INTERFACE ${EIGEN3_INCLUDE_DIR})
 # ftskill_firmware_rules: private to each board-capable module, so host-only code that links a
 # module keeps its exceptions.

@@ -3,6 +3,20 @@
 #include <cmath>
 
 namespace ftskill::ft {
+namespace {
+
+// tan(x) for 0 <= x <= pi/3 from Lambert's continued fraction, evaluated bottom-up in double with
+// + - * / only: IEEE-754 rounds each of those the same on every target, so the host and the board
+// get the same coefficients bit for bit (the C libraries' tanf differ in the last bit). 14 levels
+// leave an error below 1e-16 at pi/3.
+double portable_tan(double x) {
+  const double x2 = x * x;
+  double d = 29.0;
+  for (int k = 13; k >= 1; --k) d = static_cast<double>(2 * k - 1) - x2 / d;
+  return x / d;
+}
+
+}  // namespace
 
 Result<BiquadCoefficients> butterworth_lowpass(float cutoff_hz, float sample_rate_hz) {
   if (!std::isfinite(cutoff_hz) || !std::isfinite(sample_rate_hz) || !(sample_rate_hz > 0.0f)) {
@@ -11,7 +25,7 @@ Result<BiquadCoefficients> butterworth_lowpass(float cutoff_hz, float sample_rat
   if (cutoff_hz < kMinCutoffHz || cutoff_hz > sample_rate_hz / 3.0f) return Status::kInvalidArgument;
   constexpr float kPi = 3.14159265358979f;
   constexpr float kInvQ = 1.41421356237310f;  // 1/Q with Q = 1/sqrt(2)
-  const float k = std::tan(kPi * cutoff_hz / sample_rate_hz);
+  const float k = static_cast<float>(portable_tan(static_cast<double>(kPi * cutoff_hz / sample_rate_hz)));
   const float k2 = k * k;
   const float norm = 1.0f / (1.0f + k * kInvQ + k2);
   BiquadCoefficients c;

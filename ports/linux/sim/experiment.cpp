@@ -27,31 +27,24 @@ double norm3(double a, double b, double c) { return std::sqrt(a * a + b * b + c 
 
 }  // namespace
 
-ApplicationConfig simulation_board_config(const ExperimentSettings& s) {
-  ApplicationConfig c;
-  c.report_to_console = false;
-  const double l = s.scene.peg_length_mm * 1e-3;
-  // Tool load: the peg, with gravity from the robot's tool orientation.
-  c.ft.tool_load.mass_kg = static_cast<float>(peg_mass_kg(s.scene));
-  c.ft.tool_load.com_m[2] = static_cast<float>(-0.5 * l);
-  c.ft.tool_load.gravity_from_robot = true;
-  // Tool frame: moments about the peg tip (the TCP), axes as the sensor's.
-  c.ft.tool_frame.origin_m[2] = static_cast<float>(-l);
+CellParameters simulation_cell_parameters(const ExperimentSettings& s) {
+  CellParameters c;
+  c.peg_mass_kg = static_cast<float>(peg_mass_kg(s.scene));
+  c.peg_length_m = static_cast<float>(s.scene.peg_length_mm * 1e-3);
   // The seed's 140 Z- motions are three-quarter depth from the start height.
-  c.controller.insertion_step_um = 300;
+  c.insertion_step_um = 300;
   // Exploration (ACQ-PKB): descents in the same 0.3 mm steps, deep enough to reach the hole's
   // floor, where the centred peg meets the straight-down contact of Z+.
-  c.exploration.descent_step_um = 300;
-  c.exploration.max_descent_steps =
-      static_cast<std::uint16_t>((s.scene.start_height_mm + s.scene.hole_depth_mm) / 0.3 + 20);
-  for (int i = 0; i < 3; ++i) {
-    if (s.full_scale_n > 0) c.ft.normalisation.full_scale[i] = static_cast<float>(s.full_scale_n);
-    if (s.full_scale_nm > 0) c.ft.normalisation.full_scale[3 + i] = static_cast<float>(s.full_scale_nm);
-  }
-  c.controller.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
-  // Seed §3.2.1 "minimum force value" of on-line learning: the firmness the PKB is recorded at.
-  c.controller.learn_min_merit_milli = c.exploration.record_merit_milli;
+  c.descent_step_um = 300;
+  c.max_descent_steps = static_cast<std::uint16_t>((s.scene.start_height_mm + s.scene.hole_depth_mm) / 0.3 + 20);
+  c.full_scale_n = static_cast<float>(s.full_scale_n);
+  c.full_scale_nm = static_cast<float>(s.full_scale_nm);
+  c.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
   return c;
+}
+
+ApplicationConfig simulation_board_config(const ExperimentSettings& s) {
+  return cell_application_config(simulation_cell_parameters(s));
 }
 
 Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)

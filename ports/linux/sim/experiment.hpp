@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "app/application.hpp"
+#include "app/cell_config.hpp"
 #include "can_sim/can_sim.hpp"
 #include "host/host_clock.hpp"
 #include "sim/capture_writer.hpp"
@@ -136,7 +137,9 @@ class Experiment {
   TimeShare share_;
 };
 
-// The ApplicationConfig the simulation gives the board (see the file comment).
+// The cell record of these settings (firmware/app/cell_config: also what the QEMU lockstep image
+// receives) and the board configuration built from it.
+CellParameters simulation_cell_parameters(const ExperimentSettings& s);
 ApplicationConfig simulation_board_config(const ExperimentSettings& s);
 
 }  // namespace ftskill::sim

@@ -1,4 +1,4 @@
-ftskill_add_cpputest(test_app SOURCES application_test.cpp acquisition_rate_test.cpp LINK fw_app)
+ftskill_add_cpputest(test_app SOURCES application_test.cpp acquisition_rate_test.cpp cell_config_test.cpp LINK fw_app)
 
 # The application at the top F/T acquisition rate (8 kHz): the same source compiled with the other
 # build setting, and only the rate test run against it.

@@ -1,0 +1,179 @@
+// drivers/lockstep/lockstep.hpp — a board driven in lockstep by a host over one serial link.
+//
+// The host owns time, the raw gauge samples and the robot's CAN frames; the board runs the same
+// Application as everywhere else on them and answers each tick with the frames it sent. The QEMU
+// image (ports/stm32f405, FTSKILL_LOCKSTEP) runs this on USART2; the host build runs the same
+// classes on an in-memory or pty link (ports/linux). Both then send the same frames, byte for
+// byte, for the same session (issue 9: replay equivalence, `ftskill sim --target qemu`).
+//
+// Protocol: ASCII lines, each ending with '\r' (as SLCAN). Hex digits upper case when written,
+// either case when read.
+//
+//   host -> board
+//     K<cell record>   the cell (firmware/app/cell_config: "NN" + N words of 8 hex digits);
+//                      at most once, before the first tick (the board builds its Application
+//                      from it; without one it uses CellParameters{}).
+//     t.. T.. r.. R..  SLCAN frame lines: the robot's frames, as an SLCAN adapter forwards what
+//                      it received on the bus. Delivered to the board's SlcanBus at the next tick.
+//     (empty) z Z BEL  SLCAN adapter replies; passed to the SlcanBus like frames (it counts them).
+//     G<seq:8><status:4><n:1><n x count:8>
+//                      one raw gauge sample: sequence number, device status word, channel
+//                      count n (1..8), n counts in 32-bit two's complement. Available to the
+//                      board's FtFrontEnd from the next tick on, stamped with that tick's time.
+//     @<time_us:16>    a tick: the clock moves to time_us (never backwards), the frames and
+//                      samples received since the previous tick become visible, the board runs
+//                      every task that is due, sends what it queued, then answers.
+//     X                end of the session.
+//   board -> host
+//     C S6 O           at start: the SlcanBus opening the channel (500 kbit/s).
+//     t.. T..          frames the board transmits (SLCAN transmit lines).
+//     @<time_us:16>    the answer to a tick: every line before it was sent during that tick.
+//     X                the answer to X, after the board wrote its report on its console; the
+//                      QEMU image then exits through semihosting with status 0.
+//     E<code:2>        a line the link refused (LockstepError), sent at once; the line is counted
+//                      and dropped and the session goes on.
+//
+// The host must wait for a tick's answer before it sends anything for the next tick, so the
+// board never holds more than one tick's input (kFrameBytes of frame lines, kSampleQueue samples).
+//
+// Thread model: one caller (the board's main loop). No heap, fixed buffers; every call bounded.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "platform/clock.hpp"
+#include "platform/ft_front_end.hpp"
+#include "platform/serial_port.hpp"
+#include "platform/status.hpp"
+
+namespace ftskill::lockstep {
+
+constexpr std::size_t kMaxLine = 96;          // longest line either side writes or accepts
+constexpr std::size_t kFrameBytes = 1024;     // SLCAN bytes held for the next tick
+constexpr std::size_t kSampleQueue = 8;       // gauge samples held for the next tick
+constexpr std::size_t kMaxBytesPerPoll = 512;
+
+enum class LockstepError : std::uint8_t {
+  kMalformed = 1,       // unknown record, bad hex, wrong length
+  kOverlong = 2,        // a line longer than kMaxLine
+  kClockBackwards = 3,  // a tick earlier than the clock
+  kFramesFull = 4,      // more frame bytes in one tick than kFrameBytes
+  kSamplesFull = 5,     // more samples in one tick than kSampleQueue
+  kCellTooLate = 6,     // K after the first tick, or a K the application refused
+};
+
+// Encoders, for both ends. Each writes a whole line including its '\r' and returns its length,
+// or 0 when cap is too small (nothing useful written).
+std::size_t encode_tick(std::uint64_t time_us, char* out, std::size_t cap);
+std::size_t encode_sample(const RawGaugeSample& sample, char* out, std::size_t cap);
+std::size_t encode_cell(const char* cell_text, std::size_t len, char* out, std::size_t cap);  // "K" + text
+std::size_t encode_end(char* out, std::size_t cap);
+std::size_t encode_error(LockstepError e, char* out, std::size_t cap);
+
+// Decoders of one line without its '\r'. false when the line is not that record or is malformed.
+bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us);
+bool decode_sample(const char* line, std::size_t len, RawGaugeSample& sample);  // timestamp_us = 0
+
+struct LinkCounters {
+  std::uint32_t ticks = 0;
+  std::uint32_t samples = 0;            // samples accepted
+  std::uint32_t frame_lines = 0;        // SLCAN lines forwarded to the SlcanBus
+  std::uint32_t errors = 0;             // E lines sent (each also counted below)
+  std::uint32_t malformed = 0;
+  std::uint32_t overlong = 0;
+  std::uint32_t clock_backwards = 0;
+  std::uint32_t frames_full = 0;
+  std::uint32_t samples_full = 0;
+};
+
+class LockstepLink;
+
+// The board's clock: the time of the last tick.
+class LockstepClock final : public Clock {
+ public:
+  std::uint64_t now_us() const override { return now_us_; }
+
+ private:
+  friend class LockstepLink;
+  std::uint64_t now_us_ = 0;
+};
+
+// The board's F/T front end: the samples of the current tick, oldest first, stamped with the
+// tick's time. data_ready() while one is held.
+class LockstepFrontEnd final : public FtFrontEnd {
+ public:
+  bool data_ready() const override;
+  Status read(RawGaugeSample& out) override;  // kEmpty when none
+
+ private:
+  friend class LockstepLink;
+  RawGaugeSample queue_[kSampleQueue] = {};
+  std::size_t head_ = 0, size_ = 0;       // visible to read()
+};
+
+// The SerialPort the board's SlcanBus uses: reads return the frame lines of the current tick,
+// writes go straight to the link (so frame lines and tick answers stay in order).
+class LockstepCanPort final : public SerialPort {
+ public:
+  std::size_t write(const std::uint8_t* data, std::size_t len) override;
+  std::size_t read(std::uint8_t* out, std::size_t max) override;
+
+ private:
+  friend class LockstepLink;
+  LockstepLink* link_ = nullptr;
+  std::uint8_t bytes_[kFrameBytes] = {};
+  std::size_t head_ = 0, size_ = 0;       // visible to read()
+};
+
+class LockstepLink {
+ public:
+  enum class Event : std::uint8_t { kNone, kCell, kTick, kEnd };
+
+  explicit LockstepLink(SerialPort& link);
+  LockstepLink(const LockstepLink&) = delete;
+  LockstepLink& operator=(const LockstepLink&) = delete;
+
+  // Reads at most kMaxBytesPerPoll bytes from the link and handles the complete lines among them,
+  // stopping after the first K, @ or X line (the rest stays unread in the link). Returns that
+  // event, or kNone. On kTick the clock has moved and this tick's frames and samples are visible.
+  Event poll();
+  // The payload of the last K line (the cell record text) and its length.
+  const char* cell_text() const { return cell_; }
+  std::size_t cell_length() const { return cell_len_; }
+  // After the board ran every task that is due: writes the tick's answer (after everything the
+  // SlcanBus wrote; call SlcanBus::service() first so its ring is empty). kFull if the link did
+  // not take the whole line within its bounded retries.
+  [[nodiscard]] Status answer_tick();
+  [[nodiscard]] Status answer_end();
+  // Reports a refused line (also counts it).
+  void refuse(LockstepError e);
+
+  const Clock& clock() const { return clock_; }
+  FtFrontEnd& front_end() { return front_end_; }
+  SerialPort& can_port() { return can_port_; }
+  const LinkCounters& counters() const { return counters_; }
+
+ private:
+  friend class LockstepCanPort;
+  std::size_t write_line(const char* line, std::size_t len);
+
+  SerialPort& link_;
+  LockstepClock clock_;
+  LockstepFrontEnd front_end_;
+  LockstepCanPort can_port_;
+  LinkCounters counters_;
+  char line_[kMaxLine] = {};
+  std::size_t line_len_ = 0;
+  bool discarding_ = false;               // inside an overlong line
+  bool ticked_ = false;                   // a tick has happened (K is then refused)
+  char cell_[kMaxLine] = {};
+  std::size_t cell_len_ = 0;
+  // Input of the next tick, held until its '@' (moved into the front end and the CAN port then).
+  RawGaugeSample pending_samples_[kSampleQueue] = {};
+  std::size_t pending_samples_size_ = 0;
+  std::uint8_t pending_bytes_[kFrameBytes] = {};
+  std::size_t pending_bytes_size_ = 0;
+};
+
+}  // namespace ftskill::lockstep

@@ -1,0 +1,126 @@
+// firmware/app/cell_config.cpp — see cell_config.hpp.
+#include "app/cell_config.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace ftskill {
+namespace {
+
+std::uint32_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+float bits_float(std::uint32_t u) {
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+
+// The words of a record, in kCellFields order.
+void to_words(const CellParameters& c, std::uint32_t (&w)[kCellFieldCount]) {
+  w[0] = float_bits(c.peg_mass_kg);
+  w[1] = float_bits(c.peg_length_m);
+  w[2] = c.insertion_step_um;
+  w[3] = c.descent_step_um;
+  w[4] = c.max_descent_steps;
+  w[5] = float_bits(c.full_scale_n);
+  w[6] = float_bits(c.full_scale_nm);
+  w[7] = c.online_learning ? 1u : 0u;
+}
+
+void from_word(std::size_t i, std::uint32_t v, CellParameters& c) {
+  switch (i) {
+    case 0: c.peg_mass_kg = bits_float(v); break;
+    case 1: c.peg_length_m = bits_float(v); break;
+    case 2: c.insertion_step_um = static_cast<std::uint16_t>(v); break;
+    case 3: c.descent_step_um = static_cast<std::uint16_t>(v); break;
+    case 4: c.max_descent_steps = static_cast<std::uint16_t>(v); break;
+    case 5: c.full_scale_n = bits_float(v); break;
+    case 6: c.full_scale_nm = bits_float(v); break;
+    case 7: c.online_learning = v != 0; break;
+    default: break;
+  }
+}
+
+bool field_in_range(std::size_t i, std::uint32_t v) {
+  switch (i) {
+    case 0: return std::isfinite(bits_float(v)) && bits_float(v) >= 0.0f;
+    case 1: return std::isfinite(bits_float(v)) && bits_float(v) > 0.0f;
+    case 2: case 3: case 4: return v >= 1u && v <= 0xFFFFu;
+    case 5: case 6: return std::isfinite(bits_float(v)) && bits_float(v) >= 0.0f;
+    case 7: return v <= 1u;
+    default: return false;
+  }
+}
+
+constexpr char kHex[] = "0123456789ABCDEF";
+
+bool hex_value(const char* s, std::size_t digits, std::uint32_t& out) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < digits; ++i) {
+    const char ch = s[i];
+    std::uint32_t d;
+    if (ch >= '0' && ch <= '9') d = static_cast<std::uint32_t>(ch - '0');
+    else if (ch >= 'A' && ch <= 'F') d = static_cast<std::uint32_t>(ch - 'A' + 10);
+    else if (ch >= 'a' && ch <= 'f') d = static_cast<std::uint32_t>(ch - 'a' + 10);
+    else return false;
+    v = (v << 4) | d;
+  }
+  out = v;
+  return true;
+}
+
+}  // namespace
+
+ApplicationConfig cell_application_config(const CellParameters& cell) {
+  ApplicationConfig c;
+  c.report_to_console = false;
+  const float l = cell.peg_length_m;
+  c.ft.tool_load.mass_kg = cell.peg_mass_kg;
+  c.ft.tool_load.com_m[2] = -0.5f * l;
+  c.ft.tool_load.gravity_from_robot = true;  // gravity direction from ROBOT_TOOL_ORIENTATION
+  c.ft.tool_frame.origin_m[2] = -l;          // moments about the peg tip (the fuzzy rules' TCP)
+  c.controller.insertion_step_um = cell.insertion_step_um;
+  c.exploration.descent_step_um = cell.descent_step_um;
+  c.exploration.max_descent_steps = cell.max_descent_steps;
+  for (int i = 0; i < 3; ++i) {
+    if (cell.full_scale_n > 0.0f) c.ft.normalisation.full_scale[i] = cell.full_scale_n;
+    if (cell.full_scale_nm > 0.0f) c.ft.normalisation.full_scale[3 + i] = cell.full_scale_nm;
+  }
+  c.controller.online_learning = cell.online_learning;
+  // Seed §3.2.1 "minimum force value" of on-line learning: the firmness the PKB is recorded at.
+  c.controller.learn_min_merit_milli = c.exploration.record_merit_milli;
+  return c;
+}
+
+std::size_t encode_cell_parameters(const CellParameters& cell, char* out, std::size_t cap) {
+  if (out == nullptr || cap < kCellTextMax) return 0;
+  std::uint32_t w[kCellFieldCount];
+  to_words(cell, w);
+  std::size_t n = 0;
+  out[n++] = kHex[(kCellFieldCount >> 4) & 0xF];
+  out[n++] = kHex[kCellFieldCount & 0xF];
+  for (std::uint32_t v : w) {
+    for (int shift = 28; shift >= 0; shift -= 4) out[n++] = kHex[(v >> shift) & 0xF];
+  }
+  return n;
+}
+
+Status decode_cell_parameters(const char* text, std::size_t len, CellParameters& cell) {
+  std::uint32_t count = 0;
+  if (text == nullptr || len < 2 || !hex_value(text, 2, count)) return Status::kInvalidArgument;
+  if (count > kCellFieldCount || len != 2 + static_cast<std::size_t>(count) * 8) return Status::kInvalidArgument;
+  CellParameters next = cell;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t v = 0;
+    if (!hex_value(text + 2 + i * 8, 8, v) || !field_in_range(i, v)) return Status::kInvalidArgument;
+    from_word(i, v, next);
+  }
+  cell = next;
+  return Status::kOk;
+}
+
+}  // namespace ftskill
