@@ -156,7 +156,15 @@ class LockstepLink {
 
  private:
   friend class LockstepCanPort;
+  // Writes len bytes, retrying a link that takes nothing up to a fixed bound; returns bytes taken.
   std::size_t write_line(const char* line, std::size_t len);
+  // One complete line (in line_, without its terminator; bel: it ended with BEL, not CR).
+  Event handle_line(std::size_t len, bool bel);
+  // Queues SLCAN bytes for the next tick, or refuses them (kFramesFull) when the CAN port's unread
+  // bytes and the queued ones would exceed kFrameBytes.
+  void hold_frame_line(const char* bytes, std::size_t n);
+  // Moves the clock to time_us, then makes the queued samples and frame bytes visible.
+  void tick(std::uint64_t time_us);
 
   SerialPort& link_;
   LockstepClock clock_;

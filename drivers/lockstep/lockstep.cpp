@@ -1,0 +1,340 @@
+#include "lockstep/lockstep.hpp"
+
+#include "slcan/slcan_codec.hpp"
+
+namespace ftskill::lockstep {
+
+namespace {
+
+constexpr char kCr = '\r';
+constexpr char kBel = '\a';
+// Attempts a whole line gets from a link that takes nothing (SerialPort::write() == 0) before the
+// writer gives up. A UART takes a byte every 87 us at 115200 baud; QEMU's USART and a pty take
+// everything at once, so this bound only matters for a stuck link.
+constexpr std::uint32_t kWriteAttempts = 100000;
+
+constexpr char kHex[] = "0123456789ABCDEF";
+
+void put_hex(std::uint64_t value, std::size_t digits, char* out) {
+  for (std::size_t i = 0; i < digits; ++i) {
+    out[digits - 1 - i] = kHex[value & 0xFu];
+    value >>= 4;
+  }
+}
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+bool parse_hex(const char* text, std::size_t digits, std::uint64_t& value) {
+  value = 0;
+  for (std::size_t i = 0; i < digits; ++i) {
+    const int v = hex_value(text[i]);
+    if (v < 0) return false;
+    value = (value << 4) | static_cast<std::uint64_t>(v);
+  }
+  return true;
+}
+
+// "G" + seq 8 + status 4 + n 1, then n counts of 8.
+constexpr std::size_t kSampleHeader = 1 + 8 + 4 + 1;
+
+}  // namespace
+
+// ---- codec --------------------------------------------------------------------------------------
+
+std::size_t encode_tick(std::uint64_t time_us, char* out, std::size_t cap) {
+  constexpr std::size_t n = 1 + 16 + 1;
+  if (out == nullptr || cap < n) return 0;
+  out[0] = '@';
+  put_hex(time_us, 16, out + 1);
+  out[17] = kCr;
+  return n;
+}
+
+std::size_t encode_sample(const RawGaugeSample& sample, char* out, std::size_t cap) {
+  if (sample.channels == 0 || sample.channels > RawGaugeSample::kMaxChannels) return 0;
+  const std::size_t n = kSampleHeader + 8u * sample.channels + 1;
+  if (out == nullptr || cap < n) return 0;
+  out[0] = 'G';
+  put_hex(sample.sequence, 8, out + 1);
+  put_hex(sample.device_status, 4, out + 9);
+  out[13] = kHex[sample.channels];
+  for (std::uint8_t c = 0; c < sample.channels; ++c) {
+    put_hex(static_cast<std::uint32_t>(sample.counts[c]), 8, out + kSampleHeader + 8u * c);
+  }
+  out[n - 1] = kCr;
+  return n;
+}
+
+std::size_t encode_cell(const char* cell_text, std::size_t len, char* out, std::size_t cap) {
+  if (len + 1 > kMaxLine || out == nullptr || cap < len + 2 || (cell_text == nullptr && len != 0)) return 0;
+  out[0] = 'K';
+  for (std::size_t i = 0; i < len; ++i) out[1 + i] = cell_text[i];
+  out[len + 1] = kCr;
+  return len + 2;
+}
+
+std::size_t encode_end(char* out, std::size_t cap) {
+  if (out == nullptr || cap < 2) return 0;
+  out[0] = 'X';
+  out[1] = kCr;
+  return 2;
+}
+
+std::size_t encode_error(LockstepError e, char* out, std::size_t cap) {
+  if (out == nullptr || cap < 4) return 0;
+  out[0] = 'E';
+  put_hex(static_cast<std::uint8_t>(e), 2, out + 1);
+  out[3] = kCr;
+  return 4;
+}
+
+bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us) {
+  if (line == nullptr || len != 17 || line[0] != '@') return false;
+  std::uint64_t t = 0;
+  if (!parse_hex(line + 1, 16, t)) return false;
+  time_us = t;
+  return true;
+}
+
+bool decode_sample(const char* line, std::size_t len, RawGaugeSample& sample) {
+  if (line == nullptr || len < kSampleHeader + 8 || line[0] != 'G') return false;
+  const int n = hex_value(line[13]);
+  if (n < 1 || n > RawGaugeSample::kMaxChannels) return false;
+  if (len != kSampleHeader + 8u * static_cast<std::size_t>(n)) return false;
+  std::uint64_t seq = 0, status = 0;
+  if (!parse_hex(line + 1, 8, seq) || !parse_hex(line + 9, 4, status)) return false;
+  RawGaugeSample s;
+  for (int c = 0; c < n; ++c) {
+    std::uint64_t v = 0;
+    if (!parse_hex(line + kSampleHeader + 8u * static_cast<std::size_t>(c), 8, v)) return false;
+    s.counts[c] = static_cast<std::int32_t>(static_cast<std::uint32_t>(v));  // two's complement
+  }
+  s.channels = static_cast<std::uint8_t>(n);
+  s.sequence = static_cast<std::uint32_t>(seq);
+  s.device_status = static_cast<std::uint16_t>(status);
+  s.timestamp_us = 0;
+  sample = s;
+  return true;
+}
+
+// ---- front end and CAN port ---------------------------------------------------------------------
+
+bool LockstepFrontEnd::data_ready() const { return size_ != 0; }
+
+Status LockstepFrontEnd::read(RawGaugeSample& out) {
+  if (size_ == 0) return Status::kEmpty;
+  out = queue_[head_];
+  head_ = (head_ + 1) % kSampleQueue;
+  --size_;
+  return Status::kOk;
+}
+
+std::size_t LockstepCanPort::write(const std::uint8_t* data, std::size_t len) {
+  return link_->write_line(reinterpret_cast<const char*>(data), len);
+}
+
+std::size_t LockstepCanPort::read(std::uint8_t* out, std::size_t max) {
+  std::size_t n = 0;
+  while (n < max && size_ > 0) {
+    out[n++] = bytes_[head_++];
+    --size_;
+  }
+  if (size_ == 0) head_ = 0;
+  return n;
+}
+
+// ---- link ---------------------------------------------------------------------------------------
+
+LockstepLink::LockstepLink(SerialPort& link) : link_(link) { can_port_.link_ = this; }
+
+std::size_t LockstepLink::write_line(const char* line, std::size_t len) {
+  std::size_t done = 0;
+  for (std::uint32_t attempt = 0; done < len && attempt < kWriteAttempts; ++attempt) {
+    done += link_.write(reinterpret_cast<const std::uint8_t*>(line) + done, len - done);
+  }
+  return done;
+}
+
+void LockstepLink::refuse(LockstepError e) {
+  ++counters_.errors;
+  switch (e) {
+    case LockstepError::kMalformed: ++counters_.malformed; break;
+    case LockstepError::kOverlong: ++counters_.overlong; break;
+    case LockstepError::kClockBackwards: ++counters_.clock_backwards; break;
+    case LockstepError::kFramesFull: ++counters_.frames_full; break;
+    case LockstepError::kSamplesFull: ++counters_.samples_full; break;
+    case LockstepError::kCellTooLate: break;
+  }
+  char line[4];
+  const std::size_t n = encode_error(e, line, sizeof line);
+  (void)write_line(line, n);
+}
+
+Status LockstepLink::answer_tick() {
+  char line[18];
+  const std::size_t n = encode_tick(clock_.now_us(), line, sizeof line);
+  return write_line(line, n) == n ? Status::kOk : Status::kFull;
+}
+
+Status LockstepLink::answer_end() {
+  char line[2];
+  const std::size_t n = encode_end(line, sizeof line);
+  return write_line(line, n) == n ? Status::kOk : Status::kFull;
+}
+
+LockstepLink::Event LockstepLink::poll() {
+  for (std::size_t i = 0; i < kMaxBytesPerPoll; ++i) {
+    std::uint8_t b = 0;
+    if (link_.read(&b, 1) == 0) break;
+    const char c = static_cast<char>(b);
+    if (c != kCr && c != kBel) {
+      if (c == '\n' && line_len_ == 0 && !discarding_) continue;  // tolerate CR LF
+      if (discarding_) continue;
+      if (line_len_ == kMaxLine) {
+        discarding_ = true;
+        continue;
+      }
+      line_[line_len_++] = c;
+      continue;
+    }
+    const std::size_t len = line_len_;
+    line_len_ = 0;
+    if (discarding_) {
+      discarding_ = false;
+      refuse(LockstepError::kOverlong);
+      continue;
+    }
+    const Event e = handle_line(len, c == kBel);
+    if (e != Event::kNone) return e;
+  }
+  return Event::kNone;
+}
+
+LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
+  const char* line = line_;
+  if (bel) {
+    // An adapter's error reply is a lone BEL; BEL after other characters is not a record.
+    if (len != 0) {
+      refuse(LockstepError::kMalformed);
+      return Event::kNone;
+    }
+    const char reply[] = {kBel};
+    hold_frame_line(reply, 1);
+    return Event::kNone;
+  }
+  if (len == 0) {
+    const char reply[] = {kCr};
+    hold_frame_line(reply, 1);
+    return Event::kNone;
+  }
+  switch (line[0]) {
+    case 't':
+    case 'T':
+    case 'r':
+    case 'R': {
+      CanFrame f;
+      if (len > slcan::kMaxLine || slcan::parse_frame(line, len, f) != slcan::ParseResult::kOk) {
+        refuse(LockstepError::kMalformed);
+        return Event::kNone;
+      }
+      line_[len] = kCr;  // line_ has room: len <= slcan::kMaxLine < kMaxLine
+      hold_frame_line(line, len + 1);
+      return Event::kNone;
+    }
+    case 'z':
+    case 'Z': {
+      if (len != 1) {
+        refuse(LockstepError::kMalformed);
+        return Event::kNone;
+      }
+      const char reply[] = {line[0], kCr};
+      hold_frame_line(reply, 2);
+      return Event::kNone;
+    }
+    case 'G': {
+      RawGaugeSample s;
+      if (!decode_sample(line, len, s)) {
+        refuse(LockstepError::kMalformed);
+      } else if (front_end_.size_ + pending_samples_size_ >= kSampleQueue) {
+        refuse(LockstepError::kSamplesFull);
+      } else {
+        pending_samples_[pending_samples_size_++] = s;
+        ++counters_.samples;
+      }
+      return Event::kNone;
+    }
+    case '@': {
+      std::uint64_t t = 0;
+      if (!decode_tick(line, len, t)) {
+        refuse(LockstepError::kMalformed);
+        return Event::kNone;
+      }
+      if (t < clock_.now_us_) {
+        refuse(LockstepError::kClockBackwards);
+        return Event::kNone;
+      }
+      tick(t);
+      return Event::kTick;
+    }
+    case 'K': {
+      if (ticked_) {
+        refuse(LockstepError::kCellTooLate);
+        return Event::kNone;
+      }
+      cell_len_ = len - 1;
+      for (std::size_t i = 0; i < cell_len_; ++i) cell_[i] = line[1 + i];
+      return Event::kCell;
+    }
+    case 'X':
+      if (len != 1) {
+        refuse(LockstepError::kMalformed);
+        return Event::kNone;
+      }
+      return Event::kEnd;
+    default:
+      refuse(LockstepError::kMalformed);
+      return Event::kNone;
+  }
+}
+
+void LockstepLink::hold_frame_line(const char* bytes, std::size_t n) {
+  if (can_port_.size_ + pending_bytes_size_ + n > kFrameBytes) {
+    refuse(LockstepError::kFramesFull);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) pending_bytes_[pending_bytes_size_++] = static_cast<std::uint8_t>(bytes[i]);
+  ++counters_.frame_lines;
+}
+
+void LockstepLink::tick(std::uint64_t time_us) {
+  // The clock first: whatever reads the new input from here on sees the tick's time.
+  clock_.now_us_ = time_us;
+  ticked_ = true;
+  ++counters_.ticks;
+
+  // Samples: appended behind those the front end has not read yet (room was checked on arrival).
+  for (std::size_t i = 0; i < pending_samples_size_; ++i) {
+    RawGaugeSample s = pending_samples_[i];
+    s.timestamp_us = time_us;
+    front_end_.queue_[(front_end_.head_ + front_end_.size_) % kSampleQueue] = s;
+    ++front_end_.size_;
+  }
+  pending_samples_size_ = 0;
+
+  // Frame bytes: the unread rest moves to the front, the new lines follow.
+  LockstepCanPort& p = can_port_;
+  if (p.head_ != 0) {
+    for (std::size_t i = 0; i < p.size_; ++i) p.bytes_[i] = p.bytes_[p.head_ + i];
+    p.head_ = 0;
+  }
+  for (std::size_t i = 0; i < pending_bytes_size_; ++i) p.bytes_[p.size_ + i] = pending_bytes_[i];
+  p.size_ += pending_bytes_size_;
+  pending_bytes_size_ = 0;
+}
+
+}  // namespace ftskill::lockstep

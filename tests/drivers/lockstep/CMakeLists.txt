@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_lockstep SOURCES lockstep_test.cpp LINK drv_lockstep drv_slcan)

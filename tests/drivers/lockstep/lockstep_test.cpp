@@ -1,0 +1,417 @@
+#include <cstring>
+#include <string>
+
+#include "lockstep/lockstep.hpp"
+#include "lockstep/ram_flash.hpp"
+#include "slcan/slcan.hpp"
+#include "drivers/slcan/fake_serial_port.hpp"
+
+#include "CppUTest/TestHarness.h"
+
+using namespace ftskill;
+using namespace ftskill::lockstep;
+
+namespace {
+
+std::string tick_line(std::uint64_t t) {
+  char buf[32];
+  return std::string(buf, encode_tick(t, buf, sizeof buf));
+}
+
+std::string sample_line(const RawGaugeSample& s) {
+  char buf[kMaxLine + 1];
+  return std::string(buf, encode_sample(s, buf, sizeof buf));
+}
+
+RawGaugeSample sample(std::uint32_t seq, std::int32_t first, std::uint8_t channels = 6) {
+  RawGaugeSample s;
+  s.sequence = seq;
+  s.channels = channels;
+  for (std::uint8_t c = 0; c < channels; ++c) s.counts[c] = first + c;
+  return s;
+}
+
+// Polls until an event or until the link has nothing left to read (one poll reads at most
+// kMaxBytesPerPoll bytes).
+LockstepLink::Event poll_all(LockstepLink& link, const test::FakeSerialPort& port) {
+  for (int i = 0; i < 100; ++i) {
+    const LockstepLink::Event e = link.poll();
+    if (e != LockstepLink::Event::kNone || port.incoming.empty()) return e;
+  }
+  return LockstepLink::Event::kNone;
+}
+
+std::string error_line(LockstepError e) {
+  char buf[8];
+  return std::string(buf, encode_error(e, buf, sizeof buf));
+}
+
+}  // namespace
+
+// ---- codec --------------------------------------------------------------------------------------
+
+TEST_GROUP(LockstepCodec){};
+
+TEST(LockstepCodec, WritesEveryRecordAsTheHeaderSpellsIt) {
+  STRCMP_EQUAL("@00000000000F4240\r", tick_line(1000000).c_str());
+  RawGaugeSample s = sample(0x1234ABCD, 0, 2);
+  s.counts[0] = -1;
+  s.counts[1] = 0x7FFFFFFF;
+  s.device_status = 0x0500;
+  STRCMP_EQUAL("G1234ABCD05002FFFFFFFF7FFFFFFF\r", sample_line(s).c_str());
+  char buf[kMaxLine + 1];
+  STRCMP_EQUAL("K01ABCDEF01\r", std::string(buf, encode_cell("01ABCDEF01", 10, buf, sizeof buf)).c_str());
+  STRCMP_EQUAL("X\r", std::string(buf, encode_end(buf, sizeof buf)).c_str());
+  STRCMP_EQUAL("E03\r", error_line(LockstepError::kClockBackwards).c_str());
+}
+
+TEST(LockstepCodec, EncodersWriteNothingIntoASmallBufferOrForAnInvalidSample) {
+  char buf[kMaxLine + 1];
+  CHECK_EQUAL(0u, encode_tick(1, buf, 17));
+  CHECK_EQUAL(0u, encode_sample(sample(1, 0, 6), buf, 14 + 48));  // needs 14 + 48 + 1
+  CHECK_EQUAL(0u, encode_sample(sample(1, 0, 0), buf, sizeof buf));
+  RawGaugeSample nine = sample(1, 0, 8);
+  nine.channels = 9;
+  CHECK_EQUAL(0u, encode_sample(nine, buf, sizeof buf));
+  CHECK_EQUAL(0u, encode_cell("AB", 2, buf, 3));
+  char big[kMaxLine + 8];
+  std::memset(big, '0', sizeof big);
+  CHECK_EQUAL(0u, encode_cell(big, kMaxLine, buf, sizeof big));  // "K" + text would exceed kMaxLine
+  CHECK_EQUAL(0u, encode_end(buf, 1));
+  CHECK_EQUAL(0u, encode_error(LockstepError::kMalformed, buf, 3));
+}
+
+TEST(LockstepCodec, TickRoundTripsOverTheWhole64BitRange) {
+  const std::uint64_t times[] = {0, 1, 999, 1000000, 0x0123456789ABCDEFull, ~0ull};
+  for (std::uint64_t t : times) {
+    const std::string line = tick_line(t);
+    std::uint64_t back = 1234;
+    CHECK_TRUE(decode_tick(line.data(), line.size() - 1, back));
+    CHECK_EQUAL(t, back);
+  }
+  std::uint64_t lower = 0;
+  CHECK_TRUE(decode_tick("@00000000000f4240", 17, lower));
+  CHECK_EQUAL(1000000u, lower);
+}
+
+TEST(LockstepCodec, SampleRoundTripsNegativeCountsForEveryChannelCountUpToEight) {
+  for (std::uint8_t n = 1; n <= RawGaugeSample::kMaxChannels; ++n) {
+    RawGaugeSample s = sample(0xFFFFFFF0u + n, -8388608, n);  // the 24-bit ADC's most negative count
+    s.counts[n - 1] = INT32_MIN;
+    s.device_status = 0xFFFF;
+    const std::string line = sample_line(s);
+    CHECK_EQUAL(14u + 8u * n + 1u, line.size());
+    RawGaugeSample back;
+    back.timestamp_us = 77;
+    CHECK_TRUE(decode_sample(line.data(), line.size() - 1, back));
+    CHECK_EQUAL(n, back.channels);
+    CHECK_EQUAL(s.sequence, back.sequence);
+    CHECK_EQUAL(0xFFFF, back.device_status);
+    CHECK_EQUAL(0u, back.timestamp_us);
+    for (std::uint8_t c = 0; c < n; ++c) CHECK_EQUAL(s.counts[c], back.counts[c]);
+    for (std::uint8_t c = n; c < RawGaugeSample::kMaxChannels; ++c) CHECK_EQUAL(0, back.counts[c]);
+  }
+}
+
+TEST(LockstepCodec, DecodersRefuseOtherRecordsBadHexAndWrongLengths) {
+  std::uint64_t t = 5;
+  CHECK_FALSE(decode_tick("@0000000000000001", 16, t));      // short
+  CHECK_FALSE(decode_tick("@00000000000000010", 18, t));     // long
+  CHECK_FALSE(decode_tick("@000000000000000G", 17, t));      // bad hex
+  CHECK_FALSE(decode_tick("X0000000000000001", 17, t));      // another record
+  CHECK_EQUAL(5u, t);
+  RawGaugeSample s;
+  s.sequence = 9;
+  CHECK_FALSE(decode_sample("G000000010000100000001", 21, s));   // short of its one count
+  CHECK_FALSE(decode_sample("G0000000100001000000012", 23, s));  // one digit too many
+  CHECK_FALSE(decode_sample("G00000001000090000000100000001", 30, s));  // 9 channels
+  CHECK_FALSE(decode_sample("G0000000100000", 14, s));                  // 0 channels
+  CHECK_FALSE(decode_sample("G0000000100001x0000001", 22, s));          // bad hex in a count
+  CHECK_EQUAL(9u, s.sequence);
+  CHECK_TRUE(decode_sample("G000000010000100000001", 22, s));
+  CHECK_EQUAL(1u, s.sequence);
+}
+
+// ---- link ---------------------------------------------------------------------------------------
+
+TEST_GROUP(LockstepLink) {
+  // The board's end of the serial link: `incoming` is what the host sent, `written` the answers.
+  test::FakeSerialPort port;
+  LockstepLink link{port};
+};
+
+TEST(LockstepLink, ATickMovesTheClockAndMakesItsSamplesVisibleOnlyThen) {
+  port.incoming = sample_line(sample(1, 10)) + sample_line(sample(2, 20));
+  CHECK(LockstepLink::Event::kNone == link.poll());
+  CHECK_FALSE(link.front_end().data_ready());
+  CHECK_EQUAL(2u, link.counters().samples);
+
+  port.incoming = tick_line(1000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(1000u, link.clock().now_us());
+  CHECK_TRUE(link.front_end().data_ready());
+  RawGaugeSample s;
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(1u, s.sequence);
+  CHECK_EQUAL(1000u, s.timestamp_us);
+  CHECK_EQUAL(10, s.counts[0]);
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(2u, s.sequence);
+  CHECK_EQUAL(25, s.counts[5]);
+  CHECK(Status::kEmpty == link.front_end().read(s));
+  CHECK_FALSE(link.front_end().data_ready());
+  CHECK_EQUAL(1u, link.counters().ticks);
+}
+
+TEST(LockstepLink, FramesReachTheCanPortAtTheTickAndTheSlcanBusStampsThemWithItsTime) {
+  slcan::SlcanBus can(link.can_port(), link.clock());
+  CHECK(Status::kOk == can.open(500000));
+  STRCMP_EQUAL("C\rS6\rO\r", port.written.c_str());
+
+  port.incoming = tick_line(1000) + "t70F1AA\r";
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CanRxFrame rx;
+  CHECK_FALSE(can.receive(rx));  // the frame belongs to the next tick
+  CHECK(LockstepLink::Event::kNone == link.poll());
+  CHECK_FALSE(can.receive(rx));
+
+  port.incoming = tick_line(2000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_TRUE(can.receive(rx));
+  CHECK_EQUAL(0x70Fu, rx.frame.id);
+  CHECK_EQUAL(1, rx.frame.dlc);
+  CHECK_EQUAL(0xAA, rx.frame.data[0]);
+  CHECK_EQUAL(2000u, rx.timestamp_us);
+  CHECK_EQUAL(1u, link.counters().frame_lines);
+}
+
+TEST(LockstepLink, AdapterRepliesReachTheSlcanBusLikeFrames) {
+  slcan::SlcanBus can(link.can_port(), link.clock());
+  port.incoming = std::string("\r") + "z\r" + "Z\r" + "\a" + tick_line(1);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  can.service();
+  CHECK_EQUAL(1u, can.slcan_counters().ok_replies);
+  CHECK_EQUAL(2u, can.slcan_counters().tx_acks);
+  CHECK_EQUAL(1u, can.slcan_counters().error_replies);
+  CHECK_EQUAL(4u, link.counters().frame_lines);
+  CHECK_EQUAL(0u, link.counters().errors);
+}
+
+TEST(LockstepLink, PollStopsAfterATickAndLeavesTheNextTicksBytesUnread) {
+  const std::string later = sample_line(sample(7, 0)) + tick_line(2000);
+  port.incoming = tick_line(1000) + later;
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL(later.c_str(), port.incoming.c_str());
+  CHECK_FALSE(link.front_end().data_ready());
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(2000u, link.clock().now_us());
+  CHECK_TRUE(link.front_end().data_ready());
+}
+
+TEST(LockstepLink, PollStopsAfterACellAndAfterTheEnd) {
+  port.incoming = "K01000003E8\r" + tick_line(5) + "X\r";
+  CHECK(LockstepLink::Event::kCell == link.poll());
+  CHECK_EQUAL(10u, link.cell_length());
+  CHECK_EQUAL(0, std::memcmp("01000003E8", link.cell_text(), 10));
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(LockstepLink::Event::kEnd == link.poll());
+  CHECK(LockstepLink::Event::kNone == link.poll());
+}
+
+TEST(LockstepLink, AcceptsCrLfAndLowerCaseHex) {
+  port.incoming = "@00000000000003e8\r\n";
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(1000u, link.clock().now_us());
+  CHECK(LockstepLink::Event::kNone == link.poll());
+  CHECK_EQUAL(0u, link.counters().errors);
+}
+
+TEST(LockstepLink, PollReadsAtMostItsBoundOfBytes) {
+  std::string many;
+  while (many.size() < 2 * kMaxBytesPerPoll) many += "z\r";
+  port.incoming = many;
+  CHECK(LockstepLink::Event::kNone == link.poll());
+  CHECK_EQUAL(many.size() - kMaxBytesPerPoll, port.incoming.size());
+}
+
+TEST(LockstepLink, MalformedLinesAreAnsweredWithE01CountedAndDropped) {
+  port.incoming = std::string("Q\r") + "@123\r" + "G00\r" + "t7FFX\r" + "zz\r" + "X1\r" + "abc\a" + tick_line(3);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  const std::string e = error_line(LockstepError::kMalformed);
+  STRCMP_EQUAL((e + e + e + e + e + e + e).c_str(), port.written.c_str());
+  CHECK_EQUAL(7u, link.counters().malformed);
+  CHECK_EQUAL(7u, link.counters().errors);
+  CHECK_EQUAL(0u, link.counters().frame_lines);
+  CHECK_EQUAL(0u, link.counters().samples);
+  CHECK_EQUAL(3u, link.clock().now_us());
+}
+
+TEST(LockstepLink, AnOverlongLineIsAnsweredOnceWithE02AndTheNextLineStillCounts) {
+  port.incoming = std::string(kMaxLine + 40, '0') + "\r" + tick_line(9);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL(error_line(LockstepError::kOverlong).c_str(), port.written.c_str());
+  CHECK_EQUAL(1u, link.counters().overlong);
+  CHECK_EQUAL(9u, link.clock().now_us());
+}
+
+TEST(LockstepLink, ALineOfExactlyMaxLineCharactersIsNotOverlong) {
+  port.incoming = "K" + std::string(kMaxLine - 1, '0') + "\r";
+  CHECK(LockstepLink::Event::kCell == link.poll());
+  CHECK_EQUAL(kMaxLine - 1, link.cell_length());
+  CHECK_EQUAL(0u, link.counters().overlong);
+}
+
+TEST(LockstepLink, ATickEarlierThanTheClockIsRefusedAndTheClockStays) {
+  port.incoming = tick_line(5000) + tick_line(4999) + tick_line(5000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(LockstepLink::Event::kTick == link.poll());  // 4999 refused, then 5000 again (allowed)
+  STRCMP_EQUAL(error_line(LockstepError::kClockBackwards).c_str(), port.written.c_str());
+  CHECK_EQUAL(1u, link.counters().clock_backwards);
+  CHECK_EQUAL(2u, link.counters().ticks);
+  CHECK_EQUAL(5000u, link.clock().now_us());
+}
+
+TEST(LockstepLink, SamplesBeyondTheQueueAreRefusedWithE05) {
+  std::string in;
+  for (std::uint32_t i = 0; i < kSampleQueue + 2; ++i) in += sample_line(sample(i, 0));
+  port.incoming = in + tick_line(1);
+  CHECK(LockstepLink::Event::kTick == poll_all(link, port));
+  const std::string e = error_line(LockstepError::kSamplesFull);
+  STRCMP_EQUAL((e + e).c_str(), port.written.c_str());
+  CHECK_EQUAL(kSampleQueue, link.counters().samples);
+  CHECK_EQUAL(2u, link.counters().samples_full);
+  RawGaugeSample s;
+  for (std::uint32_t i = 0; i < kSampleQueue; ++i) {
+    CHECK(Status::kOk == link.front_end().read(s));
+    CHECK_EQUAL(i, s.sequence);
+  }
+  CHECK(Status::kEmpty == link.front_end().read(s));
+}
+
+TEST(LockstepLink, UnreadSamplesStayAheadOfTheNextTicksAndCountAgainstTheQueue) {
+  port.incoming = sample_line(sample(1, 0)) + tick_line(1000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  std::string in;
+  for (std::uint32_t i = 2; i < kSampleQueue + 2; ++i) in += sample_line(sample(i, 0));
+  port.incoming = in + tick_line(2000);
+  CHECK(LockstepLink::Event::kTick == poll_all(link, port));
+  CHECK_EQUAL(1u, link.counters().samples_full);  // 1 unread + 7 new fill the queue
+  RawGaugeSample s;
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(1u, s.sequence);
+  CHECK_EQUAL(1000u, s.timestamp_us);
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(2u, s.sequence);
+  CHECK_EQUAL(2000u, s.timestamp_us);
+}
+
+TEST(LockstepLink, FrameBytesBeyondOneTicksBufferAreRefusedWithE04) {
+  const std::string frame = "T1FFFFFFF81122334455667788\r";  // 27 bytes
+  std::string in;
+  const std::size_t fit = kFrameBytes / frame.size();
+  for (std::size_t i = 0; i < fit + 1; ++i) in += frame;
+  port.incoming = in;
+  while (!port.incoming.empty()) CHECK(LockstepLink::Event::kNone == link.poll());
+  STRCMP_EQUAL(error_line(LockstepError::kFramesFull).c_str(), port.written.c_str());
+  CHECK_EQUAL(fit, link.counters().frame_lines);
+  CHECK_EQUAL(1u, link.counters().frames_full);
+
+  port.incoming = tick_line(1);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  std::uint8_t buf[kFrameBytes + 8];
+  CHECK_EQUAL(fit * frame.size(), link.can_port().read(buf, sizeof buf));
+}
+
+TEST(LockstepLink, ACellAfterTheFirstTickIsRefusedWithE06) {
+  port.incoming = tick_line(1) + "K00\r" + tick_line(2);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL(error_line(LockstepError::kCellTooLate).c_str(), port.written.c_str());
+  CHECK_EQUAL(1u, link.counters().errors);
+}
+
+TEST(LockstepLink, RefuseWritesTheErrorAndCountsIt) {
+  link.refuse(LockstepError::kCellTooLate);
+  STRCMP_EQUAL("E06\r", port.written.c_str());
+  CHECK_EQUAL(1u, link.counters().errors);
+}
+
+TEST(LockstepLink, TheTickAnswerFollowsEverythingTheSlcanBusSentDuringTheTick) {
+  slcan::SlcanBus can(link.can_port(), link.clock());
+  CHECK(Status::kOk == can.open(500000));
+  port.incoming = tick_line(0x2710);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CanFrame f;
+  f.id = 0x701;
+  f.dlc = 2;
+  f.data[0] = 0x01;
+  f.data[1] = 0x02;
+  CHECK(CanSendResult::kSent == can.send(f));
+  f.id = 0x181;
+  CHECK(CanSendResult::kSent == can.send(f));
+  can.service();
+  CHECK(Status::kOk == link.answer_tick());
+  STRCMP_EQUAL("C\rS6\rO\rt70120102\rt18120102\r@0000000000002710\r", port.written.c_str());
+  port.written.clear();
+  CHECK(Status::kOk == link.answer_end());
+  STRCMP_EQUAL("X\r", port.written.c_str());
+}
+
+TEST(LockstepLink, ASlowLinkStillGetsWholeLinesAndAStuckOneReportsFull) {
+  port.write_limit = 1;
+  CHECK(Status::kOk == link.answer_tick());
+  STRCMP_EQUAL("@0000000000000000\r", port.written.c_str());
+  port.write_limit = 0;
+  CHECK(Status::kFull == link.answer_tick());
+  CHECK(Status::kFull == link.answer_end());
+}
+
+// ---- RAM flash ----------------------------------------------------------------------------------
+
+TEST_GROUP(RamFlash) {
+  RamFlash<4, 64, 4> flash;
+};
+
+TEST(RamFlash, StartsErasedWithTheGeometryItWasGiven) {
+  CHECK_EQUAL(256u, flash.size());
+  CHECK_EQUAL(64u, flash.block_size());
+  CHECK_EQUAL(4u, flash.program_unit());
+  std::uint8_t buf[256];
+  CHECK(Status::kOk == flash.read(0, buf, sizeof buf));
+  for (std::uint8_t b : buf) CHECK_EQUAL(0xFF, b);
+  CHECK_EQUAL(65536u, BoardRamFlash::kSize);
+}
+
+TEST(RamFlash, ProgramOnlyClearsBitsAndEraseSetsTheWholeBlock) {
+  const std::uint8_t a[4] = {0xF0, 0x0F, 0xAA, 0xFF};
+  const std::uint8_t b[4] = {0x3C, 0xFF, 0x55, 0x00};
+  CHECK(Status::kOk == flash.program(64, a, 4));
+  CHECK(Status::kOk == flash.program(64, b, 4));
+  std::uint8_t out[4];
+  CHECK(Status::kOk == flash.read(64, out, 4));
+  CHECK_EQUAL(0x30, out[0]);
+  CHECK_EQUAL(0x0F, out[1]);
+  CHECK_EQUAL(0x00, out[2]);
+  CHECK_EQUAL(0x00, out[3]);
+  CHECK(Status::kOk == flash.program(0, a, 4));
+  CHECK(Status::kOk == flash.erase(1));
+  CHECK(Status::kOk == flash.read(64, out, 4));
+  for (std::uint8_t v : out) CHECK_EQUAL(0xFF, v);
+  CHECK(Status::kOk == flash.read(0, out, 4));
+  CHECK_EQUAL(0xF0, out[0]);  // block 0 untouched
+  CHECK_EQUAL(1u, flash.erases());
+}
+
+TEST(RamFlash, RefusesMisalignedAndOutOfRangeAccessChangingNothing) {
+  const std::uint8_t z[8] = {};
+  CHECK(Status::kInvalidArgument == flash.program(2, z, 4));
+  CHECK(Status::kInvalidArgument == flash.program(0, z, 3));
+  CHECK(Status::kOutOfRange == flash.program(252, z, 8));
+  CHECK(Status::kOutOfRange == flash.erase(4));
+  std::uint8_t out[8];
+  CHECK(Status::kOutOfRange == flash.read(250, out, 8));
+  CHECK(Status::kOutOfRange == flash.read(257, out, 0));
+  CHECK(Status::kOk == flash.read(256, out, 0));
+  CHECK(Status::kOk == flash.read(248, out, 8));
+  for (std::uint8_t v : out) CHECK_EQUAL(0xFF, v);
+}
