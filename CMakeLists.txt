@@ -62,8 +62,9 @@ if(FTSKILL_BOARD)
 endif()
 
 if(FTSKILL_BOARD)
-  # Per-function stack usage (.su files next to the objects) for the stack budget of each task.
-  add_compile_options(-fstack-usage)
+  # Per-function stack usage (.su) and the call graph with it (.ci) next to the objects: the stack
+  # budget of each task is walked from them (cmake/stack_report.py, board.image.stack_per_task).
+  add_compile_options(-fstack-usage -fcallgraph-info=su)
 endif()
 
 if(FTSKILL_SANITIZE)
@@ -78,6 +79,9 @@ add_subdirectory(platform)
 add_subdirectory(firmware)
 add_subdirectory(drivers)
 add_subdirectory(ports)
+if(FTSKILL_BOARD)
+  include(cmake/stack_check.cmake)
+endif()
 if(FTSKILL_HOST)
   add_subdirectory(tests)
 endif()

@@ -1,0 +1,17 @@
+# Worst-case stack per task of each board image, from the compiler's call graph (-fcallgraph-info,
+# cmake/stack_report.py), as a test; on the QEMU variant the test also boots the image and checks
+# that the painted-stack high-water mark it measures is within the static bound.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(QEMU_SYSTEM_ARM qemu-system-arm)
+set(stack_images ftskill-${FTSKILL_TARGET})
+foreach(image ${stack_images})
+  set(qemu_args "")
+  if(FTSKILL_TARGET STREQUAL "netduinoplus2" AND QEMU_SYSTEM_ARM)
+    set(qemu_args -DQEMU=${QEMU_SYSTEM_ARM})
+  endif()
+  add_test(NAME board.image.stack_per_task
+    COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/stack_report.py
+            -DBUILD=${CMAKE_BINARY_DIR} -DELF=$<TARGET_FILE:${image}> -DOBJDUMP=${CMAKE_OBJDUMP}
+            -DSTACK_SIZE=${FTSKILL_STACK_SIZE} -DREPORT=${CMAKE_BINARY_DIR}/bin/${image}.stack.txt ${qemu_args}
+            -P ${PROJECT_SOURCE_DIR}/tests/target/stack_test.cmake)
+endforeach()
