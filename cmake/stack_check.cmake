@@ -15,3 +15,9 @@ foreach(image ${stack_images})
             -DSTACK_SIZE=${FTSKILL_STACK_SIZE} -DREPORT=${CMAKE_BINARY_DIR}/bin/${image}.stack.txt ${qemu_args}
             -P ${PROJECT_SOURCE_DIR}/tests/target/stack_test.cmake)
 endforeach()
+
+# The analysis itself must refuse a stack overflow, recursion and dynamic frames (a fixture image).
+add_test(NAME board.image.stack_analysis_bites
+  COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DOBJDUMP=${CMAKE_OBJDUMP} -DPYTHON=${Python3_EXECUTABLE}
+          -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/stack_report.py -DSOURCE=${PROJECT_SOURCE_DIR}/tests/build/stack_fixture.cpp
+          -DWORK=${CMAKE_BINARY_DIR}/stack-fixture -P ${PROJECT_SOURCE_DIR}/tests/build/stack_analysis_test.cmake)

@@ -22,7 +22,8 @@ What the call graph does not show, and how it is bounded:
   - Library functions compiled without -fcallgraph-info (newlib, libgcc: memcpy, __aeabi_*): their
     frames come from the image's disassembly (push / vpush / sub sp prologues), calls included.
   - Exception entry: a Cortex-M4F stacks 26 words (FPU context) plus alignment, 108 bytes.
-Recursion or a dynamic frame (alloca, VLA) fails the analysis: the firmware rules forbid both.
+Recursion or a dynamic frame (alloca, VLA) fails the analysis: the firmware rules forbid both. The
+one re-entry allowed is the safe-state path's (GUARDED below): it sends its frames once.
 
 Usage: stack_report.py --build DIR --elf IMAGE.elf --objdump arm-none-eabi-objdump
                        --stack-size BYTES [--report FILE] [--exclude REGEX ...]
@@ -45,6 +46,10 @@ POINTER_TARGETS = {
     "chamfered": ["rules_chamfered"], "store": ["kb_store"], "pair": ["kb_pair"],
     "pair_at": ["kb_pair"], "g_safe_state_hook": ["safe_state_hook"], "hook_": [],
 }
+# The safe-state path may be entered a second time from inside itself (a contract check in the
+# hook's code): enter_safe_state() calls the hook only once, so the second entry is charged
+# without its indirect call, and a third is recursion.
+GUARDED = r"(^|::)(enter_safe_state|contract_violation)$"
 TASKS = ["safety", "ft", "control", "telemetry", "status", "heartbeat", "persist", "report"]
 
 
@@ -209,12 +214,17 @@ class Analysis:
                            if not re.search(r"[CD][12]E", t.split(":")[-1])})  # never a constructor
         return self.indirect[name]
 
+    def guarded(self, title):
+        return re.search(GUARDED, self.short(title)) is not None
+
     def depth(self, title, path=()):
         """Deepest stack from entering title; returns (bytes, [titles])."""
-        if title in path:
+        reentry = title in path
+        if reentry and (not self.guarded(title) or path.count(title) >= 2):
             raise RecursionError(" > ".join(self.short(t) for t in path + (title,)))
-        if title in self.memo:
-            return self.memo[title]
+        key = (title, frozenset(t for t in path if self.guarded(t)))
+        if key in self.memo:
+            return self.memo[key]
         g = self.g
         if title not in g.frame:
             sym = title.split(":")[-1]
@@ -234,16 +244,20 @@ class Analysis:
         for c in sorted(self.lib.calls.get(title.split(":")[-1], ())):
             edges.append((g.by_symbol.get(c, c), ""))
         for callee, loc in edges:
+            if reentry and callee == "__indirect_call":
+                continue  # the safe-state hook runs once: a second entry goes straight to the reset
             if loc and "scheduler.cpp" in loc and callee == "__indirect_call" and self.skip_tasks:
                 continue  # the task itself is added by the caller of the analysis
             for t in self.targets(callee, loc):
-                if t == title or t in path:
+                if callee == "__indirect_call" and (t == title or t in path):
                     continue  # an override calling the same interface on another object: one level
+                if callee != "__indirect_call" and t == title:
+                    raise RecursionError(" > ".join(self.short(x) for x in path + (title, t)))
                 d, p = self.depth(t, path + (title,))
                 if d > best:
                     best, best_path = d, p
         result = (g.frame[title] + best, [title] + best_path)
-        self.memo[title] = result
+        self.memo[key] = result
         return result
 
     def library_depth(self, sym, path):
