@@ -2,6 +2,9 @@
 set(FTSKILL_FLASH_BUDGET 262144 CACHE STRING "Flash budget of the board image in bytes")
 set(FTSKILL_RAM_BUDGET 98304 CACHE STRING "Static RAM budget (data + bss + stack in SRAM) in bytes")
 set(FTSKILL_STACK_SIZE 8192 CACHE STRING "Main stack size in bytes")
+# The QEMU lockstep image holds its knowledge-base flash in RAM (64 KiB): a budget of its own, within
+# the 128 KiB of SRAM QEMU gives the netduinoplus2 (the board image's budget is unchanged).
+set(FTSKILL_LOCKSTEP_RAM_BUDGET 122880 CACHE STRING "Static RAM budget of the QEMU lockstep image in bytes")
 set(FTSKILL_QEMU_RUN_TICKS 2000 CACHE STRING "Ticks the QEMU smoke image runs before it reports and exits")
 
 if(FTSKILL_TARGET STREQUAL "netduinoplus2")
@@ -19,8 +22,13 @@ add_library(port_stm32f405 STATIC board.cpp startup.cpp)
 target_link_libraries(port_stm32f405 PUBLIC fw_core PRIVATE ftskill_firmware_rules)
 target_compile_definitions(port_stm32f405 PUBLIC ${board_defs})
 
+# ftskill_board_image(NAME SOURCES ... LINK ... [RAM_BUDGET bytes] [EXCLUDE_FROM_ALL])
+# RAM_BUDGET overrides FTSKILL_RAM_BUDGET for this image only (a test image with extra RAM).
 function(ftskill_board_image name)
-  cmake_parse_arguments(I "EXCLUDE_FROM_ALL" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(I "EXCLUDE_FROM_ALL" "RAM_BUDGET" "SOURCES;LINK" ${ARGN})
+  if(NOT I_RAM_BUDGET)
+    set(I_RAM_BUDGET ${FTSKILL_RAM_BUDGET})
+  endif()
   if(I_EXCLUDE_FROM_ALL)
     add_executable(${name} EXCLUDE_FROM_ALL ${I_SOURCES})
   else()
@@ -35,7 +43,7 @@ function(ftskill_board_image name)
     -T${linker_script} -L${PROJECT_SOURCE_DIR}/linker
     -Wl,-Map=${CMAKE_BINARY_DIR}/bin/${name}.map -Wl,--print-memory-usage
     -Wl,--defsym=FTSKILL_FLASH_BUDGET=${FTSKILL_FLASH_BUDGET}
-    -Wl,--defsym=FTSKILL_RAM_BUDGET=${FTSKILL_RAM_BUDGET}
+    -Wl,--defsym=FTSKILL_RAM_BUDGET=${I_RAM_BUDGET}
     -Wl,--defsym=FTSKILL_STACK_SIZE=${FTSKILL_STACK_SIZE})
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${name}> -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE}
@@ -56,6 +64,12 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
   # The same image with a contract violation at 300 ms: the safe-state test below.
   ftskill_board_image(${image}-contract-test SOURCES main.cpp LINK fw_app ${image_drivers})
   target_compile_definitions(${image}-contract-test PRIVATE FTSKILL_INJECT_CONTRACT_VIOLATION_AT_MS=300)
+  # The lockstep image (issue 9): the whole controller driven by a host over USART2
+  # (drivers/lockstep, docs/board.md "The lockstep image"). Its 64 KiB RAM flash counts against the
+  # RAM budget of this image only.
+  ftskill_board_image(${image}-lockstep SOURCES main.cpp LINK fw_app drv_slcan drv_lockstep
+                      RAM_BUDGET ${FTSKILL_LOCKSTEP_RAM_BUDGET})
+  target_compile_definitions(${image}-lockstep PRIVATE FTSKILL_LOCKSTEP=1)
 endif()
 
 # Probes for the build's own rules: built only by the tests in tests/build (via this tree).
@@ -81,6 +95,14 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
     COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}-contract-test>
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/contract-test
             -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_safe_state_test.cmake)
+  # The lockstep image driven by a host script over a unix socket (tests/target/lockstep_smoke.py):
+  # 2000 ticks with zero gauge samples, two robot heartbeats, X; frame periods and the report.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME board.qemu.lockstep_runs_ticks_and_ends
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/target/lockstep_smoke.py
+            --qemu ${QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:${image}-lockstep> --ticks 2000
+            --work ${CMAKE_CURRENT_BINARY_DIR}/lockstep-test)
+  set_tests_properties(board.qemu.lockstep_runs_ticks_and_ends PROPERTIES TIMEOUT 300)
   add_test(NAME board.qemu.boots_runs_scheduler_and_reports
     COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}>
             -DTICKS=${FTSKILL_QEMU_RUN_TICKS}

@@ -20,7 +20,19 @@
 // FTSKILL_RUN_TICKS > 0 (the QEMU smoke image) bounds the run: after that many SysTick ticks it
 // prints the task and module counters and the stack high-water mark on the console and exits
 // through semihosting.
+// Lockstep variant (FTSKILL_LOCKSTEP=1, QEMU only: ftskill-netduinoplus2-lockstep.elf): a host
+//   drives the whole controller over USART2 (drivers/lockstep/lockstep.hpp is the protocol):
+//   CAN      slcan::SlcanBus on the link's CAN port (the robot's frames arrive as SLCAN lines);
+//   F/T      the link's front end (the host's raw gauge samples, stamped with the tick's time);
+//   clock    the link's clock (the time of the last tick): SysTick schedules nothing;
+//   storage  64 KiB of RAM with NOR semantics (lockstep::BoardRamFlash), blank at every boot;
+//   watchdog not started: the host may pause between ticks for as long as it likes (and QEMU
+//            does not model the IWDG anyway).
+//   The Application is built from the first event: a K line (its cell record) or, without one,
+//   the first tick (CellParameters{}). X ends the run: report, stack high-water mark, X, exit 0.
+//   The same composition runs on the host (ports/linux/sim/lockstep_host.cpp, InProcessBoard).
 #include <cstdint>
+#include <new>
 
 #include "app/application.hpp"
 #include "board.hpp"
@@ -28,9 +40,22 @@
 #include "core/text_writer.hpp"
 #include "mmio.hpp"
 
+#ifndef FTSKILL_LOCKSTEP
+#define FTSKILL_LOCKSTEP 0
+#endif
+#if FTSKILL_LOCKSTEP && !FTSKILL_QEMU
+#error "the lockstep image is a QEMU variant (FTSKILL_QEMU=1)"
+#endif
+
 #if FTSKILL_QEMU
 #include "slcan/slcan.hpp"
-#else
+#endif
+#if FTSKILL_LOCKSTEP
+#include "app/cell_config.hpp"
+#include "lockstep/lockstep.hpp"
+#include "lockstep/ram_flash.hpp"
+#endif
+#if !FTSKILL_QEMU
 #include "ads131m06/ads131m06.hpp"
 #include "bxcan/bxcan.hpp"
 #include "stm32_flash/stm32_flash.hpp"
@@ -142,6 +167,36 @@ class NoStorage final : public Storage {
 };
 
 Usart2 g_usart2;
+
+#if FTSKILL_LOCKSTEP
+
+lockstep::LockstepLink g_link(g_usart2);
+slcan::SlcanBus g_can(g_link.can_port(), g_link.clock());
+lockstep::BoardRamFlash g_storage;
+
+void start_peripherals() {
+  g_usart2.start();
+  (void)g_can.open(500000);  // "C", "S6", "O": the first lines the host reads
+}
+
+// Sleeps until a byte arrives on USART2 (its RXNE interrupt) or the next SysTick, whichever comes
+// first. Interrupts are masked around the check, so a byte arriving just before WFI still wakes it.
+constexpr std::uint32_t kUsart2Irq = 38;
+constexpr std::uint32_t kUsartRxneie = 1u << 5;
+constexpr std::uint32_t kNvicIser1 = 0xE000E104u, kNvicIcer1 = 0xE000E184u;
+
+void wait_for_link() {
+  __asm__ volatile("cpsid i" ::: "memory");
+  if ((reg(Usart2::kBase + board::kUsartSr) & (1u << 5)) == 0) {  // RXNE
+    reg(Usart2::kBase + board::kUsartCr1) |= kUsartRxneie;
+    reg(kNvicIser1) = 1u << (kUsart2Irq - 32);
+    __asm__ volatile("dsb\n\twfi" ::: "memory");
+  }
+  __asm__ volatile("cpsie i" ::: "memory");
+}
+
+#else
+
 slcan::SlcanBus g_can(g_usart2, g_clock);
 QuietFrontEnd g_front_end(g_clock);
 NoStorage g_storage;
@@ -150,6 +205,8 @@ void start_peripherals() {
   g_usart2.start();
   (void)g_can.open(500000);
 }
+
+#endif  // FTSKILL_LOCKSTEP
 
 #else  // the real board
 
@@ -250,12 +307,111 @@ void safe_state_hook(void* app, std::uint32_t fault_kind) {
   }
 }
 
+#if FTSKILL_LOCKSTEP
+// Wake-up only: the main loop reads the byte. Masks itself until the loop waits again.
+extern "C" void USART2_IRQHandler() {
+  reg(Usart2::kBase + board::kUsartCr1) &= ~kUsartRxneie;
+  reg(kNvicIcer1) = 1u << (kUsart2Irq - 32);
+}
+#endif
+
 #if !FTSKILL_QEMU
 extern "C" void EXTI0_IRQHandler() {
   reg(0x40013C14u) = 1u;  // EXTI_PR: clear
   g_front_end.notify_data_ready();
 }
 #endif
+
+namespace {
+
+void print_stack_use() {
+  char buffer[64];
+  TextWriter w(buffer, sizeof buffer);
+  w.str("stack used=").u64(board::stack_size_bytes() - board::stack_unused_bytes()).str(" of ")
+      .u64(board::stack_size_bytes()).ch('\n');
+  print(w);
+}
+
+}  // namespace
+
+#if FTSKILL_LOCKSTEP
+
+namespace {
+
+// The Application lives here once the first event has told which cell it runs in (no heap).
+alignas(Application) std::uint8_t g_app_storage[sizeof(Application)];
+Application* g_app = nullptr;
+ApplicationConfig g_app_config;
+
+Application& build_application(const CellParameters& cell) {
+  g_app_config = cell_application_config(cell);
+  g_app = new (g_app_storage) Application(g_link.clock(), g_console, nullptr, g_can, g_link.front_end(),
+                                          g_storage, g_app_config);
+  board::set_safe_state_hook(&safe_state_hook, g_app);
+  return *g_app;
+}
+
+// Scheduler passes one tick may take: a pass runs at most one task, and at most kTaskCount tasks
+// are due in a tick, so about ten suffice; the bound only guards against a scheduler that never
+// idles (the host's InProcessBoard runs the same loop unbounded).
+constexpr int kMaxPassesPerTick = 256;
+
+[[noreturn]] void lockstep_end() {
+  if (g_app != nullptr) g_app->write_report();
+  print_stack_use();
+  const lockstep::LinkCounters& c = g_link.counters();
+  char buffer[160];
+  TextWriter w(buffer, sizeof buffer);
+  w.str("lockstep complete ticks=").u64(c.ticks).str(" samples=").u64(c.samples).str(" frame_lines=")
+      .u64(c.frame_lines).str(" errors=").u64(c.errors).str(" time_us=").u64(g_link.clock().now_us()).ch('\n');
+  print(w);
+  (void)g_link.answer_end();
+  board::exit_run(0);
+}
+
+}  // namespace
+
+int board_main() {
+  board::clock_init();
+  g_console.start();
+  g_clock.start();  // SysTick: only the safe-state path's busy wait and the idle wake-up use it
+  print_banner();
+  {
+    char buffer[64];
+    TextWriter w(buffer, sizeof buffer);
+    w.str("lockstep link=usart2 storage=ram:").u64(lockstep::BoardRamFlash::kSize).ch('\n');
+    print(w);
+  }
+  start_peripherals();
+  for (;;) {
+    switch (g_link.poll()) {
+      case lockstep::LockstepLink::Event::kCell: {
+        CellParameters cell;
+        if (g_app != nullptr || !ok(decode_cell_parameters(g_link.cell_text(), g_link.cell_length(), cell))) {
+          g_link.refuse(lockstep::LockstepError::kCellTooLate);
+        } else {
+          (void)build_application(cell);
+        }
+        break;
+      }
+      case lockstep::LockstepLink::Event::kTick: {
+        Application& app = g_app != nullptr ? *g_app : build_application(CellParameters{});
+        for (int i = 0; i < kMaxPassesPerTick && app.step(); ++i) {
+        }
+        g_can.service();  // the CAN port writes whole lines, so this empties the SLCAN ring
+        (void)g_link.answer_tick();
+        break;
+      }
+      case lockstep::LockstepLink::Event::kEnd:
+        lockstep_end();
+      case lockstep::LockstepLink::Event::kNone:
+        wait_for_link();
+        break;
+    }
+  }
+}
+
+#else
 
 int board_main() {
   board::clock_init();
@@ -285,10 +441,12 @@ int board_main() {
   }
 
   app.write_report();
-  char buffer[96];
+  print_stack_use();
+  char buffer[64];
   TextWriter w(buffer, sizeof buffer);
-  w.str("stack used=").u64(board::stack_size_bytes() - board::stack_unused_bytes()).str(" of ")
-      .u64(board::stack_size_bytes()).ch('\n').str("run complete ticks=").u64(FTSKILL_RUN_TICKS).ch('\n');
+  w.str("run complete ticks=").u64(FTSKILL_RUN_TICKS).ch('\n');
   print(w);
   board::exit_run(0);
 }
+
+#endif  // FTSKILL_LOCKSTEP
