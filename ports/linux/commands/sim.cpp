@@ -5,13 +5,23 @@
 //               [--friction MU] [--kb acq|gvn|FILE] [--learning on|off]
 //               [--offsets FILE.csv | --monte-carlo N --seed S --max-offset DX,DY,DRZ]
 //               [--noise N,NM] [--full-scale N,NM] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
-//               [--trace FILE.csv] [--quiet]
+//               [--trace FILE.csv] [--quiet] [--collision MM] [--record FILE]
+//               [--target builtin|host|qemu[:IMAGE]]
 //
 // Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
 // circle). `--kb acq` first acquires the ACQ-PKB from scratch in the same scene; `--kb gvn` uses
 // the given PKB the board boots with. stdout: one table row per insertion and a summary; stderr: a
 // progress line per insertion (unless --quiet). Exit 0 when every insertion succeeded, 1 when one
-// failed, 2 bad command line, 3 bad input file, 4 unwritable output.
+// failed, 2 bad command line, 3 bad input file (or board image), 4 unwritable output.
+//
+// --target: the board in the loop. builtin (default): the firmware core in this process, called
+// directly; host: the same core behind the lockstep link (drivers/lockstep) in this process; qemu
+// or qemu:IMAGE: the QEMU lockstep image (ftskill-netduinoplus2-lockstep.elf; default: $FTSKILL_QEMU_IMAGE,
+// else build/qemu/bin/ beside this program's build/host/bin/). --record FILE writes the board's
+// session (what it took in, tick by tick, and what it sent) for `ftskill replay-session`.
+// --collision MM: after the insertions, one collision run (the peg 10 mm off the hole, on the
+// part's top face, jogged MM into it in the board's first move); it succeeds when the board stops
+// with "overload" (the force-limit stop). Reported as the last row, "collision" in the JSON.
 //
 // JSON (a contract; extend, never rename):
 //   {"scene": {...}, "kb": "gvn", "learning": true, "acquisition": {...} (with --kb acq),
@@ -21,7 +31,9 @@
 //    "summary": {"insertions", "successes", "success_rate", "mean_alignment_motions",
 //                "total_new_patterns", "mean_total_motions", "max_peak_force_n",
 //                "max_peak_torque_nm"},
-//    "performance": {"wall_s", "insertions_per_s", "physics_share", "firmware_share"}}
+//    "collision": {... as an insertion} (with --collision),
+//    "performance": {"wall_s", "insertions_per_s", "physics_share", "firmware_share",
+//                    "board", "lockstep_ticks", "lockstep_ticks_per_s" (lockstep targets)}}
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,7 +82,14 @@ struct SimOptions {
   std::string json_path;
   std::string trace_path;
   bool quiet = false;
+  std::string target = "builtin";
+  std::string record_path;
+  double collision_mm = 0.0;
 };
+
+// Where the collision run starts: beside the hole, the peg's bottom over the part's flat top face
+// (hole edge at 12.55 mm, chamfer to 17.55 mm for the built-in square peg).
+const ftskill::sim::Offset kCollisionOffset{10.0, 0.0, 0.0};
 
 // seed 000 Table I / II (the same 16 offsets) and Table III (circle).
 const Offset kTableOne[16] = {{0.7, 0.8, 0.8},   {-0.8, 1.1, -0.8}, {-0.7, -0.5, 0.8}, {0.8, -0.9, -0.8},
@@ -205,6 +224,31 @@ void write_plots(const std::string& dir, const std::vector<ftskill::sim::Inserti
   if (std::system(cmd.c_str()) != 0) throw CommandError(kExitIoError, "--plots: gnuplot failed on " + dir + "/plots.gp");
 }
 
+// One row of the result table.
+std::string table_row(const std::string& label, const ftskill::sim::InsertionOutcome& r) {
+  char off[64], row[256];
+  std::snprintf(off, sizeof off, "(%.2f, %.2f, %.2f)", r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg);
+  std::snprintf(row, sizeof row, "%4s  %-22s %-7s %8d %9d %7d %8.2f %9.3f %7.2f", label.c_str(), off,
+                r.success ? "ok" : "FAILED", r.new_patterns, r.alignment_motions, r.total_motions, r.peak_force_n,
+                r.peak_torque_nm, r.sim_time_s);
+  return row;
+}
+
+// An insertion's JSON object (the contract's field names).
+nlohmann::json outcome_json(const ftskill::sim::InsertionOutcome& r) {
+  return {{"offset", {r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg}},
+          {"success", r.success},
+          {"new_patterns", r.new_patterns},
+          {"alignment_motions", r.alignment_motions},
+          {"total_motions", r.total_motions},
+          {"peak_force_n", r.peak_force_n},
+          {"peak_torque_nm", r.peak_torque_nm},
+          {"sim_time_s", r.sim_time_s},
+          {"stop", r.stop},
+          {"final_xy_error_mm", r.final_xy_error_mm},
+          {"final_rz_deg", r.final_rz_deg}};
+}
+
 int run_sim(const SimOptions& o) {
   using namespace ftskill::sim;
   ExperimentSettings s;
@@ -235,6 +279,8 @@ int run_sim(const SimOptions& o) {
   s.full_scale_nm = fs[1];
   s.seed = o.seed;
   s.learning = o.learning == "on";
+  s.board_target = o.target;
+  s.record_path = o.record_path;
   if (o.kb != "acq" && o.kb != "gvn") {
     throw CommandError(kExitBadInput, "--kb " + o.kb +
                                           ": loading a knowledge-base file needs the firmware core to accept one "
@@ -270,7 +316,15 @@ int run_sim(const SimOptions& o) {
   }
 
   const auto wall0 = std::chrono::steady_clock::now();
-  Experiment ex(s, capture.get());
+  std::unique_ptr<Experiment> experiment;
+  try {
+    experiment = std::make_unique<Experiment>(s, capture.get());
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    if (what.rfind("cannot write", 0) == 0) throw CommandError(kExitIoError, "--record: " + what);
+    throw CommandError(kExitBadInput, "--target " + o.target + ": " + what);
+  }
+  Experiment& ex = *experiment;
   nlohmann::json j;
   j["scene"] = {{"peg", to_string(s.scene.peg)},     {"peg_size_mm", s.scene.peg_size_mm},
                 {"clearance_mm", s.scene.clearance_mm}, {"chamfer_mm", s.scene.chamfer_mm},
@@ -295,8 +349,10 @@ int run_sim(const SimOptions& o) {
                 a.pkb_entries, a.motions, a.sim_time_s, a.chamfered ? "chamfered" : "chamferless");
     acquisition_trace = a.trace;
     // The acquired base itself, for whoever tunes the skill: normalised pattern and motion.
-    const auto& kb = ex.board().knowledge_base();
-    for (std::size_t i = 0; i < kb.size(); ++i) {
+    // (Only the built-in board's: a lockstep board tells its KB's size, not its entries.)
+    const std::size_t kb_size = ex.builtin_board() != nullptr ? ex.builtin_board()->knowledge_base().size() : 0;
+    for (std::size_t i = 0; i < kb_size; ++i) {
+      const auto& kb = ex.builtin_board()->knowledge_base();
       nlohmann::json e = nlohmann::json::array();
       for (int k = 0; k < 6; ++k) e.push_back(kb.entry(i).pattern[static_cast<std::size_t>(k)] / 32768.0);
       j["acquisition"]["entries"].push_back({{"pattern", e}, {"motion", ftskill::to_string(kb.entry(i).motion)}});
@@ -310,7 +366,20 @@ int run_sim(const SimOptions& o) {
   std::vector<InsertionOutcome> runs;
   int successes = 0, new_patterns = 0;
   double sum_align = 0, sum_total = 0, max_f = 0, max_m = 0;
-  for (std::size_t i = 0; i < offsets.size(); ++i) {
+  bool collision_ok = true;
+  nlohmann::json collision_json;
+  const std::size_t rows = offsets.size() + (o.collision_mm > 0 ? 1 : 0);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool collision = i == offsets.size();
+    if (collision) {
+      InsertionOutcome r = ex.collide(kCollisionOffset, o.collision_mm);
+      r.success = collision_ok = r.stop == "overload";
+      std::printf("%s  collision %.1f mm: stop %s\n", table_row("C", r).c_str(), o.collision_mm, r.stop.c_str());
+      if (!o.quiet) std::fprintf(stderr, "sim: collision %s stop=%s\n", collision_ok ? "ok" : "FAILED", r.stop.c_str());
+      collision_json = outcome_json(r);
+      collision_json["press_mm"] = o.collision_mm;
+      break;
+    }
     InsertionOutcome r = ex.insert(offsets[i]);
     successes += r.success ? 1 : 0;
     new_patterns += r.new_patterns;
@@ -320,25 +389,20 @@ int run_sim(const SimOptions& o) {
     max_m = std::fmax(max_m, r.peak_torque_nm);
     char off[64];
     std::snprintf(off, sizeof off, "(%.2f, %.2f, %.2f)", r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg);
-    std::printf("%4zu  %-22s %-7s %8d %9d %7d %8.2f %9.3f %7.2f\n", i + 1, off, r.success ? "ok" : "FAILED",
-                r.new_patterns, r.alignment_motions, r.total_motions, r.peak_force_n, r.peak_torque_nm, r.sim_time_s);
+    std::printf("%s\n", table_row(std::to_string(i + 1), r).c_str());
     if (!o.quiet) {
       std::fprintf(stderr, "sim: %zu/%zu %s %s stop=%s motions=%d success %d/%zu\n", i + 1, offsets.size(), off,
                    r.success ? "ok" : "FAILED", r.stop.c_str(), r.total_motions, successes, i + 1);
     }
-    j["insertions"].push_back({{"offset", {r.offset.dx_mm, r.offset.dy_mm, r.offset.drz_deg}},
-                               {"success", r.success},
-                               {"new_patterns", r.new_patterns},
-                               {"alignment_motions", r.alignment_motions},
-                               {"total_motions", r.total_motions},
-                               {"peak_force_n", r.peak_force_n},
-                               {"peak_torque_nm", r.peak_torque_nm},
-                               {"sim_time_s", r.sim_time_s},
-                               {"stop", r.stop},
-                               {"final_xy_error_mm", r.final_xy_error_mm},
-                               {"final_rz_deg", r.final_rz_deg}});
+    j["insertions"].push_back(outcome_json(r));
     runs.push_back(std::move(r));
   }
+  try {
+    ex.finish();
+  } catch (const std::runtime_error& e) {
+    throw CommandError(kExitIoError, std::string("board session: ") + e.what());
+  }
+  if (!collision_json.is_null()) j["collision"] = collision_json;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double n = static_cast<double>(runs.size());
   const auto& share = ex.time_share();
@@ -355,6 +419,14 @@ int run_sim(const SimOptions& o) {
                       {"insertions_per_s", n / wall},
                       {"physics_share", busy > 0 ? share.physics_s / busy : 0.0},
                       {"firmware_share", busy > 0 ? share.firmware_s / busy : 0.0}};
+  j["performance"]["board"] = o.target;
+  if (ex.lockstep() != nullptr) {
+    const auto ticks = ex.lockstep()->counters().ticks;
+    j["performance"]["lockstep_ticks"] = ticks;
+    j["performance"]["lockstep_ticks_per_s"] = ticks / wall;
+    std::printf("board: %s over the lockstep link, %llu ticks, %.0f ticks/s\n", o.target.c_str(),
+                static_cast<unsigned long long>(ticks), ticks / wall);
+  }
   std::printf("summary: success %d/%zu (%.1f %%), mean alignment motions %.1f, mean total motions %.1f, new patterns "
               "%d, max peak force %.2f N, max peak torque %.3f N m\n",
               successes, runs.size(), 100.0 * successes / n, sum_align / n, sum_total / n, new_patterns, max_f, max_m);
@@ -380,7 +452,8 @@ int run_sim(const SimOptions& o) {
     std::string title = std::string(to_string(s.scene.peg)) + ", " + (o.kb == "acq" ? "ACQ-PKB" : "GVN-PKB");
     write_plots(o.plots_dir, runs, title);
   }
-  return successes == static_cast<int>(runs.size()) ? ftskill::host::kExitOk : ftskill::host::kExitFailure;
+  return successes == static_cast<int>(runs.size()) && collision_ok ? ftskill::host::kExitOk
+                                                                     : ftskill::host::kExitFailure;
 }
 
 }  // namespace
@@ -415,5 +488,14 @@ void register_sim(CLI::App& app) {
   cmd->add_option("--json", o->json_path, "write the results as JSON to FILE");
   cmd->add_option("--trace", o->trace_path, "write every executed motion (pose, settled wrench) as CSV to FILE");
   cmd->add_flag("--quiet", o->quiet, "no progress lines on stderr");
+  cmd->add_option("--target", o->target, "the board: builtin, host (lockstep link in process) or qemu[:IMAGE]")
+      ->check([](const std::string& t) {
+        if (t == "builtin" || t == "host" || t == "qemu" || (t.rfind("qemu:", 0) == 0 && t.size() > 5)) return std::string();
+        return std::string("--target: builtin, host, qemu or qemu:IMAGE, not '") + t + "'";
+      })
+      ->capture_default_str();
+  cmd->add_option("--record", o->record_path, "write the board's session (inputs per tick, frames sent) to FILE");
+  cmd->add_option("--collision", o->collision_mm, "after the insertions, a collision run pressing MM into the part")
+      ->check(CLI::Range(0.0, 20.0));
   cmd->callback([o]() { ftskill::host::run_command("sim", [&] { return run_sim(*o); }); });
 }

@@ -15,6 +15,8 @@ target_include_directories(ftskill_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(ftskill_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_ft fw_proto PRIVATE ftskill_warnings)
 
-# The cell with the firmware core (firmware/app Application) in the loop.
-add_library(ftskill_sim_experiment STATIC experiment.cpp)
-target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim fw_app drv_can_sim ftskill_host PRIVATE ftskill_warnings)
+# The cell with the firmware core (firmware/app Application) in the loop, built in or as a lockstep
+# board (drivers/lockstep: the host build in process, or the QEMU image), and its session recorder.
+add_library(ftskill_sim_experiment STATIC experiment.cpp lockstep_host.cpp session.cpp)
+target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim fw_app drv_can_sim drv_lockstep drv_slcan ftskill_host
+                      PRIVATE ftskill_warnings)

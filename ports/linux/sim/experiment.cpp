@@ -66,8 +66,28 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
   sensor.include_tool_load = true;
   cell_.reset({0, 0, 0});
   front_end_ = std::make_unique<SimFtFrontEnd>(cell_, clock_, sensor);
-  app_ = std::make_unique<Application>(clock_, console_, nullptr, network_.endpoint(0), *front_end_, storage_, board);
-  if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
+  if (!s.record_path.empty()) {
+    recorder_ = std::make_unique<SessionRecorder>(s.record_path, simulation_cell_parameters(s),
+                                                  "ftskill sim, board " + s.board_target);
+  }
+  if (s.board_target == "builtin") {
+    FtFrontEnd* front_end = front_end_.get();
+    CanBus* bus = &network_.endpoint(0);
+    if (recorder_ != nullptr) {
+      recording_front_end_ = std::make_unique<RecordingFrontEnd>(*front_end_, *recorder_);
+      recording_bus_ = std::make_unique<RecordingCanBus>(network_.endpoint(0), *recorder_);
+      front_end = recording_front_end_.get();
+      bus = recording_bus_.get();
+    }
+    app_ = std::make_unique<Application>(clock_, console_, nullptr, *bus, *front_end, storage_, board);
+    if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
+  } else {
+    remote_stream_ = make_board(s.board_target);
+    remote_ = std::make_unique<LockstepHost>(*remote_stream_);
+    remote_->send_cell(simulation_cell_parameters(s));
+    remote_state_.chamfered = s.scene.chamfer_mm > 0;
+    network_.endpoint(0);  // the bridge to the lockstep board
+  }
   network_.endpoint(2);  // the capture listener
   robot_.on_move([this](const MoveRecord& m) {
     if (trace_ == nullptr) return;
@@ -86,13 +106,36 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
   run_until([] { return false; }, 0.4);
 }
 
+Experiment::~Experiment() {
+  try {
+    finish();
+  } catch (const std::exception&) {
+    // A destructor cannot report; finish() is the place that does.
+  }
+}
+
+void Experiment::finish() {
+  if (remote_ != nullptr && !remote_->ended()) remote_->end();
+  if (recorder_ != nullptr) recorder_->finish();
+}
+
 void Experiment::tick() {
   clock_.advance_by_us(static_cast<std::uint64_t>(std::lround(settings_.scene.timestep_s * 1e6)));
   const auto t0 = std::chrono::steady_clock::now();
   robot_.advance();
-  const auto t1 = std::chrono::steady_clock::now();
-  while (app_->step()) {
+  if (press_m_ > 0 && robot_.moving()) {
+    // collide(): the jog lands inside the move the robot just started, so the physics runs it.
+    cell_.command_increment(0, 0, -press_m_, 0);
+    press_m_ = 0;
   }
+  const auto t1 = std::chrono::steady_clock::now();
+  bool idle = true;
+  if (app_ != nullptr) {
+    while (app_->step()) idle = false;
+  } else {
+    idle = !remote_tick(clock_.now_us());
+  }
+  if (recorder_ != nullptr) recorder_->end_tick(clock_.now_us(), idle);
   const auto t2 = std::chrono::steady_clock::now();
   share_.physics_s += std::chrono::duration<double>(t1 - t0).count();
   share_.firmware_s += std::chrono::duration<double>(t2 - t1).count();
@@ -101,6 +144,92 @@ void Experiment::tick() {
   while (listener.receive(rx)) {
     if (capture_ != nullptr) capture_->write(rx.frame, rx.timestamp_us);
   }
+}
+
+namespace {
+
+// The grid every task release of the board falls on after its first tick: the gcd of the task
+// periods (the scheduler releases each task at k x period from its start, firmware/sched).
+std::uint64_t task_release_grid_us() {
+  std::uint64_t g = 0;
+  for (const TaskSpec& t : Application::kTaskSpecs) {
+    std::uint64_t a = t.period_us, b = g;
+    while (b != 0) {
+      const std::uint64_t r = a % b;
+      a = b;
+      b = r;
+    }
+    g = a;
+  }
+  return g == 0 ? 1 : g;
+}
+
+}  // namespace
+
+// The lockstep board's tick: what the robot sent since the last tick and the sensor's due sample
+// go over the link; the board's answer goes onto the bus from its endpoint. After the first tick
+// only ticks on the task grid are sent: the board runs nothing in the others (no task is released
+// there), so what arrives in them waits for the next one, as the built-in board reads it then too;
+// and QEMU's one-byte USART makes every line count (see session.hpp). Returns false for a tick
+// not sent.
+bool Experiment::remote_tick(std::uint64_t now) {
+  static const std::uint64_t grid = task_release_grid_us();
+  if (remote_->counters().ticks > 0 && now % grid != 0) return false;
+  auto& bridge = network_.endpoint(0);
+  CanRxFrame rx;
+  while (bridge.receive(rx)) {
+    remote_->queue_frame(rx.frame);
+    if (recorder_ != nullptr) recorder_->frame_in(rx.frame);
+  }
+  RawGaugeSample sample;
+  if (front_end_->data_ready() && ok(front_end_->read(sample))) {
+    remote_->queue_sample(sample);
+    if (recorder_ != nullptr) recorder_->sample_in(sample);
+  }
+  const std::vector<CanFrame>& answer = remote_->tick(now);
+  for (const CanFrame& f : answer) {
+    observe(f);
+    if (recorder_ != nullptr) recorder_->frame_out(f);
+    if (bridge.send(f) != CanSendResult::kSent) {
+      throw std::runtime_error("the simulated bus refused a frame of the lockstep board");
+    }
+  }
+  return true;
+}
+
+void Experiment::observe(const CanFrame& f) {
+  proto::AnyMessage m{};
+  if (proto::decode_any(f, settings_.robot.node_id, m) != proto::DecodeResult::kOk) return;
+  if (m.kind == proto::MessageKind::kFtStatus) {
+    switch (m.status.mode) {
+      case proto::BoardMode::kAcquiringKnowledgeBase: remote_state_.mode = skill::Mode::kAcquisition; break;
+      case proto::BoardMode::kInserting: remote_state_.mode = skill::Mode::kInsertion; break;
+      case proto::BoardMode::kStopped: remote_state_.mode = skill::Mode::kErrorRecovery; break;
+      case proto::BoardMode::kFault: remote_state_.mode = skill::Mode::kFault; break;
+      default: remote_state_.mode = skill::Mode::kIdle; break;
+    }
+    remote_state_.pkb_entries = m.status.pkb_count;
+  } else if (m.kind == proto::MessageKind::kFtProgress) {
+    remote_state_.patterns_learned = m.progress.patterns_learned;
+    remote_state_.alignment_motions = m.progress.alignment_motions;
+    remote_state_.motions = m.progress.motions;
+    progress_since_stop_ = true;
+  } else if (m.kind == proto::MessageKind::kFtStop) {
+    progress_since_stop_ = false;
+  }
+}
+
+BoardState Experiment::board_state() const {
+  if (app_ == nullptr) return remote_state_;
+  const skill::ControllerStatus& st = app_->controller().status();
+  BoardState b;
+  b.mode = st.mode;
+  b.pkb_entries = static_cast<int>(app_->knowledge_base().size());
+  b.patterns_learned = st.patterns_learned;
+  b.alignment_motions = st.alignment_motions;
+  b.motions = st.motions;
+  b.chamfered = st.chamfered;
+  return b;
 }
 
 bool Experiment::run_until(const std::function<bool()>& done, double timeout_s) {
@@ -113,7 +242,7 @@ bool Experiment::run_until(const std::function<bool()>& done, double timeout_s) 
 }
 
 void Experiment::bring_board_to_idle() {
-  const skill::Mode m = app_->controller().status().mode;
+  const skill::Mode m = board_state().mode;
   if (m == skill::Mode::kIdle || m == skill::Mode::kDone) return;
   if (m == skill::Mode::kFault) {
     robot_.command(proto::RobotCommandCode::kRepositionDone);
@@ -122,7 +251,7 @@ void Experiment::bring_board_to_idle() {
   }
   run_until(
       [this] {
-        const skill::Mode k = app_->controller().status().mode;
+        const skill::Mode k = board_state().mode;
         return k == skill::Mode::kIdle || k == skill::Mode::kDone;
       },
       1.0);
@@ -142,32 +271,40 @@ AcquisitionOutcome Experiment::acquire_pkb() {
   bool started = false;
   const bool finished = run_until(
       [&] {
-        const auto& st = app_->controller().status();
-        if (st.mode == skill::Mode::kAcquisition) started = true;
-        return started && st.mode != skill::Mode::kAcquisition && !robot_.moving();
+        const skill::Mode mode = board_state().mode;
+        if (mode == skill::Mode::kAcquisition) started = true;
+        return started && mode != skill::Mode::kAcquisition && !robot_.moving();
       },
       settings_.acquisition_timeout_s);
   trace_ = nullptr;
-  const auto& st = app_->controller().status();
-  out.pkb_entries = static_cast<int>(app_->knowledge_base().size());
+  const BoardState st = board_state();
+  out.pkb_entries = st.pkb_entries;
   out.motions = static_cast<int>(robot_.counters().motions_executed - motions0);
   out.sim_time_s = (clock_.now_us() - t0) * 1e-6;
   out.chamfered = st.chamfered;
-  out.ok = finished && st.mode == skill::Mode::kDone && out.pkb_entries > 0;
+  // A lockstep board reports kDone as idle (FT_STATUS has no "done").
+  const bool done = st.mode == skill::Mode::kDone || (app_ == nullptr && st.mode == skill::Mode::kIdle);
+  out.ok = finished && done && out.pkb_entries > 0;
   if (!started) {
     out.message = "the board did not start the acquisition";
   } else if (!finished) {
     out.message = "acquisition did not finish within the time limit";
-  } else if (st.mode != skill::Mode::kDone) {
-    out.message = std::string("acquisition ended in mode ") + skill::to_string(st.mode) + " (fault " +
-                  skill::to_string(st.fault) + ")";
+  } else if (st.mode != skill::Mode::kDone && !(app_ == nullptr && st.mode == skill::Mode::kIdle)) {
+    out.message = std::string("acquisition ended in mode ") + skill::to_string(st.mode);
+    if (app_ != nullptr) out.message += std::string(" (fault ") + skill::to_string(app_->controller().status().fault) + ")";
   } else {
     out.message = "ok";
   }
   return out;
 }
 
-InsertionOutcome Experiment::insert(const Offset& offset) {
+InsertionOutcome Experiment::insert(const Offset& offset) { return run_insertion(offset, 0.0); }
+
+InsertionOutcome Experiment::collide(const Offset& offset, double press_mm) {
+  return run_insertion(offset, press_mm > 0 ? press_mm : 0.0);
+}
+
+InsertionOutcome Experiment::run_insertion(const Offset& offset, double press_mm) {
   InsertionOutcome out;
   out.offset = offset;
   // As an operator would: reposition the arm first (free space above the part), then clear the
@@ -183,10 +320,18 @@ InsertionOutcome Experiment::insert(const Offset& offset) {
   // The seed's end condition: 140 Z- motions of 0.3 mm = 42 mm, three-quarter depth (37.5 mm)
   // from the start height plus 0.5 mm for the Z+ corrections and the contact compression.
   const std::uint32_t depth_um = 42000;
+  // collide(): down through the start height and press_mm into the part, in the board's first move.
+  if (press_mm > 0) press_m_ = (settings_.scene.start_height_mm + press_mm) * 1e-3;
   robot_.command(proto::RobotCommandCode::kInsert, option, depth_um);
   run_until([this] { return robot_.has_stop(); }, settings_.insertion_timeout_s);
+  press_m_ = 0;
+  // A lockstep board's counts come in the FT_PROGRESS behind its FT_STOP (the same or the next tick).
+  // (Usually already there: then no extra tick, and the run keeps the built-in board's timeline.)
+  if (app_ == nullptr && robot_.has_stop() && !progress_since_stop_) {
+    run_until([this] { return progress_since_stop_; }, 0.2);
+  }
   trace_ = nullptr;
-  const auto& st = app_->controller().status();
+  const BoardState st = board_state();
   out.completed = robot_.has_stop() && robot_.last_stop().reason == proto::StopReason::kInsertionComplete;
   out.stop = robot_.has_stop() ? stop_name(robot_.last_stop().reason) : "none (time limit)";
   out.inserted = cell_.inserted();

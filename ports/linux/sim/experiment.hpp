@@ -9,6 +9,15 @@
 //                   │     └─ Cell (MuJoCo): the robot, the peg and the hole
 //                   └─ capture listener on endpoint 2 (CaptureWriter, optional)
 //
+// Board targets (ExperimentSettings::board_target): "builtin" is the Application above; "host" and
+// "qemu[:IMAGE]" put a lockstep board (drivers/lockstep; sim/lockstep_host.hpp) in its place: each
+// tick the robot's frames received on endpoint 0 and the sensor's due sample go to the board over
+// the link, the board runs at the tick's time, and the frames it answers are sent on endpoint 0.
+// The robot and the cell are the same; what the harness needs to know of the board (mode, KB
+// size, insertion counts) it then reads from the board's FT_STATUS / FT_PROGRESS frames.
+// Recording (record_path): every sample and frame the board takes in, with the tick it took them,
+// and every frame it sends, as a session file (sim/session.hpp) for `ftskill replay-session`.
+//
 // Lockstep: the clock moves by one physics timestep (0.5 ms) per tick; each tick the robot handles
 // its frames and runs the physics up to now, then the board runs every task that is due. The board
 // sees the world only through CAN frames and raw gauge samples. Same settings and seed -> the same
@@ -33,6 +42,8 @@
 #include "can_sim/can_sim.hpp"
 #include "host/host_clock.hpp"
 #include "sim/capture_writer.hpp"
+#include "sim/lockstep_host.hpp"
+#include "sim/session.hpp"
 #include "sim/cell.hpp"
 #include "sim/ram_storage.hpp"
 #include "sim/robot_controller.hpp"
@@ -53,6 +64,19 @@ struct ExperimentSettings {
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take
   double acquisition_timeout_s = 600.0;
   RobotControllerConfig robot{};
+  std::string board_target = "builtin";  // builtin | host | qemu | qemu:IMAGE (see above)
+  std::string record_path;               // write the board's session here ("" = none)
+};
+
+// What the harness knows of the board's controller: from the Application itself (builtin) or from
+// the board's frames (lockstep targets: FT_STATUS mode and PKB count, FT_PROGRESS counts).
+struct BoardState {
+  skill::Mode mode = skill::Mode::kIdle;
+  int pkb_entries = 0;
+  int patterns_learned = 0;
+  int alignment_motions = 0;
+  int motions = 0;
+  bool chamfered = true;
 };
 
 struct MotionSample {
@@ -102,17 +126,28 @@ class NullConsole final : public SerialPort {
 
 class Experiment {
  public:
-  // Throws std::invalid_argument for bad scene parameters, std::runtime_error when the board does
-  // not boot (F/T configuration refused).
+  // Throws std::invalid_argument for bad scene parameters or board target, std::runtime_error when
+  // the board does not boot (F/T configuration refused, QEMU or its image missing, a link error).
   Experiment(const ExperimentSettings& settings, CaptureWriter* capture);
+  ~Experiment();
 
   // ACQ-PKB from scratch (seed 000 §4.2.2): the peg at the insertion centre, ROBOT_COMMAND acquire;
   // runs until the board's controller is done (or faults, or the time limit).
   AcquisitionOutcome acquire_pkb();
   // One insertion from the offset: reset the cell, ROBOT_COMMAND insert, run to FT_STOP.
   InsertionOutcome insert(const Offset& offset);
+  // A collision (the force-limit stop): the peg off the hole by offset, ROBOT_COMMAND insert, and
+  // once the board is inserting the arm is jogged press_mm down into the part by hand (outside the
+  // board's control), as an operator's mistake would. The board must stop with "overload".
+  InsertionOutcome collide(const Offset& offset, double press_mm);
+  // Ends the session: the lockstep board's X, the session file's X. Throws on a write or link error.
+  void finish();
 
-  const Application& board() const { return *app_; }
+  // The Application (builtin target only; nullptr otherwise).
+  const Application* builtin_board() const { return app_.get(); }
+  BoardState board_state() const;
+  // The lockstep driver (host / qemu targets only; nullptr otherwise).
+  const LockstepHost* lockstep() const { return remote_.get(); }
   const SimRobotController& robot() const { return robot_; }
   const Cell& cell() const { return cell_; }
   const TimeShare& time_share() const { return share_; }
@@ -122,6 +157,9 @@ class Experiment {
   void tick();
   bool run_until(const std::function<bool()>& done, double timeout_s);
   void bring_board_to_idle();
+  InsertionOutcome run_insertion(const Offset& offset, double press_mm);
+  bool remote_tick(std::uint64_t now);
+  void observe(const CanFrame& f);
 
   ExperimentSettings settings_;
   CaptureWriter* capture_;
@@ -131,7 +169,15 @@ class Experiment {
   std::unique_ptr<SimFtFrontEnd> front_end_;
   RamStorage storage_{4, 16384, 4};  // the geometry `ftskill run` uses
   NullConsole console_;
+  std::unique_ptr<SessionRecorder> recorder_;
+  std::unique_ptr<RecordingFrontEnd> recording_front_end_;
+  std::unique_ptr<RecordingCanBus> recording_bus_;
   std::unique_ptr<Application> app_;
+  std::unique_ptr<BoardStream> remote_stream_;
+  std::unique_ptr<LockstepHost> remote_;
+  BoardState remote_state_;
+  bool progress_since_stop_ = false;  // an FT_PROGRESS came after the last FT_STOP (lockstep)
+  double press_m_ = 0;                // collide(): the jog still to apply
   SimRobotController robot_;
   std::vector<MotionSample>* trace_ = nullptr;
   TimeShare share_;

@@ -1,0 +1,106 @@
+// ports/linux/sim/lockstep_host.hpp — the host end of the lockstep link (drivers/lockstep): drives
+// a board that runs the firmware core on the host's time, samples and robot frames, and takes
+// back the CAN frames it sends. Host only (std::string, exceptions, processes).
+//
+//   LockstepHost      the protocol driver over any BoardStream: waits for the board's SLCAN opening
+//                     (C, S6, O: its link is up), then K once, then per tick the robot's
+//                     frames (SLCAN lines) and the raw gauge samples, then "@time"; reads back
+//                     until the board's "@" answer and returns the t/T lines of that tick as
+//                     frames. "E" lines (a line the board refused) make the tick throw.
+//   InProcessBoard    the board as the host build: LockstepLink + SlcanBus on its CAN port +
+//                     LockstepFrontEnd + BoardRamFlash + Application(cell_application_config(K)),
+//                     over an in-memory byte pipe; runs when the host reads. The same composition
+//                     as the QEMU lockstep image (ports/stm32f405/main.cpp, FTSKILL_LOCKSTEP).
+//   QemuBoard         qemu-system-arm -M netduinoplus2 running the lockstep image: USART1 (the
+//                     console) to a file, USART2 (the link) on a unix socket this class connects to,
+//                     -icount shift=0. Destroying it ends QEMU (X first when the session is open).
+//
+//   make_board("host" | "qemu" | "qemu:IMAGE") builds one; default_qemu_image() says where the
+//   image is looked for: $FTSKILL_QEMU_IMAGE, then build/qemu/bin/ next to this program's
+//   build/host/bin/, then this program's own directory.
+//
+// Thread model: one caller. Errors: std::runtime_error with a message naming the board.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cell_config.hpp"
+#include "platform/can_frame.hpp"
+#include "platform/ft_front_end.hpp"
+
+namespace ftskill::sim {
+
+// One frame the board sent, with the board time of the tick it was sent in.
+struct BoardFrame {
+  std::uint64_t time_us = 0;
+  CanFrame frame;
+};
+// "TIME_US ID#DATA" (candump-style id and data, upper-case hex): the line format of
+// `ftskill replay-session --frames` and of the '=' records of a session file.
+std::string format_board_frame(std::uint64_t time_us, const CanFrame& frame);
+
+// A byte stream to a board.
+class BoardStream {
+ public:
+  virtual ~BoardStream() = default;
+  virtual void write(const std::string& bytes) = 0;
+  // Appends what the board sent, waiting at most timeout_ms for the first byte. False on timeout.
+  // Throws std::runtime_error when the board is gone (process exited, socket closed).
+  virtual bool read_some(std::string& into, int timeout_ms) = 0;
+  virtual std::string name() const = 0;
+  // What the board wrote on its console so far ("" when it has none).
+  virtual std::string console() const { return ""; }
+};
+
+struct LockstepHostCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t frames_in = 0;    // robot frames sent to the board
+  std::uint64_t samples_in = 0;
+  std::uint64_t frames_out = 0;   // frames the board sent
+  std::uint64_t other_lines = 0;  // C, S6, O and anything else the board wrote
+  std::uint64_t bytes_to_board = 0;
+};
+
+class LockstepHost {
+ public:
+  explicit LockstepHost(BoardStream& board, int answer_timeout_ms = 20000);
+
+  void send_cell(const CellParameters& cell);
+  // A raw line of a session (K, t/T/r/R, G), without its '\r'.
+  void send_line(const std::string& line);
+  void queue_frame(const CanFrame& frame);
+  void queue_sample(const RawGaugeSample& sample);
+  // Sends "@time_us" after the queued lines, waits for the answer, returns the board's frames of
+  // this tick in send order. Throws std::runtime_error on an E line, a wrong answer or a timeout.
+  const std::vector<CanFrame>& tick(std::uint64_t time_us);
+  // Sends X and waits for the X answer.
+  void end();
+  bool ended() const { return ended_; }
+
+  const LockstepHostCounters& counters() const { return counters_; }
+  BoardStream& board() { return board_; }
+
+ private:
+  // The next complete line the board sent (without '\r'); waits up to the answer timeout.
+  std::string next_line();
+  void wait_open();
+
+  BoardStream& board_;
+  int timeout_ms_;
+  std::string out_;     // lines queued for the next tick
+  std::string in_;      // bytes received, not yet split into lines
+  std::vector<CanFrame> tick_frames_;
+  LockstepHostCounters counters_;
+  bool ended_ = false;
+  bool opened_ = false;  // the board's "O" (SLCAN channel open) was read
+};
+
+std::string default_qemu_image();
+// "host", "qemu" or "qemu:IMAGE". Throws std::invalid_argument for another target and
+// std::runtime_error when the board cannot start (QEMU or the image missing).
+std::unique_ptr<BoardStream> make_board(const std::string& target);
+
+}  // namespace ftskill::sim

@@ -1,0 +1,28 @@
+# The host end of the lockstep link (ports/linux/sim/lockstep_host, session): `ftskill sim --target`
+# and `--record`, `ftskill replay-session`. The QEMU side of the same tests is in tests/target
+# (board.qemu.replay_equivalence, board.qemu.sim_target_qemu_completes_a_table_two_insertion).
+set(ls_out ${CMAKE_CURRENT_BINARY_DIR})
+file(WRITE ${ls_out}/centred.csv "dx_mm,dy_mm,drz_deg\n0,0,0\n")
+file(WRITE ${ls_out}/first.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
+file(WRITE ${ls_out}/bad.session "# not a session\nK08\nQ123\n")
+
+ftskill_cli_test(sim.bad_target_names_the_option RC nonzero ARGS sim --target fpga --offsets ${ls_out}/centred.csv
+  OUT "--target")
+ftskill_cli_test(sim.target_qemu_without_image_says_which RC 3
+  ARGS sim --target qemu:/nonexistent/board.elf --offsets ${ls_out}/centred.csv --quiet
+  OUT "no board image /nonexistent/board.elf")
+ftskill_cli_test(sim.record_unwritable_path_fails RC 4
+  ARGS sim --offsets ${ls_out}/centred.csv --record /nonexistent/dir/s.txt --quiet OUT "cannot write /nonexistent/dir/s.txt")
+ftskill_cli_test(sim.target_host_completes_a_table_two_insertion RC 0
+  ARGS sim --target host --kb acq --offsets ${ls_out}/first.csv --quiet
+  OUT "board: host over the lockstep link.*summary: success 1/1")
+ftskill_cli_test(sim.collision_stops_with_overload RC 0
+  ARGS sim --offsets ${ls_out}/centred.csv --collision 2 --quiet OUT "collision 2.0 mm: stop overload")
+ftskill_cli_test(replay_session.malformed_session_names_the_line RC 3
+  ARGS replay-session ${ls_out}/bad.session --target host --frames ${ls_out}/bad.frames OUT "bad.session:3: unknown record")
+
+# A session recorded from the built-in board, replayed into the host build behind the lockstep
+# link: the same frames, byte for byte, as the recording board sent.
+add_test(NAME cli.replay_session.host_build_sends_the_recorded_frames
+  COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DWORK=${ls_out}/host_replay
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/host_replay.cmake)
