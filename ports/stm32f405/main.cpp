@@ -179,20 +179,26 @@ void start_peripherals() {
   (void)g_can.open(500000);  // "C", "S6", "O": the first lines the host reads
 }
 
-// Sleeps until a byte arrives on USART2 (its RXNE interrupt) or the next SysTick, whichever comes
-// first. Interrupts are masked around the check, so a byte arriving just before WFI still wakes it.
+// Sleeps until a byte arrives on USART2 (its RXNE interrupt) or the next SysTick (1 ms), whichever
+// comes first. The interrupt only wakes the core (USART2_IRQHandler disarms it; the loop reads
+// the byte). No PRIMASK around the check: QEMU 7.2 does not reliably wake a WFI on an interrupt
+// masked by PRIMASK (seen as a hang at the first tick). A byte landing between the check and the
+// WFI is therefore taken by the handler first, and that wait ends at the next SysTick instead:
+// a lost wake-up costs at most 1 ms of link latency, never the session.
 constexpr std::uint32_t kUsart2Irq = 38;
-constexpr std::uint32_t kUsartRxneie = 1u << 5;
-constexpr std::uint32_t kNvicIser1 = 0xE000E104u, kNvicIcer1 = 0xE000E184u;
+constexpr std::uint32_t kUsartRxne = 1u << 5;    // SR
+constexpr std::uint32_t kUsartRxneie = 1u << 5;  // CR1
+constexpr std::uint32_t kNvicIser1 = 0xE000E104u, kNvicIcer1 = 0xE000E184u, kNvicIcpr1 = 0xE000E284u;
+constexpr std::uint32_t kUsart2NvicBit = 1u << (kUsart2Irq - 32);
 
 void wait_for_link() {
-  __asm__ volatile("cpsid i" ::: "memory");
-  if ((reg(Usart2::kBase + board::kUsartSr) & (1u << 5)) == 0) {  // RXNE
-    reg(Usart2::kBase + board::kUsartCr1) |= kUsartRxneie;
-    reg(kNvicIser1) = 1u << (kUsart2Irq - 32);
-    __asm__ volatile("dsb\n\twfi" ::: "memory");
-  }
-  __asm__ volatile("cpsie i" ::: "memory");
+  // The USART's interrupt line stays high until DR is read, so the handler leaves a pending bit
+  // behind: clear it (the line is low now) before arming, or the wait would end at once.
+  reg(kNvicIcpr1) = kUsart2NvicBit;
+  reg(Usart2::kBase + board::kUsartCr1) |= kUsartRxneie;
+  reg(kNvicIser1) = kUsart2NvicBit;
+  if ((reg(Usart2::kBase + board::kUsartSr) & kUsartRxne) != 0) return;
+  __asm__ volatile("dsb\n\twfi" ::: "memory");
 }
 
 #else
@@ -311,7 +317,7 @@ void safe_state_hook(void* app, std::uint32_t fault_kind) {
 // Wake-up only: the main loop reads the byte. Masks itself until the loop waits again.
 extern "C" void USART2_IRQHandler() {
   reg(Usart2::kBase + board::kUsartCr1) &= ~kUsartRxneie;
-  reg(kNvicIcer1) = 1u << (kUsart2Irq - 32);
+  reg(kNvicIcer1) = kUsart2NvicBit;  // the line stays high until DR is read: keep it out until then
 }
 #endif
 
