@@ -6,11 +6,13 @@ script connects to; -icount shift=0. The session (drivers/lockstep/lockstep.hpp 
   K          a whole cell record (CellParameters defaults, firmware/app/cell_config.hpp, by hand)
   2000 ticks at 1 ms, each after one zero gauge sample (6 channels)
   2 ticks    each after one ROBOT_HEARTBEAT (0x1A1) frame
+  Q, a tick 1 us back, a second K: each refused (E01, E03, E06)
   X
 Checks: the SLCAN opening (C, S6, O) comes first; every tick is answered, in order, with its own
-time; FT_HEARTBEAT (0x701) every 100 ms and FT_WRENCH_FORCE / FT_WRENCH_TORQUE (0x281 / 0x291)
-every 10 ms of tick time; no E line; X answered; QEMU exits 0; the console report shows about
-2000 F/T samples, one tare, no fault, the two robot frames received and the lockstep summary.
+time; no E line during the ticks; FT_HEARTBEAT (0x701) every 100 ms and FT_WRENCH_FORCE /
+FT_WRENCH_TORQUE (0x281 / 0x291) every 10 ms of tick time; the refusals; X answered; QEMU exits 0;
+the console report shows about 2000 F/T samples, one tare, no fault, the two robot frames
+received and the lockstep summary (3 errors).
 
   lockstep_smoke.py --qemu qemu-system-arm --elf IMAGE [--ticks 2000] [--work DIR]
 Standard library only. Exit status 0 on success, 1 with a message on the first failed check.
@@ -144,6 +146,12 @@ def run(args, work):
                     raise Failure("unexpected line from the board at tick %d: %r" % (k, line))
                 frames.setdefault(int(m.group(1), 16), []).append(t_us)
         elapsed = time.monotonic() - started
+        # Refused lines are answered at once with E and the session goes on.
+        for bad, code in (("Q", "E01"), ("@%016X" % (t_us - 1), "E03"), ("K" + cell_record(), "E06")):
+            link.send(bad + "\r")
+            answer = link.line(20)
+            if answer != code:
+                raise Failure("%r answered with %r, want %r" % (bad, answer, code))
         link.send("X\r")
         if link.line(20) != "X":
             raise Failure("X not answered with X")
@@ -177,7 +185,7 @@ def run(args, work):
         raise Failure("the board did not receive the %d robot heartbeats: %s" % (robot_ticks, m.group(0) if m else "no link line"))
     if "skill mode=idle zone=none fault=none " not in text:
         raise Failure("the controller is not idle and fault-free")
-    want = "lockstep complete ticks=%d samples=%d frame_lines=%d errors=0" % (args.ticks + robot_ticks, args.ticks, robot_ticks)
+    want = "lockstep complete ticks=%d samples=%d frame_lines=%d errors=3" % (args.ticks + robot_ticks, args.ticks, robot_ticks)
     if want not in text:
         raise Failure("no summary line %r on the console" % want)
     if not re.search(r"stack used=\d+ of \d+", text):
