@@ -35,6 +35,19 @@
 //
 // The host must wait for a tick's answer before it sends anything for the next tick, so the
 // board never holds more than one tick's input (kFrameBytes of frame lines, kSampleQueue samples).
+// It must also wait for the board's opening (C S6 O) before it sends anything at all: a UART (and
+// QEMU's USART model) drops what arrives before the firmware has enabled it.
+//
+// Details the implementation fixes (lockstep.cpp, tests/drivers/lockstep):
+//   - t/T/r/R lines are checked with slcan::parse_frame (E01 when they do not parse, or are longer
+//     than an SLCAN line); z/Z must stand alone; a BEL after other characters is E01.
+//   - Samples and frame bytes the board did not consume in a tick stay, ahead of the next tick's;
+//     they count against kSampleQueue / kFrameBytes, which are checked as each line arrives (E05 /
+//     E04 at once, the line dropped).
+//   - A line of exactly kMaxLine characters (without '\r') is accepted; one more is E02, sent
+//     once at the end of the overlong line. A LF right after a CR is ignored.
+//   - The CAN port's write() passes straight to the link with bounded retries, so an SlcanBus
+//     flush empties its ring whenever the link takes bytes, and answer_tick() follows it.
 //
 // Thread model: one caller (the board's main loop). No heap, fixed buffers; every call bounded.
 #pragma once
