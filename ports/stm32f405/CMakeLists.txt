@@ -97,11 +97,11 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
             -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_safe_state_test.cmake)
   # The lockstep image driven by a host script over a unix socket (tests/target/lockstep_smoke.py):
   # 2000 ticks with zero gauge samples, two robot heartbeats, X; frame periods and the report.
+  # The link socket goes to a temporary directory (a unix socket path has at most 107 characters).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME board.qemu.lockstep_runs_ticks_and_ends
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/target/lockstep_smoke.py
-            --qemu ${QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:${image}-lockstep> --ticks 2000
-            --work ${CMAKE_CURRENT_BINARY_DIR}/lockstep-test)
+            --qemu ${QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:${image}-lockstep> --ticks 2000)
   set_tests_properties(board.qemu.lockstep_runs_ticks_and_ends PROPERTIES TIMEOUT 300)
   add_test(NAME board.qemu.boots_runs_scheduler_and_reports
     COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}>
