@@ -292,7 +292,7 @@ def main():
     ap.add_argument("--objdump", required=True)
     ap.add_argument("--stack-size", type=int, required=True)
     ap.add_argument("--report")
-    ap.add_argument("--exclude", action="append", default=[r"/bench", r"/probe", r"/tests/"])
+    ap.add_argument("--exclude", action="append", default=[r"/bench", r"/probe", r"/tests/", r"^/stack-fixture/"])
     a = ap.parse_args()
 
     graph = Graph()
@@ -303,7 +303,7 @@ def main():
             if not n.endswith(".ci"):
                 continue
             p = os.path.join(root, n)
-            if any(re.search(x, p) for x in a.exclude):
+            if any(re.search(x, "/" + os.path.relpath(p, a.build)) for x in a.exclude):
                 continue
             # Image directories other than this image's hold another composition root.
             m = re.search(r"CMakeFiles/([^/]+)\.dir", p)
