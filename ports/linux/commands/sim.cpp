@@ -322,6 +322,7 @@ int run_sim(const SimOptions& o) {
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     if (what.rfind("cannot write", 0) == 0) throw CommandError(kExitIoError, "--record: " + what);
+    if (o.target == "builtin") throw;
     throw CommandError(kExitBadInput, "--target " + o.target + ": " + what);
   }
   Experiment& ex = *experiment;
