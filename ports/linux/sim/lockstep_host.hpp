@@ -14,6 +14,8 @@
 //   QemuBoard         qemu-system-arm -M netduinoplus2 running the lockstep image: USART1 (the
 //                     console) to a file, USART2 (the link) on a unix socket this class connects to,
 //                     -icount shift=0. Destroying it ends QEMU (X first when the session is open).
+//                     Its files (link.sock, console.txt, qemu.log) are in a /tmp/ftskill-qemu-*
+//                     directory, removed at the end unless $FTSKILL_KEEP_QEMU_DIR is set.
 //
 //   make_board("host" | "qemu" | "qemu:IMAGE") builds one; default_qemu_image() says where the
 //   image is looked for: $FTSKILL_QEMU_IMAGE, then build/qemu/bin/ next to this program's
