@@ -84,4 +84,7 @@ if(FTSKILL_BOARD)
 endif()
 if(FTSKILL_HOST)
   add_subdirectory(tests)
+elseif(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  # The QEMU image against the host program (replay equivalence, closed loop): tests/target.
+  add_subdirectory(tests/target)
 endif()
