@@ -29,6 +29,7 @@ void to_words(const CellParameters& c, std::uint32_t (&w)[kCellFieldCount]) {
   w[5] = float_bits(c.full_scale_n);
   w[6] = float_bits(c.full_scale_nm);
   w[7] = c.online_learning ? 1u : 0u;
+  w[8] = float_bits(c.full_scale_mz_nm);
 }
 
 void from_word(std::size_t i, std::uint32_t v, CellParameters& c) {
@@ -41,6 +42,7 @@ void from_word(std::size_t i, std::uint32_t v, CellParameters& c) {
     case 5: c.full_scale_n = bits_float(v); break;
     case 6: c.full_scale_nm = bits_float(v); break;
     case 7: c.online_learning = v != 0; break;
+    case 8: c.full_scale_mz_nm = bits_float(v); break;
     default: break;
   }
 }
@@ -50,7 +52,7 @@ bool field_in_range(std::size_t i, std::uint32_t v) {
     case 0: return std::isfinite(bits_float(v)) && bits_float(v) >= 0.0f;
     case 1: return std::isfinite(bits_float(v)) && bits_float(v) > 0.0f;
     case 2: case 3: case 4: return v >= 1u && v <= 0xFFFFu;
-    case 5: case 6: return std::isfinite(bits_float(v)) && bits_float(v) >= 0.0f;
+    case 5: case 6: case 8: return std::isfinite(bits_float(v)) && bits_float(v) >= 0.0f;
     case 7: return v <= 1u;
     default: return false;
   }
@@ -90,6 +92,7 @@ ApplicationConfig cell_application_config(const CellParameters& cell) {
     if (cell.full_scale_n > 0.0f) c.ft.normalisation.full_scale[i] = cell.full_scale_n;
     if (cell.full_scale_nm > 0.0f) c.ft.normalisation.full_scale[3 + i] = cell.full_scale_nm;
   }
+  if (cell.full_scale_mz_nm > 0.0f) c.ft.normalisation.full_scale[5] = cell.full_scale_mz_nm;
   c.controller.online_learning = cell.online_learning;
   // Seed §3.2.1 "minimum force value" of on-line learning: the firmness the PKB is recorded at.
   c.controller.learn_min_merit_milli = c.exploration.record_merit_milli;

@@ -29,14 +29,19 @@ struct CellParameters {
   std::uint16_t descent_step_um = 300;     // the ACQ-PKB exploration's descent step
   std::uint16_t max_descent_steps = 400;   // deep enough to reach the hole's floor
   float full_scale_n = 0.0f;      // normalisation full scale, forces (N); 0: firmware default
-  float full_scale_nm = 0.0f;     // moments (N·m); 0: firmware default
+  float full_scale_nm = 0.0f;     // moments (N·m); Mx, My, and Mz unless full_scale_mz_nm; 0: firmware default
   bool online_learning = true;    // seed 000 Table III: L_on / L_off
+  // Mz's own full scale (N·m); 0: full_scale_nm. Per axis because a peg's tilting moments (Mx, My:
+  // the lateral force's lever, up to w/2 * Fz) and its twist (Mz, a rotation offset's corner
+  // forces) differ by an order of magnitude: seed §4.2.2 normalises to the maximum contact each
+  // component experiences (docs/ft-pipeline.md, "Normalisation").
+  float full_scale_mz_nm = 0.0f;
 };
 
 // The ApplicationConfig of a board in this cell (console reports off: the host reads frames).
 ApplicationConfig cell_application_config(const CellParameters& cell);
 
-constexpr std::size_t kCellFieldCount = 8;
+constexpr std::size_t kCellFieldCount = 9;
 // Longest text form: "NN" + kCellFieldCount * 8 hex digits.
 constexpr std::size_t kCellTextMax = 2 + kCellFieldCount * 8;
 

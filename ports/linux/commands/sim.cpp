@@ -4,7 +4,7 @@
 //   ftskill sim [--peg square|circle|radiused-square] [--chamfer MM|none] [--clearance MM]
 //               [--friction MU] [--kb acq|gvn|FILE] [--learning on|off]
 //               [--offsets FILE.csv | --monte-carlo N --seed S --max-offset DX,DY,DRZ]
-//               [--noise N,NM] [--full-scale N,NM] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
+//               [--noise N,NM] [--full-scale N,NM[,MZ]] [--capture FILE.log|FILE.pcap] [--plots DIR] [--json FILE]
 //               [--trace FILE.csv] [--quiet]
 //
 // Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
@@ -22,6 +22,7 @@
 //                "total_new_patterns", "mean_total_motions", "max_peak_force_n",
 //                "max_peak_torque_nm"},
 //    "performance": {"wall_s", "insertions_per_s", "physics_share", "firmware_share"}}
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -63,8 +64,12 @@ struct SimOptions {
   std::string noise = "0.02,0.002";
   // The built-in scene's contact forces at the acquisition's first touch are 1-3 N and 0.02-0.06
   // N·m; the firmware's default full scale (40 N, 2 N·m, the safety limits) flattens every pattern
-  // to 0.5 +- 0.03 (docs/experiments.md).
-  std::string full_scale = "2,0.04";
+  // to 0.5 +- 0.03 (docs/experiments.md). Per axis (seed 000 §4.2.2: normalised to the maximum
+  // contact each component experiences): a chamfer contact's lever moments Mx, My reach w/2 * Fz
+  // (0.1-0.2 N·m), while the rounded corner's stray Mx, My are 0.015-0.03 N·m and must read "med"
+  // (0.4 N·m); the rotation jam at the entrance shows only 0.014-0.05 N·m of Mz, which must read
+  // "pos"/"neg" (0.04 N·m). docs/ft-pipeline.md, "Normalisation".
+  std::string full_scale = "2,0.4,0.04";
   std::string capture_path;
   std::string plots_dir;
   std::string json_path;
@@ -229,10 +234,15 @@ int run_sim(const SimOptions& o) {
   if (noise[0] < 0 || noise[1] < 0) throw CommandError(kExitUsage, "--noise: must be >= 0");
   s.noise_n = noise[0];
   s.noise_nm = noise[1];
-  const std::vector<double> fs = parse_numbers(o.full_scale, 2, "--full-scale");
-  if (fs[0] < 0 || fs[1] < 0) throw CommandError(kExitUsage, "--full-scale: must be >= 0 (0 = firmware default)");
+  // N,NM or N,NM,MZ: a third number is Mz's own full scale (per-axis normalisation).
+  const std::size_t fs_count = std::count(o.full_scale.begin(), o.full_scale.end(), ',') == 2 ? 3 : 2;
+  const std::vector<double> fs = parse_numbers(o.full_scale, fs_count, "--full-scale (N,NM or N,NM,MZ)");
+  for (double v : fs) {
+    if (v < 0) throw CommandError(kExitUsage, "--full-scale: must be >= 0 (0 = firmware default)");
+  }
   s.full_scale_n = fs[0];
   s.full_scale_nm = fs[1];
+  s.full_scale_mz_nm = fs_count == 3 ? fs[2] : 0.0;
   s.seed = o.seed;
   s.learning = o.learning == "on";
   if (o.kb != "acq" && o.kb != "gvn") {
@@ -277,6 +287,8 @@ int run_sim(const SimOptions& o) {
                 {"friction", s.scene.friction},       {"hole_depth_mm", s.scene.hole_depth_mm},
                 {"peg_length_mm", s.scene.peg_length_mm}, {"start_height_mm", s.scene.start_height_mm},
                 {"three_quarter_depth_mm", s.scene.three_quarter_depth_mm()}};
+  j["full_scale"] = {{"n", s.full_scale_n}, {"nm", s.full_scale_nm},
+                     {"mz_nm", s.full_scale_mz_nm > 0 ? s.full_scale_mz_nm : s.full_scale_nm}};
   j["kb"] = o.kb;
   j["learning"] = s.learning;
   j["seed"] = o.seed;
@@ -408,7 +420,8 @@ void register_sim(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--noise", o->noise, "N,NM: sensor noise sigma on force and moment axes")->capture_default_str();
   cmd->add_option("--full-scale", o->full_scale,
-                  "N,NM: normalisation full scale the board uses (0,0 = the firmware's default 40 N, 2 N m)")
+                  "N,NM[,MZ]: normalisation full scale the board uses, forces, moments and optionally Mz alone "
+                  "(0 = the firmware's default 40 N, 2 N m)")
       ->capture_default_str();
   cmd->add_option("--capture", o->capture_path, "write every CAN frame: FILE.log (candump) or FILE.pcap");
   cmd->add_option("--plots", o->plots_dir, "write PNG plots (gnuplot) into DIR");

@@ -39,6 +39,7 @@ CellParameters simulation_cell_parameters(const ExperimentSettings& s) {
   c.max_descent_steps = static_cast<std::uint16_t>((s.scene.start_height_mm + s.scene.hole_depth_mm) / 0.3 + 20);
   c.full_scale_n = static_cast<float>(s.full_scale_n);
   c.full_scale_nm = static_cast<float>(s.full_scale_nm);
+  c.full_scale_mz_nm = static_cast<float>(s.full_scale_mz_nm);
   c.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
   return c;
 }

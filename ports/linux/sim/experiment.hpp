@@ -50,6 +50,7 @@ struct ExperimentSettings {
   // experienced contact force"); 0 keeps the firmware's default (40 N, 2 N·m).
   double full_scale_n = 0.0;
   double full_scale_nm = 0.0;
+  double full_scale_mz_nm = 0.0;  // Mz's own full scale; 0: full_scale_nm
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take
   double acquisition_timeout_s = 600.0;
   RobotControllerConfig robot{};

@@ -30,6 +30,20 @@ add_test(NAME cli.sim.json_has_the_contract_fields
           -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/centred.json
           "-DFILE_MATCH=\"offset\": \\[[^]]*\\].*\"success\": true.*\"summary\".*\"mean_alignment_motions\".*\"success_rate\": 1.0.*\"total_new_patterns\""
           -P ${sim_cli})
+# Per-axis normalisation: the default splits the moments (Mx, My 0.4 N m; Mz 0.04 N m); a third
+# number is Mz's own full scale, two numbers give Mz the moments' full scale.
+add_test(NAME cli.sim.default_full_scale_gives_mz_its_own
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--offsets|${sim_out}/centred.csv|--quiet|--json|${sim_out}/fs_default.json"
+          -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/fs_default.json
+          "-DFILE_MATCH=\"full_scale\": {[^}]*\"mz_nm\": 0.04,[^}]*\"n\": 2.0,[^}]*\"nm\": 0.4"
+          -P ${sim_cli})
+add_test(NAME cli.sim.two_number_full_scale_gives_mz_the_moments_scale
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--offsets|${sim_out}/centred.csv|--quiet|--full-scale|2,0.2|--json|${sim_out}/fs_two.json"
+          -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/fs_two.json
+          "-DFILE_MATCH=\"full_scale\": {[^}]*\"mz_nm\": 0.2,[^}]*\"nm\": 0.2"
+          -P ${sim_cli})
+sim_cli_test(full_scale_of_four_numbers_names_the_option nonzero "--full-scale" --full-scale 2,0.4,0.04,1)
+sim_cli_test(negative_mz_full_scale_is_refused nonzero "--full-scale: must be >= 0" --full-scale 2,0.4,-0.04)
 add_test(NAME cli.sim.same_seed_gives_identical_candump_capture
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DFORMAT=log
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_determinism.cmake)
