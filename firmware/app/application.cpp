@@ -149,6 +149,10 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
   (void)classifier_.configure(config.fuzzy);  // invalid thresholds keep the defaults
   boot_.load = load();
   boot_.loaded_image = ok(boot_.load);
+  if (boot_.loaded_image && boot_.provisioned) {
+    network_.clear();
+    pretrain_from_kb();
+  }
   if (!boot_.loaded_image && config.pretrain_given_pkb && ok(kb::load_given_pkb(kb_))) {
     network_.clear();
     pretrain_from_kb();
@@ -591,7 +595,7 @@ Status Application::load() {
   const Status m = store_.mount();
   if (!ok(m)) return m;
   return store_.load([&](persist::ImageReader& r, const persist::ImageInfo& info) {
-    if (info.layout != kPersistLayout) return Status::kCorrupt;
+    if (info.layout != kPersistLayout && info.layout != kPersistLayoutKbOnly) return Status::kCorrupt;
     std::uint8_t length[4];
     Status s = r.read(length, sizeof length);
     if (!ok(s)) return s;
@@ -600,12 +604,35 @@ Status Application::load() {
     s = r.read(kb_image_, n);
     if (!ok(s)) return s;
     if (kb_.parse(kb_image_, n) != kb::ImageError::kOk) return Status::kCorrupt;
+    if (info.layout == kPersistLayoutKbOnly) {  // no weights: the constructor pre-trains on the KB
+      if (info.length != sizeof length + n) {
+        kb_.clear();
+        return Status::kCorrupt;
+      }
+      boot_.provisioned = true;
+      return Status::kOk;
+    }
     s = network_.import_weights(r);
     if (!ok(s)) {
       kb_.clear();
       network_.clear();
     }
     return s;
+  });
+}
+
+Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& base) {
+  std::uint8_t image[kb::kMaxImageSize];
+  const Result<std::size_t> n = base.serialise(image, sizeof image);
+  if (!n.ok()) return n.status();
+  persist::FlashImageStore store(storage);
+  const Status m = store.mount();
+  if (!ok(m) && m != Status::kEmpty) return m;
+  return store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
+    std::uint8_t length[4];
+    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    const Status s = w.write(length, sizeof length);
+    return ok(s) ? w.write(image, n.value()) : s;
   });
 }
 

@@ -36,7 +36,8 @@
 //
 // Boot (in the constructor, bounded): configure the F/T pipeline (a refused configuration is a
 // sensor fault at the first safety run), mount the two-slot image store (firmware/persist) and
-// load the newest valid image (KB + weights, layout kPersistLayout); if there is none (blank,
+// load the newest valid image (KB + weights, layout kPersistLayout; or a provisioning image, the KB
+// alone, layout kPersistLayoutKbOnly: pre-train the ARTMAP on it); if there is none (blank,
 // corrupt, another layout, or a Storage without room), load the GVN-PKB and pre-train the ARTMAP
 // on it (seed 000: 2 epochs). Saves go to the other slot and become current only when verified,
 // so a reset during a save loads the previous image.
@@ -90,6 +91,13 @@ constexpr int kArtbCapacity = 16;   // 12 primitives fit with room
 // Layout id of the persisted payload: u32 KB image length, the KB image (firmware/kb format), then
 // the ARTMAP weights (FuzzyArtmap::export_weights). A new payload layout gets a new id.
 constexpr std::uint16_t kPersistLayout = 0x0601;
+// Layout id of a provisioning image: u32 KB image length and the KB image, no weights. This is how a
+// board gets a knowledge base it did not acquire (the ACQ-PKB of another part, a hand-made base): a
+// production or host tool writes it into the erased partition, as one flashes any image, with
+// write_kb_provisioning_image(). At boot the board loads the KB from it and pre-trains the ARTMAP on
+// it (the configured epochs, as after an acquisition; BootReport::provisioned); its first save
+// replaces it with a kPersistLayout image in the other slot.
+constexpr std::uint16_t kPersistLayoutKbOnly = 0x0602;
 using ControllerNetwork = artmap::FuzzyArtmap<6, kArtaCapacity, kArtbCapacity, 6>;
 
 // A development calibration: channel i is axis i, 1 count = 1 mN (forces) or 0.1 mN·m (moments),
@@ -118,7 +126,15 @@ struct BootReport {
   Status load = Status::kEmpty;    // why not (kEmpty: storage blank; kCorrupt: no valid slot)
   bool given_pkb = false;          // GVN-PKB loaded and pre-trained
   std::uint32_t pretrained_pairs = 0;
+  bool provisioned = false;        // the image was a kPersistLayoutKbOnly KB: pre-trained on it
 };
+
+// Writes `base` as a provisioning image (kPersistLayoutKbOnly) into `storage`, as the newest image
+// of the two-slot store (firmware/persist): what flashing a KB does. For a production or host tool
+// before the board boots; not while an Application uses the same storage. kOk, or the store's error
+// (kFull when the partition is too small; nothing becomes current then). Cost: one slot erase and
+// O(image) programming; kb::kMaxImageSize bytes of stack for the serialised KB.
+[[nodiscard]] Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& base);
 
 struct ApplicationCounters {
   std::uint32_t percepts = 0;           // F/T outputs given to the controller

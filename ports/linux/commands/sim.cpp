@@ -9,12 +9,15 @@
 //
 // Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
 // circle). `--kb acq` first acquires the ACQ-PKB from scratch in the same scene; `--kb gvn` uses
-// the given PKB the board boots with. stdout: one table row per insertion and a summary; stderr: a
+// the given PKB the board boots with; `--kb FILE` flashes that base into the board's storage before
+// it boots (read_kb_file below: an FTKB image, `ftskill kb export --format json`, or this command's
+// own `--json` of a `--kb acq` run), so e.g. the square's ACQ-PKB can run the radiused-square. stdout: one table row per insertion and a summary; stderr: a
 // progress line per insertion (unless --quiet). Exit 0 when every insertion succeeded, 1 when one
 // failed, 2 bad command line, 3 bad input file, 4 unwritable output.
 //
 // JSON (a contract; extend, never rename):
 //   {"scene": {...}, "kb": "gvn", "learning": true, "acquisition": {...} (with --kb acq),
+//    "boot": {"given_pkb", "provisioned", "kb_entries", "pretrained_pairs"},
 //    "insertions": [{"offset": [dx, dy, drz], "success", "new_patterns", "alignment_motions",
 //                    "total_motions", "peak_force_n", "peak_torque_nm", "sim_time_s",
 //                    "stop", "final_xy_error_mm", "final_rz_deg"}],
@@ -28,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -39,6 +43,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/exit_code.hpp"
+#include "kb/kb.hpp"
 #include "sim/capture_writer.hpp"
 #include "sim/experiment.hpp"
 
@@ -163,6 +168,77 @@ std::vector<Offset> monte_carlo_offsets(int n, std::uint64_t seed, const std::ve
   return out;
 }
 
+// --kb FILE: the knowledge base to flash into the board (a provisioning image, firmware/app), as
+// the binary image of firmware/kb (`ftskill kb import` writes it; magic FTKB), the JSON of
+// `ftskill kb export --format json` ("entries", "kind", "source") or the JSON this command writes
+// with `--kb acq --json` ("acquisition.entries", kind acquired, source from "acquisition.chamfered").
+// A CSV base converts with `ftskill kb import FILE.csv -o FILE.kb`. Anything else: exit 3.
+std::vector<std::uint8_t> read_kb_file(const std::string& path) {
+  namespace kb = ftskill::kb;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError(kExitBadInput, "--kb " + path + ": cannot read the file");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto base = std::make_unique<kb::KnowledgeBase>();
+  const std::string where = "--kb " + path + ": ";
+  if (bytes.size() >= 4 && std::equal(bytes.begin(), bytes.begin() + 4, "FTKB")) {
+    const kb::ImageError e = base->parse(bytes.data(), bytes.size());
+    if (e != kb::ImageError::kOk) throw CommandError(kExitBadInput, where + "image refused: " + kb::to_string(e));
+    return bytes;
+  }
+  nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw CommandError(kExitBadInput, where + "neither a knowledge-base image (FTKB) nor JSON; convert a CSV base with "
+                                              "`ftskill kb import FILE.csv -o FILE.kb`");
+  }
+  kb::Kind kind = kb::Kind::kAcquired;
+  kb::Source source = kb::Source::kChamferedRules;
+  const nlohmann::json* entries = nullptr;
+  if (j.contains("acquisition") && j["acquisition"].is_object() && j["acquisition"].contains("entries")) {
+    entries = &j["acquisition"]["entries"];
+    if (j["acquisition"].value("chamfered", true) == false) source = kb::Source::kChamferlessRules;
+  } else if (j.value("format", "") == "ftskill-kb") {
+    if (j.value("version", 0) != kb::kImageVersion) throw CommandError(kExitBadInput, where + "unsupported \"version\"");
+    if (j.contains("entries")) entries = &j["entries"];
+    const std::string k = j.value("kind", "acquired"), src = j.value("source", "chamfered");
+    if (!kb::parse_kind(k.c_str(), kind)) throw CommandError(kExitBadInput, where + "kind '" + k + "' is not given, acquired or enhanced");
+    if (!kb::parse_source(src.c_str(), source)) {
+      throw CommandError(kExitBadInput, where + "source '" + src + "' is not chamfered, chamferless or hand");
+    }
+  }
+  if (entries == nullptr || !entries->is_array() || entries->empty()) {
+    throw CommandError(kExitBadInput, where + "no knowledge base in it (\"entries\" of `ftskill kb export --format json`, or "
+                                              "\"acquisition.entries\" of `ftskill sim --kb acq --json`)");
+  }
+  std::vector<kb::Entry> list;
+  for (std::size_t i = 0; i < entries->size(); ++i) {
+    const nlohmann::json& item = (*entries)[i];
+    const std::string at = where + "entries[" + std::to_string(i) + "]: ";
+    if (!item.is_object() || !item.contains("pattern") || !item["pattern"].is_array() || item["pattern"].size() != 6) {
+      throw CommandError(kExitBadInput, at + "\"pattern\" must be an array of 6 numbers in [0,1]");
+    }
+    kb::Entry e{};
+    for (std::size_t k = 0; k < 6; ++k) {
+      const nlohmann::json& v = item["pattern"][k];
+      const double d = v.is_number() ? v.get<double>() : -1.0;
+      if (!(d >= 0.0 && d <= 1.0)) throw CommandError(kExitBadInput, at + "pattern[" + std::to_string(k) + "] is not a number in [0,1]");
+      e.pattern[k] = static_cast<ftskill::Unorm>(std::lround(d * 32768.0));
+    }
+    const std::string motion = item.contains("motion") && item["motion"].is_string() ? item["motion"].get<std::string>() : "";
+    if (!ftskill::parse_primitive(motion.c_str(), e.motion)) {
+      throw CommandError(kExitBadInput, at + "motion '" + motion + "' is not a motion primitive (X+ ... X-Y-)");
+    }
+    list.push_back(e);
+  }
+  if (list.size() > kb::kCapacity || !ftskill::ok(base->assign(list.data(), list.size(), kind, source))) {
+    throw CommandError(kExitBadInput, where + std::to_string(list.size()) + " entries: the board holds at most " +
+                                          std::to_string(kb::kCapacity));
+  }
+  std::vector<std::uint8_t> image(base->image_size());
+  const ftskill::Result<std::size_t> n = base->serialise(image.data(), image.size());
+  if (!n.ok()) throw CommandError(ftskill::host::kExitFailure, where + "cannot serialise the base");
+  return image;
+}
+
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw CommandError(kExitIoError, "cannot write " + path);
@@ -245,11 +321,8 @@ int run_sim(const SimOptions& o) {
   s.full_scale_mz_nm = fs_count == 3 ? fs[2] : 0.0;
   s.seed = o.seed;
   s.learning = o.learning == "on";
-  if (o.kb != "acq" && o.kb != "gvn") {
-    throw CommandError(kExitBadInput, "--kb " + o.kb +
-                                          ": loading a knowledge-base file needs the firmware core to accept one "
-                                          "(Application has no KB loading yet); use acq or gvn");
-  }
+  const bool kb_file = o.kb != "acq" && o.kb != "gvn";
+  if (kb_file) s.kb_image = read_kb_file(o.kb);
 
   std::vector<Offset> offsets;
   if (!o.offsets_path.empty()) {
@@ -280,7 +353,14 @@ int run_sim(const SimOptions& o) {
   }
 
   const auto wall0 = std::chrono::steady_clock::now();
-  Experiment ex(s, capture.get());
+  std::unique_ptr<Experiment> experiment;
+  try {
+    experiment = std::make_unique<Experiment>(s, capture.get());
+  } catch (const std::invalid_argument& e) {
+    if (!kb_file) throw;
+    throw CommandError(kExitBadInput, std::string("--kb ") + o.kb + ": " + e.what());
+  }
+  Experiment& ex = *experiment;
   nlohmann::json j;
   j["scene"] = {{"peg", to_string(s.scene.peg)},     {"peg_size_mm", s.scene.peg_size_mm},
                 {"clearance_mm", s.scene.clearance_mm}, {"chamfer_mm", s.scene.chamfer_mm},
@@ -290,13 +370,17 @@ int run_sim(const SimOptions& o) {
   j["full_scale"] = {{"n", s.full_scale_n}, {"nm", s.full_scale_nm},
                      {"mz_nm", s.full_scale_mz_nm > 0 ? s.full_scale_mz_nm : s.full_scale_nm}};
   j["kb"] = o.kb;
+  j["boot"] = {{"given_pkb", ex.board().boot().given_pkb},
+               {"provisioned", ex.board().boot().provisioned},
+               {"kb_entries", ex.board().knowledge_base().size()},
+               {"pretrained_pairs", ex.board().boot().pretrained_pairs}};
   j["learning"] = s.learning;
   j["seed"] = o.seed;
   std::printf("ftskill sim: %s peg, %s, clearance %.3f mm, friction %.2f, %s, learning %s, %zu insertions\n",
               to_string(s.scene.peg),
               s.scene.chamfer_mm > 0 ? ("chamfer " + std::to_string(s.scene.chamfer_mm).substr(0, 4) + " mm").c_str()
                                      : "chamferless",
-              s.scene.clearance_mm, s.scene.friction, o.kb == "acq" ? "ACQ-PKB acquired here" : "GVN-PKB",
+              s.scene.clearance_mm, s.scene.friction, o.kb == "acq" ? "ACQ-PKB acquired here" : (kb_file ? ("KB " + o.kb).c_str() : "GVN-PKB"),
               o.learning.c_str(), offsets.size());
   std::vector<MotionSample> acquisition_trace;
   if (o.kb == "acq") {
@@ -389,7 +473,7 @@ int run_sim(const SimOptions& o) {
     // rows of insertion 0 are the acquisition (with --kb acq)
   }
   if (!o.plots_dir.empty()) {
-    std::string title = std::string(to_string(s.scene.peg)) + ", " + (o.kb == "acq" ? "ACQ-PKB" : "GVN-PKB");
+    std::string title = std::string(to_string(s.scene.peg)) + ", " + (o.kb == "acq" ? "ACQ-PKB" : (kb_file ? "KB " + o.kb : "GVN-PKB"));
     write_plots(o.plots_dir, runs, title);
   }
   return successes == static_cast<int>(runs.size()) ? ftskill::host::kExitOk : ftskill::host::kExitFailure;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kb/kb.hpp"
+
 namespace ftskill::sim {
 namespace {
 
@@ -67,8 +69,15 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
   sensor.include_tool_load = true;
   cell_.reset({0, 0, 0});
   front_end_ = std::make_unique<SimFtFrontEnd>(cell_, clock_, sensor);
+  if (!s.kb_image.empty()) {  // flash the KB, as a production tool would before the first boot
+    auto base = std::make_unique<kb::KnowledgeBase>();
+    const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
+    if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
+    if (!ok(write_kb_provisioning_image(storage_, *base))) throw std::runtime_error("cannot flash the knowledge base");
+  }
   app_ = std::make_unique<Application>(clock_, console_, nullptr, network_.endpoint(0), *front_end_, storage_, board);
   if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
+  if (!s.kb_image.empty() && !app_->boot().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   network_.endpoint(2);  // the capture listener
   robot_.on_move([this](const MoveRecord& m) {
     if (trace_ == nullptr) return;

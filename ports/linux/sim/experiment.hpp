@@ -4,7 +4,8 @@
 //   SimulatedClock ─┬─ Application (firmware/app: the same core as the board image)
 //                   │     ├─ FtFrontEnd  = SimFtFrontEnd (raw gauge counts from the cell)
 //                   │     ├─ CanBus      = in-process bus endpoint 0 (drivers/can_sim)
-//                   │     └─ Storage     = RamStorage (blank flash at every run)
+//                   │     └─ Storage     = RamStorage (blank flash at every run, or flashed
+//                   │                      with a provisioning KB image: ExperimentSettings::kb_image)
 //                   ├─ SimRobotController on endpoint 1 (robot side of docs/can-protocol.md)
 //                   │     └─ Cell (MuJoCo): the robot, the peg and the hole
 //                   └─ capture listener on endpoint 2 (CaptureWriter, optional)
@@ -51,6 +52,10 @@ struct ExperimentSettings {
   double full_scale_n = 0.0;
   double full_scale_nm = 0.0;
   double full_scale_mz_nm = 0.0;  // Mz's own full scale; 0: full_scale_nm
+  // A knowledge-base image (firmware/kb format) flashed into the board's storage before it boots,
+  // as a provisioning image (write_kb_provisioning_image, firmware/app): the board boots from it
+  // and pre-trains on it instead of the GVN-PKB. Empty: blank flash.
+  std::vector<std::uint8_t> kb_image;
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take
   double acquisition_timeout_s = 600.0;
   RobotControllerConfig robot{};
@@ -103,8 +108,9 @@ class NullConsole final : public SerialPort {
 
 class Experiment {
  public:
-  // Throws std::invalid_argument for bad scene parameters, std::runtime_error when the board does
-  // not boot (F/T configuration refused).
+  // Throws std::invalid_argument for bad scene parameters or a KB image the board's parser refuses
+  // (the message names the reason), std::runtime_error when the board does not boot (F/T
+  // configuration refused, or it did not boot from the flashed KB).
   Experiment(const ExperimentSettings& settings, CaptureWriter* capture);
 
   // ACQ-PKB from scratch (seed 000 §4.2.2): the peg at the insertion centre, ROBOT_COMMAND acquire;

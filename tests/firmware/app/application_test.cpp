@@ -422,3 +422,80 @@ TEST(Application, CorruptImageFallsBackToTheGivenPkb) {
   CHECK_TRUE(again.boot().given_pkb);
   CHECK_EQUAL(16u, again.knowledge_base().size());
 }
+
+namespace {
+// A three-entry acquired base (chamferless source, so it cannot be mistaken for the GVN-PKB).
+kb::KnowledgeBase three_entry_base() {
+  kb::KnowledgeBase base(kb::Kind::kAcquired, kb::Source::kChamferlessRules);
+  const Unorm h = kUnormHalf, one = kUnormOne;
+  CHECK_TRUE(ok(base.add({one, h, one, h, one, h}, MotionPrimitive::kXPlus)));
+  CHECK_TRUE(ok(base.add({h, h, one, h, h, one}, MotionPrimitive::kRzPlus)));
+  CHECK_TRUE(ok(base.add({h, h, h, h, h, h}, MotionPrimitive::kZMinus)));
+  return base;
+}
+}  // namespace
+
+TEST(Application, BootsFromAProvisionedKbAndPretrainsOnIt) {
+  const kb::KnowledgeBase base = three_entry_base();
+  CHECK_TRUE(ok(write_kb_provisioning_image(cell.storage, base)));
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(app.boot().loaded_image);
+  CHECK_TRUE(app.boot().provisioned);
+  CHECK_FALSE(app.boot().given_pkb);
+  CHECK_EQUAL(6u, app.boot().pretrained_pairs);  // 3 pairs x 2 epochs
+  CHECK_EQUAL(3u, app.knowledge_base().size());
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.knowledge_base().kind()));
+  CHECK_EQUAL(static_cast<int>(kb::Source::kChamferlessRules), static_cast<int>(app.knowledge_base().source()));
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kRzPlus), static_cast<int>(app.knowledge_base().entry(1).motion));
+  CHECK_EQUAL(3u, app.network().categories_a());  // one category a distinct pattern
+}
+
+TEST(Application, AProvisionedBoardSavesTheFullLayoutAndBootsFromItNext) {
+  CHECK_TRUE(ok(write_kb_provisioning_image(cell.storage, three_entry_base())));
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 400000);
+    cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+    cell.run(app, cell.clock.now_us() + 300000);
+    CHECK_EQUAL(1u, app.counters().saves);
+  }
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(again.boot().loaded_image);
+  CHECK_FALSE(again.boot().provisioned);  // the saved image (KB + weights) is the newer one
+  CHECK_EQUAL(0u, again.knowledge_base().size());
+}
+
+TEST(Application, AProvisioningImageWithABadKbFallsBackToTheGivenPkb) {
+  // A valid store image (CRC right) of the provisioning layout whose KB image is not one.
+  persist::FlashImageStore store(cell.storage);
+  (void)store.mount();
+  CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [](persist::ImageWriter& w) {
+    std::uint8_t payload[8] = {4, 0, 0, 0, 'F', 'T', 'K', 'X'};
+    return w.write(payload, sizeof payload);
+  })));
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(app.boot().loaded_image);
+  CHECK_FALSE(app.boot().provisioned);
+  CHECK_TRUE(app.boot().given_pkb);
+  CHECK_EQUAL(16u, app.knowledge_base().size());
+}
+
+TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
+  const kb::KnowledgeBase base = three_entry_base();
+  std::uint8_t image[kb::kMaxImageSize];
+  const Result<std::size_t> n = base.serialise(image, sizeof image);
+  CHECK_TRUE(n.ok());
+  persist::FlashImageStore store(cell.storage);
+  (void)store.mount();
+  CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
+    std::uint8_t length[4];
+    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    Status s = w.write(length, sizeof length);
+    if (ok(s)) s = w.write(image, n.value());
+    const std::uint8_t extra[4] = {1, 2, 3, 4};
+    return ok(s) ? w.write(extra, sizeof extra) : s;
+  })));
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(app.boot().loaded_image);
+  CHECK_TRUE(app.boot().given_pkb);
+}

@@ -44,6 +44,43 @@ add_test(NAME cli.sim.two_number_full_scale_gives_mz_the_moments_scale
           -P ${sim_cli})
 sim_cli_test(full_scale_of_four_numbers_names_the_option nonzero "--full-scale" --full-scale 2,0.4,0.04,1)
 sim_cli_test(negative_mz_full_scale_is_refused nonzero "--full-scale: must be >= 0" --full-scale 2,0.4,-0.04)
+# --kb FILE: the board boots from a flashed KB (a provisioning image) instead of the GVN-PKB.
+file(WRITE ${sim_out}/not_a_kb.txt "hello\n")
+file(WRITE ${sim_out}/acq_run.json "{\"acquisition\": {\"chamfered\": false, \"entries\": [
+  {\"pattern\": [0.5, 0.5, 1.0, 0.5, 0.5, 0.5], \"motion\": \"Z+\"},
+  {\"pattern\": [0.5, 0.5, 0.5, 0.5, 0.5, 0.5], \"motion\": \"Z-\"}]}}\n")
+file(WRITE ${sim_out}/bad_motion.json "{\"acquisition\": {\"entries\": [
+  {\"pattern\": [0.5, 0.5, 1.0, 0.5, 0.5, 0.5], \"motion\": \"Z+\"},
+  {\"pattern\": [0.5, 0.5, 0.5, 0.5, 0.5, 0.5], \"motion\": \"Q\"}]}}\n")
+file(WRITE ${sim_out}/bad_value.json "{\"format\": \"ftskill-kb\", \"version\": 1, \"entries\": [
+  {\"pattern\": [0.5, 0.5, 1.5, 0.5, 0.5, 0.5], \"motion\": \"Z+\"}]}\n")
+sim_cli_test(kb_file_that_is_no_kb_exits_3 3 "not_a_kb.txt: neither a knowledge-base image" --kb ${sim_out}/not_a_kb.txt)
+sim_cli_test(kb_file_missing_exits_3 3 "cannot read the file" --kb ${sim_out}/does_not_exist.kb)
+sim_cli_test(kb_json_with_a_bad_motion_names_the_entry 3 "entries\\[1\\]: motion 'Q'" --kb ${sim_out}/bad_motion.json)
+sim_cli_test(kb_json_with_a_value_above_one_names_it 3 "entries\\[0\\]: pattern\\[2\\]" --kb ${sim_out}/bad_value.json)
+add_test(NAME cli.sim.kb_image_with_a_bad_crc_exits_3
+  COMMAND ${CMAKE_COMMAND} "-DBEFORE=$<TARGET_FILE:ftskill>|kb|import|${PROJECT_SOURCE_DIR}/docs/data/gvn-pkb.csv|-o|${sim_out}/corrupt.kb"
+          -DCORRUPT=${sim_out}/corrupt.kb -DCORRUPT_OFFSET=30
+          "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--kb|${sim_out}/corrupt.kb|--offsets|${sim_out}/centred.csv|--quiet"
+          -DEXPECT_RC=3 "-DEXPECT_OUT=image refused: crc mismatch"
+          -P ${sim_cli})
+add_test(NAME cli.sim.kb_image_from_kb_import_is_flashed_and_booted
+  COMMAND ${CMAKE_COMMAND} "-DBEFORE=$<TARGET_FILE:ftskill>|kb|import|${PROJECT_SOURCE_DIR}/docs/data/gvn-pkb.csv|-o|${sim_out}/gvn.kb"
+          "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--kb|${sim_out}/gvn.kb|--offsets|${sim_out}/centred.csv|--quiet|--json|${sim_out}/kb_image.json"
+          -DEXPECT_RC=0 "-DEXPECT_OUT=KB .*gvn.kb" -DEXPECT_FILE=${sim_out}/kb_image.json
+          "-DFILE_MATCH=\"boot\": {[^}]*\"given_pkb\": false,[^}]*\"kb_entries\": 16,[^}]*\"pretrained_pairs\": 32,[^}]*\"provisioned\": true"
+          -P ${sim_cli})
+add_test(NAME cli.sim.kb_export_json_is_accepted
+  COMMAND ${CMAKE_COMMAND} "-DBEFORE=$<TARGET_FILE:ftskill>|kb|export|--given|--format|json|-o|${sim_out}/gvn_export.json"
+          "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--kb|${sim_out}/gvn_export.json|--offsets|${sim_out}/centred.csv|--quiet|--json|${sim_out}/kb_export.json"
+          -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/kb_export.json
+          "-DFILE_MATCH=\"kb_entries\": 16,[^}]*\"provisioned\": true"
+          -P ${sim_cli})
+add_test(NAME cli.sim.acquisition_entries_of_a_sim_json_are_accepted
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:ftskill>|sim|--kb|${sim_out}/acq_run.json|--offsets|${sim_out}/centred.csv|--quiet|--json|${sim_out}/kb_acq_run.json"
+          -DEXPECT_RC=0 -DEXPECT_FILE=${sim_out}/kb_acq_run.json
+          "-DFILE_MATCH=\"kb_entries\": 2,[^}]*\"pretrained_pairs\": 4,[^}]*\"provisioned\": true"
+          -P ${sim_cli})
 add_test(NAME cli.sim.same_seed_gives_identical_candump_capture
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DFORMAT=log
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_determinism.cmake)
