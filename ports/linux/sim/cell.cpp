@@ -223,6 +223,16 @@ double Cell::depth_m() const {
   return -(o[2] - l * R[8]);
 }
 
+bool Cell::inserted() const {
+  const mjtNum* o = data_->site_xpos + 3 * ft_site_;
+  const mjtNum* R = data_->site_xmat + 9 * ft_site_;
+  const double l = params_.peg_length_mm * 1e-3;
+  const double tip_x = o[0] - l * R[2], tip_y = o[1] - l * R[5];
+  const double half_hole = 0.5 * (params_.peg_size_mm + params_.clearance_mm) * 1e-3;
+  return depth_m() >= params_.three_quarter_depth_mm() * 1e-3 && std::fabs(tip_x) <= half_hole &&
+         std::fabs(tip_y) <= half_hole;
+}
+
 double Cell::sim_time_s() const { return data_->time; }
 double Cell::commanded_rz_rad() const { return data_->ctrl[3]; }
 int Cell::contact_count() const { return data_->ncon; }

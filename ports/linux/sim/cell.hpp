@@ -84,7 +84,10 @@ class Cell {
   // A world-frame vector expressed in the tool frame.
   void world_vector_in_tool(const double world[3], double tool[3]) const;
   double depth_m() const;
-  bool inserted() const { return depth_m() >= params_.three_quarter_depth_mm() * 1e-3; }
+  // The peg is in the hole: its tip at three-quarter depth AND the tip's centre inside the hole's
+  // opening (|x|, |y| within half the hole's width). The depth alone is not enough: a peg walked
+  // off the part (its walls are a few mm thick) drops to that depth beside it.
+  bool inserted() const;
   double sim_time_s() const;
   double commanded_rz_rad() const;
   int contact_count() const;

@@ -52,6 +52,25 @@ TEST(Cell, CentredPegSlidesToThreeQuarterDepthWithoutContact) {
   CHECK_EQUAL(0, contacts);
 }
 
+TEST(Cell, APegBesideThePartAtThreeQuarterDepthIsNotInserted) {
+  SceneParams chamferless;
+  chamferless.chamfer_mm = 0.0;
+  Cell cell(chamferless);
+  cell.reset({0, 0, 0});
+  // 26 mm along the diagonal in free space, where the peg of a chamferless run once walked: past the
+  // corner of the part (its walls are 15 mm boxes along the sides), beside its walls.
+  for (int i = 0; i < 26; ++i) {
+    cell.command_increment(-1e-3, -1e-3, 0, 0);
+    cell.settle();
+  }
+  for (int i = 0; i < 60 && cell.depth_m() < 0.040; ++i) {  // down past the top surface, nothing below
+    cell.command_increment(0, 0, -1e-3, 0);
+    cell.settle();
+  }
+  CHECK(cell.depth_m() >= SceneParams{}.three_quarter_depth_mm() * 1e-3);
+  CHECK_FALSE(cell.inserted());
+}
+
 TEST(Cell, ChamferPushesThePegTowardsTheHoleCentre) {
   SceneParams p;
   Cell cell(p);
