@@ -73,7 +73,7 @@ struct SimOptions {
   // contact each component experiences): a chamfer contact's lever moments Mx, My reach w/2 * Fz
   // (0.1-0.2 N·m), while the rounded corner's stray Mx, My are 0.015-0.03 N·m and must read "med"
   // (0.4 N·m); the rotation jam at the entrance shows only 0.014-0.05 N·m of Mz, which must read
-  // "pos"/"neg" (0.04 N·m). docs/ft-pipeline.md, "Normalisation".
+  // "pos"/"neg" (0.04 N·m; test_fuzzy.PerAxisFullScale). docs/ft-pipeline.md, "Normalisation".
   std::string full_scale = "2,0.4,0.04";
   std::string capture_path;
   std::string plots_dir;

@@ -1,6 +1,6 @@
 # Tests of firmware/fuzzy: the seed's membership code and rules, fixed point against a double
 # reference, the frame check against a chamfer contact model, and fuzzylite 6 as the oracle.
-ftskill_add_cpputest(test_fuzzy SOURCES fuzzy_test.cpp chamfer_contact_test.cpp LINK fw_fuzzy)
+ftskill_add_cpputest(test_fuzzy SOURCES fuzzy_test.cpp chamfer_contact_test.cpp normalisation_test.cpp LINK fw_fuzzy fw_ft)
 
 # fuzzylite 6 (Debian libfuzzylite-dev) as the oracle.
 find_package(PkgConfig REQUIRED)
