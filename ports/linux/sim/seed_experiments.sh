@@ -25,6 +25,12 @@ run radiused_acq_on  --peg radiused-square --kb acq --learning on
 run radiused_acq_off --peg radiused-square --kb acq --learning off
 run circle_acq_on    --peg circle --kb acq --learning on
 run circle_acq_off   --peg circle --kb acq --learning off
+# Table III the seed's way: the ACQ-PKB acquired on the square, flashed into the board (--kb FILE).
+run radiused_sqkb_on  --peg radiused-square --kb "$OUT/square_acq_on.json" --learning on
+run radiused_sqkb_off --peg radiused-square --kb "$OUT/square_acq_on.json" --learning off
+run circle_sqkb_on    --peg circle --kb "$OUT/square_acq_on.json" --learning on
+run circle_sqkb_off   --peg circle --kb "$OUT/square_acq_on.json" --learning off
+run chamferless_acq_on  --peg square --chamfer none --kb acq --learning on
 run chamferless_acq_off --peg square --chamfer none --kb acq --learning off
 if [ "$MC" -gt 0 ]; then
   run monte_carlo --peg square --kb acq --learning off --monte-carlo "$MC" --seed 1 --max-offset 1.5,1.5,1.5

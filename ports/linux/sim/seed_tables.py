@@ -105,6 +105,12 @@ def main():
                          load(d, "radiused_acq_on.json"), load(d, "radiused_acq_off.json"))
     failed += time_table("Table III: circular chamfered peg, ACQ-PKB (acquired on this peg)", TABLE_III_CIRCLE,
                          load(d, "circle_acq_on.json"), load(d, "circle_acq_off.json"))
+    failed += time_table("Table III as the seed ran it: radiused-square, the square's ACQ-PKB (--kb FILE)", TABLE_III_RS,
+                         load(d, "radiused_sqkb_on.json"), load(d, "radiused_sqkb_off.json"))
+    failed += time_table("Table III as the seed ran it: circle, the square's ACQ-PKB (--kb FILE)", TABLE_III_CIRCLE,
+                         load(d, "circle_sqkb_on.json"), load(d, "circle_sqkb_off.json"))
+    failed += motion_table("Chamferless square peg, its own ACQ-PKB, learning on (the seed never showed it)", TABLE_II,
+                           load(d, "chamferless_acq_on.json"))
     failed += motion_table("Chamferless square peg, its own ACQ-PKB, learning off (the seed never showed it)", TABLE_II,
                            load(d, "chamferless_acq_off.json"))
     mc = load(d, "monte_carlo.json")
