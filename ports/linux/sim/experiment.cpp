@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kb/kb.hpp"
+
 namespace ftskill::sim {
 namespace {
 
@@ -39,6 +41,7 @@ CellParameters simulation_cell_parameters(const ExperimentSettings& s) {
   c.max_descent_steps = static_cast<std::uint16_t>((s.scene.start_height_mm + s.scene.hole_depth_mm) / 0.3 + 20);
   c.full_scale_n = static_cast<float>(s.full_scale_n);
   c.full_scale_nm = static_cast<float>(s.full_scale_nm);
+  c.full_scale_mz_nm = static_cast<float>(s.full_scale_mz_nm);
   c.online_learning = s.learning;  // seed 000 Table III: L_on / L_off
   return c;
 }
@@ -71,6 +74,12 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
                                                   "ftskill sim, board " + s.board_target);
   }
   if (s.board_target == "builtin") {
+    if (!s.kb_image.empty()) {  // flash the KB, as a production tool would before the first boot
+      auto base = std::make_unique<kb::KnowledgeBase>();
+      const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
+      if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
+      if (!ok(write_kb_provisioning_image(storage_, *base))) throw std::runtime_error("cannot flash the knowledge base");
+    }
     FtFrontEnd* front_end = front_end_.get();
     CanBus* bus = &network_.endpoint(0);
     if (recorder_ != nullptr) {
@@ -81,7 +90,9 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
     }
     app_ = std::make_unique<Application>(clock_, console_, nullptr, *bus, *front_end, storage_, board);
     if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
+    if (!s.kb_image.empty() && !app_->boot().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   } else {
+    if (!s.kb_image.empty()) throw std::invalid_argument("a flashed KB needs the built-in board (--target builtin)");
     remote_stream_ = make_board(s.board_target);
     remote_ = std::make_unique<LockstepHost>(*remote_stream_);
     remote_->send_cell(simulation_cell_parameters(s));
