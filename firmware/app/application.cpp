@@ -456,7 +456,7 @@ proto::FtStatus Application::status_frame() const {
   if (s.mode == skill::Mode::kAcquisition) {
     progress = static_cast<std::uint32_t>(s.acquisition_index) * 200u / kMotionPrimitiveCount;
   } else if (s.end_z_minus_motions != 0) {
-    progress = static_cast<std::uint32_t>(s.z_minus_motions) * 200u / s.end_z_minus_motions;
+    progress = static_cast<std::uint32_t>(s.z_minus_progress) * 200u / s.end_z_minus_motions;
   }
   f.progress_half_percent = static_cast<std::uint8_t>(progress > 200 ? 200 : progress);
   f.pkb_count = static_cast<std::uint8_t>(kb_.size() > 255 ? 255 : kb_.size());

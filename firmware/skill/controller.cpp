@@ -227,9 +227,19 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
   if (status_.chamfer_decided) status_.chamfered = request.rules == RuleChoice::kChamfered;
   status_.mode = Mode::kInsertion;
   status_.z_minus_motions = 0;
+  status_.z_minus_progress = 0;
+  depth_um_ = 0;
+  z_blocked_ = false;
   status_.alignment_motions = 0;
   status_.motions = 0;
+  status_.recurrences = 0;
   status_.patterns_learned = 0;
+  z_check_ = false;
+  for (std::int32_t& a : pose_) a = 0;
+  visited_count_ = 0;
+  visited_next_ = 0;
+  last_rotation_ = MotionPrimitive::kNone;
+  last_motion_ = MotionPrimitive::kNone;
   status_.last_zone = Zone::kNone;
   status_.in_contact = false;
   pending_ = false;
@@ -264,6 +274,8 @@ Status NeuralNetworkController::reposition_done(std::uint64_t) {
   if (resume_insertion_) {
     status_.mode = Mode::kInsertion;
     pending_ = false;
+    z_check_ = false;  // the arm was repositioned: the interrupted Z- is not judged
+    visited_count_ = 0;
     begin_measurement();
   } else {
     status_.mode = Mode::kIdle;  // an interrupted acquisition is not resumed: it starts again
@@ -379,7 +391,8 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     pending_ = false;
   }
 
-  if (status_.z_minus_motions >= status_.end_z_minus_motions) {
+  count_z_progress(contact);
+  if (depth_um_ >= static_cast<std::int32_t>(status_.end_z_minus_motions) * settings_.insertion_step_um) {
     finish(Mode::kInsertion);
     return;
   }
@@ -391,6 +404,11 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     // Free space: descend; nothing to evaluate afterwards (§3.2.1: no learning in free space).
     ++status_.z_minus_motions;
     ++status_.motions;
+    z_check_ = true;
+    z_before_ = measured_merit_;
+    remember_pose();  // a contact that sends the peg back up here is a recurrence
+    step_pose(MotionPrimitive::kZMinus, pose_);
+    last_motion_ = MotionPrimitive::kZMinus;
     issue_motion(MotionPrimitive::kZMinus, settings_.insertion_step_um, MotionPurpose::kInsertion, now_us);
     return;
   }
@@ -409,14 +427,28 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     trip(FaultCode::kNoPrediction, Mode::kErrorRecovery, now_us);
     return;
   }
+  m = avoid_recurrence(m);
+  step_pose(m, pose_);
+  last_motion_ = m;
+  if (m == MotionPrimitive::kZPlus) {
+    // A Z+ takes back part of the depth the counted Z- made (seed §4.3: 140 Z- motions are
+    // three-quarter depth, so what the peg was lifted has to be made again).
+    depth_um_ = depth_um_ > settings_.alignment_step_um ? depth_um_ - settings_.alignment_step_um : 0;
+    status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
+  }
   std::int32_t amount = settings_.alignment_step_um;
   MotionPurpose purpose = MotionPurpose::kAlignment;
   if (m == MotionPrimitive::kZMinus) {
     amount = settings_.insertion_step_um;
     purpose = MotionPurpose::kInsertion;
     ++status_.z_minus_motions;
+    z_check_ = true;
+    z_before_ = measured_merit_;
   } else {
-    if (is_rotation(m)) amount = settings_.alignment_step_mdeg;
+    if (is_rotation(m)) {
+      amount = settings_.alignment_step_mdeg;
+      last_rotation_ = m;
+    }
     ++status_.alignment_motions;
   }
   ++status_.motions;
@@ -425,6 +457,111 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
   pending_motion_ = m;
   pending_before_ = measured_merit_;
   issue_motion(m, amount, purpose, now_us);
+}
+
+// The Z- issued before this measurement moved the peg when the contact did not firm up behind it.
+void NeuralNetworkController::count_z_progress(bool contact) {
+  if (!z_check_) {
+    z_blocked_ = false;
+    return;
+  }
+  z_check_ = false;
+  const bool moved = !contact || static_cast<std::uint64_t>(measured_merit_) <
+                                     static_cast<std::uint64_t>(z_before_) + settings_.z_progress_merit_milli;
+  z_blocked_ = !moved;
+  if (!moved) return;
+  depth_um_ += settings_.insertion_step_um;
+  status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
+  visited_count_ = 0;  // the peg went deeper: a new situation, earlier poses are not recurrences
+  visited_next_ = 0;
+}
+
+bool NeuralNetworkController::visited(MotionPrimitive m) const {
+  std::int32_t next[4];
+  step_pose(m, next);
+  for (std::size_t i = 0; i < visited_count_; ++i) {
+    if (visited_[i][0] == next[0] && visited_[i][1] == next[1] && visited_[i][2] == next[2] &&
+        visited_[i][3] == next[3]) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Remembers the pose of this contact decision; a motion back to a remembered pose is replaced by
+// the first candidate that leads somewhere new (see ControllerSettings::rotate_on_recurrence).
+// O(candidates x kRecurrenceWindow).
+MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
+  // A Z- right after one the parts absorbed would only press harder: treated as a recurrence.
+  const bool recurring =
+      settings_.rotate_on_recurrence && (visited(m) || (m == MotionPrimitive::kZMinus && z_blocked_));
+  MotionPrimitive r = m;
+  if (recurring) {
+    // The sign of a component of the measured pattern, outside the dead band around zero.
+    const auto sign = [this](int i) {
+      const std::int32_t v = static_cast<std::int32_t>(measured_.v[i]) - static_cast<std::int32_t>(kUnormHalf);
+      const std::int32_t band = static_cast<std::int32_t>(settings_.rotation_deadband);
+      return v > band ? 1 : (v < -band ? -1 : 0);
+    };
+    const int sx = sign(0), sy = sign(1), smz = sign(5);
+    // Along the measured lateral force (the GVN-PKB's and the rules' "move along a force").
+    MotionPrimitive lateral = MotionPrimitive::kNone;
+    if (sx > 0) {
+      lateral = sy > 0 ? MotionPrimitive::kXPlusYPlus : (sy < 0 ? MotionPrimitive::kXPlusYMinus : MotionPrimitive::kXPlus);
+    } else if (sx < 0) {
+      lateral = sy > 0 ? MotionPrimitive::kXMinusYPlus : (sy < 0 ? MotionPrimitive::kXMinusYMinus : MotionPrimitive::kXMinus);
+    } else if (sy != 0) {
+      lateral = sy > 0 ? MotionPrimitive::kYPlus : MotionPrimitive::kYMinus;
+    }
+    MotionPrimitive by_mz = last_rotation_ == MotionPrimitive::kRzPlus ? MotionPrimitive::kRzPlus : MotionPrimitive::kRzMinus;
+    if (smz != 0) by_mz = smz > 0 ? MotionPrimitive::kRzPlus : MotionPrimitive::kRzMinus;
+    // Candidates, best first: the rotation Mz asks for (the jam the lateral forces hide), the
+    // translation along the lateral force, the other rotation, then the translations in the
+    // seed's order. The first that leads to a pose not in the window goes out.
+    MotionPrimitive candidates[3 + 8] = {by_mz, lateral, opposite(by_mz),
+                                         MotionPrimitive::kXPlus, MotionPrimitive::kXMinus,
+                                         MotionPrimitive::kYPlus, MotionPrimitive::kYMinus,
+                                         MotionPrimitive::kXPlusYPlus, MotionPrimitive::kXPlusYMinus,
+                                         MotionPrimitive::kXMinusYPlus, MotionPrimitive::kXMinusYMinus};
+    if (smz == 0 && lateral != MotionPrimitive::kNone) {  // no Mz: the lateral force first
+      candidates[0] = lateral;
+      candidates[1] = by_mz;
+    }
+    // The rotation a clear Mz asks for may go back to a remembered pose (it undoes a rotation made
+    // against Mz), but not straight back: Mz that flips with every step is no rotation jam.
+    const MotionPrimitive asked = smz != 0 && opposite(by_mz) != last_motion_ ? by_mz : MotionPrimitive::kNone;
+    for (MotionPrimitive c : candidates) {
+      if (is_rotation(c)) {
+        std::int32_t next[4];
+        step_pose(c, next);
+        const std::int32_t span = next[3] < 0 ? -next[3] : next[3];
+        if (span > settings_.max_recovery_rotation_mdeg) continue;  // bounded: no run-away turning
+      }
+      if (c != MotionPrimitive::kNone && c != m && (c == asked || !visited(c))) {
+        r = c;
+        break;
+      }
+    }
+  }
+  remember_pose();
+  if (r != m) ++status_.recurrences;
+  return r;
+}
+
+void NeuralNetworkController::remember_pose() {
+  for (int k = 0; k < 4; ++k) visited_[visited_next_][k] = pose_[k];
+  visited_next_ = (visited_next_ + 1) % kRecurrenceWindow;
+  if (visited_count_ < kRecurrenceWindow) ++visited_count_;
+}
+
+// The commanded pose after motion m from pose_ (um, um, um, mdeg).
+void NeuralNetworkController::step_pose(MotionPrimitive m, std::int32_t out[4]) const {
+  const MotionDirection d = motion_direction(m);
+  const std::int32_t t = m == MotionPrimitive::kZMinus ? settings_.insertion_step_um : settings_.alignment_step_um;
+  out[0] = pose_[0] + d.axis[0] * t;
+  out[1] = pose_[1] + d.axis[1] * t;
+  out[2] = pose_[2] + d.axis[2] * t;
+  out[3] = pose_[3] + d.axis[5] * settings_.alignment_step_mdeg;
 }
 
 void NeuralNetworkController::acquisition_begin_primitive(std::uint64_t now_us) {

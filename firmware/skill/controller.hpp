@@ -8,8 +8,10 @@
 //   pair is learned on line (seed 000 Eq. 1, merit figure Eq. 2). Three zones (Fig. 2): learning
 //   (F_after < 0.1 F_before), recall only (otherwise, F < F_limit), error recovery (F >= F_limit:
 //   stop, fault, wait for a reposition command). The insertion ends after end_z_minus_motions Z-
-//   motions (140 in the seed). Each learned pair is also handed to the knowledge sink: the
-//   Enhanced Knowledge Base (EKB) grows from the primitive one.
+//   motions (140 in the seed) that moved the peg; a motion back to a recently commanded pose (a
+//   cycle) is replaced by the rotation Mz asks for or the translation along the lateral force.
+//   Each learned pair is also handed to the knowledge sink: the Enhanced Knowledge Base (EKB)
+//   grows from the primitive one.
 //   Acquisition (§4.2.2, issue 5 point 4): from the insertion centre, for each of the twelve
 //   primitives p: move to an offset from which p is the correction (the opposite direction of p,
 //   by a configured distance or angle), descend until the contact presses with record_merit (or a
@@ -46,7 +48,8 @@
 // the board decide identically on identical inputs.
 //
 // Cost: on_percept() is O(1) integer work plus at most one Network::predict, one Network::learn,
-// one RuleBook call and one KnowledgeSink::store. No allocation; the object is ~200 bytes.
+// one RuleBook call, one KnowledgeSink::store and one recurrence check (at most 11 candidate
+// motions x kRecurrenceWindow remembered poses). No allocation; the object is ~0.7 KiB.
 #pragma once
 
 #include <cstddef>
@@ -105,6 +108,29 @@ struct ControllerSettings {
   std::uint16_t average_samples = 8;
   std::uint32_t motion_timeout_us = 2000000;  // robot must acknowledge a motion within this
   std::uint16_t max_insertion_motions = 1000; // bounded insertion: more is a fault
+  // End condition (seed §3.2.1 "incremental motions during a successful insertion"): a Z- motion
+  // counts towards end_z_minus_motions only when it moved the peg. The board knows only forces,
+  // so the contact state after the motion decides: it counts when the measurement after it is free
+  // space, or its merit figure rose by less than z_progress_merit_milli over the measurement
+  // before it; a Z- that the parts absorbed (pressing on a chamfer or a rim: a blocked 0.3 mm
+  // step of the simulated cell adds 10-15 N) is issued and reported, but not counted. A Z+
+  // correction takes back what it lifted (alignment step / insertion step). A Z- right after one
+  // that did not move the peg is treated as a recurrence (below): it would only press harder.
+  std::uint32_t z_progress_merit_milli = 2000;
+  // Recurring contact states (seed §4.3: "erratic motions do not recur"): the controller keeps the
+  // commanded poses (x, y, z, Rz) of its last kRecurrenceWindow decisions since the last counted
+  // Z-. A recalled motion that would return the peg to one of them (X+ then X-, a
+  // three-cycle X- / X+Y- / Y+, Z- pressing then Z+ Z+ Z+ ...) is replaced: by Rz+ / Rz- after the
+  // sign of the measured Mz (a cycle at the entrance is the rotation jam whose Mz the lateral
+  // forces hide); a rotation cycle, or one without Mz, by the translation along the measured
+  // lateral force; with neither, by the rotation that follows the last one made (Rz- first).
+  // A component has a sign when it is more than rotation_deadband from 0.5. false: the network's
+  // (or the rules') motion always goes out.
+  bool rotate_on_recurrence = true;
+  Unorm rotation_deadband = kUnormOne / 40;  // 0.025 of the pattern range around 0.5 (Mz ~ 0)
+  // A recurrence never turns the peg further than this from where the insertion started (the seed's
+  // offsets are 0.8 deg; a chamferless peg flat on the top face shows friction Mz of either sign).
+  std::int32_t max_recovery_rotation_mdeg = 3000;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
@@ -243,9 +269,13 @@ struct ControllerStatus {
   bool chamfered = true;          // rule set chosen at the first contact
   bool chamfer_decided = false;
   bool motion_in_flight = false;
-  std::uint16_t z_minus_motions = 0;    // of the current insertion (end condition)
+  std::uint16_t z_minus_motions = 0;    // of the current insertion: every Z- issued
+  // The end condition's count: Z- that moved the peg, less what the Z+ corrections lifted it
+  // (alignment step / insertion step each), in whole insertion steps.
+  std::uint16_t z_minus_progress = 0;
   std::uint16_t alignment_motions = 0;  // of the current insertion
   std::uint16_t motions = 0;            // of the current insertion (z_minus + alignment)
+  std::uint16_t recurrences = 0;        // of the current insertion: translations replaced by Rz
   std::uint16_t patterns_learned = 0;   // of the current insertion
   std::uint32_t patterns_learned_total = 0;  // since boot
   std::uint32_t learn_refused = 0;      // network or EKB full
@@ -266,6 +296,7 @@ class NeuralNetworkController {
  public:
   static constexpr std::size_t kOutboxCapacity = 8;
   static constexpr std::uint16_t kMaxAverageSamples = 64;
+  static constexpr std::size_t kRecurrenceWindow = 16;  // commanded poses remembered (x, y, z, Rz)
 
   // Settings outside their ranges (average_samples 0 or > 64, learn_ratio_permille 0 or > 1000,
   // steps <= 0, a seam without its functions) are a contract violation.
@@ -310,6 +341,11 @@ class NeuralNetworkController {
   void begin_measurement();
   bool accumulate(const Percept& p);  // true when a settled measurement is complete
   void insertion_decide(std::uint64_t now_us);
+  void count_z_progress(bool contact);
+  MotionPrimitive avoid_recurrence(MotionPrimitive m);
+  bool visited(MotionPrimitive m) const;
+  void remember_pose();
+  void step_pose(MotionPrimitive m, std::int32_t out[4]) const;
   void acquisition_begin_primitive(std::uint64_t now_us);
   void acquisition_decide(std::uint64_t now_us);
   void acquisition_after_motion(std::uint64_t now_us);
@@ -343,6 +379,19 @@ class NeuralNetworkController {
   Pattern pending_pattern_;
   MotionPrimitive pending_motion_ = MotionPrimitive::kNone;
   std::uint32_t pending_before_ = 0;
+
+  // End condition: the Z- under evaluation and the merit before it.
+  bool z_check_ = false;
+  std::uint32_t z_before_ = 0;
+  std::int32_t depth_um_ = 0;  // depth the counted Z- made, less the Z+ lifts (>= 0)
+  bool z_blocked_ = false;     // the motion before this measurement was a Z- that did not move the peg
+  // Recurrence: commanded pose of the insertion (um, um, mdeg) and the last contact decisions' poses.
+  std::int32_t pose_[4] = {0, 0, 0, 0};  // x, y, z (um), Rz (mdeg)
+  std::int32_t visited_[kRecurrenceWindow][4] = {};
+  std::size_t visited_count_ = 0;
+  std::size_t visited_next_ = 0;
+  MotionPrimitive last_rotation_ = MotionPrimitive::kNone;
+  MotionPrimitive last_motion_ = MotionPrimitive::kNone;  // the last contact decision's motion
 
   // Acquisition.
   AcqStep acq_step_ = AcqStep::kOffset;

@@ -241,6 +241,11 @@ TEST(Application, RefusedFtConfigurationIsASensorFault) {
 
 TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   cell.model.x_um = -300;
+  // Normalised to the largest contact force this cell shows at the hole (seed 000 §4.2.1, as
+  // `ftskill sim --full-scale 2,0.04` does): its chamfer presses 2 N at the first 0.1 mm. At the
+  // 40 N default such a contact reads as zero on every axis, which the GVN-PKB's free-space entry
+  // (Z-) answers: the peg would press 20 N before any component reached the given patterns.
+  for (int i = 0; i < 3; ++i) cell.config.ft.normalisation.full_scale[i] = 2.0f;
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   cell.run(app, 400000);  // tare (256 samples) and heartbeat supervision armed
   cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
@@ -248,8 +253,12 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   cell.run(app, cell.clock.now_us() + 200000);
   const skill::ControllerStatus& s = app.controller().status();
   CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
-  CHECK_EQUAL(140u, s.z_minus_motions);
-  CHECK_TRUE(s.alignment_motions >= 1);
+  // 141 Z- went out: the one that met the chamfer pressed and moved nothing, so the end condition
+  // counted the other 140. The three X+ are the cell's 0.3 mm offset.
+  CHECK_EQUAL(140u, s.z_minus_progress);
+  CHECK_EQUAL(141u, s.z_minus_motions);
+  CHECK_EQUAL(3u, s.alignment_motions);
+  CHECK_EQUAL(0u, s.recurrences);
   CHECK_EQUAL(static_cast<std::size_t>(s.motions), cell.robot.motions.size());
   DOUBLES_EQUAL(0.0, cell.model.x_um, 50.0);
   CHECK_EQUAL(1u, cell.robot.stops.size());
@@ -269,7 +278,7 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   CHECK_EQUAL(cell.robot.motions.size(), static_cast<std::size_t>(last.motions));
   CHECK_EQUAL(s.alignment_motions, last.alignment_motions);
   CHECK_EQUAL(s.patterns_learned, last.patterns_learned);
-  CHECK_EQUAL(140u, last.z_minus_motions);
+  CHECK_EQUAL(141u, last.z_minus_motions);
   std::size_t alignment_frames = 0;
   for (const auto& m : cell.robot.motions) alignment_frames += m.phase == proto::MotionPhase::kAlignment ? 1 : 0;
   CHECK_EQUAL(alignment_frames, static_cast<std::size_t>(last.alignment_motions));

@@ -217,21 +217,43 @@ TEST(GivenPkb, LoadsAsAGivenBaseCoveringEveryPrimitive) {
   for (int m = 0; m < kMotionPrimitiveCount; ++m) CHECK(kb.count(static_cast<MotionPrimitive>(m)) >= 1);
 }
 
-TEST(GivenPkb, EachEntryShowsOneComponentOrOneDiagonalOfTheFtVector) {
-  // "showing the robot how to react to individual components of the F/T vector" (seed 000 §4.2.1)
+TEST(GivenPkb, EachContactEntryPressesAndShowsOneComponentOrOneDiagonalOfTheFtVector) {
+  // "showing the robot how to react to individual components of the F/T vector" (seed 000 §4.2.1),
+  // with values "normalizing to the maximum experienced contact force": in contact the robot
+  // presses along the insertion axis, so every entry but Z- has fz at its maximum (as every
+  // contact rule of §4.2.2 has fz "pos") and one more component (two for a diagonal).
   for (const Entry& e : kGivenPkb) {
     int off_zero = 0;
-    for (Unorm v : e.pattern) off_zero += v != kUnormHalf ? 1 : 0;
+    for (std::size_t i = 0; i < 6; ++i) off_zero += (i != 2 && e.pattern[i] != kUnormHalf) ? 1 : 0;
+    if (e.motion == MotionPrimitive::kZMinus) {
+      LONGS_EQUAL(kUnormHalf, e.pattern[2]);  // nothing pushes: keep inserting (the rules' Z-)
+      LONGS_EQUAL(0, off_zero);
+      continue;
+    }
+    LONGS_EQUAL(kUnormOne, e.pattern[2]);
     const bool diagonal = e.motion >= MotionPrimitive::kXPlusYPlus && e.motion <= MotionPrimitive::kXMinusYMinus;
-    LONGS_EQUAL(diagonal ? 2 : 1, off_zero);
-    // The force entries yield to the force: the motion's direction has the force's sign.
+    LONGS_EQUAL(e.motion == MotionPrimitive::kZPlus ? 0 : (diagonal ? 2 : 1), off_zero);
+    // The lateral force entries yield to the force: the motion's direction has the force's sign.
     const MotionDirection d = motion_direction(e.motion);
-    for (int axis : {0, 1, 2}) {
+    for (int axis : {0, 1}) {
       if (e.pattern[static_cast<std::size_t>(axis)] != kUnormHalf) {
         LONGS_EQUAL(e.pattern[static_cast<std::size_t>(axis)] > kUnormHalf ? 1 : -1, d.axis[axis]);
       }
     }
   }
+}
+
+TEST(GivenPkb, ZMinusIsTheOnlyFreeSpaceEntry) {
+  std::size_t free_space = 0;
+  for (const Entry& e : kGivenPkb) {
+    bool all_zero = true;
+    for (Unorm v : e.pattern) all_zero = all_zero && v == kUnormHalf;
+    if (all_zero) {
+      ++free_space;
+      CHECK(e.motion == MotionPrimitive::kZMinus);
+    }
+  }
+  LONGS_EQUAL(1, free_space);
 }
 
 TEST(GivenPkb, ItsImageRoundTrips) {

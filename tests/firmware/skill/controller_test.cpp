@@ -178,7 +178,8 @@ TEST(Insertion, RequestCanFixTheRuleSetAndTheDepth) {
   r.end_z_minus_motions = 12;
   CHECK_TRUE(ok(c.start_insertion(0, r)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
-  CHECK_EQUAL(12u, c.status().z_minus_motions);
+  CHECK_EQUAL(12u, c.status().z_minus_progress);
+  CHECK_EQUAL(13u, c.status().z_minus_motions);  // the one that met the chamfer did not count
   CHECK_EQUAL(12u, c.status().end_z_minus_motions);
   CHECK_FALSE(c.status().chamfered);
   CHECK_EQUAL(0, rig.rules.chamfer_calls);  // not decided at contact: fixed by the request
@@ -203,8 +204,11 @@ TEST(Insertion, RecallsCorrectionAtContactAndLearnsThePairThatClearedIt) {
   CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
   // -300 -> -200 -> -100 do not clear the chamfer contact (recall only); -100 -> 0 does (learning).
   CHECK_EQUAL(3u, c.status().alignment_motions);
-  CHECK_EQUAL(140u, c.status().z_minus_motions);
-  CHECK_EQUAL(143u, c.status().motions);
+  // 141 Z-: the one that met the chamfer pressed (F 0 -> 2.2 N) and moved nothing, so the end
+  // condition counted the other 140.
+  CHECK_EQUAL(140u, c.status().z_minus_progress);
+  CHECK_EQUAL(141u, c.status().z_minus_motions);
+  CHECK_EQUAL(144u, c.status().motions);
   CHECK_EQUAL(1u, c.status().patterns_learned);
   CHECK_EQUAL(1u, count_zone(zones, Zone::kLearning));
   CHECK_TRUE(count_zone(zones, Zone::kRecall) >= 1);
@@ -471,6 +475,208 @@ TEST(Insertion, MotionBudgetBoundsAStuckInsertion) {
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
   CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
   CHECK_EQUAL(30u, c.status().motions);
+}
+
+namespace {
+
+// The peg 300 um off on a chamferless rim (no lateral force) and a network that says Z- for it
+// and for free space.
+void on_a_rim_answering_z_minus(Rig& rig) {
+  rig.robot.cell.x_um = -300;
+  rig.robot.cell.k_lat_N_per_um = 0;
+  rig.teach(-300, -100, MotionPrimitive::kZMinus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+}
+
+}  // namespace
+
+TEST(Insertion, ZMinusPressingOnARimIsNotCountedForTheEndCondition) {
+  // The peg sits on the rim (outside the play, no chamfer: no lateral force) and the network says
+  // Z- for everything. Each Z- then presses 5 N harder and does not move the peg: it goes out, but
+  // the end condition does not count it, so the board never reports "insertion complete" there.
+  on_a_rim_answering_z_minus(rig);
+  rig.robot.cell.k_z_N_per_um = 0.05;
+  rig.settings.end_z_minus_motions = 10;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(0u, rig.robot.count(ActionKind::kFinished));
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(5u, c.status().z_minus_progress);  // 500 um of free space: 5 steps that moved the peg
+  CHECK_EQUAL(13u, c.status().z_minus_motions);  // and 8 presses up to the 40 N limit
+  CHECK_EQUAL(c.status().motions, static_cast<std::uint16_t>(c.status().z_minus_motions + c.status().alignment_motions));
+}
+
+TEST(Insertion, ZMinusThatLeavesTheContactAsItWasIsCounted) {
+  // Sliding down the hole against a constant 3 N drag: in contact, but no firmer after each step.
+  rig.robot.cell.x_um = 0;
+  rig.robot.cell.extra_fz_N = 3;
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.settings.end_z_minus_motions = 10;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_TRUE(c.status().in_contact);
+  CHECK_EQUAL(10u, c.status().z_minus_progress);
+  CHECK_EQUAL(10u, c.status().z_minus_motions);
+}
+
+namespace {
+
+// The rotation jam: the peg is off by 100 um in x and 500 mdeg in Rz (the play is 50 um, 300 mdeg).
+// The network knows X+ where the chamfer pushes +x and X- where only Mz pushes, so on its own it
+// cycles X+ / X- for ever; the Mz it never answers says Rz-.
+void teach_rotation_jam(Rig& rig) {
+  rig.robot.cell.x_um = -100;
+  rig.robot.cell.rz_mdeg = 500;
+  rig.robot.cell.k_rot_Nm_per_um = 0.0015;  // Mz -0.15 N m at 0.1 mm: "neg" beyond the dead band
+  const auto teach = [&](double x_um, double rz_mdeg, MotionPrimitive m) {
+    test::CellModel at = rig.robot.cell;
+    at.x_um = x_um;
+    at.z_um = -100;
+    at.rz_mdeg = rz_mdeg;
+    rig.network.pairs.push_back({test::percept_of(at, 0).pattern, m});
+  };
+  teach(-100, 500, MotionPrimitive::kXPlus);
+  teach(-100, 0, MotionPrimitive::kXPlus);
+  teach(0, 500, MotionPrimitive::kXMinus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);  // free space
+  rig.settings.end_z_minus_motions = 20;
+  rig.settings.max_insertion_motions = 60;
+}
+
+std::size_t count_primitive(const FakeRobot& robot, MotionPrimitive m) {
+  std::size_t n = 0;
+  for (const Action& a : robot.actions) n += (a.kind == ActionKind::kMotion && a.primitive == m) ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(Insertion, ATranslationBackToARecentPoseBecomesTheRotationMzAsksFor) {
+  teach_rotation_jam(rig);
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  // X+, X- (back: Rz- instead), X-, X+ (back: Rz- instead), X+ into the play.
+  CHECK_EQUAL(2u, c.status().recurrences);
+  CHECK_EQUAL(2u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));
+  CHECK_EQUAL(0u, count_primitive(rig.robot, MotionPrimitive::kRzPlus));
+  CHECK_EQUAL(5u, c.status().alignment_motions);
+  DOUBLES_EQUAL(300.0, rig.robot.cell.rz_mdeg, 1e-9);
+  DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 1e-9);
+  CHECK_EQUAL(20u, c.status().z_minus_progress);
+}
+
+TEST(Insertion, WithoutRecurrenceAvoidanceTheRotationJamCyclesToTheMotionBudget) {
+  teach_rotation_jam(rig);
+  rig.settings.rotate_on_recurrence = false;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(0u, c.status().recurrences);
+  CHECK_EQUAL(0u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));
+}
+
+TEST(Insertion, ARotationBackToARecentPoseBecomesTheTranslationAlongTheLateralForce) {
+  // Off by 100 um in x only; the network answers Rz+ / Rz- alternately (trained on Mz-free
+  // patterns that differ by nothing the cell shows), so the rotation returns; the lateral force
+  // (fx pos) names X+, which frees the peg.
+  rig.robot.cell.x_um = -100;
+  rig.robot.cell.k_lat_N_per_um = 0.03;  // fx 3 N at 0.1 mm: "pos" beyond the dead band
+  test::CellModel at = rig.robot.cell;
+  at.z_um = -100;
+  rig.network.pairs.push_back({test::percept_of(at, 0).pattern, MotionPrimitive::kRzPlus});
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.settings.end_z_minus_motions = 20;
+  rig.settings.max_insertion_motions = 60;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  // The network flips its answer after every rotation: Rz+, then Rz- (back to the pose before).
+  bool flip = false;
+  rig.robot.run(c, 0, 60000000, [&] {
+    const Action* last = nullptr;
+    for (const Action& a : rig.robot.actions) last = a.kind == ActionKind::kMotion ? &a : last;
+    const bool want_minus = last != nullptr && last->primitive == MotionPrimitive::kRzPlus;
+    if (want_minus != flip) {
+      flip = want_minus;
+      rig.network.pairs[0].m = flip ? MotionPrimitive::kRzMinus : MotionPrimitive::kRzPlus;
+    }
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(1u, c.status().recurrences);
+  CHECK_EQUAL(1u, count_primitive(rig.robot, MotionPrimitive::kXPlus));
+  DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 1e-9);
+}
+
+TEST(Insertion, AZPlusTakesBackTheDepthItLifted) {
+  // Sliding down against a constant 3 N drag while the network answers Z- and Z+ in turn: every
+  // Z- moves the peg 300 um and every Z+ lifts it 100 um, so the end condition (10 x 300 um) is met
+  // after the 15th Z- (15 x 300 - 14 x 100 = 3100 um), not the 10th.
+  rig.robot.cell.x_um = 0;
+  rig.robot.cell.extra_fz_N = 3;
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.settings.insertion_step_um = 300;
+  rig.settings.end_z_minus_motions = 10;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] {
+    const Action* last = nullptr;
+    for (const Action& a : rig.robot.actions) last = a.kind == ActionKind::kMotion ? &a : last;
+    rig.network.pairs[0].m =
+        last != nullptr && last->primitive == MotionPrimitive::kZMinus ? MotionPrimitive::kZPlus : MotionPrimitive::kZMinus;
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(15u, c.status().z_minus_motions);
+  CHECK_EQUAL(14u, count_primitive(rig.robot, MotionPrimitive::kZPlus));
+  CHECK_EQUAL(10u, c.status().z_minus_progress);
+  CHECK_EQUAL(0u, c.status().recurrences);
+  DOUBLES_EQUAL(500.0 - 15 * 300.0 + 14 * 100.0, rig.robot.cell.z_um, 1e-9);
+}
+
+TEST(Insertion, RecurrenceTurnsThePegNoFurtherThanItsBound) {
+  teach_rotation_jam(rig);  // needs two Rz- steps of 100 mdeg to reach the play
+  rig.settings.max_recovery_rotation_mdeg = 100;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  std::int32_t rz = 0, widest = 0;
+  std::size_t seen = 0;
+  rig.robot.run(c, 0, 60000000, [&] {
+    for (; seen < rig.robot.actions.size(); ++seen) {
+      const Action& a = rig.robot.actions[seen];
+      if (a.kind == ActionKind::kMotion && is_rotation(a.primitive)) {
+        rz += a.primitive == MotionPrimitive::kRzPlus ? a.amount : -a.amount;
+        widest = rz < 0 ? (-rz > widest ? -rz : widest) : (rz > widest ? rz : widest);
+      }
+    }
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(100, widest);
+  CHECK_TRUE(c.status().recurrences >= 1);
+}
+
+TEST(Insertion, AZMinusRightAfterOneThatDidNotMoveThePegIsReplaced) {
+  // On the rim with a clear Mz: the network says Z- for everything; the first press is counted as
+  // not moving the peg, and the next Z- becomes the rotation Mz asks for instead of pressing again.
+  rig.robot.cell.rz_mdeg = 500;
+  rig.robot.cell.k_rot_Nm_per_um = 0.0015;
+  on_a_rim_answering_z_minus(rig);
+  rig.settings.max_insertion_motions = 8;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  // 5 free Z-, 1 press, then Rz- and Z- in turn: never two presses in a row.
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZMinus), static_cast<int>(rig.robot.actions[5].primitive));
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kRzMinus), static_cast<int>(rig.robot.actions[6].primitive));
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZMinus), static_cast<int>(rig.robot.actions[7].primitive));
+  CHECK_TRUE(c.status().recurrences >= 1);
 }
 
 TEST(Insertion, BadSettingsAreAContractViolation) {

@@ -62,7 +62,7 @@ fuzzy_cli_test(classify_missing_file_is_named RC 4 ARGS classify /nonexistent/ro
 # ftskill kb
 set(gvn_csv ${PROJECT_SOURCE_DIR}/docs/data/gvn-pkb.csv)
 fuzzy_cli_test(kb_show_given_lists_the_gvn_pkb RC 0 ARGS kb show --given
-  OUT "kind given, source hand, 16 entries.*\n  15 +0.5000 +0.5000 +0.5000 +1.0000 +0.5000 +0.5000  Y-\n")
+  OUT "kind given, source hand, 16 entries.*\n  15 +0.5000 +0.5000 +1.0000 +1.0000 +0.5000 +0.5000  Y-\n")
 fuzzy_cli_test(kb_given_data_file_matches_the_firmware_table RC 0 ARGS kb export --given STDOUT_FILE ${gvn_csv})
 fuzzy_cli_test(kb_import_csv_writes_an_image RC 0 ARGS kb import ${gvn_csv} -o ${fuzzy_cli_out}/gvn.kb
   OUT "wrote .*gvn.kb: 16 entries, kind given, source hand, 228 bytes" FIXTURES_SETUP gvn_image)
