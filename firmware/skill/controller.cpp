@@ -240,6 +240,7 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
   visited_next_ = 0;
   last_rotation_ = MotionPrimitive::kNone;
   last_motion_ = MotionPrimitive::kNone;
+  rotation_run_ = MotionPrimitive::kNone;
   status_.last_zone = Zone::kNone;
   status_.in_contact = false;
   pending_ = false;
@@ -470,6 +471,7 @@ void NeuralNetworkController::count_z_progress(bool contact) {
                                      static_cast<std::uint64_t>(z_before_) + settings_.z_progress_merit_milli;
   z_blocked_ = !moved;
   if (!moved) return;
+  rotation_run_ = MotionPrimitive::kNone;
   depth_um_ += settings_.insertion_step_um;
   status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
   visited_count_ = 0;  // the peg went deeper: a new situation, earlier poses are not recurrences
@@ -495,15 +497,29 @@ MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
   // A Z- right after one the parts absorbed would only press harder: treated as a recurrence.
   const bool recurring =
       settings_.rotate_on_recurrence && (visited(m) || (m == MotionPrimitive::kZMinus && z_blocked_));
+  // The sign of a component of the measured pattern, outside the dead band around zero.
+  const auto sign = [this](int i) {
+    const std::int32_t v = static_cast<std::int32_t>(measured_.v[i]) - static_cast<std::int32_t>(kUnormHalf);
+    const std::int32_t band = static_cast<std::int32_t>(settings_.rotation_deadband);
+    return v > band ? 1 : (v < -band ? -1 : 0);
+  };
+  const int smz = sign(5);
+  const auto within_bound = [this](MotionPrimitive c) {
+    std::int32_t next[4];
+    step_pose(c, next);
+    return (next[3] < 0 ? -next[3] : next[3]) <= settings_.max_recovery_rotation_mdeg;
+  };
   MotionPrimitive r = m;
-  if (recurring) {
-    // The sign of a component of the measured pattern, outside the dead band around zero.
-    const auto sign = [this](int i) {
-      const std::int32_t v = static_cast<std::int32_t>(measured_.v[i]) - static_cast<std::int32_t>(kUnormHalf);
-      const std::int32_t band = static_cast<std::int32_t>(settings_.rotation_deadband);
-      return v > band ? 1 : (v < -band ? -1 : 0);
-    };
-    const int sx = sign(0), sy = sign(1), smz = sign(5);
+  // A rotation jam, once found, is turned out first: while Mz keeps the sign that asked for the
+  // rotation, a recalled translation is another step of that rotation (the lateral forces of the
+  // jam would only send the peg back and forth again).
+  const bool run_on = rotation_run_ != MotionPrimitive::kNone && !is_rotation(m) && !is_along_z(m) &&
+                      smz == (rotation_run_ == MotionPrimitive::kRzPlus ? 1 : -1) && within_bound(rotation_run_);
+  if (!run_on) rotation_run_ = MotionPrimitive::kNone;
+  if (run_on) {
+    r = rotation_run_;
+  } else if (recurring) {
+    const int sx = sign(0), sy = sign(1);
     // Along the measured lateral force (the GVN-PKB's and the rules' "move along a force").
     MotionPrimitive lateral = MotionPrimitive::kNone;
     if (sx > 0) {
@@ -531,17 +547,13 @@ MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
     // against Mz), but not straight back: Mz that flips with every step is no rotation jam.
     const MotionPrimitive asked = smz != 0 && opposite(by_mz) != last_motion_ ? by_mz : MotionPrimitive::kNone;
     for (MotionPrimitive c : candidates) {
-      if (is_rotation(c)) {
-        std::int32_t next[4];
-        step_pose(c, next);
-        const std::int32_t span = next[3] < 0 ? -next[3] : next[3];
-        if (span > settings_.max_recovery_rotation_mdeg) continue;  // bounded: no run-away turning
-      }
+      if (is_rotation(c) && !within_bound(c)) continue;  // bounded: no run-away turning
       if (c != MotionPrimitive::kNone && c != m && (c == asked || !visited(c))) {
         r = c;
         break;
       }
     }
+    if (r == asked && settings_.rotation_runs) rotation_run_ = r;
   }
   remember_pose();
   if (r != m) ++status_.recurrences;

@@ -131,6 +131,10 @@ struct ControllerSettings {
   // A recurrence never turns the peg further than this from where the insertion started (the seed's
   // offsets are 0.8 deg; a chamferless peg flat on the top face shows friction Mz of either sign).
   std::int32_t max_recovery_rotation_mdeg = 3000;
+  // After a recurrence chose the rotation Mz asks for, recalled translations become further steps
+  // of that rotation while Mz keeps its sign (and within max_recovery_rotation_mdeg); a Z-, a
+  // rotation, a counted Z- or Mz losing its sign ends the run.
+  bool rotation_runs = true;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
@@ -392,6 +396,7 @@ class NeuralNetworkController {
   std::size_t visited_next_ = 0;
   MotionPrimitive last_rotation_ = MotionPrimitive::kNone;
   MotionPrimitive last_motion_ = MotionPrimitive::kNone;  // the last contact decision's motion
+  MotionPrimitive rotation_run_ = MotionPrimitive::kNone; // the rotation jam being turned out
 
   // Acquisition.
   AcqStep acq_step_ = AcqStep::kOffset;

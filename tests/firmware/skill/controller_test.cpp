@@ -561,14 +561,29 @@ TEST(Insertion, ATranslationBackToARecentPoseBecomesTheRotationMzAsksFor) {
   CHECK_TRUE(ok(c.start_insertion(0)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
   CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
-  // X+, X- (back: Rz- instead), X-, X+ (back: Rz- instead), X+ into the play.
+  // X+, X- (back: Rz- instead), X- (Mz still neg: the rotation run goes on, Rz- instead) -> the
+  // peg is at x = 0 and inside the rotational play: it drops in.
   CHECK_EQUAL(2u, c.status().recurrences);
   CHECK_EQUAL(2u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));
   CHECK_EQUAL(0u, count_primitive(rig.robot, MotionPrimitive::kRzPlus));
-  CHECK_EQUAL(5u, c.status().alignment_motions);
+  CHECK_EQUAL(3u, c.status().alignment_motions);
   DOUBLES_EQUAL(300.0, rig.robot.cell.rz_mdeg, 1e-9);
   DOUBLES_EQUAL(0.0, rig.robot.cell.x_um, 1e-9);
   CHECK_EQUAL(20u, c.status().z_minus_progress);
+}
+
+TEST(Insertion, WithoutRotationRunsEachRotationStepNeedsItsOwnRecurrence) {
+  teach_rotation_jam(rig);
+  rig.settings.rotation_runs = false;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  // X+, X- (back: Rz- instead), X-, X+ (back: Rz- instead), X+ into the play.
+  CHECK_EQUAL(2u, c.status().recurrences);
+  CHECK_EQUAL(2u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));
+  CHECK_EQUAL(5u, c.status().alignment_motions);
+  DOUBLES_EQUAL(300.0, rig.robot.cell.rz_mdeg, 1e-9);
 }
 
 TEST(Insertion, WithoutRecurrenceAvoidanceTheRotationJamCyclesToTheMotionBudget) {
