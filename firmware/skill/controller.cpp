@@ -202,6 +202,7 @@ void NeuralNetworkController::begin_measurement() {
   averaged_ = 0;
   for (std::uint32_t& s : sum_) s = 0;
   merit_sum_ = 0;
+  mz_sum_ = 0;
 }
 
 bool NeuralNetworkController::accumulate(const Percept& p) {
@@ -211,11 +212,13 @@ bool NeuralNetworkController::accumulate(const Percept& p) {
   }
   for (int i = 0; i < 6; ++i) sum_[i] += p.pattern.v[i];
   merit_sum_ += p.merit_milli;
+  mz_sum_ += p.moment_mNm[2];
   ++averaged_;
   if (averaged_ < settings_.average_samples) return false;
   const std::uint32_t n = averaged_;
   for (int i = 0; i < 6; ++i) measured_.v[i] = static_cast<Unorm>((sum_[i] + n / 2) / n);
   measured_merit_ = static_cast<std::uint32_t>((merit_sum_ + n / 2) / n);
+  measured_mz_ = static_cast<std::int32_t>(mz_sum_ / static_cast<std::int64_t>(n));
   return true;
 }
 
@@ -393,6 +396,14 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
   }
 
   count_z_progress(contact);
+  // A rotation after which |Mz| grew by more than rotation_block_mNm did not turn the peg: the
+  // servo wound up against a jam. The same rotation is not made again straight away.
+  rotation_blocked_ = MotionPrimitive::kNone;
+  if (is_rotation(last_motion_) && contact) {
+    const std::int32_t before = mz_before_ < 0 ? -mz_before_ : mz_before_;
+    const std::int32_t after = measured_mz_ < 0 ? -measured_mz_ : measured_mz_;
+    if (after > before + settings_.rotation_block_mNm) rotation_blocked_ = last_motion_;
+  }
   if (depth_um_ >= static_cast<std::int32_t>(status_.end_z_minus_motions) * settings_.insertion_step_um) {
     finish(Mode::kInsertion);
     return;
@@ -431,6 +442,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
   m = avoid_recurrence(m);
   step_pose(m, pose_);
   last_motion_ = m;
+  mz_before_ = measured_mz_;
   if (m == MotionPrimitive::kZPlus) {
     // A Z+ takes back part of the depth the counted Z- made (seed §4.3: 140 Z- motions are
     // three-quarter depth, so what the peg was lifted has to be made again).
@@ -495,8 +507,8 @@ bool NeuralNetworkController::visited(MotionPrimitive m) const {
 // O(candidates x kRecurrenceWindow).
 MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
   // A Z- right after one the parts absorbed would only press harder: treated as a recurrence.
-  const bool recurring =
-      settings_.rotate_on_recurrence && (visited(m) || (m == MotionPrimitive::kZMinus && z_blocked_));
+  const bool recurring = settings_.rotate_on_recurrence &&
+                         (visited(m) || (m == MotionPrimitive::kZMinus && z_blocked_) || m == rotation_blocked_);
   // The sign of a component of the measured pattern, outside the dead band around zero.
   const auto sign = [this](int i) {
     const std::int32_t v = static_cast<std::int32_t>(measured_.v[i]) - static_cast<std::int32_t>(kUnormHalf);
@@ -513,7 +525,8 @@ MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
   // A rotation jam, once found, is turned out first: while Mz keeps the sign that asked for the
   // rotation, a recalled translation is another step of that rotation (the lateral forces of the
   // jam would only send the peg back and forth again).
-  const bool run_on = rotation_run_ != MotionPrimitive::kNone && !is_rotation(m) && !is_along_z(m) &&
+  const bool run_on = rotation_run_ != MotionPrimitive::kNone && rotation_run_ != rotation_blocked_ &&
+                      !is_rotation(m) && !is_along_z(m) &&
                       smz == (rotation_run_ == MotionPrimitive::kRzPlus ? 1 : -1) && within_bound(rotation_run_);
   if (!run_on) rotation_run_ = MotionPrimitive::kNone;
   if (run_on) {
@@ -547,7 +560,7 @@ MotionPrimitive NeuralNetworkController::avoid_recurrence(MotionPrimitive m) {
     // against Mz), but not straight back: Mz that flips with every step is no rotation jam.
     const MotionPrimitive asked = smz != 0 && opposite(by_mz) != last_motion_ ? by_mz : MotionPrimitive::kNone;
     for (MotionPrimitive c : candidates) {
-      if (is_rotation(c) && !within_bound(c)) continue;  // bounded: no run-away turning
+      if (is_rotation(c) && (!within_bound(c) || c == rotation_blocked_)) continue;  // bounded, not into a jam
       if (c != MotionPrimitive::kNone && c != m && (c == asked || !visited(c))) {
         r = c;
         break;

@@ -135,6 +135,9 @@ struct ControllerSettings {
   // of that rotation while Mz keeps its sign (and within max_recovery_rotation_mdeg); a Z-, a
   // rotation, a counted Z- or Mz losing its sign ends the run.
   bool rotation_runs = true;
+  // A rotation after which |Mz| grew by more than this (mN m) did not turn the peg (the servo
+  // winds up against a jam): the same rotation is then treated as a recurrence and not repeated.
+  std::int32_t rotation_block_mNm = 20;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
@@ -375,6 +378,8 @@ class NeuralNetworkController {
   bool window_guard_hit_ = false;
   std::uint32_t sum_[6] = {};
   std::uint64_t merit_sum_ = 0;
+  std::int64_t mz_sum_ = 0;
+  std::int32_t measured_mz_ = 0;  // mN m, averaged like the pattern
   Pattern measured_;
   std::uint32_t measured_merit_ = 0;
 
@@ -397,6 +402,8 @@ class NeuralNetworkController {
   MotionPrimitive last_rotation_ = MotionPrimitive::kNone;
   MotionPrimitive last_motion_ = MotionPrimitive::kNone;  // the last contact decision's motion
   MotionPrimitive rotation_run_ = MotionPrimitive::kNone; // the rotation jam being turned out
+  MotionPrimitive rotation_blocked_ = MotionPrimitive::kNone;  // the last rotation wound up Mz
+  std::int32_t mz_before_ = 0;  // Mz (mN m) of the measurement the last motion was decided on
 
   // Acquisition.
   AcqStep acq_step_ = AcqStep::kOffset;

@@ -586,6 +586,45 @@ TEST(Insertion, WithoutRotationRunsEachRotationStepNeedsItsOwnRecurrence) {
   DOUBLES_EQUAL(300.0, rig.robot.cell.rz_mdeg, 1e-9);
 }
 
+namespace {
+
+// The rotation jam, but the peg does not turn: every Rz- winds the servo up and |Mz| grows by half.
+// Returns whether two Rz- went out one straight after the other.
+bool rotation_into_a_wound_up_jam(Rig& rig) {
+  teach_rotation_jam(rig);
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  std::size_t seen = 0;
+  bool twice = false;
+  MotionPrimitive previous = MotionPrimitive::kNone;
+  rig.robot.run(c, 0, 60000000, [&] {
+    for (; seen < rig.robot.actions.size(); ++seen) {
+      const Action& a = rig.robot.actions[seen];
+      if (a.kind != ActionKind::kMotion) continue;
+      if (a.primitive == MotionPrimitive::kRzMinus) {
+        rig.robot.cell.rz_mdeg += a.amount;  // the robot's step will not turn the peg
+        rig.robot.cell.k_rot_Nm_per_um *= 1.5;
+        twice = twice || previous == MotionPrimitive::kRzMinus;
+      }
+      previous = a.primitive;
+    }
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_TRUE(c.status().mode != Mode::kDone);  // it never turns: budget or torque limit
+  return twice;
+}
+
+}  // namespace
+
+TEST(Insertion, ARotationThatWoundUpMzIsNotRepeatedStraightAway) {
+  CHECK_FALSE(rotation_into_a_wound_up_jam(rig));
+}
+
+TEST(Insertion, WithoutTheWindUpCheckTheRotationRunPressesOn) {
+  rig.settings.rotation_block_mNm = 1000000;
+  CHECK_TRUE(rotation_into_a_wound_up_jam(rig));
+}
+
 TEST(Insertion, WithoutRecurrenceAvoidanceTheRotationJamCyclesToTheMotionBudget) {
   teach_rotation_jam(rig);
   rig.settings.rotate_on_recurrence = false;
