@@ -42,6 +42,15 @@ bool parse_hex(const char* text, std::size_t digits, std::uint64_t& value) {
 // "G" + seq 8 + status 4 + n 1, then n counts of 8.
 constexpr std::size_t kSampleHeader = 1 + 8 + 4 + 1;
 
+// A g line's counts: 4 characters of 6 bits each, '0' (0x30) = 0 .. 'o' (0x6F) = 63.
+constexpr char kSextetZero = '0';
+constexpr std::size_t kShortCountChars = 4;
+
+int sextet_value(char c) {
+  const int v = c - kSextetZero;
+  return (v >= 0 && v < 64) ? v : -1;
+}
+
 }  // namespace
 
 // ---- codec --------------------------------------------------------------------------------------
@@ -92,6 +101,57 @@ std::size_t encode_error(LockstepError e, char* out, std::size_t cap) {
   out[3] = kCr;
   return 4;
 }
+
+std::size_t encode_short_sample(const RawGaugeSample& sample, std::uint32_t previous_sequence, char* out,
+                                std::size_t cap) {
+  if (out == nullptr || cap < kShortSampleLine) return 0;
+  if (sample.channels != kShortSampleChannels || sample.device_status != 0) return 0;
+  if (sample.sequence != static_cast<std::uint32_t>(previous_sequence + 1u)) return 0;
+  for (std::size_t c = 0; c < kShortSampleChannels; ++c) {
+    if (sample.counts[c] < kShortCountMin || sample.counts[c] > kShortCountMax) return 0;
+  }
+  out[0] = 'g';
+  for (std::size_t c = 0; c < kShortSampleChannels; ++c) {
+    std::uint32_t v = static_cast<std::uint32_t>(sample.counts[c]) & 0xFFFFFFu;  // 24-bit two's complement
+    char* digits = out + 1 + kShortCountChars * c;
+    for (std::size_t i = 0; i < kShortCountChars; ++i) {
+      digits[kShortCountChars - 1 - i] = static_cast<char>(kSextetZero + (v & 0x3Fu));
+      v >>= 6;
+    }
+  }
+  out[kShortSampleLine - 1] = kCr;
+  return kShortSampleLine;
+}
+
+std::size_t encode_next_tick(char* out, std::size_t cap) {
+  if (out == nullptr || cap < 2) return 0;
+  out[0] = '+';
+  out[1] = kCr;
+  return 2;
+}
+
+bool decode_short_sample(const char* line, std::size_t len, std::uint32_t previous_sequence, RawGaugeSample& sample) {
+  if (line == nullptr || len != kShortSampleLine - 1 || line[0] != 'g') return false;
+  RawGaugeSample s;
+  for (std::size_t c = 0; c < kShortSampleChannels; ++c) {
+    std::uint32_t v = 0;
+    for (std::size_t i = 0; i < kShortCountChars; ++i) {
+      const int d = sextet_value(line[1 + kShortCountChars * c + i]);
+      if (d < 0) return false;
+      v = (v << 6) | static_cast<std::uint32_t>(d);
+    }
+    // Sign-extend the 24-bit value.
+    s.counts[c] = (v & 0x800000u) != 0 ? static_cast<std::int32_t>(v) - (1 << 24) : static_cast<std::int32_t>(v);
+  }
+  s.channels = static_cast<std::uint8_t>(kShortSampleChannels);
+  s.sequence = static_cast<std::uint32_t>(previous_sequence + 1u);
+  s.device_status = 0;
+  s.timestamp_us = 0;
+  sample = s;
+  return true;
+}
+
+bool decode_next_tick(const char* line, std::size_t len) { return line != nullptr && len == 1 && line[0] == '+'; }
 
 bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us) {
   if (line == nullptr || len != 17 || line[0] != '@') return false;
@@ -260,13 +320,27 @@ LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
       RawGaugeSample s;
       if (!decode_sample(line, len, s)) {
         refuse(LockstepError::kMalformed);
-      } else if (front_end_.size_ + pending_samples_size_ >= kSampleQueue) {
-        refuse(LockstepError::kSamplesFull);
       } else {
-        pending_samples_[pending_samples_size_++] = s;
-        ++counters_.samples;
+        hold_sample(s);
       }
       return Event::kNone;
+    }
+    case 'g': {
+      RawGaugeSample s;
+      if (!sampled_ || !decode_short_sample(line, len, last_sequence_, s)) {
+        refuse(LockstepError::kMalformed);
+      } else {
+        hold_sample(s);
+      }
+      return Event::kNone;
+    }
+    case '+': {
+      if (!decode_next_tick(line, len) || !ticked_ || clock_.now_us_ > ~std::uint64_t{0} - kTickStepUs) {
+        refuse(LockstepError::kMalformed);
+        return Event::kNone;
+      }
+      tick(clock_.now_us_ + kTickStepUs);
+      return Event::kTick;
     }
     case '@': {
       std::uint64_t t = 0;
@@ -309,6 +383,17 @@ void LockstepLink::hold_frame_line(const char* bytes, std::size_t n) {
   }
   for (std::size_t i = 0; i < n; ++i) pending_bytes_[pending_bytes_size_++] = static_cast<std::uint8_t>(bytes[i]);
   ++counters_.frame_lines;
+}
+
+void LockstepLink::hold_sample(const RawGaugeSample& s) {
+  if (front_end_.size_ + pending_samples_size_ >= kSampleQueue) {
+    refuse(LockstepError::kSamplesFull);
+    return;
+  }
+  pending_samples_[pending_samples_size_++] = s;
+  ++counters_.samples;
+  sampled_ = true;
+  last_sequence_ = s.sequence;
 }
 
 void LockstepLink::tick(std::uint64_t time_us) {

@@ -20,9 +20,20 @@
 //                      one raw gauge sample: sequence number, device status word, channel
 //                      count n (1..8), n counts in 32-bit two's complement. Available to the
 //                      board's FtFrontEnd from the next tick on, stamped with that tick's time.
+//     g<6 x count:4>   a short sample (24 + 1 characters instead of 63): six counts, each a
+//                      24-bit two's complement value in 4 characters of 6 bits, most
+//                      significant first, in the alphabet of the 64 consecutive ASCII codes '0'
+//                      (0x30, value 0) .. 'o' (0x6F, value 63); its sequence number is the
+//                      previous sample's + 1 (modulo 2^32), its device status 0, 6 channels.
+//                      Refused (E01) before the session's first accepted G or g: the board keeps
+//                      the sequence of the last sample it accepted (a refused line changes nothing).
 //     @<time_us:16>    a tick: the clock moves to time_us (never backwards), the frames and
 //                      samples received since the previous tick become visible, the board runs
 //                      every task that is due, sends what it queued, then answers.
+//     +                a tick kTickStepUs (1000 us) after the previous tick's time; otherwise as @
+//                      (answered with the long @<time_us:16>). Refused (E01) before the session's
+//                      first tick (the clock has no previous tick to count from) and where the
+//                      time would pass 2^64 - 1.
 //     X                end of the session.
 //   board -> host
 //     C S6 O           at start: the SlcanBus opening the channel (500 kbit/s).
@@ -32,6 +43,13 @@
 //                      QEMU image then exits through semihosting with status 0.
 //     E<code:2>        a line the link refused (LockstepError), sent at once; the line is counted
 //                      and dropped and the session goes on.
+//
+// A host writes the short records wherever they apply and the long ones otherwise: g when the
+// sample has 6 channels, status 0, every count in [-2^23, 2^23 - 1] and the sequence number of
+// the previous sample + 1 (and a G went before it); + when the tick is exactly kTickStepUs after
+// the previous tick. Both forms mean the same to the board, so a session's frames do not depend on
+// which the host chose. A tick with one sample is then 26 + 2 = 28 bytes instead of 63 + 18 = 81
+// (QEMU's USART takes one byte at a time: the link sets the pace of a QEMU session).
 //
 // The host must wait for a tick's answer before it sends anything for the next tick, so the
 // board never holds more than one tick's input (kFrameBytes of frame lines, kSampleQueue samples).
@@ -76,6 +94,12 @@ enum class LockstepError : std::uint8_t {
   kCellTooLate = 6,     // K after the first tick, or a K the application refused
 };
 
+constexpr std::uint64_t kTickStepUs = 1000;        // the time step of a '+' tick
+constexpr std::size_t kShortSampleChannels = 6;      // the channel count of a 'g' sample
+constexpr std::int32_t kShortCountMin = -(1 << 23);  // the range of a 'g' sample's counts
+constexpr std::int32_t kShortCountMax = (1 << 23) - 1;
+constexpr std::size_t kShortSampleLine = 1 + 4 * kShortSampleChannels + 1;  // "g" + counts + '\r'
+
 // Encoders, for both ends. Each writes a whole line including its '\r' and returns its length,
 // or 0 when cap is too small (nothing useful written).
 std::size_t encode_tick(std::uint64_t time_us, char* out, std::size_t cap);
@@ -84,9 +108,24 @@ std::size_t encode_cell(const char* cell_text, std::size_t len, char* out, std::
 std::size_t encode_end(char* out, std::size_t cap);
 std::size_t encode_error(LockstepError e, char* out, std::size_t cap);
 
-// Decoders of one line without its '\r'. false when the line is not that record or is malformed.
+// The short records. encode_short_sample writes the 26-byte g line when the sample may go short
+// after a sample with sequence number previous_sequence (6 channels, device status 0, every count
+// in [kShortCountMin, kShortCountMax], sequence == previous_sequence + 1 modulo 2^32), and returns
+// 0 otherwise (write the long G then) or when cap < kShortSampleLine. encode_next_tick writes "+"
+// (the tick kTickStepUs after the previous one); 0 when cap < 2. O(1), no allocation.
+std::size_t encode_short_sample(const RawGaugeSample& sample, std::uint32_t previous_sequence, char* out,
+                                std::size_t cap);
+std::size_t encode_next_tick(char* out, std::size_t cap);
+
+// Decoders of one line without its '\r'. false when the line is not that record or is malformed
+// (then the output is unchanged).
 bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us);
 bool decode_sample(const char* line, std::size_t len, RawGaugeSample& sample);  // timestamp_us = 0
+// A g line after a sample with sequence number previous_sequence: 6 channels, sequence
+// previous_sequence + 1 (modulo 2^32), device status 0, timestamp_us 0, counts 6..7 zero. false
+// unless the line is 'g' and exactly 24 characters of the alphabet '0'..'o'.
+bool decode_short_sample(const char* line, std::size_t len, std::uint32_t previous_sequence, RawGaugeSample& sample);
+bool decode_next_tick(const char* line, std::size_t len);  // the line is exactly "+"
 
 struct LinkCounters {
   std::uint32_t ticks = 0;
@@ -176,6 +215,8 @@ class LockstepLink {
   // Queues SLCAN bytes for the next tick, or refuses them (kFramesFull) when the CAN port's unread
   // bytes and the queued ones would exceed kFrameBytes.
   void hold_frame_line(const char* bytes, std::size_t n);
+  // Holds a decoded sample for the next tick, or refuses it (kSamplesFull) when the queue is full.
+  void hold_sample(const RawGaugeSample& s);
   // Moves the clock to time_us, then makes the queued samples and frame bytes visible.
   void tick(std::uint64_t time_us);
 
@@ -187,7 +228,9 @@ class LockstepLink {
   char line_[kMaxLine] = {};
   std::size_t line_len_ = 0;
   bool discarding_ = false;               // inside an overlong line
-  bool ticked_ = false;                   // a tick has happened (K is then refused)
+  bool ticked_ = false;                   // a tick has happened (K is then refused, + allowed)
+  bool sampled_ = false;                  // a sample was accepted (g is then allowed)
+  std::uint32_t last_sequence_ = 0;       // the sequence number of the last accepted sample
   char cell_[kMaxLine] = {};
   std::size_t cell_len_ = 0;
   // Input of the next tick, held until its '@' (moved into the front end and the CAN port then).

@@ -4,7 +4,8 @@
 QEMU runs the image with USART1 (the console) on stdio and USART2 (the link) on a unix socket this
 script connects to; -icount shift=0. The session (drivers/lockstep/lockstep.hpp is the protocol):
   K          a whole cell record (CellParameters defaults, firmware/app/cell_config.hpp, by hand)
-  2000 ticks at 1 ms, each after one zero gauge sample (6 channels)
+  2000 ticks at 1 ms, each after one zero gauge sample (6 channels): the first half as long G
+             samples and @ ticks, the second half as short g samples and + ticks (answered @)
   2 ticks    each after one ROBOT_HEARTBEAT (0x1A1) frame
   Q, a tick 1 us back, a second K: each refused (E01, E03, E06)
   X
@@ -48,6 +49,12 @@ def cell_record():
 
 def sample_line(seq, channels=6):
     return "G%08X%04X%X" % (seq, 0, channels) + "%08X" % 0 * channels
+
+
+# The short sample of six zero counts (its sequence: the previous sample's + 1) and the short tick
+# (1000 us after the previous one).
+SHORT_ZERO_SAMPLE = "g" + "0" * 24
+NEXT_TICK = "+"
 
 
 class Link:
@@ -126,13 +133,19 @@ def run(args, work):
         frames = {}          # id -> [tick time]
         robot_ticks = 2
         t_us = 0
+        half_at = started
         for k in range(1, args.ticks + robot_ticks + 1):
             t_us = k * 1000
-            if k <= args.ticks:
+            if k == args.ticks // 2 + 1:
+                half_at = time.monotonic()
+            short = args.ticks // 2 < k <= args.ticks
+            if short:
+                out = SHORT_ZERO_SAMPLE + "\r"
+            elif k <= args.ticks:
                 out = sample_line(k - 1) + "\r"
             else:
                 out = "t%03X2%02X%02X\r" % (ROBOT_HEARTBEAT, 1, k & 0xFF)  # ready, alive counter
-            link.send(out + "@%016X\r" % t_us)
+            link.send(out + (NEXT_TICK if short else "@%016X" % t_us) + "\r")
             while True:
                 line = link.line(20)
                 if line.startswith("@"):
@@ -146,6 +159,8 @@ def run(args, work):
                     raise Failure("unexpected line from the board at tick %d: %r" % (k, line))
                 frames.setdefault(int(m.group(1), 16), []).append(t_us)
         elapsed = time.monotonic() - started
+        short_s = time.monotonic() - half_at
+        long_s = half_at - started
         # Refused lines are answered at once with E and the session goes on.
         for bad, code in (("Q", "E01"), ("@%016X" % (t_us - 1), "E03"), ("K" + cell_record(), "E06")):
             link.send(bad + "\r")
@@ -191,8 +206,11 @@ def run(args, work):
     if not re.search(r"stack used=\d+ of \d+", text):
         raise Failure("no stack high-water mark")
     counts = ", ".join("0x%03X: %d from %d us" % (i, len(v), v[0]) for i, v in sorted(frames.items()))
-    print("lockstep session: %d ticks in %.1f s (%.0f ticks/s); frames by id: %s"
-          % (args.ticks + robot_ticks, elapsed, (args.ticks + robot_ticks) / elapsed, counts))
+    half = args.ticks // 2
+    print("lockstep session: %d ticks in %.1f s (%.0f ticks/s; long G/@ %.0f ticks/s, short g/+ %.0f ticks/s); "
+          "frames by id: %s" % (args.ticks + robot_ticks, elapsed, (args.ticks + robot_ticks) / elapsed,
+                                half / long_s if long_s > 0 else 0, (args.ticks - half) / short_s if short_s > 0 else 0,
+                                counts))
 
 
 def main():

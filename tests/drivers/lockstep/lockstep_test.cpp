@@ -41,6 +41,27 @@ LockstepLink::Event poll_all(LockstepLink& link, const test::FakeSerialPort& por
   return LockstepLink::Event::kNone;
 }
 
+std::string short_line(const RawGaugeSample& s, std::uint32_t previous_sequence) {
+  char buf[kMaxLine + 1];
+  return std::string(buf, encode_short_sample(s, previous_sequence, buf, sizeof buf));
+}
+
+RawGaugeSample sample_of(std::uint32_t seq, std::int32_t c0, std::int32_t c1, std::int32_t c2, std::int32_t c3,
+                         std::int32_t c4, std::int32_t c5) {
+  RawGaugeSample s = sample(seq, 0);
+  const std::int32_t counts[] = {c0, c1, c2, c3, c4, c5};
+  for (int c = 0; c < 6; ++c) s.counts[c] = counts[c];
+  return s;
+}
+
+void check_same_sample(const RawGaugeSample& want, const RawGaugeSample& got) {
+  CHECK_EQUAL(want.channels, got.channels);
+  CHECK_EQUAL(want.sequence, got.sequence);
+  CHECK_EQUAL(want.device_status, got.device_status);
+  CHECK_EQUAL(want.timestamp_us, got.timestamp_us);
+  for (std::uint8_t c = 0; c < RawGaugeSample::kMaxChannels; ++c) CHECK_EQUAL(want.counts[c], got.counts[c]);
+}
+
 std::string error_line(LockstepError e) {
   char buf[8];
   return std::string(buf, encode_error(e, buf, sizeof buf));
@@ -130,6 +151,77 @@ TEST(LockstepCodec, DecodersRefuseOtherRecordsBadHexAndWrongLengths) {
   CHECK_EQUAL(9u, s.sequence);
   CHECK_TRUE(decode_sample("G000000010000100000001", 22, s));
   CHECK_EQUAL(1u, s.sequence);
+}
+
+TEST(LockstepCodec, ShortSampleSpellsEachCountInFourCharactersOfSixBitsMostSignificantFirst) {
+  // 0 -> "0000", 1 -> "0001", -1 -> "oooo", 2^23 - 1 -> "Oooo", -2^23 -> "P000", 0x123456 -> "4SAF"
+  const RawGaugeSample s = sample_of(42, 0, 1, -1, kShortCountMax, kShortCountMin, 0x123456);
+  const std::string line = short_line(s, 41);
+  STRCMP_EQUAL("g00000001ooooOoooP0004SAF\r", line.c_str());
+  CHECK_EQUAL(kShortSampleLine, line.size());
+  CHECK_EQUAL(26u, kShortSampleLine);
+}
+
+TEST(LockstepCodec, ShortSampleRoundTripsTheWhole24BitRangeAndTakesTheNextSequence) {
+  const std::int32_t counts[] = {kShortCountMin, kShortCountMin + 1, -65536, -1, 0, 1, 4095, 0x5A5A5A,
+                                 kShortCountMax - 1, kShortCountMax};
+  const std::uint32_t previous[] = {0, 41, 0x7FFFFFFFu, 0xFFFFFFFFu};  // the last wraps to 0
+  for (std::uint32_t prev : previous) {
+    for (std::int32_t v : counts) {
+      const RawGaugeSample s = sample_of(prev + 1u, v, -v - 1, v / 2, v, 7, -v - 1);
+      const std::string line = short_line(s, prev);
+      CHECK_EQUAL(kShortSampleLine, line.size());
+      for (std::size_t i = 1; i + 1 < line.size(); ++i) CHECK_TRUE(line[i] >= '0' && line[i] <= 'o');
+      RawGaugeSample back;
+      back.timestamp_us = 77;
+      back.counts[7] = 5;
+      CHECK_TRUE(decode_short_sample(line.data(), line.size() - 1, prev, back));
+      check_same_sample(s, back);
+    }
+  }
+  RawGaugeSample wrapped;
+  CHECK_TRUE(decode_short_sample("g000000000000000000000000", 25, 0xFFFFFFFFu, wrapped));
+  CHECK_EQUAL(0u, wrapped.sequence);
+}
+
+TEST(LockstepCodec, ShortSampleIsNotWrittenWhenTheSampleNeedsTheLongForm) {
+  char buf[kMaxLine + 1];
+  const RawGaugeSample fits = sample_of(8, kShortCountMin, kShortCountMax, 0, 0, 0, 0);
+  CHECK_EQUAL(kShortSampleLine, encode_short_sample(fits, 7, buf, sizeof buf));
+  CHECK_EQUAL(0u, encode_short_sample(fits, 7, buf, kShortSampleLine - 1));  // buffer too small
+  CHECK_EQUAL(0u, encode_short_sample(fits, 7, nullptr, sizeof buf));
+  CHECK_EQUAL(0u, encode_short_sample(fits, 8, buf, sizeof buf));  // the same sequence again
+  CHECK_EQUAL(0u, encode_short_sample(fits, 6, buf, sizeof buf));  // a sample lost in between
+  RawGaugeSample over = fits;
+  over.counts[5] = kShortCountMax + 1;  // 2^23 needs 25 bits
+  CHECK_EQUAL(0u, encode_short_sample(over, 7, buf, sizeof buf));
+  RawGaugeSample under = fits;
+  under.counts[0] = kShortCountMin - 1;
+  CHECK_EQUAL(0u, encode_short_sample(under, 7, buf, sizeof buf));
+  RawGaugeSample status = fits;
+  status.device_status = 0x0001;
+  CHECK_EQUAL(0u, encode_short_sample(status, 7, buf, sizeof buf));
+  for (std::uint8_t n : {std::uint8_t{1}, std::uint8_t{5}, std::uint8_t{7}, std::uint8_t{8}}) {
+    CHECK_EQUAL(0u, encode_short_sample(sample(8, 0, n), 7, buf, sizeof buf));
+  }
+}
+
+TEST(LockstepCodec, ShortDecodersRefuseOtherRecordsCharactersOutsideTheAlphabetAndWrongLengths) {
+  RawGaugeSample s;
+  s.sequence = 9;
+  CHECK_FALSE(decode_short_sample("g00000000000000000000000", 24, 0, s));    // one character short
+  CHECK_FALSE(decode_short_sample("g0000000000000000000000000", 26, 0, s));  // one too many
+  CHECK_FALSE(decode_short_sample("g00000000000/000000000000", 25, 0, s));   // 0x2F, below '0'
+  CHECK_FALSE(decode_short_sample("g00000000000p000000000000", 25, 0, s));   // 0x70, above 'o'
+  CHECK_FALSE(decode_short_sample("G000000000000000000000000", 25, 0, s));   // another record
+  CHECK_EQUAL(9u, s.sequence);
+  char buf[4];
+  STRCMP_EQUAL("+\r", std::string(buf, encode_next_tick(buf, sizeof buf)).c_str());
+  CHECK_EQUAL(0u, encode_next_tick(buf, 1));
+  CHECK_TRUE(decode_next_tick("+", 1));
+  CHECK_FALSE(decode_next_tick("++", 2));
+  CHECK_FALSE(decode_next_tick("+0", 2));
+  CHECK_FALSE(decode_next_tick("@", 1));
 }
 
 // ---- link ---------------------------------------------------------------------------------------
@@ -364,6 +456,126 @@ TEST(LockstepLink, ASlowLinkStillGetsWholeLinesAndAStuckOneReportsFull) {
   port.write_limit = 0;
   CHECK(Status::kFull == link.answer_tick());
   CHECK(Status::kFull == link.answer_end());
+}
+
+TEST(LockstepLink, AShortSampleFollowsTheSequenceOfTheLastAcceptedSample) {
+  const RawGaugeSample first = sample_of(5, 100, -200, 300, -400, 500, -600);
+  const RawGaugeSample second = sample_of(6, kShortCountMin, kShortCountMax, -1, 0, 1, 2);
+  const RawGaugeSample third = sample_of(7, 1, 2, 3, 4, 5, 6);
+  port.incoming = sample_line(first) + short_line(second, 5) + short_line(third, 6) + tick_line(1000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(0u, link.counters().errors);
+  CHECK_EQUAL(3u, link.counters().samples);
+  RawGaugeSample s;
+  for (const RawGaugeSample* want : {&first, &second, &third}) {
+    CHECK(Status::kOk == link.front_end().read(s));
+    RawGaugeSample stamped = *want;
+    stamped.timestamp_us = 1000;
+    check_same_sample(stamped, s);
+  }
+  // The board keeps the sequence across ticks.
+  port.incoming = short_line(sample_of(8, 9, 9, 9, 9, 9, 9), 7) + tick_line(2000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(8u, s.sequence);
+  CHECK_EQUAL(9, s.counts[5]);
+}
+
+TEST(LockstepLink, AShortSampleBeforeAnyLongOneIsRefusedWithE01) {
+  port.incoming = short_line(sample_of(1, 1, 2, 3, 4, 5, 6), 0) + tick_line(1000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL(error_line(LockstepError::kMalformed).c_str(), port.written.c_str());
+  CHECK_EQUAL(1u, link.counters().malformed);
+  CHECK_EQUAL(0u, link.counters().samples);
+  CHECK_FALSE(link.front_end().data_ready());
+  // After a G the same line is accepted.
+  port.written.clear();
+  port.incoming = sample_line(sample(0, 0)) + short_line(sample_of(1, 1, 2, 3, 4, 5, 6), 0) + tick_line(2000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL("", port.written.c_str());
+  CHECK_EQUAL(2u, link.counters().samples);
+}
+
+TEST(LockstepLink, ARefusedSampleDoesNotMoveTheSequence) {
+  std::string in;
+  for (std::uint32_t i = 0; i < kSampleQueue; ++i) in += sample_line(sample(10 + i, 0));
+  const std::uint32_t last = 10 + kSampleQueue - 1;
+  in += short_line(sample_of(last + 1, 1, 1, 1, 1, 1, 1), last);  // the queue is full: E05
+  port.incoming = in + tick_line(1000);
+  CHECK(LockstepLink::Event::kTick == poll_all(link, port));
+  CHECK_EQUAL(1u, link.counters().samples_full);
+  RawGaugeSample s;
+  while (ok(link.front_end().read(s))) {
+  }
+  port.incoming = short_line(sample_of(last + 1, 2, 2, 2, 2, 2, 2), last) + tick_line(2000);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(last + 1, s.sequence);
+  CHECK_EQUAL(2, s.counts[0]);
+}
+
+TEST(LockstepLink, APlusTickIsOneMillisecondAfterThePreviousTickAndIsAnsweredWithTheLongForm) {
+  port.incoming = tick_line(5000) + "+\r" + sample_line(sample(3, 30)) + "+\r";
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(6000u, link.clock().now_us());
+  CHECK(Status::kOk == link.answer_tick());
+  STRCMP_EQUAL("@0000000000001770\r", port.written.c_str());
+  CHECK_FALSE(link.front_end().data_ready());
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK_EQUAL(7000u, link.clock().now_us());
+  RawGaugeSample s;
+  CHECK(Status::kOk == link.front_end().read(s));
+  CHECK_EQUAL(7000u, s.timestamp_us);
+  CHECK_EQUAL(3u, link.counters().ticks);
+  CHECK_EQUAL(0u, link.counters().errors);
+}
+
+TEST(LockstepLink, APlusBeforeAnyTickIsRefusedWithE01AndTheClockStays) {
+  port.incoming = "+\r" + std::string("+0\r") + tick_line(0) + "+\r";
+  CHECK(LockstepLink::Event::kTick == link.poll());  // the two refused, then @0
+  const std::string e = error_line(LockstepError::kMalformed);
+  STRCMP_EQUAL((e + e).c_str(), port.written.c_str());
+  CHECK_EQUAL(0u, link.clock().now_us());
+  CHECK_EQUAL(1u, link.counters().ticks);
+  CHECK(LockstepLink::Event::kTick == link.poll());  // + after @0: 1000
+  CHECK_EQUAL(1000u, link.clock().now_us());
+}
+
+TEST(LockstepLink, APlusThatWouldPassTheLastTimeIsRefusedWithE01) {
+  port.incoming = tick_line(~0ull - kTickStepUs + 1) + "+\r" + tick_line(~0ull);
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  CHECK(LockstepLink::Event::kTick == link.poll());
+  STRCMP_EQUAL(error_line(LockstepError::kMalformed).c_str(), port.written.c_str());
+  CHECK_EQUAL(~0ull, link.clock().now_us());
+}
+
+TEST(LockstepLink, ShortAndLongLinesForTheSameSessionGiveTheSameSamplesAndTimes) {
+  test::FakeSerialPort short_port;
+  LockstepLink short_link{short_port};
+  std::string long_in, short_in;
+  long_in = short_in = sample_line(sample(100, -5));
+  for (std::uint32_t i = 1; i <= 5; ++i) {
+    const RawGaugeSample s = sample_of(100 + i, -8388608 + static_cast<std::int32_t>(i), 7, 0, -1,
+                                       static_cast<std::int32_t>(i) * 1000, 8388607);
+    long_in += sample_line(s) + tick_line(1000 * i);
+    short_in += short_line(s, 99 + i) + (i == 1 ? tick_line(1000) : std::string("+\r"));
+  }
+  CHECK_TRUE(short_in.size() * 2 < long_in.size());
+  port.incoming = long_in;
+  short_port.incoming = short_in;
+  for (int t = 0; t < 5; ++t) {
+    CHECK(LockstepLink::Event::kTick == link.poll());
+    CHECK(LockstepLink::Event::kTick == short_link.poll());
+    CHECK_EQUAL(link.clock().now_us(), short_link.clock().now_us());
+    RawGaugeSample a, b;
+    while (ok(link.front_end().read(a))) {
+      CHECK(Status::kOk == short_link.front_end().read(b));
+      check_same_sample(a, b);
+    }
+    CHECK_FALSE(short_link.front_end().data_ready());
+  }
+  CHECK_EQUAL(0u, link.counters().errors + short_link.counters().errors);
 }
 
 // ---- RAM flash ----------------------------------------------------------------------------------
