@@ -61,9 +61,19 @@ void LockstepHost::send_cell(const CellParameters& cell) {
 }
 
 void LockstepHost::send_line(const std::string& line) {
+  RawGaugeSample sample;
+  if (!line.empty() && line[0] == 'G' && lockstep::decode_sample(line.c_str(), line.size(), sample)) {
+    queue_sample(sample);
+    return;
+  }
+  if (!line.empty() && line[0] == 'g' && sample_sent_ &&
+      lockstep::decode_short_sample(line.c_str(), line.size(), last_sequence_, sample)) {
+    queue_sample(sample);
+    return;
+  }
   out_ += line;
   out_ += '\r';
-  if (!line.empty() && line[0] == 'G') ++counters_.samples_in;
+  if (!line.empty() && (line[0] == 'G' || line[0] == 'g')) ++counters_.samples_in;
   if (!line.empty() && (line[0] == 't' || line[0] == 'T' || line[0] == 'r' || line[0] == 'R')) ++counters_.frames_in;
 }
 
@@ -77,10 +87,17 @@ void LockstepHost::queue_frame(const CanFrame& frame) {
 
 void LockstepHost::queue_sample(const RawGaugeSample& sample) {
   char line[lockstep::kMaxLine];
-  const std::size_t n = lockstep::encode_sample(sample, line, sizeof line);
+  std::size_t n = sample_sent_ ? lockstep::encode_short_sample(sample, last_sequence_, line, sizeof line) : 0;
+  if (n != 0) {
+    ++counters_.short_samples;
+  } else {
+    n = lockstep::encode_sample(sample, line, sizeof line);
+  }
   if (n == 0) throw std::runtime_error("a gauge sample does not encode (channels 1..8)");
   out_.append(line, n);
   ++counters_.samples_in;
+  sample_sent_ = true;
+  last_sequence_ = sample.sequence;
 }
 
 std::string LockstepHost::next_line() {
@@ -121,8 +138,17 @@ const char* lockstep_error_name(int code) {
 const std::vector<CanFrame>& LockstepHost::tick(std::uint64_t time_us) {
   if (ended_) throw std::runtime_error(board_.name() + ": tick after the end of the session");
   char line[32];
-  const std::size_t n = lockstep::encode_tick(time_us, line, sizeof line);
+  std::size_t n = 0;
+  if (tick_sent_ && last_tick_us_ <= ~std::uint64_t{0} - lockstep::kTickStepUs &&
+      time_us == last_tick_us_ + lockstep::kTickStepUs) {
+    n = lockstep::encode_next_tick(line, sizeof line);
+    ++counters_.short_ticks;
+  } else {
+    n = lockstep::encode_tick(time_us, line, sizeof line);
+  }
   out_.append(line, n);
+  tick_sent_ = true;
+  last_tick_us_ = time_us;
   counters_.bytes_to_board += out_.size();
   wait_open();
   board_.write(out_);

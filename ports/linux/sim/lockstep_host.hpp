@@ -4,9 +4,12 @@
 //
 //   LockstepHost      the protocol driver over any BoardStream: waits for the board's SLCAN opening
 //                     (C, S6, O: its link is up), then K once, then per tick the robot's
-//                     frames (SLCAN lines) and the raw gauge samples, then "@time"; reads back
+//                     frames (SLCAN lines) and the raw gauge samples, then the tick; reads back
 //                     until the board's "@" answer and returns the t/T lines of that tick as
-//                     frames. "E" lines (a line the board refused) make the tick throw.
+//                     frames. "E" lines (a line the board refused) make the tick throw. It writes
+//                     the short records where they apply (a sample as "g" when it has 6 channels,
+//                     status 0, 24-bit counts and the previous sample's sequence + 1; a tick as "+"
+//                     when it is 1000 us after the previous one), the long G and @ otherwise.
 //   InProcessBoard    the board as the host build: LockstepLink + SlcanBus on its CAN port +
 //                     LockstepFrontEnd + BoardRamFlash + Application(cell_application_config(K)),
 //                     over an in-memory byte pipe; runs when the host reads. The same composition
@@ -64,6 +67,8 @@ struct LockstepHostCounters {
   std::uint64_t frames_out = 0;   // frames the board sent
   std::uint64_t other_lines = 0;  // C, S6, O and anything else the board wrote
   std::uint64_t bytes_to_board = 0;
+  std::uint64_t short_samples = 0;  // samples sent as g (of samples_in)
+  std::uint64_t short_ticks = 0;    // ticks sent as + (of ticks)
 };
 
 class LockstepHost {
@@ -71,7 +76,9 @@ class LockstepHost {
   explicit LockstepHost(BoardStream& board, int answer_timeout_ms = 20000);
 
   void send_cell(const CellParameters& cell);
-  // A raw line of a session (K, t/T/r/R, G), without its '\r'.
+  // A raw line of a session (K, t/T/r/R, G, g), without its '\r'. A G or g line that decodes
+  // goes as queue_sample() would write it (a g after the sample this host sent last); other
+  // lines, and those that do not decode, go as they are.
   void send_line(const std::string& line);
   void queue_frame(const CanFrame& frame);
   void queue_sample(const RawGaugeSample& sample);
@@ -98,6 +105,11 @@ class LockstepHost {
   LockstepHostCounters counters_;
   bool ended_ = false;
   bool opened_ = false;  // the board's "O" (SLCAN channel open) was read
+  // What the board knows of the previous sample and tick (the short records count from them).
+  bool sample_sent_ = false;
+  std::uint32_t last_sequence_ = 0;
+  bool tick_sent_ = false;
+  std::uint64_t last_tick_us_ = 0;
 };
 
 std::string default_qemu_image();

@@ -15,7 +15,8 @@ SessionRecorder::SessionRecorder(const std::string& path, const CellParameters& 
   char text[kCellTextMax];
   const std::size_t n = encode_cell_parameters(cell, text, sizeof text);
   out_ << "# ftskill session 1: " << comment << "\n"
-       << "# lockstep lines host -> board (drivers/lockstep/lockstep.hpp); '= TIME_US ID#DATA': a frame the board sent\n"
+       << "# lockstep lines host -> board (drivers/lockstep/lockstep.hpp; g and + where they apply); "
+          "'= TIME_US ID#DATA': a frame the board sent\n"
        << "K" << std::string(text, n) << "\n";
 }
 
@@ -36,10 +37,13 @@ void SessionRecorder::frame_in(const CanFrame& frame) {
 
 void SessionRecorder::sample_in(const RawGaugeSample& sample) {
   char line[lockstep::kMaxLine];
-  const std::size_t n = lockstep::encode_sample(sample, line, sizeof line);
+  std::size_t n = sampled_ ? lockstep::encode_short_sample(sample, last_sequence_, line, sizeof line) : 0;
+  if (n == 0) n = lockstep::encode_sample(sample, line, sizeof line);
   if (n < 2) return;
   inputs_.append(line, n - 1);
   inputs_ += '\n';
+  sampled_ = true;
+  last_sequence_ = sample.sequence;
 }
 
 void SessionRecorder::frame_out(const CanFrame& frame) { outputs_.push_back(frame); }
@@ -50,7 +54,9 @@ void SessionRecorder::end_tick(std::uint64_t time_us, bool idle) {
     return;
   }
   char line[32];
-  const std::size_t n = lockstep::encode_tick(time_us, line, sizeof line);
+  const bool next = ticks_ > 0 && time_us == last_tick_us_ + lockstep::kTickStepUs;
+  const std::size_t n = next ? lockstep::encode_next_tick(line, sizeof line) : lockstep::encode_tick(time_us, line, sizeof line);
+  last_tick_us_ = time_us;
   out_ << inputs_;
   out_.write(line, static_cast<std::streamsize>(n - 1));
   out_ << '\n';
@@ -125,6 +131,7 @@ Session read_session(const std::string& path) {
   SessionTick pending;
   std::string line;
   int n = 0;
+  bool sampled = false;  // a G went before (a g counts from it)
   auto fail = [&](const std::string& why) {
     throw std::runtime_error(path + ":" + std::to_string(n) + ": " + why + ": '" + line.substr(0, 80) + "'");
   };
@@ -134,9 +141,16 @@ Session read_session(const std::string& path) {
     if (line.empty() || line[0] == '#') continue;
     if (s.ended) fail("a record after X");
     const char c = line[0];
-    if (c == '@') {
+    if (c == '@' || c == '+') {
       std::uint64_t t = 0;
-      if (!lockstep::decode_tick(line.c_str(), line.size(), t)) fail("malformed tick");
+      if (c == '+') {
+        if (!lockstep::decode_next_tick(line.c_str(), line.size())) fail("malformed tick");
+        if (s.ticks.empty()) fail("a + tick before the first @ tick");
+        if (s.ticks.back().time_us > ~std::uint64_t{0} - lockstep::kTickStepUs) fail("a + tick past the last time");
+        t = s.ticks.back().time_us + lockstep::kTickStepUs;
+      } else if (!lockstep::decode_tick(line.c_str(), line.size(), t)) {
+        fail("malformed tick");
+      }
       if (!s.ticks.empty() && t < s.ticks.back().time_us) fail("tick earlier than the previous one");
       pending.time_us = t;
       s.ticks.push_back(std::move(pending));
@@ -147,8 +161,11 @@ Session read_session(const std::string& path) {
       s.ticks.back().recorded.push_back(f);
     } else if (c == 'X') {
       s.ended = true;
-    } else if (c == 'K' || c == 'G' || c == 't' || c == 'T' || c == 'r' || c == 'R') {
+    } else if (c == 'g' && !sampled) {
+      fail("a g sample before the first G sample");
+    } else if (c == 'K' || c == 'G' || c == 'g' || c == 't' || c == 'T' || c == 'r' || c == 'R') {
       if (line.size() + 1 > lockstep::kMaxLine) fail("line too long for the lockstep link");
+      if (c == 'G' || c == 'g') sampled = true;
       pending.lines.push_back(line);
     } else {
       fail("unknown record");

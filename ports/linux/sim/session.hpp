@@ -7,8 +7,10 @@
 //   # ...                 comment (the first line says what wrote it)
 //   K<cell record>        once, first
 //   t.. T.. r.. R..       a robot frame the board received in the next tick (SLCAN line)
-//   G<..>                 a raw gauge sample the board read in the next tick
-//   @<time_us:16>         the tick: the board ran at time_us
+//   G<..> or g<..>        a raw gauge sample the board read in the next tick (g: the short form,
+//                         its sequence the previous sample's + 1; the first sample is always G)
+//   @<time_us:16> or +    the tick: the board ran at time_us (+: 1000 us after the tick above;
+//                         the first tick is always @)
 //   = TIME_US ID#DATA     a frame the board sent in the tick just above (format_board_frame)
 //   X                     end of the session
 // A frame or sample is recorded in the tick in which the board READ it (so a replay board sees
@@ -19,7 +21,9 @@
 //
 // SessionRecorder writes a file as the simulation runs; RecordingFrontEnd and RecordingCanBus
 // are the seams (they wrap the board's FtFrontEnd and CanBus and tell the recorder what passed).
-// read_session() parses a file back. Host only; errors are std::runtime_error naming the file.
+// read_session() parses a file back, the long-only files written before g and + existed as well.
+// The recorder writes the short forms wherever a LockstepHost would (drivers/lockstep/lockstep.hpp).
+// Host only; errors are std::runtime_error naming the file.
 #pragma once
 
 #include <cstdint>
@@ -63,6 +67,9 @@ class SessionRecorder {
   std::uint64_t ticks_ = 0;
   std::uint64_t idle_ticks_ = 0;
   bool finished_ = false;
+  bool sampled_ = false;              // a sample was written (g may follow)
+  std::uint32_t last_sequence_ = 0;
+  std::uint64_t last_tick_us_ = 0;    // of the last tick written (+ may follow from the second on)
 };
 
 class RecordingFrontEnd final : public FtFrontEnd {
@@ -91,8 +98,8 @@ class RecordingCanBus final : public CanBus {
 
 // One parsed session.
 struct SessionTick {
-  std::uint64_t time_us = 0;
-  std::vector<std::string> lines;    // K (first tick only), frame and G lines, without '\r'
+  std::uint64_t time_us = 0;          // a + tick's time is worked out here
+  std::vector<std::string> lines;    // K (first tick only), frame, G and g lines, without '\r'
   std::vector<CanFrame> recorded;    // '=' records: what the recording board sent
 };
 struct Session {

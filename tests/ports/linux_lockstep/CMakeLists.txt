@@ -5,6 +5,8 @@ set(ls_out ${CMAKE_CURRENT_BINARY_DIR})
 file(WRITE ${ls_out}/centred.csv "dx_mm,dy_mm,drz_deg\n0,0,0\n")
 file(WRITE ${ls_out}/first.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
 file(WRITE ${ls_out}/bad.session "# not a session\nK08\nQ123\n")
+file(WRITE ${ls_out}/plus_first.session "# + before any @\n+\n@00000000000007D0\nX\n")
+file(WRITE ${ls_out}/short_sample_first.session "# g before any G\ng000000000000000000000000\n@00000000000003E8\nX\n")
 
 ftskill_cli_test(sim.bad_target_names_the_option RC nonzero ARGS sim --target fpga --offsets ${ls_out}/centred.csv
   OUT "--target")
@@ -20,9 +22,16 @@ ftskill_cli_test(sim.collision_stops_with_overload RC 0
   ARGS sim --offsets ${ls_out}/centred.csv --collision 2 --quiet OUT "collision 2.0 mm: stop overload")
 ftskill_cli_test(replay_session.malformed_session_names_the_line RC 3
   ARGS replay-session ${ls_out}/bad.session --target host --frames ${ls_out}/bad.frames OUT "bad.session:3: unknown record")
+ftskill_cli_test(replay_session.plus_tick_before_any_tick_names_the_line RC 3
+  ARGS replay-session ${ls_out}/plus_first.session --target host --frames ${ls_out}/plus_first.frames
+  OUT "plus_first.session:2: a [+] tick before the first @ tick")
+ftskill_cli_test(replay_session.short_sample_before_any_long_one_names_the_line RC 3
+  ARGS replay-session ${ls_out}/short_sample_first.session --target host --frames ${ls_out}/short_sample_first.frames
+  OUT "short_sample_first.session:2: a g sample before the first G sample")
 
 # A session recorded from the built-in board, replayed into the host build behind the lockstep
-# link: the same frames, byte for byte, as the recording board sent.
+# link: the same frames, byte for byte, as the recording board sent; the same session with the long
+# records only (a file from before g and +) too.
 add_test(NAME cli.replay_session.host_build_sends_the_recorded_frames
-  COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DWORK=${ls_out}/host_replay
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/host_replay.cmake)
+  COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DWORK=${ls_out}/host_replay -DPYTHON=/usr/bin/python3
+          -DLONG_SESSION=${CMAKE_CURRENT_SOURCE_DIR}/long_session.py -P ${CMAKE_CURRENT_SOURCE_DIR}/host_replay.cmake)

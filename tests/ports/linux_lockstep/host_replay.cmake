@@ -1,6 +1,8 @@
 # Records the ACQ-PKB acquisition, one Table II insertion and a collision from `ftskill sim` with
 # the built-in board, and replays the session into the host build behind the lockstep link
-# (replay-session --target host): its frames must equal the recording board's, byte for byte.
+# (replay-session --target host): its frames must equal the recording board's, byte for byte; and
+# so must those of the same session written with the long records only (long_session.py).
+#   cmake -DFTSKILL=ftskill -DPYTHON=python3 -DLONG_SESSION=long_session.py -DWORK=DIR -P host_replay.cmake
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/first.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
 function(run)
@@ -27,4 +29,26 @@ if(n EQUAL 0)
   message(FATAL_ERROR "the host build sent no frames")
 endif()
 same(${WORK}/builtin.recorded ${WORK}/builtin.host)
+
+# The recorder writes the short records (g samples, + ticks) wherever they apply; the same session
+# with only the long ones (G, @: a file from before the short records) gives the same frames.
+# (Searched in the text, not as CMake lists: the g alphabet holds ';', '[' and ']'.)
+file(READ ${WORK}/builtin.session short_text)
+string(FIND "${short_text}" "\ng" first_g)
+string(FIND "${short_text}" "\n+\n" first_plus)
+if(first_g EQUAL -1 OR first_plus EQUAL -1)
+  message(FATAL_ERROR "the recorded session has no g sample or no + tick")
+endif()
+run(${PYTHON} ${LONG_SESSION} ${WORK}/builtin.session ${WORK}/builtin-long.session)
+file(READ ${WORK}/builtin-long.session long_text)
+string(FIND "${long_text}" "\ng" long_g)
+string(FIND "${long_text}" "\n+\n" long_plus)
+if(NOT long_g EQUAL -1 OR NOT long_plus EQUAL -1)
+  message(FATAL_ERROR "long_session.py left short records in the file")
+endif()
+run(${FTSKILL} replay-session ${WORK}/builtin-long.session --target host --frames ${WORK}/builtin-long.host)
+same(${WORK}/builtin.recorded ${WORK}/builtin-long.host)
+file(SIZE ${WORK}/builtin.session short_bytes)
+file(SIZE ${WORK}/builtin-long.session long_bytes)
+message("session: ${short_bytes} bytes (long records only: ${long_bytes})")
 
