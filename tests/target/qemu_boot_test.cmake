@@ -4,7 +4,7 @@
 # not depend on the host's load or on QEMU translating code the first time it runs; budgets are
 # then checked in instructions (0.2 ms = 200,000 instructions), not Cortex-M4 cycles.
 # The whole firmware core runs: F/T acquisition on a quiet front end, the controller idle with
-# the GVN-PKB pre-trained at boot (16 entries, 12 ARTMAP categories), CAN as SLCAN on USART2.
+# the GVN-PKB pre-trained at boot (16 entries, 16 ARTMAP categories), CAN as SLCAN on USART2.
 #   cmake -DQEMU=qemu-system-arm -DELF=image.elf -DTICKS=2000 -P qemu_boot_test.cmake
 execute_process(
   COMMAND ${QEMU} -M netduinoplus2 -nographic -monitor none -serial stdio
@@ -49,7 +49,7 @@ endforeach()
 if(NOT out MATCHES "skill mode=idle zone=none fault=none ")
   message(FATAL_ERROR "the controller is not idle and fault-free after an idle run")
 endif()
-if(NOT out MATCHES "kb entries=16 kind=given artmap categories_a=12 ")
+if(NOT out MATCHES "kb entries=16 kind=given artmap categories_a=16 ")
   message(FATAL_ERROR "the GVN-PKB was not loaded and pre-trained at boot")
 endif()
 if(NOT out MATCHES "ft samples=([0-9]+) valid=([0-9]+) faulted=0 tares=1")

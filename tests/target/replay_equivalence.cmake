@@ -1,10 +1,10 @@
 # Replay equivalence (issue 9, item 2): a session recorded from the host simulation is played
 # into the QEMU lockstep image and into the host build; the CAN frames each sends must be
 # identical, frame for frame and byte for byte, and the same as the frames the simulation's own
-# board sent. The session holds the ACQ-PKB acquisition, on-line learning (the first Table II
-# offset, learning on: one pattern learned) and a force-limit stop (a collision run), and the test
+# board sent. The session holds the ACQ-PKB acquisition, on-line learning (the third Table II
+# offset, (-0.7, -0.5, 0.8°), learning on: one pattern learned) and a force-limit stop (a collision run), and the test
 # checks that it does, from the frames themselves (FT_STATUS mode, FT_PROGRESS patterns learned,
-# FT_STOP reason bytes). About 42 s of board time, 42,000 ticks: some 5 minutes through QEMU,
+# FT_STOP reason bytes). About 42 s of board time, 42,000 ticks: about 2 minutes through QEMU,
 # whose one-byte USART sets the pace (docs/experiments.md, "Against the board image").
 #   cmake -DFTSKILL=build/host/bin/ftskill -DIMAGE=ftskill-netduinoplus2-lockstep.elf -DWORK=DIR
 #         -P replay_equivalence.cmake
@@ -21,7 +21,7 @@ if(NOT EXISTS "${IMAGE}")
   message(FATAL_ERROR "no lockstep image at ${IMAGE}")
 endif()
 file(MAKE_DIRECTORY ${WORK})
-file(WRITE ${WORK}/offsets.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
+file(WRITE ${WORK}/offsets.csv "dx_mm,dy_mm,drz_deg\n-0.7,-0.5,0.8\n")
 
 function(run what)
   execute_process(COMMAND ${ARGN} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
