@@ -244,6 +244,7 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
   last_rotation_ = MotionPrimitive::kNone;
   last_motion_ = MotionPrimitive::kNone;
   rotation_run_ = MotionPrimitive::kNone;
+  rim_active_ = false;
   status_.last_zone = Zone::kNone;
   status_.in_contact = false;
   pending_ = false;
@@ -279,6 +280,7 @@ Status NeuralNetworkController::reposition_done(std::uint64_t) {
     status_.mode = Mode::kInsertion;
     pending_ = false;
     z_check_ = false;  // the arm was repositioned: the interrupted Z- is not judged
+    rim_active_ = false;
     visited_count_ = 0;
     begin_measurement();
   } else {
@@ -377,7 +379,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     const SelectionDecision d =
         select_pattern_motion({pending_before_, measured_merit_, pending_motion_}, settings_);
     status_.last_zone = d.zone;
-    if (d.learn) {
+    if (d.learn && !pending_searched_) {
       if (ok(network_.learn(network_.context, pending_pattern_, pending_motion_))) {
         ++status_.patterns_learned;
         ++status_.patterns_learned_total;
@@ -439,7 +441,14 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     trip(FaultCode::kNoPrediction, Mode::kErrorRecovery, now_us);
     return;
   }
-  m = avoid_recurrence(m);
+  const MotionPrimitive turned = rim_search(m);
+  if (turned != MotionPrimitive::kNone) {
+    remember_pose();
+    if (turned != m) ++status_.recurrences;
+    m = turned;
+  } else {
+    m = avoid_recurrence(m);
+  }
   step_pose(m, pose_);
   last_motion_ = m;
   mz_before_ = measured_mz_;
@@ -469,6 +478,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
   pending_pattern_ = measured_;
   pending_motion_ = m;
   pending_before_ = measured_merit_;
+  pending_searched_ = rim_active_;
   issue_motion(m, amount, purpose, now_us);
 }
 
@@ -484,10 +494,60 @@ void NeuralNetworkController::count_z_progress(bool contact) {
   z_blocked_ = !moved;
   if (!moved) return;
   rotation_run_ = MotionPrimitive::kNone;
+  rim_active_ = false;
   depth_um_ += settings_.insertion_step_um;
   status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
   visited_count_ = 0;  // the peg went deeper: a new situation, earlier poses are not recurrences
   visited_next_ = 0;
+}
+
+// The rim search of a chamferless contact (ControllerSettings::rim_search): the rotation step to
+// make instead of m, or kNone when no search is under way. O(1).
+MotionPrimitive NeuralNetworkController::rim_search(MotionPrimitive m) {
+  if (!settings_.rim_search || status_.chamfered) {
+    rim_active_ = false;
+    return MotionPrimitive::kNone;
+  }
+  if (z_blocked_) {
+    if (!rim_active_) {
+      rim_active_ = true;
+      rim_reversed_ = false;
+      rim_origin_mdeg_ = pose_[3];
+      rim_dir_ = last_rotation_ == MotionPrimitive::kRzPlus ? MotionPrimitive::kRzPlus : MotionPrimitive::kRzMinus;
+    }
+    rim_merit_ = measured_merit_;
+  }
+  if (!rim_active_) return MotionPrimitive::kNone;
+  if (static_cast<std::uint64_t>(measured_merit_) + settings_.rim_release_milli < rim_merit_) {
+    rim_active_ = false;  // the press let go: the peg started into the hole
+    return MotionPrimitive::kNone;
+  }
+  (void)m;
+  const auto level = [this](int i) {
+    const std::int32_t v = static_cast<std::int32_t>(measured_.v[i]) - static_cast<std::int32_t>(kUnormHalf);
+    return (v < 0 ? -v : v) <= static_cast<std::int32_t>(settings_.rim_overhang);
+  };
+  if (!level(3) || !level(4)) return MotionPrimitive::kNone;  // it overhangs: translate first
+  const auto room = [this](MotionPrimitive dir) {
+    const std::int32_t next = pose_[3] + (dir == MotionPrimitive::kRzPlus ? 1 : -1) * settings_.alignment_step_mdeg;
+    const std::int32_t from_origin = next - rim_origin_mdeg_;
+    const std::int32_t from_start = next < 0 ? -next : next;
+    return (from_origin < 0 ? -from_origin : from_origin) <= settings_.rim_search_span_mdeg &&
+           from_start <= settings_.max_recovery_rotation_mdeg;
+  };
+  if (!room(rim_dir_)) {
+    if (rim_reversed_) {
+      rim_active_ = false;  // both sweeps made: the network decides again
+      return MotionPrimitive::kNone;
+    }
+    rim_reversed_ = true;
+    rim_dir_ = opposite(rim_dir_);
+    if (!room(rim_dir_)) {
+      rim_active_ = false;
+      return MotionPrimitive::kNone;
+    }
+  }
+  return rim_dir_;
 }
 
 bool NeuralNetworkController::visited(MotionPrimitive m) const {

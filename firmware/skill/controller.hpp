@@ -138,6 +138,22 @@ struct ControllerSettings {
   // A rotation after which |Mz| grew by more than this (mN m) did not turn the peg (the servo
   // winds up against a jam): the same rotation is then treated as a recurrence and not repeated.
   std::int32_t rotation_block_mNm = 20;
+  // Rim search (chamferless rules only): a rotated chamferless peg lands flat on the rim and its
+  // wrench carries no twist (docs/fuzzy.md), so no rule names the rotation. After a Z- that the
+  // parts absorbed, the peg stays pressed (no further Z-) and is turned in alignment steps, one
+  // direction up to rim_search_span_mdeg from where the search began, then the other; each
+  // measurement whose merit figure is still within rim_release_milli of the blocked press turns
+  // it once more. A drop by more (the peg started into the hole), a counted Z-, a limit or the
+  // end of both sweeps ends the search; the network decides again. Nothing decided while a search
+  // is under way is learned: the contact that let go was found by searching, its pattern (flat
+  // press, friction moments) did not name the motion. false: no rim search.
+  bool rim_search = true;
+  std::int32_t rim_search_span_mdeg = 1200;
+  std::uint32_t rim_release_milli = 3000;
+  // The search turns the peg only while Mx and My are within this of 0.5 (0.03 N m at the sim's
+  // 0.4 N m full scale): a larger moment is the side the peg overhangs, and the network's
+  // translation goes first.
+  Unorm rim_overhang = kUnormOne * 3 / 80;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
@@ -349,6 +365,7 @@ class NeuralNetworkController {
   bool accumulate(const Percept& p);  // true when a settled measurement is complete
   void insertion_decide(std::uint64_t now_us);
   void count_z_progress(bool contact);
+  MotionPrimitive rim_search(MotionPrimitive m);
   MotionPrimitive avoid_recurrence(MotionPrimitive m);
   bool visited(MotionPrimitive m) const;
   void remember_pose();
@@ -404,6 +421,13 @@ class NeuralNetworkController {
   MotionPrimitive rotation_run_ = MotionPrimitive::kNone; // the rotation jam being turned out
   MotionPrimitive rotation_blocked_ = MotionPrimitive::kNone;  // the last rotation wound up Mz
   std::int32_t mz_before_ = 0;  // Mz (mN m) of the measurement the last motion was decided on
+  // Rim search (ControllerSettings::rim_search).
+  bool rim_active_ = false;
+  bool pending_searched_ = false;  // the pending motion was decided during a rim search: not learned
+  bool rim_reversed_ = false;  // the second sweep (the other direction) is under way
+  MotionPrimitive rim_dir_ = MotionPrimitive::kNone;
+  std::int32_t rim_origin_mdeg_ = 0;  // commanded Rz where the search began
+  std::uint32_t rim_merit_ = 0;       // merit figure of the blocked press
 
   // Acquisition.
   AcqStep acq_step_ = AcqStep::kOffset;

@@ -733,6 +733,34 @@ TEST(Insertion, AZMinusRightAfterOneThatDidNotMoveThePegIsReplaced) {
   CHECK_TRUE(c.status().recurrences >= 1);
 }
 
+TEST(Insertion, AChamferlessPegFlatOnTheRimIsTurnedBothWaysWithoutPressingAgain) {
+  // Chamferless rules, the peg centred but 500 mdeg out of the 300 mdeg play, and no twist in the
+  // wrench (k_rot = 0): only the press shows. The network says Z- for everything. After the one
+  // press the parts absorbed, the rim search turns the peg (Rz- first, the wrong way here) up to
+  // its 1200 mdeg span, then back until it drops in; it never presses a second time, and the
+  // rotation that let go is not learned (a search step, not a correction the pattern named).
+  rig.rules.chamfered_answer = false;
+  rig.robot.cell.x_um = 0;
+  rig.robot.cell.rz_mdeg = -500;
+  rig.robot.cell.k_lat_N_per_um = 0;
+  rig.robot.cell.k_rot_Nm_per_um = 0;
+  rig.robot.cell.k_z_N_per_um = 0.1;  // the press: 10 N
+  rig.teach(0, -100, MotionPrimitive::kZMinus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.settings.end_z_minus_motions = 20;
+  rig.settings.max_insertion_motions = 100;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(12u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));  // 0 -> -1200 mdeg
+  CHECK_EQUAL(14u, count_primitive(rig.robot, MotionPrimitive::kRzPlus));   // -1200 -> +200
+  DOUBLES_EQUAL(-300.0, rig.robot.cell.rz_mdeg, 1e-9);
+  CHECK_EQUAL(21u, c.status().z_minus_motions);  // 5 free, 1 press, 15 in the hole
+  CHECK_EQUAL(20u, c.status().z_minus_progress);
+  CHECK_EQUAL(0u, c.status().patterns_learned);
+}
+
 TEST(Insertion, BadSettingsAreAContractViolation) {
   rig.settings.average_samples = 0;
   test::expect_contract_violation();
