@@ -1,6 +1,8 @@
 # The board image (FTSKILL_TARGET=stm32f405) or its QEMU variant (netduinoplus2).
-set(FTSKILL_FLASH_BUDGET 262144 CACHE STRING "Flash budget of the board image in bytes")
-set(FTSKILL_RAM_BUDGET 98304 CACHE STRING "Static RAM budget (data + bss + stack in SRAM) in bytes")
+# Budgets of the board image (issue 9's goals: flash under 128 KiB, static RAM under 64 KiB with
+# 256 ARTa categories); the link fails beyond them (linker/stm32f4-sections.ld, check_image.cmake).
+set(FTSKILL_FLASH_BUDGET 131072 CACHE STRING "Flash budget of the board image in bytes")
+set(FTSKILL_RAM_BUDGET 65536 CACHE STRING "Static RAM budget (data + bss + stack in SRAM) in bytes")
 set(FTSKILL_STACK_SIZE 8192 CACHE STRING "Main stack size in bytes")
 # The QEMU lockstep image holds its knowledge-base flash in RAM (64 KiB): a budget of its own, within
 # the 128 KiB of SRAM QEMU gives the netduinoplus2 (the board image's budget is unchanged).
