@@ -3,8 +3,8 @@
 # II, III, the chamferless case and a Monte-Carlo run) in the simulated cell on the built-in
 # scenes, with the firmware core in the loop, and prints each table beside the seed's numbers.
 # Writes JSON, candump captures and PNG plots into out/experiments (docs/experiments.md).
-# Installs what it needs first. FTSKILL_MONTE_CARLO=N sets the Monte-Carlo size (default 100;
-# the documented full run is 500).
+# Installs what it needs first. FTSKILL_MONTE_CARLO=N sets the Monte-Carlo size (default 500, the
+# issue's goal: at least 99 % of 500 random offsets; 0 leaves it out).
 set -euo pipefail
 cd "$(dirname "$0")"
 bash cmake/install-deps.sh
@@ -13,7 +13,7 @@ cmake --build --preset host -j "$(nproc)" --target ftskill
 mkdir -p out
 # Exit status 1 of the experiments means an insertion failed: report it, do not hide it.
 status=0
-ports/linux/sim/seed_experiments.sh build/host/bin/ftskill out/experiments "${FTSKILL_MONTE_CARLO:-100}" || status=$?
+ports/linux/sim/seed_experiments.sh build/host/bin/ftskill out/experiments "${FTSKILL_MONTE_CARLO:-500}" || status=$?
 echo "main-job: results in out/experiments (JSON, captures, plots/)"
 if [ "$status" -ne 0 ]; then
   echo "main-job: some insertions failed (see the tables above and docs/experiments.md)"
