@@ -400,6 +400,24 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out) {
   return DecodeResult::kOk;
 }
 
+Status encode_any(const AnyMessage& m, std::uint8_t node_id, CanFrame& out) {
+  switch (m.kind) {
+    case MessageKind::kFtFault: return encode(m.fault, node_id, out);
+    case MessageKind::kFtStop: return encode(m.stop, node_id, out);
+    case MessageKind::kRobotCommand: return encode(m.command, node_id, out);
+    case MessageKind::kFtMotion: return encode(m.motion, node_id, out);
+    case MessageKind::kRobotMotionAck: return encode(m.ack, node_id, out);
+    case MessageKind::kRobotToolOrientation: return encode(m.orientation, node_id, out);
+    case MessageKind::kFtStatus: return encode(m.status, node_id, out);
+    case MessageKind::kRobotHeartbeat: return encode(m.robot_heartbeat, node_id, out);
+    case MessageKind::kFtProgress: return encode(m.progress, node_id, out);
+    case MessageKind::kFtWrenchForce: return encode(m.force, node_id, out);
+    case MessageKind::kFtWrenchTorque: return encode(m.torque, node_id, out);
+    case MessageKind::kFtHeartbeat: return encode(m.heartbeat, node_id, out);
+  }
+  return Status::kInvalidArgument;
+}
+
 DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out) {
   MessageKind k;
   if (!identify(f.id, node_id, k) || f.extended) return DecodeResult::kUnknownId;

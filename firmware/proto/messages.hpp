@@ -377,6 +377,9 @@ struct AnyMessage {
   FtHeartbeat heartbeat;
 };
 DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out);
+// The member of m.kind encoded as for node_id (the other members are ignored); what that
+// message's encode returns. The inverse of decode_any: a frame that decodes re-encodes to itself.
+Status encode_any(const AnyMessage& m, std::uint8_t node_id, CanFrame& out);
 
 // The node id a frame's identifier belongs to, if it is one of ours for some node 1..15.
 bool identify_any_node(std::uint32_t id, MessageKind& kind, std::uint8_t& node_id);

@@ -8,28 +8,6 @@
 
 #include "proto/messages.hpp"
 
-namespace {
-ftskill::Status encode_any(const ftskill::proto::AnyMessage& m, std::uint8_t node, ftskill::CanFrame& f) {
-  using K = ftskill::proto::MessageKind;
-  using ftskill::proto::encode;
-  switch (m.kind) {
-    case K::kFtFault: return encode(m.fault, node, f);
-    case K::kFtStop: return encode(m.stop, node, f);
-    case K::kRobotCommand: return encode(m.command, node, f);
-    case K::kFtMotion: return encode(m.motion, node, f);
-    case K::kRobotMotionAck: return encode(m.ack, node, f);
-    case K::kRobotToolOrientation: return encode(m.orientation, node, f);
-    case K::kFtStatus: return encode(m.status, node, f);
-    case K::kRobotHeartbeat: return encode(m.robot_heartbeat, node, f);
-    case K::kFtProgress: return encode(m.progress, node, f);
-    case K::kFtWrenchForce: return encode(m.force, node, f);
-    case K::kFtWrenchTorque: return encode(m.torque, node, f);
-    case K::kFtHeartbeat: return encode(m.heartbeat, node, f);
-  }
-  return ftskill::Status::kInvalidArgument;
-}
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace ftskill;
   if (size < 4) return 0;
@@ -46,10 +24,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   proto::AnyMessage m{};
   if (proto::decode_any(f, node, m) != proto::DecodeResult::kOk) return 0;
   CanFrame again;
-  if (encode_any(m, node, again) != Status::kOk) std::abort();  // a decoded message must encode
+  if (proto::encode_any(m, node, again) != Status::kOk) std::abort();  // a decoded message must encode
   proto::AnyMessage m2{};
   if (proto::decode_any(again, node, m2) != proto::DecodeResult::kOk) std::abort();
   CanFrame third;
-  if (encode_any(m2, node, third) != Status::kOk || !(third == again)) std::abort();
+  if (proto::encode_any(m2, node, third) != Status::kOk || !(third == again)) std::abort();
   return 0;
 }

@@ -27,8 +27,6 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m);
 // encoder computes the CRC). Throws std::invalid_argument naming an unknown field.
 proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector<std::pair<std::string, std::int64_t>>& values);
 
-Status encode_any(const proto::AnyMessage& m, std::uint8_t node_id, CanFrame& out);
-
 // "FT_MOTION" -> kind; false for an unknown name.
 bool kind_from_name(const std::string& name, proto::MessageKind& out);
 

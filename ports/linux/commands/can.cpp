@@ -86,7 +86,7 @@ int encode_command(const CanOptions& o) {
     throw CommandError(ftskill::host::kExitUsage, std::string("encode: ") + e.what());
   }
   ftskill::CanFrame f;
-  if (canio::encode_any(m, static_cast<std::uint8_t>(o.node), f) != ftskill::Status::kOk) {
+  if (proto::encode_any(m, static_cast<std::uint8_t>(o.node), f) != ftskill::Status::kOk) {
     throw CommandError(ftskill::host::kExitUsage, "encode: a field is outside its range (docs/can-protocol.md)");
   }
   std::printf("%s\n", frame_text(f).c_str());

@@ -90,23 +90,4 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
 }
 #undef FTSKILL_FIELD
 
-inline Status encode_any(const proto::AnyMessage& m, std::uint8_t node, CanFrame& f) {
-  using K = proto::MessageKind;
-  switch (m.kind) {
-    case K::kFtFault: return proto::encode(m.fault, node, f);
-    case K::kFtStop: return proto::encode(m.stop, node, f);
-    case K::kRobotCommand: return proto::encode(m.command, node, f);
-    case K::kFtMotion: return proto::encode(m.motion, node, f);
-    case K::kRobotMotionAck: return proto::encode(m.ack, node, f);
-    case K::kRobotToolOrientation: return proto::encode(m.orientation, node, f);
-    case K::kFtStatus: return proto::encode(m.status, node, f);
-    case K::kRobotHeartbeat: return proto::encode(m.robot_heartbeat, node, f);
-    case K::kFtProgress: return proto::encode(m.progress, node, f);
-    case K::kFtWrenchForce: return proto::encode(m.force, node, f);
-    case K::kFtWrenchTorque: return proto::encode(m.torque, node, f);
-    case K::kFtHeartbeat: return proto::encode(m.heartbeat, node, f);
-  }
-  return Status::kInvalidArgument;
-}
-
 }  // namespace ftskill::test

@@ -123,7 +123,7 @@ TEST(Dbc, EncoderPutsEveryFieldWhereTheDbcSaysAndLeavesOtherBitsZero) {
       msg.kind = kind;
       for (const auto& f : fields) f.second.set(msg, raw.at(f.first));
       CanFrame frame;
-      CHECK_TEXT(ok(encode_any(msg, kNode, frame)), m.name.c_str());
+      CHECK_TEXT(ok(proto::encode_any(msg, kNode, frame)), m.name.c_str());
       CHECK_EQUAL(m.id, frame.id);
       CHECK_EQUAL(m.dlc, frame.dlc);
       std::uint8_t covered[8] = {};

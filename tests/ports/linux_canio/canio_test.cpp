@@ -213,7 +213,7 @@ TEST(Canio, MessageFieldsRoundTripThroughTheEncoder) {
   const proto::AnyMessage m =
       message_from_fields(proto::MessageKind::kFtMotion, {{"Primitive", 9}, {"Step", 250}, {"Sequence", 42}, {"Counter", 3}});
   CanFrame f;
-  CHECK_TRUE(encode_any(m, 1, f) == Status::kOk);
+  CHECK_TRUE(proto::encode_any(m, 1, f) == Status::kOk);
   proto::AnyMessage back{};
   CHECK_TRUE(proto::decode_any(f, 1, back) == proto::DecodeResult::kOk);
   const auto fields = fields_of(back);
