@@ -182,6 +182,7 @@ class Analysis:
         self.unresolved = set()
         self.library = {}
         self.memo = {}
+        self.skip_tasks, self.task_caller = False, None  # main() sets them for the main loop
         # Possible targets of an indirect call, by name: every member function of that name in
         # the image (virtual overrides, and conservatively any other of the same name), plus the
         # functions stored in the named function pointers.
@@ -246,8 +247,8 @@ class Analysis:
         for callee, loc in edges:
             if reentry and callee == "__indirect_call":
                 continue  # the safe-state hook runs once: a second entry goes straight to the reset
-            if loc and "scheduler.cpp" in loc and callee == "__indirect_call" and self.skip_tasks:
-                continue  # the task itself is added by the caller of the analysis
+            if callee == "__indirect_call" and self.skip_tasks and title == self.task_caller:
+                continue  # the scheduler's call of a task: the task itself is added by the caller
             for t in self.targets(callee, loc):
                 if callee == "__indirect_call" and (t == title or t in path):
                     continue  # an override calling the same interface on another object: one level
@@ -317,8 +318,8 @@ def main():
     an = Analysis(graph, LibraryFrames(a.objdump, a.elf))
     lines = []
     try:
-        an.skip_tasks = True
         run_once = find_title(graph, r"SchedulerCore::run_once\(")
+        an.skip_tasks, an.task_caller = True, run_once
         main_path = an.depth(find_title(graph, r"^int board_main\(\)"))
         # The main loop's own depth down to the task call: board_main + step() + run_once frames.
         base = graph.frame[find_title(graph, r"^int board_main\(\)")] + graph.frame[run_once]
