@@ -252,27 +252,32 @@ bool Experiment::run_until(const std::function<bool()>& done, double timeout_s) 
   return false;
 }
 
-void Experiment::bring_board_to_idle() {
-  const skill::Mode m = board_state().mode;
-  if (m == skill::Mode::kIdle || m == skill::Mode::kDone) return;
-  if (m == skill::Mode::kFault) {
-    robot_.command(proto::RobotCommandCode::kRepositionDone);
-  } else {
-    robot_.command(proto::RobotCommandCode::kStop);
+bool Experiment::bring_board_to_idle() {
+  auto idle = [this] {
+    const skill::Mode k = board_state().mode;
+    return k == skill::Mode::kIdle || k == skill::Mode::kDone;
+  };
+  if (idle()) return true;
+  // As an operator would: the arm was just moved away; let the sensor settle first, or the filtered
+  // wrench of the fault's contact still reads over the limit and trips the board again (a limit
+  // trips an idle board, too). Then clear it: reposition done for a fault, stop otherwise.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    run_until([] { return false; }, 0.1);
+    robot_.command(board_state().mode == skill::Mode::kFault ? proto::RobotCommandCode::kRepositionDone
+                                                             : proto::RobotCommandCode::kStop);
+    if (run_until(idle, 1.0)) return true;
   }
-  run_until(
-      [this] {
-        const skill::Mode k = board_state().mode;
-        return k == skill::Mode::kIdle || k == skill::Mode::kDone;
-      },
-      1.0);
+  return false;
 }
 
 AcquisitionOutcome Experiment::acquire_pkb() {
   AcquisitionOutcome out;
   robot_.new_episode();
   cell_.reset({0, 0, 0});
-  bring_board_to_idle();
+  if (!bring_board_to_idle()) {
+    out.message = std::string("the board did not return to idle (mode ") + skill::to_string(board_state().mode) + ")";
+    return out;
+  }
   run_until([] { return false; }, 0.05);
   robot_.new_episode();
   const std::uint64_t t0 = clock_.now_us();
@@ -322,7 +327,10 @@ InsertionOutcome Experiment::run_insertion(const Offset& offset, double press_mm
   // board (stop / reposition done), and let any FT_STOP that answers it pass before starting.
   robot_.new_episode();
   cell_.reset(offset);
-  bring_board_to_idle();
+  if (!bring_board_to_idle()) {
+    out.stop = std::string("none (the board did not return to idle: mode ") + skill::to_string(board_state().mode) + ")";
+    return out;
+  }
   run_until([] { return false; }, 0.05);
   robot_.new_episode();
   trace_ = &out.trace;

@@ -164,7 +164,9 @@ class Experiment {
  private:
   void tick();
   bool run_until(const std::function<bool()>& done, double timeout_s);
-  void bring_board_to_idle();
+  // Settles the sensor and clears the board (up to three tries, about 3.3 s at most) when it is
+  // not idle; false if it stays in another mode.
+  bool bring_board_to_idle();
   InsertionOutcome run_insertion(const Offset& offset, double press_mm);
   bool remote_tick(std::uint64_t now);
   void observe(const CanFrame& f);
