@@ -1,5 +1,6 @@
 #include "lockstep/lockstep.hpp"
 
+#include "core/crc.hpp"
 #include "slcan/slcan_codec.hpp"
 
 namespace ftskill::lockstep {
@@ -153,6 +154,52 @@ bool decode_short_sample(const char* line, std::size_t len, std::uint32_t previo
 
 bool decode_next_tick(const char* line, std::size_t len) { return line != nullptr && len == 1 && line[0] == '+'; }
 
+std::size_t encode_flash_header(std::uint32_t offset, std::uint32_t length, std::uint32_t crc, char* out,
+                                std::size_t cap) {
+  if (out == nullptr || cap < kFlashHeaderLine) return 0;
+  out[0] = 'F';
+  put_hex(offset, 8, out + 1);
+  put_hex(length, 8, out + 9);
+  put_hex(crc, 8, out + 17);
+  out[kFlashHeaderLine - 1] = kCr;
+  return kFlashHeaderLine;
+}
+
+std::size_t encode_flash_chunk(const std::uint8_t* data, std::size_t len, char* out, std::size_t cap) {
+  const std::size_t n = 1 + 2 * len + 1;
+  if (data == nullptr || len == 0 || len > kFlashChunkBytes || out == nullptr || cap < n) return 0;
+  out[0] = 'f';
+  for (std::size_t i = 0; i < len; ++i) put_hex(data[i], 2, out + 1 + 2 * i);
+  out[n - 1] = kCr;
+  return n;
+}
+
+bool decode_flash_header(const char* line, std::size_t len, std::uint32_t& offset, std::uint32_t& length,
+                         std::uint32_t& crc) {
+  if (line == nullptr || len != kFlashHeaderLine - 1 || line[0] != 'F') return false;
+  std::uint64_t o = 0, l = 0, c = 0;
+  if (!parse_hex(line + 1, 8, o) || !parse_hex(line + 9, 8, l) || !parse_hex(line + 17, 8, c)) return false;
+  offset = static_cast<std::uint32_t>(o);
+  length = static_cast<std::uint32_t>(l);
+  crc = static_cast<std::uint32_t>(c);
+  return true;
+}
+
+bool decode_flash_chunk(const char* line, std::size_t len, std::uint8_t* out, std::size_t& len_out) {
+  if (line == nullptr || out == nullptr || len < 3 || line[0] != 'f' || (len - 1) % 2 != 0) return false;
+  const std::size_t n = (len - 1) / 2;
+  if (n > kFlashChunkBytes) return false;
+  std::uint8_t bytes[kFlashChunkBytes];
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t v = 0;
+    if (!parse_hex(line + 1 + 2 * i, 2, v)) return false;
+    bytes[i] = static_cast<std::uint8_t>(v);
+  }
+  for (std::size_t i = 0; i < n; ++i) out[i] = bytes[i];
+  len_out = n;
+  return true;
+}
+
 bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us) {
   if (line == nullptr || len != 17 || line[0] != '@') return false;
   std::uint64_t t = 0;
@@ -210,7 +257,7 @@ std::size_t LockstepCanPort::read(std::uint8_t* out, std::size_t max) {
 
 // ---- link ---------------------------------------------------------------------------------------
 
-LockstepLink::LockstepLink(SerialPort& link) : link_(link) { can_port_.link_ = this; }
+LockstepLink::LockstepLink(SerialPort& link, Storage* flash) : link_(link), flash_(flash) { can_port_.link_ = this; }
 
 std::size_t LockstepLink::write_line(const char* line, std::size_t len) {
   std::size_t done = 0;
@@ -229,6 +276,9 @@ void LockstepLink::refuse(LockstepError e) {
     case LockstepError::kFramesFull: ++counters_.frames_full; break;
     case LockstepError::kSamplesFull: ++counters_.samples_full; break;
     case LockstepError::kCellTooLate: break;
+    case LockstepError::kFlashTooLate:
+    case LockstepError::kFlashRange:
+    case LockstepError::kFlashCheck: ++counters_.flash_refused; break;
   }
   char line[4];
   const std::size_t n = encode_error(e, line, sizeof line);
@@ -339,6 +389,7 @@ LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
         refuse(LockstepError::kMalformed);
         return Event::kNone;
       }
+      close_flash();
       tick(clock_.now_us_ + kTickStepUs);
       return Event::kTick;
     }
@@ -352,6 +403,7 @@ LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
         refuse(LockstepError::kClockBackwards);
         return Event::kNone;
       }
+      close_flash();
       tick(t);
       return Event::kTick;
     }
@@ -360,6 +412,7 @@ LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
         refuse(LockstepError::kCellTooLate);
         return Event::kNone;
       }
+      close_flash();
       cell_len_ = len - 1;
       for (std::size_t i = 0; i < cell_len_; ++i) cell_[i] = line[1 + i];
       return Event::kCell;
@@ -369,11 +422,101 @@ LockstepLink::Event LockstepLink::handle_line(std::size_t len, bool bel) {
         refuse(LockstepError::kMalformed);
         return Event::kNone;
       }
+      close_flash();
       return Event::kEnd;
+    case 'F':
+      open_flash(line, len);
+      return Event::kNone;
+    case 'f':
+      program_flash(line, len);
+      return Event::kNone;
     default:
       refuse(LockstepError::kMalformed);
       return Event::kNone;
   }
+}
+
+void LockstepLink::open_flash(const char* line, std::size_t len) {
+  std::uint32_t offset = 0, length = 0, crc = 0;
+  if (!decode_flash_header(line, len, offset, length, crc)) {
+    abort_flash(LockstepError::kMalformed);
+    return;
+  }
+  if (flash_ == nullptr || flash_closed_) {
+    refuse(LockstepError::kFlashTooLate);
+    return;
+  }
+  const std::size_t unit = flash_->program_unit();
+  if (flash_open_ || length == 0 || unit == 0 || offset % unit != 0 || length % unit != 0 ||
+      offset > flash_->size() || length > flash_->size() - offset) {
+    abort_flash(LockstepError::kFlashRange);  // also ends a transfer that was open
+    return;
+  }
+  flash_open_ = true;
+  flash_offset_ = offset;
+  flash_length_ = length;
+  flash_crc_ = crc;
+  flash_done_ = 0;
+}
+
+void LockstepLink::program_flash(const char* line, std::size_t len) {
+  if (flash_ == nullptr || flash_closed_) {
+    refuse(LockstepError::kFlashTooLate);
+    return;
+  }
+  std::uint8_t chunk[kFlashChunkBytes];
+  std::size_t n = 0;
+  if (!decode_flash_chunk(line, len, chunk, n)) {
+    abort_flash(LockstepError::kMalformed);
+    return;
+  }
+  if (!flash_open_ || n > flash_length_ - flash_done_ || n % flash_->program_unit() != 0) {
+    abort_flash(LockstepError::kFlashRange);
+    return;
+  }
+  if (!ok(flash_->program(flash_offset_ + flash_done_, chunk, n))) {
+    abort_flash(LockstepError::kFlashCheck);
+    return;
+  }
+  flash_done_ += static_cast<std::uint32_t>(n);
+  if (flash_done_ < flash_length_) return;
+
+  // The whole transfer is in: read it back (what NOR programming left) and check its CRC.
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::uint32_t at = 0; at < flash_length_;) {
+    const std::size_t piece = flash_length_ - at < kFlashChunkBytes ? flash_length_ - at : kFlashChunkBytes;
+    if (!ok(flash_->read(flash_offset_ + at, chunk, piece))) {
+      abort_flash(LockstepError::kFlashCheck);
+      return;
+    }
+    crc = crc32_update(crc, chunk, piece);
+    at += static_cast<std::uint32_t>(piece);
+  }
+  if ((crc ^ 0xFFFFFFFFu) != flash_crc_) {
+    abort_flash(LockstepError::kFlashCheck);
+    return;
+  }
+  flash_open_ = false;
+  ++counters_.flash_transfers;
+  counters_.flash_bytes += flash_length_;
+  char answer[kFlashHeaderLine];
+  const std::size_t a = encode_flash_header(flash_offset_, flash_length_, flash_crc_, answer, sizeof answer);
+  (void)write_line(answer, a);
+}
+
+void LockstepLink::abort_flash(LockstepError e) {
+  refuse(e);
+  if (!flash_open_) return;
+  flash_open_ = false;
+  const std::size_t block = flash_->block_size();
+  if (block == 0) return;
+  const std::size_t last = (flash_offset_ + flash_length_ - 1) / block;  // length > 0 while open
+  for (std::size_t b = flash_offset_ / block; b <= last; ++b) (void)flash_->erase(b);
+}
+
+void LockstepLink::close_flash() {
+  if (flash_open_) abort_flash(LockstepError::kFlashCheck);
+  flash_closed_ = true;
 }
 
 void LockstepLink::hold_frame_line(const char* bytes, std::size_t n) {

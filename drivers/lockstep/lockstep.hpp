@@ -35,10 +35,32 @@
 //                      first tick (the clock has no previous tick to count from) and where the
 //                      time would pass 2^64 - 1.
 //     X                end of the session.
+//     F<offset:8><length:8><crc:8>
+//                      opens a flash transfer: length bytes to program into the board's flash
+//                      (the link's Storage, e.g. lockstep::BoardRamFlash) from offset on, whose
+//                      CRC-32 (core/crc.hpp, ISO-HDLC) is crc. This is how a host flashes a
+//                      knowledge base (a provisioning image, write_kb_provisioning_image) before
+//                      the board boots. Only before K and the first tick (E07 after them, and on
+//                      a link without flash); one transfer at a time; length > 0, offset and
+//                      length multiples of the flash's program unit, offset + length within the
+//                      flash (E08 otherwise, and for an F while a transfer is open).
+//     f<data: 2 x n hex digits>
+//                      the next n bytes (1..kFlashChunkBytes, a multiple of the program unit) of
+//                      the open transfer, programmed at once with NOR semantics (bits only
+//                      clear: flash the erased flash of a fresh boot). E01 for bad hex or an odd
+//                      or out-of-range digit count, E08 without an open transfer, past its length
+//                      or misaligned. After the last byte the board reads the range back and
+//                      checks the CRC (E09 when it differs or the flash refused a program).
+//                      Any refusal of an open transfer's line (E01, E08, E09), and a transfer
+//                      still open at K, the first tick or X (E09), aborts the transfer and erases
+//                      every erase block its range touches: nothing half-written boots.
 //   board -> host
 //     C S6 O           at start: the SlcanBus opening the channel (500 kbit/s).
 //     t.. T..          frames the board transmits (SLCAN transmit lines).
 //     @<time_us:16>    the answer to a tick: every line before it was sent during that tick.
+//     F<offset:8><length:8><crc:8>
+//                      the answer to a transfer's last f: all of it is programmed and reads back
+//                      with its CRC.
 //     X                the answer to X, after the board wrote its report on its console; the
 //                      QEMU image then exits through semihosting with status 0.
 //     E<code:2>        a line the link refused (LockstepError), sent at once; the line is counted
@@ -68,6 +90,8 @@
 //     flush empties its ring whenever the link takes bytes, and answer_tick() follows it.
 //
 // Thread model: one caller (the board's main loop). No heap, fixed buffers; every call bounded.
+// Memory: the object holds kFrameBytes x 2 + kSampleQueue x 2 samples + 2 lines; a flash chunk
+// (kFlashChunkBytes) lives on the stack while its line is handled.
 #pragma once
 
 #include <cstddef>
@@ -77,6 +101,7 @@
 #include "platform/ft_front_end.hpp"
 #include "platform/serial_port.hpp"
 #include "platform/status.hpp"
+#include "platform/storage.hpp"
 
 namespace ftskill::lockstep {
 
@@ -92,7 +117,13 @@ enum class LockstepError : std::uint8_t {
   kFramesFull = 4,      // more frame bytes in one tick than kFrameBytes
   kSamplesFull = 5,     // more samples in one tick than kSampleQueue
   kCellTooLate = 6,     // K after the first tick, or a K the application refused
+  kFlashTooLate = 7,    // F or f after K or the first tick, or on a link without flash
+  kFlashRange = 8,      // a transfer or chunk outside the flash, misaligned, past its length, or unopened
+  kFlashCheck = 9,      // the programmed bytes fail the transfer's CRC, or the transfer was left open
 };
+
+constexpr std::size_t kFlashChunkBytes = 32;  // data bytes of one f line (64 hex digits)
+constexpr std::size_t kFlashHeaderLine = 1 + 3 * 8 + 1;  // "F" + offset, length, crc + '\r'
 
 constexpr std::uint64_t kTickStepUs = 1000;        // the time step of a '+' tick
 constexpr std::size_t kShortSampleChannels = 6;      // the channel count of a 'g' sample
@@ -107,6 +138,11 @@ std::size_t encode_sample(const RawGaugeSample& sample, char* out, std::size_t c
 std::size_t encode_cell(const char* cell_text, std::size_t len, char* out, std::size_t cap);  // "K" + text
 std::size_t encode_end(char* out, std::size_t cap);
 std::size_t encode_error(LockstepError e, char* out, std::size_t cap);
+// The flash records: the F header (also the board's answer to a completed transfer) and one f
+// chunk of len bytes (1..kFlashChunkBytes; 0 returned for more, or a small cap). O(len).
+std::size_t encode_flash_header(std::uint32_t offset, std::uint32_t length, std::uint32_t crc, char* out,
+                                std::size_t cap);
+std::size_t encode_flash_chunk(const std::uint8_t* data, std::size_t len, char* out, std::size_t cap);
 
 // The short records. encode_short_sample writes the 26-byte g line when the sample may go short
 // after a sample with sequence number previous_sequence (6 channels, device status 0, every count
@@ -126,6 +162,11 @@ bool decode_sample(const char* line, std::size_t len, RawGaugeSample& sample);  
 // unless the line is 'g' and exactly 24 characters of the alphabet '0'..'o'.
 bool decode_short_sample(const char* line, std::size_t len, std::uint32_t previous_sequence, RawGaugeSample& sample);
 bool decode_next_tick(const char* line, std::size_t len);  // the line is exactly "+"
+// An F line: exactly 25 characters. A f line: 'f' and 2..2 x kFlashChunkBytes hex digits, an even
+// count; writes the bytes to out (room for kFlashChunkBytes) and their count to len_out.
+bool decode_flash_header(const char* line, std::size_t len, std::uint32_t& offset, std::uint32_t& length,
+                         std::uint32_t& crc);
+bool decode_flash_chunk(const char* line, std::size_t len, std::uint8_t* out, std::size_t& len_out);
 
 struct LinkCounters {
   std::uint32_t ticks = 0;
@@ -137,6 +178,9 @@ struct LinkCounters {
   std::uint32_t clock_backwards = 0;
   std::uint32_t frames_full = 0;
   std::uint32_t samples_full = 0;
+  std::uint32_t flash_transfers = 0;    // transfers programmed and verified (answered with F)
+  std::uint32_t flash_bytes = 0;        // bytes of those transfers
+  std::uint32_t flash_refused = 0;      // E07 / E08 / E09 lines (a bad f line is E01, malformed)
 };
 
 class LockstepLink;
@@ -182,7 +226,9 @@ class LockstepLink {
  public:
   enum class Event : std::uint8_t { kNone, kCell, kTick, kEnd };
 
-  explicit LockstepLink(SerialPort& link);
+  // flash: the Storage F/f records program (nullptr: they are refused with E07). Not used by the
+  // link after the Application is built (K or the first tick); the Application then owns it.
+  explicit LockstepLink(SerialPort& link, Storage* flash = nullptr);
   LockstepLink(const LockstepLink&) = delete;
   LockstepLink& operator=(const LockstepLink&) = delete;
 
@@ -219,8 +265,21 @@ class LockstepLink {
   void hold_sample(const RawGaugeSample& s);
   // Moves the clock to time_us, then makes the queued samples and frame bytes visible.
   void tick(std::uint64_t time_us);
+  // The F and f records (see the protocol above). O(chunk) each; the last chunk reads the whole
+  // transfer back (O(length)).
+  void open_flash(const char* line, std::size_t len);
+  void program_flash(const char* line, std::size_t len);
+  // Refuses with e and, when a transfer is open, erases every block its range touches.
+  void abort_flash(LockstepError e);
+  // K, the first tick or X: the flash is the Application's from now on; an open transfer is aborted.
+  void close_flash();
 
   SerialPort& link_;
+  Storage* flash_;
+  bool flash_open_ = false;               // a transfer is open
+  bool flash_closed_ = false;             // K, a tick or X came: F/f are refused from now on
+  std::uint32_t flash_offset_ = 0, flash_length_ = 0, flash_crc_ = 0;
+  std::uint32_t flash_done_ = 0;          // bytes of the open transfer programmed so far
   LockstepClock clock_;
   LockstepFrontEnd front_end_;
   LockstepCanPort can_port_;

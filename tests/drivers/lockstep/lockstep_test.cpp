@@ -1,6 +1,8 @@
 #include <cstring>
 #include <string>
+#include <vector>
 
+#include "core/crc.hpp"
 #include "lockstep/lockstep.hpp"
 #include "lockstep/ram_flash.hpp"
 #include "slcan/slcan.hpp"
@@ -576,6 +578,224 @@ TEST(LockstepLink, ShortAndLongLinesForTheSameSessionGiveTheSameSamplesAndTimes)
     CHECK_FALSE(short_link.front_end().data_ready());
   }
   CHECK_EQUAL(0u, link.counters().errors + short_link.counters().errors);
+}
+
+// ---- flash transfers (F / f) --------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::uint8_t> pattern_bytes(std::size_t n, std::uint8_t seed) {
+  std::vector<std::uint8_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(seed + 37 * i);
+  return v;
+}
+
+std::string flash_header_line(std::uint32_t offset, std::uint32_t length, std::uint32_t crc) {
+  char buf[kMaxLine];
+  return std::string(buf, encode_flash_header(offset, length, crc, buf, sizeof buf));
+}
+
+std::string flash_chunk_lines(const std::vector<std::uint8_t>& data) {
+  std::string out;
+  char buf[kMaxLine];
+  for (std::size_t at = 0; at < data.size(); at += kFlashChunkBytes) {
+    const std::size_t n = data.size() - at < kFlashChunkBytes ? data.size() - at : kFlashChunkBytes;
+    out += std::string(buf, encode_flash_chunk(data.data() + at, n, buf, sizeof buf));
+  }
+  return out;
+}
+
+// The lines of one whole transfer of data to offset.
+std::string flash_lines(std::uint32_t offset, const std::vector<std::uint8_t>& data) {
+  return flash_header_line(offset, static_cast<std::uint32_t>(data.size()), crc32(data.data(), data.size())) +
+         flash_chunk_lines(data);
+}
+
+template <class Flash>
+bool flash_is_blank(const Flash& flash) {
+  std::uint8_t b = 0;
+  for (std::size_t i = 0; i < flash.size(); ++i) {
+    if (flash.read(i, &b, 1) != Status::kOk || b != 0xFF) return false;
+  }
+  return true;
+}
+
+void poll_until_empty(LockstepLink& link, const test::FakeSerialPort& port) {
+  for (int i = 0; i < 100 && !port.incoming.empty(); ++i) (void)link.poll();
+}
+
+}  // namespace
+
+TEST(LockstepCodec, FlashRecordsRoundTripAndTheirDecodersRefuseBadHexAndLengths) {
+  STRCMP_EQUAL("F0000004000000064CBF43926\r", flash_header_line(64, 100, 0xCBF43926u).c_str());
+  std::uint32_t o = 0, l = 0, c = 0;
+  const std::string h = flash_header_line(0xFFFFFFFCu, 4, 0x01234567u);
+  CHECK_TRUE(decode_flash_header(h.c_str(), h.size() - 1, o, l, c));
+  CHECK_EQUAL(0xFFFFFFFCu, o);
+  CHECK_EQUAL(4u, l);
+  CHECK_EQUAL(0x01234567u, c);
+  CHECK_FALSE(decode_flash_header("F000000400000006XCBF43926", 25, o, l, c));
+  CHECK_FALSE(decode_flash_header("F0000004000000064CBF4392", 24, o, l, c));
+
+  const std::vector<std::uint8_t> data = pattern_bytes(kFlashChunkBytes, 3);
+  const std::string line = flash_chunk_lines(data);
+  CHECK_EQUAL(1 + 2 * kFlashChunkBytes + 1, line.size());
+  std::uint8_t out[kFlashChunkBytes] = {};
+  std::size_t n = 0;
+  CHECK_TRUE(decode_flash_chunk(line.c_str(), line.size() - 1, out, n));
+  CHECK_EQUAL(kFlashChunkBytes, n);
+  MEMCMP_EQUAL(data.data(), out, n);
+  CHECK_TRUE(decode_flash_chunk("fa0", 3, out, n));  // either case
+  CHECK_EQUAL(1u, n);
+  CHECK_EQUAL(0xA0, out[0]);
+  CHECK_FALSE(decode_flash_chunk("fA", 2, out, n));      // odd digit count
+  CHECK_FALSE(decode_flash_chunk("f", 1, out, n));       // no data
+  CHECK_FALSE(decode_flash_chunk("fAG", 3, out, n));     // not hex
+  const std::string long_line = "f" + std::string(2 * kFlashChunkBytes + 2, '0');
+  CHECK_FALSE(decode_flash_chunk(long_line.c_str(), long_line.size(), out, n));
+  char buf[kMaxLine];
+  const std::vector<std::uint8_t> too_many = pattern_bytes(kFlashChunkBytes + 1, 0);
+  CHECK_EQUAL(0u, encode_flash_chunk(too_many.data(), too_many.size(), buf, sizeof buf));
+  CHECK_EQUAL(0u, encode_flash_header(0, 4, 0, buf, kFlashHeaderLine - 1));
+}
+
+TEST_GROUP(LockstepFlash) {
+  test::FakeSerialPort port;
+  RamFlash<4, 64, 4> flash;  // 256 bytes
+  LockstepLink link{port, &flash};
+};
+
+TEST(LockstepFlash, ATransferIsProgrammedReadBackAndAnsweredWithItsHeader) {
+  const std::vector<std::uint8_t> data = pattern_bytes(100, 7);  // spans blocks 1..2, four chunks
+  port.incoming = flash_lines(64, data);
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(flash_header_line(64, 100, crc32(data.data(), data.size())).c_str(), port.written.c_str());
+  std::uint8_t out[100];
+  CHECK(Status::kOk == flash.read(64, out, sizeof out));
+  MEMCMP_EQUAL(data.data(), out, sizeof out);
+  std::uint8_t before[64];
+  CHECK(Status::kOk == flash.read(0, before, sizeof before));
+  for (std::uint8_t b : before) CHECK_EQUAL(0xFF, b);
+  CHECK_EQUAL(1u, link.counters().flash_transfers);
+  CHECK_EQUAL(100u, link.counters().flash_bytes);
+  CHECK_EQUAL(0u, link.counters().errors);
+
+  port.incoming = "K00\r";  // the board then builds its Application on the flashed storage
+  CHECK(LockstepLink::Event::kCell == poll_all(link, port));
+}
+
+TEST(LockstepFlash, ATransferWithTheWrongCrcIsRefusedWithE09AndNothingOfItStays) {
+  const std::vector<std::uint8_t> data = pattern_bytes(64, 1);
+  port.incoming = flash_header_line(0, 64, crc32(data.data(), data.size()) ^ 1u) + flash_chunk_lines(data);
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(error_line(LockstepError::kFlashCheck).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+  CHECK_EQUAL(0u, link.counters().flash_transfers);
+  CHECK_EQUAL(1u, link.counters().flash_refused);
+}
+
+TEST(LockstepFlash, BadHexInAChunkIsRefusedWithE01AndEndsTheTransferErased) {
+  const std::vector<std::uint8_t> data = pattern_bytes(64, 2);
+  std::string chunks = flash_chunk_lines(data);  // two 32-byte lines of 66 bytes
+  chunks[66 + 5] = 'x';                          // in the second line
+  port.incoming = flash_header_line(0, 64, crc32(data.data(), data.size())) + chunks;
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(error_line(LockstepError::kMalformed).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));  // the first chunk was programmed, then erased
+
+  port.written.clear();
+  port.incoming = flash_chunk_lines(pattern_bytes(4, 0));  // the transfer is gone
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(error_line(LockstepError::kFlashRange).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+}
+
+TEST(LockstepFlash, BadLengthsAreRefusedAndWriteNothing) {
+  const std::vector<std::uint8_t> data = pattern_bytes(8, 5);
+  const std::uint32_t crc = crc32(data.data(), data.size());
+  const std::string e08 = error_line(LockstepError::kFlashRange);
+  // length 0, a length and an offset that are no whole program units.
+  port.incoming = flash_header_line(0, 0, crc) + flash_header_line(0, 6, crc) + flash_header_line(2, 8, crc);
+  poll_until_empty(link, port);
+  STRCMP_EQUAL((e08 + e08 + e08).c_str(), port.written.c_str());
+  // A chunk that passes the announced length, and one that is no whole program unit.
+  port.written.clear();
+  port.incoming = flash_header_line(0, 8, crc) + flash_chunk_lines(pattern_bytes(12, 5));
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(e08.c_str(), port.written.c_str());
+  port.written.clear();
+  port.incoming = flash_header_line(0, 8, crc) + flash_chunk_lines(pattern_bytes(6, 5));
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(e08.c_str(), port.written.c_str());
+  // An odd digit count.
+  port.written.clear();
+  port.incoming = flash_header_line(0, 8, crc) + "f0102030\r";
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(error_line(LockstepError::kMalformed).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+  CHECK_EQUAL(0u, link.counters().flash_transfers);
+}
+
+TEST(LockstepFlash, ATransferLargerThanTheFlashIsRefusedWithE08AndWritesNothing) {
+  const std::vector<std::uint8_t> data = pattern_bytes(260, 9);
+  port.incoming = flash_lines(0, data);
+  poll_until_empty(link, port);
+  const std::string e08 = error_line(LockstepError::kFlashRange);
+  CHECK(port.written.rfind(e08, 0) == 0);  // the header, then each chunk (no transfer open)
+  CHECK(port.written.find('F') == std::string::npos);
+  port.written.clear();
+  port.incoming = flash_header_line(224, 64, 0) + flash_header_line(0xFFFFFFFCu, 8, 0);  // past the end, wrapping
+  poll_until_empty(link, port);
+  STRCMP_EQUAL((e08 + e08).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+  CHECK_EQUAL(0u, link.counters().flash_transfers);
+}
+
+TEST(LockstepFlash, TransfersAfterTheCellOrTheFirstTickAreRefusedWithE07) {
+  const std::vector<std::uint8_t> data = pattern_bytes(8, 4);
+  port.incoming = "K00\r";
+  CHECK(LockstepLink::Event::kCell == poll_all(link, port));
+  port.incoming = flash_lines(0, data);
+  poll_until_empty(link, port);
+  const std::string e07 = error_line(LockstepError::kFlashTooLate);
+  STRCMP_EQUAL((e07 + e07).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+
+  test::FakeSerialPort port2;
+  RamFlash<4, 64, 4> flash2;
+  LockstepLink ticked{port2, &flash2};
+  port2.incoming = tick_line(1) + flash_lines(0, data);
+  CHECK(LockstepLink::Event::kTick == ticked.poll());
+  poll_until_empty(ticked, port2);
+  STRCMP_EQUAL((e07 + e07).c_str(), port2.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash2));
+
+  test::FakeSerialPort port3;
+  LockstepLink without_flash{port3};
+  port3.incoming = flash_header_line(0, 8, 0);
+  poll_until_empty(without_flash, port3);
+  STRCMP_EQUAL(e07.c_str(), port3.written.c_str());
+}
+
+TEST(LockstepFlash, ATransferLeftOpenAtTheCellIsRefusedWithE09AndErased) {
+  const std::vector<std::uint8_t> data = pattern_bytes(64, 6);
+  port.incoming = flash_header_line(0, 64, crc32(data.data(), data.size())) +
+                  flash_chunk_lines(std::vector<std::uint8_t>(data.begin(), data.begin() + 32)) + "K00\r";
+  CHECK(LockstepLink::Event::kCell == poll_all(link, port));
+  STRCMP_EQUAL(error_line(LockstepError::kFlashCheck).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));
+}
+
+TEST(LockstepFlash, ProgrammingOverProgrammedBitsFailsItsCheckNorSemantics) {
+  const std::vector<std::uint8_t> a = pattern_bytes(16, 1), b = pattern_bytes(16, 2);
+  port.incoming = flash_lines(0, a);
+  poll_until_empty(link, port);
+  CHECK_EQUAL(1u, link.counters().flash_transfers);
+  port.written.clear();
+  port.incoming = flash_lines(0, b);  // bits only clear: what reads back is a & b
+  poll_until_empty(link, port);
+  STRCMP_EQUAL(error_line(LockstepError::kFlashCheck).c_str(), port.written.c_str());
+  CHECK_TRUE(flash_is_blank(flash));  // the refused transfer's block is erased
 }
 
 // ---- RAM flash ----------------------------------------------------------------------------------
