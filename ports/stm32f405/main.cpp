@@ -26,6 +26,7 @@
 //   F/T      the link's front end (the host's raw gauge samples, stamped with the tick's time);
 //   clock    the link's clock (the time of the last tick): SysTick schedules nothing;
 //   storage  64 KiB of RAM with NOR semantics (lockstep::BoardRamFlash), blank at every boot;
+//            the host may flash it (F/f records, e.g. a KB provisioning image) before K;
 //   watchdog not started: the host may pause between ticks for as long as it likes (and QEMU
 //            does not model the IWDG anyway).
 //   The Application is built from the first event: a K line (its cell record) or, without one,
@@ -170,9 +171,9 @@ Usart2 g_usart2;
 
 #if FTSKILL_LOCKSTEP
 
-lockstep::LockstepLink g_link(g_usart2);
-slcan::SlcanBus g_can(g_link.can_port(), g_link.clock());
 lockstep::BoardRamFlash g_storage;
+lockstep::LockstepLink g_link(g_usart2, &g_storage);  // F/f records flash it before K
+slcan::SlcanBus g_can(g_link.can_port(), g_link.clock());
 
 void start_peripherals() {
   g_usart2.start();
@@ -369,7 +370,8 @@ constexpr int kMaxPassesPerTick = 256;
   char buffer[160];
   TextWriter w(buffer, sizeof buffer);
   w.str("lockstep complete ticks=").u64(c.ticks).str(" samples=").u64(c.samples).str(" frame_lines=")
-      .u64(c.frame_lines).str(" errors=").u64(c.errors).str(" time_us=").u64(g_link.clock().now_us()).ch('\n');
+      .u64(c.frame_lines).str(" errors=").u64(c.errors).str(" time_us=").u64(g_link.clock().now_us())
+      .str(" flash_bytes=").u64(c.flash_bytes).ch('\n');
   print(w);
   (void)g_link.answer_end();
   board::exit_run(0);

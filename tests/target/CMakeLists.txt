@@ -23,3 +23,12 @@ add_test(NAME board.qemu.sim_target_qemu_completes_a_table_two_insertion
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=${FTSKILL_HOST_PROGRAM} -DIMAGE=$<TARGET_FILE:${lockstep_image}>
           -DWORK=${work}/closed_loop -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_target_qemu.cmake)
 set_tests_properties(board.qemu.sim_target_qemu_completes_a_table_two_insertion PROPERTIES TIMEOUT 900 LABELS slow)  # about 6 min
+
+# A flashed KB (issue: --kb FILE --target qemu): the KB goes over the link as F/f records before K,
+# the image boots from it (its first FT_STATUS counts the 2 entries), and one centred insertion
+# completes. One insertion, no acquisition: about a minute.
+add_test(NAME board.qemu.sim_target_qemu_boots_from_a_flashed_kb
+  COMMAND ${CMAKE_COMMAND} -DFTSKILL=${FTSKILL_HOST_PROGRAM} -DTARGET=qemu:$<TARGET_FILE:${lockstep_image}>
+          -DKB=${PROJECT_SOURCE_DIR}/tests/target/two_entry_kb.json -DENTRIES=2 -DWORK=${work}/flashed_kb
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_flashed_kb.cmake)
+set_tests_properties(board.qemu.sim_target_qemu_boots_from_a_flashed_kb PROPERTIES TIMEOUT 300 LABELS slow)

@@ -368,10 +368,6 @@ int run_sim(const SimOptions& o) {
   s.board_target = o.target;
   s.record_path = o.record_path;
   const bool kb_file = o.kb != "acq" && o.kb != "gvn";
-  if (kb_file && o.target != "builtin") {
-    throw CommandError(kExitUsage, "--kb " + o.kb + " with --target " + o.target +
-                                       ": the lockstep board boots without a flashed KB; use acq or gvn");
-  }
   if (kb_file) s.kb_image = read_kb_file(o.kb);
 
   std::vector<Offset> offsets;

@@ -73,6 +73,7 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
     recorder_ = std::make_unique<SessionRecorder>(s.record_path, simulation_cell_parameters(s),
                                                   "ftskill sim, board " + s.board_target);
   }
+  int lockstep_kb_entries = -1;  // the flashed KB's size, checked once the lockstep board reports it
   if (s.board_target == "builtin") {
     if (!s.kb_image.empty()) {  // flash the KB, as a production tool would before the first boot
       auto base = std::make_unique<kb::KnowledgeBase>();
@@ -92,10 +93,18 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
     if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
     if (!s.kb_image.empty() && !app_->boot().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   } else {
-    if (!s.kb_image.empty()) throw std::invalid_argument("a flashed KB needs the built-in board (--target builtin)");
+    std::unique_ptr<kb::KnowledgeBase> base;
+    if (!s.kb_image.empty()) {  // parsed as the built-in board's, before any board starts
+      base = std::make_unique<kb::KnowledgeBase>();
+      const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
+      if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
+    }
     remote_stream_ = make_board(s.board_target);
     remote_ = std::make_unique<LockstepHost>(*remote_stream_);
+    // Flash the KB over the link (F/f records, verified by the board) before K builds its Application.
+    if (base != nullptr) remote_->flash_image(kb_provisioning_flash(*base));
     remote_->send_cell(simulation_cell_parameters(s));
+    if (base != nullptr) lockstep_kb_entries = static_cast<int>(base->size());
     remote_state_.chamfered = s.scene.chamfer_mm > 0;
     network_.endpoint(0);  // the bridge to the lockstep board
   }
@@ -115,6 +124,12 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
   });
   // Boot: let the board tare in free space (256 samples) and see the robot's heartbeat.
   run_until([] { return false; }, 0.4);
+  // A lockstep board tells its KB only over CAN: its FT_STATUS (100 ms) must count the flashed KB.
+  if (remote_ != nullptr && lockstep_kb_entries >= 0 && remote_state_.pkb_entries != lockstep_kb_entries) {
+    throw std::runtime_error("the board did not boot from the flashed KB: its FT_STATUS reports " +
+                             std::to_string(remote_state_.pkb_entries) + " KB entries, the KB has " +
+                             std::to_string(lockstep_kb_entries));
+  }
 }
 
 Experiment::~Experiment() {

@@ -1,6 +1,7 @@
 // ports/linux/sim/lockstep_host.cpp — see lockstep_host.hpp.
 #include "sim/lockstep_host.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -22,6 +23,7 @@
 #include <unistd.h>
 
 #include "app/application.hpp"
+#include "core/crc.hpp"
 #include "lockstep/lockstep.hpp"
 #include "lockstep/ram_flash.hpp"
 #include "slcan/slcan.hpp"
@@ -49,9 +51,98 @@ std::string format_board_frame(std::uint64_t time_us, const CanFrame& frame) {
   return s;
 }
 
+namespace {
+
+const char* lockstep_error_name(int code) {
+  switch (code) {
+    case 1: return "malformed";
+    case 2: return "overlong";
+    case 3: return "clock backwards";
+    case 4: return "frames full";
+    case 5: return "samples full";
+    case 6: return "cell too late or refused";
+    case 7: return "flash too late";
+    case 8: return "flash range";
+    case 9: return "flash check failed";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
 // ---- LockstepHost -------------------------------------------------------------------------------
 
 LockstepHost::LockstepHost(BoardStream& board, int answer_timeout_ms) : board_(board), timeout_ms_(answer_timeout_ms) {}
+
+void LockstepHost::flash(std::uint32_t offset, const std::uint8_t* data, std::size_t len) {
+  if (tick_sent_ || ended_) throw std::runtime_error(board_.name() + ": the flash is written before the first tick");
+  const std::uint32_t crc = ftskill::crc32(data, len);
+  char line[lockstep::kMaxLine];
+  std::string lines(line, lockstep::encode_flash_header(offset, static_cast<std::uint32_t>(len), crc, line, sizeof line));
+  for (std::size_t at = 0; at < len; at += lockstep::kFlashChunkBytes) {
+    const std::size_t n = std::min(lockstep::kFlashChunkBytes, len - at);
+    lines.append(line, lockstep::encode_flash_chunk(data + at, n, line, sizeof line));
+  }
+  const std::string answer(line, lockstep::encode_flash_header(offset, static_cast<std::uint32_t>(len), crc, line,
+                                                               sizeof line) - 1);
+  wait_open();
+  counters_.bytes_to_board += lines.size();
+  board_.write(lines);
+  for (;;) {
+    const std::string l = next_line();
+    if (l == answer) break;
+    if (!l.empty() && l[0] == 'E') {
+      const int code = static_cast<int>(std::strtol(l.c_str() + 1, nullptr, 16));
+      throw std::runtime_error(board_.name() + ": the board refused the flash transfer of " + std::to_string(len) +
+                               " bytes at " + std::to_string(offset) + ": " + l + " (" + lockstep_error_name(code) + ")");
+    }
+    ++counters_.other_lines;
+  }
+  ++counters_.flash_transfers;
+  counters_.flash_bytes += len;
+}
+
+void LockstepHost::flash_image(const std::vector<std::uint8_t>& image) {
+  // Runs of program units (4 bytes) that hold a programmed bit; erased gaps shorter than a few
+  // chunks go along (0xFF programs nothing) so a header's reserved words do not split a transfer.
+  constexpr std::size_t kUnit = 4, kMaxGap = 4 * lockstep::kFlashChunkBytes;
+  auto programmed = [&](std::size_t at) {
+    for (std::size_t i = at; i < at + kUnit && i < image.size(); ++i) {
+      if (image[i] != 0xFF) return true;
+    }
+    return false;
+  };
+  std::vector<std::uint8_t> padded = image;
+  padded.resize((image.size() + kUnit - 1) / kUnit * kUnit, 0xFF);
+  std::size_t at = 0;
+  while (at < padded.size()) {
+    if (!programmed(at)) {
+      at += kUnit;
+      continue;
+    }
+    std::size_t end = at + kUnit, gap = 0;  // end: past the last programmed unit of the run
+    for (std::size_t u = end; u < padded.size() && gap <= kMaxGap; u += kUnit) {
+      if (programmed(u)) {
+        end = u + kUnit;
+        gap = 0;
+      } else {
+        gap += kUnit;
+      }
+    }
+    flash(static_cast<std::uint32_t>(at), padded.data() + at, end - at);
+    at = end;
+  }
+}
+
+std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base) {
+  auto flash = std::make_unique<lockstep::BoardRamFlash>();
+  if (!ok(write_kb_provisioning_image(*flash, base))) {
+    throw std::runtime_error("the knowledge base does not fit the lockstep board's flash");
+  }
+  std::vector<std::uint8_t> bytes(flash->size());
+  if (!ok(flash->read(0, bytes.data(), bytes.size()))) throw std::runtime_error("cannot read the provisioning image back");
+  return bytes;
+}
 
 void LockstepHost::send_cell(const CellParameters& cell) {
   char text[kCellTextMax];
@@ -119,21 +210,6 @@ std::string LockstepHost::next_line() {
   }
 }
 
-namespace {
-
-const char* lockstep_error_name(int code) {
-  switch (code) {
-    case 1: return "malformed";
-    case 2: return "overlong";
-    case 3: return "clock backwards";
-    case 4: return "frames full";
-    case 5: return "samples full";
-    case 6: return "cell too late or refused";
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 const std::vector<CanFrame>& LockstepHost::tick(std::uint64_t time_us) {
   if (ended_) throw std::runtime_error(board_.name() + ": tick after the end of the session");
@@ -259,7 +335,7 @@ class InProcessBoard final : public BoardStream {
   static constexpr int kMaxPassesPerTick = 256;
 
  public:
-  InProcessBoard() : link_(pipe_), can_(link_.can_port(), link_.clock()) { (void)can_.open(500000); }
+  InProcessBoard() : link_(pipe_, &flash_), can_(link_.can_port(), link_.clock()) { (void)can_.open(500000); }
 
   void write(const std::string& bytes) override { pipe_.to_board += bytes; }
 
@@ -313,9 +389,9 @@ class InProcessBoard final : public BoardStream {
   }
 
   BytePipe pipe_;
+  lockstep::BoardRamFlash flash_;  // before link_, which programs it (F/f) until K
   lockstep::LockstepLink link_;
   slcan::SlcanBus can_;
-  lockstep::BoardRamFlash flash_;
   StringConsole console_;
   std::unique_ptr<Application> app_;
 };

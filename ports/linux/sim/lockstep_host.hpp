@@ -10,6 +10,8 @@
 //                     the short records where they apply (a sample as "g" when it has 6 channels,
 //                     status 0, 24-bit counts and the previous sample's sequence + 1; a tick as "+"
 //                     when it is 1000 us after the previous one), the long G and @ otherwise.
+//                     flash_image() flashes the board's storage before K (F/f records): a KB
+//                     provisioning image from kb_provisioning_flash(), as a production tool would.
 //   InProcessBoard    the board as the host build: LockstepLink + SlcanBus on its CAN port +
 //                     LockstepFrontEnd + BoardRamFlash + Application(cell_application_config(K)),
 //                     over an in-memory byte pipe; runs when the host reads. The same composition
@@ -33,6 +35,7 @@
 #include <vector>
 
 #include "app/cell_config.hpp"
+#include "kb/kb.hpp"
 #include "platform/can_frame.hpp"
 #include "platform/ft_front_end.hpp"
 
@@ -69,12 +72,21 @@ struct LockstepHostCounters {
   std::uint64_t bytes_to_board = 0;
   std::uint64_t short_samples = 0;  // samples sent as g (of samples_in)
   std::uint64_t short_ticks = 0;    // ticks sent as + (of ticks)
+  std::uint64_t flash_transfers = 0;  // F/f transfers the board answered (programmed and verified)
+  std::uint64_t flash_bytes = 0;
 };
 
 class LockstepHost {
  public:
   explicit LockstepHost(BoardStream& board, int answer_timeout_ms = 20000);
 
+  // Programs the board's erased flash with image (its whole contents, 0xFF = erased; at most the
+  // board's flash size): each run of non-erased bytes goes as one F/f transfer, and each must be
+  // answered with its F (programmed, read back, CRC right) before the next. Only before
+  // send_cell() and the first tick. Throws std::runtime_error naming the E code the board sent.
+  void flash_image(const std::vector<std::uint8_t>& image);
+  // One transfer of len bytes to offset (offset and len multiples of 4, the board's program unit).
+  void flash(std::uint32_t offset, const std::uint8_t* data, std::size_t len);
   void send_cell(const CellParameters& cell);
   // A raw line of a session (K, t/T/r/R, G, g), without its '\r'. A G or g line that decodes
   // goes as queue_sample() would write it (a g after the sample this host sent last); other
@@ -111,6 +123,11 @@ class LockstepHost {
   bool tick_sent_ = false;
   std::uint64_t last_tick_us_ = 0;
 };
+
+// The board's flash (lockstep::BoardRamFlash, 64 KiB) with base written as a provisioning image
+// (write_kb_provisioning_image, firmware/app): what flash_image() sends so that the board boots
+// from base (BootReport::provisioned). Throws std::runtime_error when it does not fit.
+std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base);
 
 std::string default_qemu_image();
 // "host", "qemu" or "qemu:IMAGE". Throws std::invalid_argument for another target and
