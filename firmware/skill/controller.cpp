@@ -233,9 +233,11 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
   status_.z_minus_progress = 0;
   depth_um_ = 0;
   z_blocked_ = false;
+  pressed_um_ = 0;
   status_.alignment_motions = 0;
   status_.motions = 0;
   status_.recurrences = 0;
+  status_.press_take_backs = 0;
   status_.patterns_learned = 0;
   z_check_ = false;
   for (std::int32_t& a : pose_) a = 0;
@@ -281,6 +283,7 @@ Status NeuralNetworkController::reposition_done(std::uint64_t) {
     pending_ = false;
     z_check_ = false;  // the arm was repositioned: the interrupted Z- is not judged
     rim_active_ = false;
+    pressed_um_ = 0;
     visited_count_ = 0;
     begin_measurement();
   } else {
@@ -414,6 +417,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     trip(FaultCode::kMotionBudget, Mode::kFault, now_us);
     return;
   }
+  if (!contact && take_back_press(now_us)) return;
   if (!contact) {
     // Free space: descend; nothing to evaluate afterwards (§3.2.1: no learning in free space).
     ++status_.z_minus_motions;
@@ -457,6 +461,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     // three-quarter depth, so what the peg was lifted has to be made again).
     depth_um_ = depth_um_ > settings_.alignment_step_um ? depth_um_ - settings_.alignment_step_um : 0;
     status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
+    pressed_um_ = pressed_um_ > settings_.alignment_step_um ? pressed_um_ - settings_.alignment_step_um : 0;
   }
   std::int32_t amount = settings_.alignment_step_um;
   MotionPurpose purpose = MotionPurpose::kAlignment;
@@ -492,13 +497,41 @@ void NeuralNetworkController::count_z_progress(bool contact) {
   const bool moved = !contact || static_cast<std::uint64_t>(measured_merit_) <
                                      static_cast<std::uint64_t>(z_before_) + settings_.z_progress_merit_milli;
   z_blocked_ = !moved;
-  if (!moved) return;
+  if (!moved) {
+    // The parts absorbed the step: the commanded height is now that much below the contact.
+    // Bounded by the steps of the insertion (max_insertion_motions x insertion_step_um).
+    pressed_um_ += settings_.insertion_step_um;
+    return;
+  }
+  pressed_um_ = 0;  // the peg followed the command down
   rotation_run_ = MotionPrimitive::kNone;
   rim_active_ = false;
   depth_um_ += settings_.insertion_step_um;
   status_.z_minus_progress = static_cast<std::uint16_t>(depth_um_ / settings_.insertion_step_um);
   visited_count_ = 0;  // the peg went deeper: a new situation, earlier poses are not recurrences
   visited_next_ = 0;
+}
+
+// A free-space measurement of a chamferless insertion while the commanded height is below the
+// contact it left (ControllerSettings::rim_take_back): lift by the pressed depth instead of the Z-.
+// true when that motion went out. O(1).
+bool NeuralNetworkController::take_back_press(std::uint64_t now_us) {
+  if (!settings_.rim_take_back || !settings_.rim_search || !status_.chamfer_decided || status_.chamfered ||
+      pressed_um_ <= 0) {
+    return false;
+  }
+  const std::int32_t lift = pressed_um_;
+  pressed_um_ = 0;
+  rim_active_ = false;
+  remember_pose();
+  pose_[2] += lift;
+  last_motion_ = MotionPrimitive::kZPlus;
+  mz_before_ = measured_mz_;
+  ++status_.alignment_motions;
+  ++status_.motions;
+  ++status_.press_take_backs;
+  issue_motion(MotionPrimitive::kZPlus, lift, MotionPurpose::kAlignment, now_us);
+  return true;
 }
 
 // The rim search of a chamferless contact (ControllerSettings::rim_search): the rotation step to

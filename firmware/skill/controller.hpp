@@ -154,6 +154,15 @@ struct ControllerSettings {
   // 0.4 N m full scale): a larger moment is the side the peg overhangs, and the network's
   // translation goes first.
   Unorm rim_overhang = kUnormOne * 3 / 80;
+  // The press taken back (chamferless rules with rim_search only): the controller keeps how far
+  // the commanded height is below the contact (the Z- steps the parts absorbed, less the Z+
+  // corrections since). A measurement in free space while that is above zero is a release from a
+  // pressed contact (the peg slid or snapped off the rim, or started into the hole, where the
+  // servo has already taken it down by that much): the next motion is a Z+ by the pressed depth,
+  // not a Z-, so the next contact starts from the height of the last one and is one insertion
+  // step firm. Without it the Z- lands that much deeper (the simulated cell: 0.4 mm pressed +
+  // 0.3 mm, 35 N and the 40 N limit). false: free space always descends.
+  bool rim_take_back = true;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
 };
@@ -299,6 +308,7 @@ struct ControllerStatus {
   std::uint16_t alignment_motions = 0;  // of the current insertion
   std::uint16_t motions = 0;            // of the current insertion (z_minus + alignment)
   std::uint16_t recurrences = 0;        // of the current insertion: translations replaced by Rz
+  std::uint16_t press_take_backs = 0;   // of the current insertion: Z+ after a release (rim_take_back)
   std::uint16_t patterns_learned = 0;   // of the current insertion
   std::uint32_t patterns_learned_total = 0;  // since boot
   std::uint32_t learn_refused = 0;      // network or EKB full
@@ -365,6 +375,7 @@ class NeuralNetworkController {
   bool accumulate(const Percept& p);  // true when a settled measurement is complete
   void insertion_decide(std::uint64_t now_us);
   void count_z_progress(bool contact);
+  bool take_back_press(std::uint64_t now_us);
   MotionPrimitive rim_search(MotionPrimitive m);
   MotionPrimitive avoid_recurrence(MotionPrimitive m);
   bool visited(MotionPrimitive m) const;
@@ -411,6 +422,7 @@ class NeuralNetworkController {
   std::uint32_t z_before_ = 0;
   std::int32_t depth_um_ = 0;  // depth the counted Z- made, less the Z+ lifts (>= 0)
   bool z_blocked_ = false;     // the motion before this measurement was a Z- that did not move the peg
+  std::int32_t pressed_um_ = 0;  // commanded height below the contact: absorbed Z-, less Z+ since (>= 0)
   // Recurrence: commanded pose of the insertion (um, um, mdeg) and the last contact decisions' poses.
   std::int32_t pose_[4] = {0, 0, 0, 0};  // x, y, z (um), Rz (mdeg)
   std::int32_t visited_[kRecurrenceWindow][4] = {};

@@ -761,6 +761,110 @@ TEST(Insertion, AChamferlessPegFlatOnTheRimIsTurnedBothWaysWithoutPressingAgain)
   CHECK_EQUAL(0u, c.status().patterns_learned);
 }
 
+namespace {
+
+// The chamferless rim of the rim-search test, with a stiffer top face (one 100 um press: 25 N, two:
+// 50 N, over the 40 N limit).
+void on_a_stiff_chamferless_rim(Rig& rig) {
+  rig.rules.chamfered_answer = false;
+  rig.robot.cell.x_um = 0;
+  rig.robot.cell.rz_mdeg = -500;
+  rig.robot.cell.k_lat_N_per_um = 0;
+  rig.robot.cell.k_rot_Nm_per_um = 0;
+  rig.robot.cell.k_z_N_per_um = 0.25;
+  rig.teach(0, -100, MotionPrimitive::kZMinus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.settings.end_z_minus_motions = 20;
+  rig.settings.max_insertion_motions = 200;
+}
+
+// After the third Rz- of the rim search the contact lets go for one measurement (the simulated
+// cell's peg snapping loose from the rim, acknowledged before it landed again) and comes back with
+// the next motion. Call once a loop step; `at` is then the index of the motion decided on it.
+struct HopOffTheRim {
+  bool done = false;
+  bool off = false;
+  std::size_t at = 0;
+  void step(Rig& rig) {
+    if (off && rig.robot.actions.size() > at) {
+      off = false;
+      rig.robot.cell.surface_present = true;  // back on the rim before the next motion is made
+    }
+    if (!done && !rig.robot.pending && count_primitive(rig.robot, MotionPrimitive::kRzMinus) == 3) {
+      done = off = true;
+      at = rig.robot.actions.size();
+      rig.robot.cell.surface_present = false;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(Insertion, AReleaseIntoFreeSpaceFromAPressedRimTakesThePressBackBeforeDescending) {
+  // The peg lies pressed on the rim (one absorbed Z-, 25 N) while the rim search turns it, and
+  // hops off it for one measurement (HopOffTheRim). That free space is a release from a press: the
+  // next motion is a Z+ by the pressed depth, so the contact after it starts from the rim height.
+  // A Z- there would land 200 um into the face (50 N, the force limit).
+  on_a_stiff_chamferless_rim(rig);
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  HopOffTheRim hop;
+  double peak_fz = 0;
+  rig.robot.run(c, 0, 60000000, [&] {
+    hop.step(rig);
+    double f[3], m[3];
+    rig.robot.cell.wrench(f, m);
+    if (f[2] > peak_fz) peak_fz = f[2];
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_TRUE(hop.done);
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  const Action& after = rig.robot.actions[hop.at];
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZPlus), static_cast<int>(after.primitive));
+  CHECK_EQUAL(rig.settings.insertion_step_um, after.amount);  // the one absorbed Z-
+  // The hop, and the drop into the hole at the end of the search (the servo had already taken the
+  // peg down by the press: it is lifted back to the rim height, inside the play).
+  CHECK_EQUAL(2u, c.status().press_take_backs);
+  DOUBLES_EQUAL(25.0, peak_fz, 1e-6);  // never more than one step into the face
+  CHECK_EQUAL(20u, c.status().z_minus_progress);
+}
+
+TEST(Insertion, TheTakeBackIsASettingAndWithoutItTheReleaseDescendsIntoTheForceLimit) {
+  on_a_stiff_chamferless_rim(rig);
+  rig.settings.rim_take_back = false;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  HopOffTheRim hop;
+  rig.robot.run(c, 0, 60000000, [&] {
+    hop.step(rig);
+    return c.status().mode != Mode::kInsertion;
+  });
+  CHECK_TRUE(hop.done);
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZMinus), static_cast<int>(rig.robot.actions[hop.at].primitive));
+  CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(0u, c.status().press_take_backs);
+}
+
+TEST(Insertion, AChamferedInsertionNeverTakesBackAPress) {
+  // The take-back belongs to the chamferless rim: with the chamfered rules a release from the
+  // chamfer into free space descends as before.
+  on_a_stiff_chamferless_rim(rig);
+  rig.rules.chamfered_answer = true;
+  rig.robot.cell.k_z_N_per_um = 0.05;
+  rig.robot.cell.rz_mdeg = 0;
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);  // the press, then X+ steps into the play
+  rig.teach(-200, -100, MotionPrimitive::kXPlus);
+  rig.teach(-100, -100, MotionPrimitive::kXPlus);
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(0u, c.status().press_take_backs);
+  CHECK_EQUAL(0u, count_primitive(rig.robot, MotionPrimitive::kZPlus));
+}
+
 TEST(Insertion, BadSettingsAreAContractViolation) {
   rig.settings.average_samples = 0;
   test::expect_contract_violation();
