@@ -161,7 +161,9 @@ struct ControllerSettings {
   // servo has already taken it down by that much): the next motion is a Z+ by the pressed depth,
   // not a Z-, so the next contact starts from the height of the last one and is one insertion
   // step firm. Without it the Z- lands that much deeper (the simulated cell: 0.4 mm pressed +
-  // 0.3 mm, 35 N and the 40 N limit). false: free space always descends.
+  // 0.3 mm, 35 N and the 40 N limit). The lift is one Z+ motion of that many um (at most the
+  // insertion's Z- steps; the application saturates a step at 65,535 um), the end condition's
+  // depth is not changed (the absorbed steps were never counted). false: free space always descends.
   bool rim_take_back = true;
   bool fuzzy_fallback = true;  // when the network predicts nothing, ask the fuzzy rules
   bool online_learning = true; // false: recall only (the zones are still reported, SW never closes)
