@@ -1,4 +1,6 @@
 ftskill_add_cpputest(test_lockstep SOURCES lockstep_test.cpp LINK drv_lockstep drv_slcan)
+# The host end (ports/linux/sim/lockstep_host): flash transfers against the board's link.
+ftskill_add_cpputest(test_lockstep_host SOURCES lockstep_host_test.cpp LINK ftskill_sim_experiment drv_lockstep)
 
 # End to end on the host build's lockstep board (`ftskill sim --target host`, the QEMU image's
 # composition in process): a KB file flashed over the link (F/f) is what the board boots from, and a
