@@ -108,6 +108,10 @@ int run_replay(const ReplayOptions& o) {
   std::string failure;
   std::uint64_t ticks = 0;
   try {
+    // The flash the recording board booted from (a flashed KB), before the K line builds the board.
+    if (host != nullptr) {
+      for (const FlashRun& run : session.flash) host->flash(run.offset, run.bytes.data(), run.bytes.size());
+    }
     for (const SessionTick& t : session.ticks) {
       if (host == nullptr) {
         for (const ftskill::CanFrame& f : t.recorded) {

@@ -69,17 +69,25 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
   sensor.include_tool_load = true;
   cell_.reset({0, 0, 0});
   front_end_ = std::make_unique<SimFtFrontEnd>(cell_, clock_, sensor);
+  // The KB to flash (`--kb FILE`), parsed as the board's parser would, before any board starts.
+  std::unique_ptr<kb::KnowledgeBase> base;
+  if (!s.kb_image.empty()) {
+    base = std::make_unique<kb::KnowledgeBase>();
+    const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
+    if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
+  }
+  // What the board's flash holds at boot: blank, or the KB as a provisioning image (as a
+  // production tool would flash it); a session records it, so that a replay boots the same way.
+  std::vector<std::uint8_t> flash;
+  if (base != nullptr) flash = kb_provisioning_flash(*base);
   if (!s.record_path.empty()) {
     recorder_ = std::make_unique<SessionRecorder>(s.record_path, simulation_cell_parameters(s),
-                                                  "ftskill sim, board " + s.board_target);
+                                                  "ftskill sim, board " + s.board_target, flash);
   }
   int lockstep_kb_entries = -1;  // the flashed KB's size, checked once the lockstep board reports it
   if (s.board_target == "builtin") {
-    if (!s.kb_image.empty()) {  // flash the KB, as a production tool would before the first boot
-      auto base = std::make_unique<kb::KnowledgeBase>();
-      const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
-      if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
-      if (!ok(write_kb_provisioning_image(storage_, *base))) throw std::runtime_error("cannot flash the knowledge base");
+    if (!flash.empty() && (flash.size() != storage_.size() || !ok(storage_.program(0, flash.data(), flash.size())))) {
+      throw std::runtime_error("cannot flash the knowledge base");
     }
     FtFrontEnd* front_end = front_end_.get();
     CanBus* bus = &network_.endpoint(0);
@@ -93,16 +101,10 @@ Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
     if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
     if (!s.kb_image.empty() && !app_->boot().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   } else {
-    std::unique_ptr<kb::KnowledgeBase> base;
-    if (!s.kb_image.empty()) {  // parsed as the built-in board's, before any board starts
-      base = std::make_unique<kb::KnowledgeBase>();
-      const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
-      if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
-    }
     remote_stream_ = make_board(s.board_target);
     remote_ = std::make_unique<LockstepHost>(*remote_stream_);
     // Flash the KB over the link (F/f records, verified by the board) before K builds its Application.
-    if (base != nullptr) remote_->flash_image(kb_provisioning_flash(*base));
+    if (!flash.empty()) remote_->flash_image(flash);
     remote_->send_cell(simulation_cell_parameters(s));
     if (base != nullptr) lockstep_kb_entries = static_cast<int>(base->size());
     remote_state_.chamfered = s.scene.chamfer_mm > 0;

@@ -103,8 +103,10 @@ void LockstepHost::flash(std::uint32_t offset, const std::uint8_t* data, std::si
 }
 
 void LockstepHost::flash_image(const std::vector<std::uint8_t>& image) {
-  // Runs of program units (4 bytes) that hold a programmed bit; erased gaps shorter than a few
-  // chunks go along (0xFF programs nothing) so a header's reserved words do not split a transfer.
+  for (const FlashRun& run : flash_runs(image)) flash(run.offset, run.bytes.data(), run.bytes.size());
+}
+
+std::vector<FlashRun> flash_runs(const std::vector<std::uint8_t>& image) {
   constexpr std::size_t kUnit = 4, kMaxGap = 4 * lockstep::kFlashChunkBytes;
   auto programmed = [&](std::size_t at) {
     for (std::size_t i = at; i < at + kUnit && i < image.size(); ++i) {
@@ -114,6 +116,7 @@ void LockstepHost::flash_image(const std::vector<std::uint8_t>& image) {
   };
   std::vector<std::uint8_t> padded = image;
   padded.resize((image.size() + kUnit - 1) / kUnit * kUnit, 0xFF);
+  std::vector<FlashRun> runs;
   std::size_t at = 0;
   while (at < padded.size()) {
     if (!programmed(at)) {
@@ -129,9 +132,10 @@ void LockstepHost::flash_image(const std::vector<std::uint8_t>& image) {
         gap += kUnit;
       }
     }
-    flash(static_cast<std::uint32_t>(at), padded.data() + at, end - at);
+    runs.push_back({static_cast<std::uint32_t>(at), std::vector<std::uint8_t>(padded.begin() + at, padded.begin() + end)});
     at = end;
   }
+  return runs;
 }
 
 std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base) {

@@ -124,6 +124,17 @@ class LockstepHost {
   std::uint64_t last_tick_us_ = 0;
 };
 
+// One F/f transfer's worth of a flash image: bytes to program at offset (both multiples of 4).
+struct FlashRun {
+  std::uint32_t offset = 0;
+  std::vector<std::uint8_t> bytes;
+};
+// The transfers that program image (a flash's whole contents, 0xFF = erased) into an erased flash:
+// each run of program units holding a programmed bit; erased gaps of a few chunks go along, so a
+// header's reserved words do not split a transfer. What flash_image() sends, and what a session
+// file records (sim/session.hpp). O(image size).
+std::vector<FlashRun> flash_runs(const std::vector<std::uint8_t>& image);
+
 // The board's flash (lockstep::BoardRamFlash, 64 KiB) with base written as a provisioning image
 // (write_kb_provisioning_image, firmware/app): what flash_image() sends so that the board boots
 // from base (BootReport::provisioned). Throws std::runtime_error when it does not fit.

@@ -1,23 +1,38 @@
 // ports/linux/sim/session.cpp — see session.hpp.
 #include "sim/session.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
+#include "core/crc.hpp"
 #include "lockstep/lockstep.hpp"
 #include "slcan/slcan_codec.hpp"
 
 namespace ftskill::sim {
 
-SessionRecorder::SessionRecorder(const std::string& path, const CellParameters& cell, const std::string& comment)
+SessionRecorder::SessionRecorder(const std::string& path, const CellParameters& cell, const std::string& comment,
+                                 const std::vector<std::uint8_t>& flash)
     : out_(path), path_(path) {
   if (!out_) throw std::runtime_error("cannot write " + path);
-  char text[kCellTextMax];
-  const std::size_t n = encode_cell_parameters(cell, text, sizeof text);
   out_ << "# ftskill session 1: " << comment << "\n"
        << "# lockstep lines host -> board (drivers/lockstep/lockstep.hpp; g and + where they apply); "
-          "'= TIME_US ID#DATA': a frame the board sent\n"
-       << "K" << std::string(text, n) << "\n";
+          "'= TIME_US ID#DATA': a frame the board sent\n";
+  char line[lockstep::kMaxLine];
+  for (const FlashRun& run : flash_runs(flash)) {
+    const std::uint32_t crc = ftskill::crc32(run.bytes.data(), run.bytes.size());
+    std::size_t n = lockstep::encode_flash_header(run.offset, static_cast<std::uint32_t>(run.bytes.size()), crc, line,
+                                                  sizeof line);
+    out_ << std::string(line, n - 1) << "\n";  // without the '\r'
+    for (std::size_t at = 0; at < run.bytes.size(); at += lockstep::kFlashChunkBytes) {
+      const std::size_t len = std::min(lockstep::kFlashChunkBytes, run.bytes.size() - at);
+      n = lockstep::encode_flash_chunk(run.bytes.data() + at, len, line, sizeof line);
+      out_ << std::string(line, n - 1) << "\n";
+    }
+  }
+  char text[kCellTextMax];
+  const std::size_t n = encode_cell_parameters(cell, text, sizeof text);
+  out_ << "K" << std::string(text, n) << "\n";
 }
 
 SessionRecorder::~SessionRecorder() {
@@ -132,6 +147,9 @@ Session read_session(const std::string& path) {
   std::string line;
   int n = 0;
   bool sampled = false;  // a G went before (a g counts from it)
+  bool celled = false;   // the K line went before (no flash after it)
+  std::uint32_t flash_length = 0, flash_crc = 0;  // of the open transfer (the last of s.flash)
+  bool flash_open = false;
   auto fail = [&](const std::string& why) {
     throw std::runtime_error(path + ":" + std::to_string(n) + ": " + why + ": '" + line.substr(0, 80) + "'");
   };
@@ -141,6 +159,32 @@ Session read_session(const std::string& path) {
     if (line.empty() || line[0] == '#') continue;
     if (s.ended) fail("a record after X");
     const char c = line[0];
+    if (c != 'f' && flash_open) fail("the flash transfer above ends short of its length");
+    if (c == 'F' || c == 'f') {
+      if (celled || !s.ticks.empty() || !pending.lines.empty()) fail("flash after the K line");
+      if (c == 'F') {
+        std::uint32_t offset = 0;
+        if (!lockstep::decode_flash_header(line.c_str(), line.size(), offset, flash_length, flash_crc) ||
+            flash_length == 0) {
+          fail("malformed flash header");
+        }
+        s.flash.push_back({offset, {}});
+        flash_open = true;
+        continue;
+      }
+      std::uint8_t bytes[lockstep::kFlashChunkBytes];
+      std::size_t n_bytes = 0;
+      if (!flash_open) fail("a flash chunk without an F header");
+      if (!lockstep::decode_flash_chunk(line.c_str(), line.size(), bytes, n_bytes)) fail("malformed flash chunk");
+      std::vector<std::uint8_t>& run = s.flash.back().bytes;
+      if (run.size() + n_bytes > flash_length) fail("a flash chunk past the transfer's length");
+      run.insert(run.end(), bytes, bytes + n_bytes);
+      if (run.size() == flash_length) {
+        if (ftskill::crc32(run.data(), run.size()) != flash_crc) fail("the flash transfer's CRC-32 differs");
+        flash_open = false;
+      }
+      continue;
+    }
     if (c == '@' || c == '+') {
       std::uint64_t t = 0;
       if (c == '+') {
@@ -166,11 +210,13 @@ Session read_session(const std::string& path) {
     } else if (c == 'K' || c == 'G' || c == 'g' || c == 't' || c == 'T' || c == 'r' || c == 'R') {
       if (line.size() + 1 > lockstep::kMaxLine) fail("line too long for the lockstep link");
       if (c == 'G' || c == 'g') sampled = true;
+      if (c == 'K') celled = true;
       pending.lines.push_back(line);
     } else {
       fail("unknown record");
     }
   }
+  if (flash_open) fail("the flash transfer ends short of its length");
   // Input after the last tick would reach a board that never runs again: nothing to replay.
   return s;
 }

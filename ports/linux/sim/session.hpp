@@ -5,7 +5,9 @@
 // File (text, one record a line, '\n' separated): exactly the lines a LockstepHost would send
 // (drivers/lockstep/lockstep.hpp, without their '\r'), plus the frames the recording board sent:
 //   # ...                 comment (the first line says what wrote it)
-//   K<cell record>        once, first
+//   F.. f..               the board's flash before it booted (a flashed KB: `ftskill sim --kb FILE`):
+//                         F/f transfers as LockstepHost::flash sends them; optional, before K
+//   K<cell record>        once, first after the flash
 //   t.. T.. r.. R..       a robot frame the board received in the next tick (SLCAN line)
 //   G<..> or g<..>        a raw gauge sample the board read in the next tick (g: the short form,
 //                         its sequence the previous sample's + 1; the first sample is always G)
@@ -41,8 +43,11 @@ namespace ftskill::sim {
 
 class SessionRecorder {
  public:
-  // Creates (truncates) path and writes the header and the K line. Throws when it cannot write.
-  SessionRecorder(const std::string& path, const CellParameters& cell, const std::string& comment);
+  // Creates (truncates) path and writes the header, the flash the board boots from (the storage's
+  // whole contents, 0xFF = erased: F/f lines of its programmed runs; nothing for an erased or
+  // empty one) and the K line. Throws when it cannot write.
+  SessionRecorder(const std::string& path, const CellParameters& cell, const std::string& comment,
+                  const std::vector<std::uint8_t>& flash = {});
   ~SessionRecorder();
   SessionRecorder(const SessionRecorder&) = delete;
   SessionRecorder& operator=(const SessionRecorder&) = delete;
@@ -103,6 +108,7 @@ struct SessionTick {
   std::vector<CanFrame> recorded;    // '=' records: what the recording board sent
 };
 struct Session {
+  std::vector<FlashRun> flash;       // F/f transfers (length and CRC-32 checked) to flash before K
   std::vector<SessionTick> ticks;
   bool ended = false;                // an X line closed it
 };

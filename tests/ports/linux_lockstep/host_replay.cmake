@@ -2,7 +2,9 @@
 # the built-in board, and replays the session into the host build behind the lockstep link
 # (replay-session --target host): its frames must equal the recording board's, byte for byte; and
 # so must those of the same session written with the long records only (long_session.py).
-#   cmake -DFTSKILL=ftskill -DPYTHON=python3 -DLONG_SESSION=long_session.py -DWORK=DIR -P host_replay.cmake
+# With -DKB=FILE instead: one insertion with the board booted from that KB (`sim --kb FILE`); the
+# session must carry the flash (F/f lines before K) and the replay board boot from it, too.
+#   cmake -DFTSKILL=ftskill -DPYTHON=python3 -DLONG_SESSION=long_session.py -DWORK=DIR [-DKB=FILE] -P host_replay.cmake
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/first.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
 function(run)
@@ -21,6 +23,9 @@ function(same a b)
   endif()
 endfunction()
 set(run_args --kb acq --offsets ${WORK}/first.csv --collision 2 --quiet)
+if(DEFINED KB)
+  set(run_args --kb ${KB} --offsets ${WORK}/first.csv --quiet)
+endif()
 run(${FTSKILL} sim ${run_args} --record ${WORK}/builtin.session)
 run(${FTSKILL} replay-session ${WORK}/builtin.session --target recorded --frames ${WORK}/builtin.recorded)
 run(${FTSKILL} replay-session ${WORK}/builtin.session --target host --frames ${WORK}/builtin.host)
@@ -29,6 +34,15 @@ if(n EQUAL 0)
   message(FATAL_ERROR "the host build sent no frames")
 endif()
 same(${WORK}/builtin.recorded ${WORK}/builtin.host)
+if(DEFINED KB)
+  file(READ ${WORK}/builtin.session text)
+  string(REGEX MATCH "\nF[0-9A-F]+\n(f[0-9A-F]+\n)+K" flash "${text}")
+  if(flash STREQUAL "")
+    message(FATAL_ERROR "the session of a flashed KB has no F/f lines before K")
+  endif()
+  message("session with the flash: replayed into the host build, the same frames")
+  return()
+endif()
 
 # The recorder writes the short records (g samples, + ticks) wherever they apply; the same session
 # with only the long ones (G, @: a file from before the short records) gives the same frames.
