@@ -1,59 +1,16 @@
 // ports/linux/sim/box_collision.cpp — separating axis + face clipping (see box_collision.hpp).
 #include "sim/box_collision.hpp"
 
+#include "sim/collision_math.hpp"
+#include "sim/cylinder_collision.hpp"
+
 #include <cmath>
 #include <cstring>
 
 namespace ftskill::sim {
 namespace {
 
-struct V3 {
-  mjtNum x, y, z;
-};
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 operator*(mjtNum s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-mjtNum dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-mjtNum norm(V3 a) { return std::sqrt(dot(a, a)); }
-
-struct Box {
-  V3 c;
-  V3 axis[3];  // columns of the rotation: the box's local axes in world
-  mjtNum h[3];
-};
-
-Box make_box(const mjtNum p[3], const mjtNum r[9], const mjtNum h[3]) {
-  Box b;
-  b.c = {p[0], p[1], p[2]};
-  for (int i = 0; i < 3; ++i) {
-    b.axis[i] = {r[i], r[3 + i], r[6 + i]};
-    b.h[i] = h[i];
-  }
-  return b;
-}
-
-mjtNum radius(const Box& b, V3 n) {
-  return b.h[0] * std::fabs(dot(b.axis[0], n)) + b.h[1] * std::fabs(dot(b.axis[1], n)) +
-         b.h[2] * std::fabs(dot(b.axis[2], n));
-}
-
-void fill_frame(mjContact& c, V3 n) {
-  c.frame[0] = n.x;
-  c.frame[1] = n.y;
-  c.frame[2] = n.z;
-  // A tangent perpendicular to n, from the world axis least aligned with it.
-  V3 a = std::fabs(n.x) < 0.6 ? V3{1, 0, 0} : (std::fabs(n.y) < 0.6 ? V3{0, 1, 0} : V3{0, 0, 1});
-  V3 t1 = cross(n, a);
-  t1 = (1.0 / norm(t1)) * t1;
-  const V3 t2 = cross(n, t1);
-  c.frame[3] = t1.x;
-  c.frame[4] = t1.y;
-  c.frame[5] = t1.z;
-  c.frame[6] = t2.x;
-  c.frame[7] = t2.y;
-  c.frame[8] = t2.z;
-}
+using namespace collision;  // the vector kit of collision_math.hpp
 
 // Clip polygon `in` (count n) against plane dot(u, p) <= lim; result into out; returns count.
 int clip(const V3* in, int n, V3 u, mjtNum lim, V3* out) {
@@ -107,12 +64,7 @@ int face_contacts(const Box& r, int ref_axis, V3 n_ref, const Box& in, mjtNum ma
     const mjtNum sep = dot(n_ref, poly_a[i] - face_c);
     if (sep > margin) continue;
     mjContact& c = con[k++];
-    const V3 pos = poly_a[i] - (0.5 * sep) * n_ref;
-    c.pos[0] = pos.x;
-    c.pos[1] = pos.y;
-    c.pos[2] = pos.z;
-    c.dist = sep;
-    fill_frame(c, normal_12);
+    collision::set_contact(c, poly_a[i] - (0.5 * sep) * n_ref, sep, normal_12);
   }
   return k;
 }
@@ -177,14 +129,9 @@ int collide_boxes(const mjtNum pa[3], const mjtNum ra[9], const mjtNum ha[3], co
   sa = std::fmax(-a.h[ia], std::fmin(a.h[ia], sa));
   sb = std::fmax(-b.h[jb], std::fmin(b.h[jb], sb));
   const V3 qa = ea + sa * ua, qb = eb + sb * ub;
-  const V3 pos = 0.5 * (qa + qb);
-  mjContact& c = con[0];
-  c.pos[0] = pos.x;
-  c.pos[1] = pos.y;
-  c.pos[2] = pos.z;
-  c.dist = best_sep[2];
-  fill_frame(c, n);
-  return max_contacts > 0 ? 1 : 0;
+  if (max_contacts < 1) return 0;
+  collision::set_contact(con[0], 0.5 * (qa + qb), best_sep[2], n);
+  return 1;
 }
 
 int collide_box_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
@@ -192,42 +139,7 @@ int collide_box_box(const mjModel* m, const mjData* d, mjContact* con, int g1, i
                        d->geom_xmat + 9 * g2, m->geom_size + 3 * g2, margin, con, 8);
 }
 
-namespace {
-
-mjfCollision g_mujoco_cylinder_box = nullptr;
-
-// Separating-axis rejection of the cylinder against the box before MuJoCo's general convex test:
-// on the box's face axes, the cylinder's axis and their cross products, with the cylinder's exact
-// support radius along each (r * sqrt(1 - (a.L)^2) + h * |a.L|). Only rejects; never adds contacts.
-int collide_cylinder_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
-  const mjtNum* cs = m->geom_size + 3 * g1;
-  const mjtNum* r1 = d->geom_xmat + 9 * g1;
-  const V3 axis_c = {r1[2], r1[5], r1[8]};
-  const V3 centre_c = {d->geom_xpos[3 * g1], d->geom_xpos[3 * g1 + 1], d->geom_xpos[3 * g1 + 2]};
-  const Box b = make_box(d->geom_xpos + 3 * g2, d->geom_xmat + 9 * g2, m->geom_size + 3 * g2);
-  const V3 dist = b.c - centre_c;
-  auto separated = [&](V3 axis) {
-    const mjtNum len = norm(axis);
-    if (len < 1e-9) return false;
-    axis = (1.0 / len) * axis;
-    const mjtNum ca = std::fabs(dot(axis_c, axis));
-    const mjtNum rc = cs[0] * std::sqrt(std::fmax(0.0, 1.0 - ca * ca)) + cs[1] * ca;
-    return std::fabs(dot(dist, axis)) - rc - radius(b, axis) > margin;
-  };
-  if (separated(axis_c)) return 0;
-  for (int i = 0; i < 3; ++i) {
-    if (separated(b.axis[i])) return 0;
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (separated(cross(axis_c, b.axis[i]))) return 0;
-  }
-  return g_mujoco_cylinder_box(m, d, con, g1, g2, margin);
-}
-
-}  // namespace
-
 void install_box_collision() {
-  if (g_mujoco_cylinder_box == nullptr) g_mujoco_cylinder_box = mjCOLLISIONFUNC[mjGEOM_CYLINDER][mjGEOM_BOX];
   mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX] = collide_box_box;
   mjCOLLISIONFUNC[mjGEOM_CYLINDER][mjGEOM_BOX] = collide_cylinder_box;
 }

@@ -12,12 +12,13 @@
 // and inside the reference box's face: no ghosts. Normals point from geom 1 to geom 2 (MuJoCo's
 // convention); dist < 0 is penetration; pos is the midpoint; the full contact frame is filled.
 //
-// Also installed: an oriented-bounding-box pre-filter in front of MuJoCo's cylinder-box test
-// (libccd), which otherwise runs for every hole box whose bounding sphere the peg touches.
+// Also installed: our cylinder-box narrow phase (cylinder_collision.hpp) in place of MuJoCo's
+// libccd test, which gave one contact per pair and cost most of the circle's physics time.
 //
-// install_box_collision() patches the process-wide mjCOLLISIONFUNC table; idempotent; call it
-// before the first mj_step. Cost of one box pair: 15 axis projections (about 200 flops) when
-// separated, plus clipping of one quad against 4 planes when touching.
+// install_box_collision() patches the process-wide mjCOLLISIONFUNC table (box-box and
+// cylinder-box); idempotent; call it before the first mj_step. Cost of one box pair: 15 axis
+// projections (about 200 flops) when separated, plus clipping of one quad against 4 planes when
+// touching.
 #pragma once
 
 #include <mujoco/mujoco.h>

@@ -1,0 +1,48 @@
+// ports/linux/sim/cylinder_collision.hpp — our cylinder-box narrow phase for MuJoCo 2.2.2.
+//
+// Why: MuJoCo 2.2.2 sends cylinder-box pairs through libccd (a general convex test), which gives
+// one contact per pair (so a side lying on a wall carries a wrong moment, notes/sim-mujoco.md
+// pitfall 4) and was most of the physics time of the circular and radiused pegs (their holes are
+// 48 facets of three boxes each). This one is a separating-axis test followed by feature clipping:
+//   axes tried: the box's 3 face normals, the cylinder's axis, the axis crossed with the box's 3
+//   edge directions (side against edge), and the 8 directions from the cylinder's axis to the
+//   box's vertices (side against vertex). The largest separation names the contact; face axes are
+//   preferred, then the cylinder axis, unless a later axis separates clearly more (5 % and 1 um),
+//   so resting contacts do not flicker.
+//   - box face: the cylinder's feature nearest the face. Its axis within 60 degrees of the face
+//     normal: the near cap, clipped to the face exactly (the cap's rim sampled every 45 degrees
+//     from its deepest point, the rim's crossings of the face's edges, the face's corners that lie
+//     over the cap); otherwise the side line nearest the face, clipped to the face (two points,
+//     one when it is tilted into the face). Every point below the face (dist <= margin) counts.
+//   - cylinder axis: the box's face most anti-parallel to the cap, clipped to the cap's disk the
+//     same way.
+//   - side against edge or vertex: one contact at the closest points.
+// Rim-against-edge axes are not tried; at a convex edge of the hole the nearest tried axis stands
+// in (within 22.5 degrees for the hole's 45-degree chamfer edges), so such a contact may start
+// up to 8 % of its gap early. Every face contact lies on the cylinder and over the box's face;
+// normals point from geom 1 (the cylinder) to geom 2 (the box), MuJoCo's convention; dist < 0 is
+// penetration; pos is the midpoint between the two surfaces; the full contact frame is filled.
+//
+// Cost: 15 axis projections (about 300 flops, 9 square roots) when separated, which is nearly
+// every pair; a face contact adds at most 20 candidate points. No allocation, no state.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+namespace ftskill::sim {
+
+// Most contacts collide_cylinder_and_box() writes for one pair (8 rim samples, 8 crossings, 4 corners).
+inline constexpr int kCylinderBoxMaxContacts = 20;
+
+// The narrow-phase function (mjfCollision) for geom 1 a cylinder and geom 2 a box; writes at most
+// kCylinderBoxMaxContacts (< mjMAXCONPAIR) contacts.
+int collide_cylinder_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin);
+
+// Geometry-only form: cylinder (centre, row-major rotation whose third column is its axis,
+// radius, half length) against box (centre, rotation, half sizes). Writes at most max_contacts
+// contacts (pos, frame, dist) and returns how many; 0 when separated by more than margin.
+int collide_cylinder_and_box(const mjtNum pc[3], const mjtNum rc[9], mjtNum radius, mjtNum half_length,
+                             const mjtNum pb[3], const mjtNum rb[9], const mjtNum hb[3], mjtNum margin, mjContact* con,
+                             int max_contacts);
+
+}  // namespace ftskill::sim
