@@ -80,7 +80,16 @@ Status SimFtFrontEnd::read(RawGaugeSample& out) {
   if (now < next_us_) return Status::kEmpty;
   RawGaugeSample s;
   const Wrench w = measured_wrench();
-  if (!ok(ft::gauge_counts_for_wrench(config_.calibration, w, s))) return Status::kIoError;
+  const bool repeats = has_last_ && w.fx == last_wrench_.fx && w.fy == last_wrench_.fy && w.fz == last_wrench_.fz &&
+                       w.mx == last_wrench_.mx && w.my == last_wrench_.my && w.mz == last_wrench_.mz;
+  if (repeats) {
+    s = last_counts_;
+  } else {
+    if (!ok(ft::gauge_counts_for_wrench(config_.calibration, w, s))) return Status::kIoError;
+    has_last_ = true;
+    last_wrench_ = w;
+    last_counts_ = s;
+  }
   for (int k = 0; k < s.channels; ++k) {
     double c = static_cast<double>(s.counts[k]);
     if (config_.noise_counts > 0.0) c += config_.noise_counts * gaussian();

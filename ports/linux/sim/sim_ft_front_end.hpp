@@ -68,6 +68,11 @@ class SimFtFrontEnd final : public FtFrontEnd {
   std::uint64_t rng_;
   bool has_spare_ = false;
   double spare_ = 0;
+  // The last wrench converted to counts and its counts: while the robot is still (the board's
+  // measurement windows) the wrench repeats bit for bit and the 6 x 6 solve is skipped.
+  bool has_last_ = false;
+  Wrench last_wrench_{};
+  RawGaugeSample last_counts_{};
 };
 
 }  // namespace ftskill::sim
