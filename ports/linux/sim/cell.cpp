@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sim/box_collision.hpp"
+#include "sim/hole_collision.hpp"
 
 namespace ftskill::sim {
 namespace {
@@ -53,6 +54,7 @@ bool inside_box(const mjModel* m, const mjData* d, int g, const mjtNum p[3], dou
 
 Cell::Cell(const SceneParams& params) : params_(params), mjcf_(build_mjcf(params)) {
   install_box_collision();
+  install_hole_collision();
   model_ = load_from_text(mjcf_);
   data_ = mj_makeData(model_);
   initial_ = mj_makeData(model_);

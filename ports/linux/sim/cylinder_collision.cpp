@@ -175,23 +175,6 @@ V3 support_vertex(const Box& b, V3 n) {
   return v;
 }
 
-// True when the direction from the cylinder's axis to the box's centre, square to the axis,
-// separates them by more than margin. It rejects nearly every pair of the hole (a wall, top or
-// chamfer box lies radially outside the peg) with one square root and a few products, so it runs
-// first and on its own (no large stack frame for the pairs it rejects).
-inline bool apart_radially(V3 c, V3 a, mjtNum r, const mjtNum pb[3], const mjtNum rb[9], const mjtNum hb[3],
-                           mjtNum margin) {
-  const V3 d = {pb[0] - c.x, pb[1] - c.y, pb[2] - c.z};
-  const V3 radial = d - dot(d, a) * a;
-  const mjtNum len = norm(radial);
-  if (len <= 1e-9) return false;
-  const V3 w = (1.0 / len) * radial;
-  const mjtNum reach = hb[0] * std::fabs(rb[0] * w.x + rb[3] * w.y + rb[6] * w.z) +
-                       hb[1] * std::fabs(rb[1] * w.x + rb[4] * w.y + rb[7] * w.z) +
-                       hb[2] * std::fabs(rb[2] * w.x + rb[5] * w.y + rb[8] * w.z);
-  return len - r - reach > margin;
-}
-
 }  // namespace
 
 [[gnu::noinline]] int collide_cylinder_and_box(const mjtNum pc[3], const mjtNum rc[9], mjtNum radius_c, mjtNum half_length,
@@ -215,7 +198,7 @@ inline bool apart_radially(V3 c, V3 a, mjtNum r, const mjtNum pb[3], const mjtNu
     const mjtNum sin2 = 1.0 - ca * ca;
     return cy.r * std::sqrt(sin2 > 0 ? sin2 : 0.0) + cy.h * ca;
   };
-  if (apart_radially(cy.c, cy.a, cy.r, pb, rb, hb, margin)) return 0;
+  if (cylinder_box_apart_radially(pc, rc, radius_c, pb, rb, hb, margin)) return 0;
   // Then the box's own face axes.
   for (int i = 0; i < 3; ++i) {
     const V3 u = {rb[i], rb[3 + i], rb[6 + i]};
@@ -282,10 +265,8 @@ inline bool apart_radially(V3 c, V3 a, mjtNum r, const mjtNum pb[3], const mjtNu
 
 int collide_cylinder_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
   const mjtNum* size = m->geom_size + 3 * g1;
-  const mjtNum* r1 = d->geom_xmat + 9 * g1;
-  const mjtNum* p1 = d->geom_xpos + 3 * g1;
-  if (apart_radially({p1[0], p1[1], p1[2]}, {r1[2], r1[5], r1[8]}, size[0], d->geom_xpos + 3 * g2,
-                     d->geom_xmat + 9 * g2, m->geom_size + 3 * g2, margin)) {
+  if (cylinder_box_apart_radially(d->geom_xpos + 3 * g1, d->geom_xmat + 9 * g1, size[0], d->geom_xpos + 3 * g2,
+                                  d->geom_xmat + 9 * g2, m->geom_size + 3 * g2, margin)) {
     return 0;
   }
   return collide_cylinder_and_box(d->geom_xpos + 3 * g1, d->geom_xmat + 9 * g1, size[0], size[1],

@@ -29,6 +29,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
+
 namespace ftskill::sim {
 
 // Most contacts collide_cylinder_and_box() writes for one pair (8 rim samples, 8 crossings, 4 corners).
@@ -44,5 +46,32 @@ int collide_cylinder_box(const mjModel* m, const mjData* d, mjContact* con, int 
 int collide_cylinder_and_box(const mjtNum pc[3], const mjtNum rc[9], mjtNum radius, mjtNum half_length,
                              const mjtNum pb[3], const mjtNum rb[9], const mjtNum hb[3], mjtNum margin, mjContact* con,
                              int max_contacts);
+
+// The box's reach along w times |w| (w need not be unit).
+inline mjtNum box_reach(const mjtNum r[9], const mjtNum h[3], const mjtNum w[3]) {
+  return h[0] * std::fabs(r[0] * w[0] + r[3] * w[1] + r[6] * w[2]) +
+         h[1] * std::fabs(r[1] * w[0] + r[4] * w[1] + r[7] * w[2]) +
+         h[2] * std::fabs(r[2] * w[0] + r[5] * w[1] + r[8] * w[2]);
+}
+
+// w = the part of pb - p square to the third column of r (a geom's long axis); returns |w|.
+inline mjtNum across_axis(const mjtNum p[3], const mjtNum r[9], const mjtNum pb[3], mjtNum w[3]) {
+  const mjtNum d[3] = {pb[0] - p[0], pb[1] - p[1], pb[2] - p[2]};
+  const mjtNum along = d[0] * r[2] + d[1] * r[5] + d[2] * r[8];
+  for (int i = 0; i < 3; ++i) w[i] = d[i] - along * r[2 + 3 * i];
+  return std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+}
+
+// True when the direction from the cylinder's axis to the box's centre, square to the axis,
+// separates them by more than margin (arguments as collide_cylinder_and_box's). It rejects nearly
+// every pair of a hole (a wall, top or chamfer box lies radially outside the peg) with one square
+// root and a few products, so callers run it first, inline, before the full test (which runs it
+// again). False when the box's centre is on the axis.
+inline bool cylinder_box_apart_radially(const mjtNum pc[3], const mjtNum rc[9], mjtNum radius, const mjtNum pb[3],
+                                        const mjtNum rb[9], const mjtNum hb[3], mjtNum margin) {
+  mjtNum w[3];
+  const mjtNum len = across_axis(pc, rc, pb, w);
+  return len > 1e-9 && len - radius - box_reach(rb, hb, w) / len > margin;
+}
 
 }  // namespace ftskill::sim

@@ -74,15 +74,33 @@ void intersect(const Facet& a, const Facet& b, double& x, double& y) {
   y = (a1 * b.distance - a2 * a.distance) / det;
 }
 
-void box(std::ostringstream& s, const std::string& name, const double c[3], const double x_axis[3],
-         const double y_axis[3], const double half[3]) {
-  s << "    <geom name=\"" << name << "\" type=\"box\" pos=\"" << c[0] << ' ' << c[1] << ' ' << c[2]
-    << "\" xyaxes=\"" << x_axis[0] << ' ' << x_axis[1] << ' ' << x_axis[2] << ' ' << y_axis[0] << ' '
-    << y_axis[1] << ' ' << y_axis[2] << "\" size=\"" << half[0] << ' ' << half[1] << ' ' << half[2]
-    << "\" rgba=\"0.6 0.6 0.65 1\"/>\n";
+void add_box(std::vector<HoleBox>& out, const std::string& name, const double c[3], const double x_axis[3],
+             const double y_axis[3], const double half[3]) {
+  HoleBox b;
+  b.name = name;
+  for (int i = 0; i < 3; ++i) {
+    b.centre[i] = c[i];
+    b.half[i] = half[i];
+  }
+  const double z_axis[3] = {x_axis[1] * y_axis[2] - x_axis[2] * y_axis[1], x_axis[2] * y_axis[0] - x_axis[0] * y_axis[2],
+                            x_axis[0] * y_axis[1] - x_axis[1] * y_axis[0]};
+  for (int r = 0; r < 3; ++r) {  // row-major, the columns are the box's axes
+    b.rotation[3 * r + 0] = x_axis[r];
+    b.rotation[3 * r + 1] = y_axis[r];
+    b.rotation[3 * r + 2] = z_axis[r];
+  }
+  out.push_back(b);
 }
 
-void write_hole(std::ostringstream& s, const SceneParams& p) {
+void write_box_geom(std::ostringstream& s, const HoleBox& b) {
+  const double* r = b.rotation;
+  s << "    <geom name=\"" << b.name << "\" type=\"box\" pos=\"" << b.centre[0] << ' ' << b.centre[1] << ' '
+    << b.centre[2] << "\" xyaxes=\"" << r[0] << ' ' << r[3] << ' ' << r[6] << ' ' << r[1] << ' ' << r[4] << ' '
+    << r[7] << "\" size=\"" << b.half[0] << ' ' << b.half[1] << ' ' << b.half[2] << "\" rgba=\"0.6 0.6 0.65 1\"/>\n";
+}
+
+std::vector<HoleBox> make_hole_boxes(const SceneParams& p) {
+  std::vector<HoleBox> s;
   const std::vector<Facet> f = hole_facets(p);
   const std::size_t n = f.size();
   const double c = p.chamfer_mm * kMm;
@@ -114,14 +132,14 @@ void write_hole(std::ostringstream& s, const SceneParams& p) {
       const double r = d + 0.5 * kWallThickness;
       const double ctr[3] = {nx * r + tx * tc, ny * r + ty * tc, -0.5 * (depth + c)};
       const double half[3] = {0.5 * kWallThickness, th, 0.5 * (depth - c)};
-      box(s, "wall" + tag, ctr, n3, t3, half);
+      add_box(s, "wall" + tag, ctr, n3, t3, half);
     }
     if (c > 0) {
       {  // top surface behind the chamfer
         const double r = d + c + 0.5 * kWallThickness;
         const double ctr[3] = {nx * r + tx * tc, ny * r + ty * tc, -0.5 * c};
         const double half[3] = {0.5 * kWallThickness, th, 0.5 * c};
-        box(s, "top" + tag, ctr, n3, t3, half);
+        add_box(s, "top" + tag, ctr, n3, t3, half);
       }
       {  // 45-degree wedge: its face is the chamfer, its body behind it
         const double s2 = std::sqrt(0.5);
@@ -132,7 +150,7 @@ void write_hole(std::ostringstream& s, const SceneParams& p) {
                                ny * mid_r + ty * tc + b3[1] * 0.5 * kWedgeThickness,
                                -0.5 * c + b3[2] * 0.5 * kWedgeThickness};
         const double half[3] = {c * s2, th, 0.5 * kWedgeThickness};
-        box(s, "chamfer" + tag, ctr, a3, t3, half);
+        add_box(s, "chamfer" + tag, ctr, a3, t3, half);
       }
     }
   }
@@ -141,7 +159,8 @@ void write_hole(std::ostringstream& s, const SceneParams& p) {
   const double ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0};
   const double big = 0.5 * p.peg_size_mm * kMm + c + kWallThickness;
   const double half[3] = {big, big, 0.005};
-  box(s, "floor", ctr, ex, ey, half);
+  add_box(s, "floor", ctr, ex, ey, half);
+  return s;
 }
 
 double peg_area_m2(const SceneParams& p) {
@@ -191,6 +210,13 @@ void write_peg(std::ostringstream& s, const SceneParams& p) {
 }
 
 }  // namespace
+
+bool hole_as_one_geom(const SceneParams& p) { return p.peg != PegShape::kSquare; }
+
+std::vector<HoleBox> hole_boxes(const SceneParams& p) {
+  p.validate();
+  return make_hole_boxes(p);
+}
 
 PegShape parse_peg_shape(const std::string& name) {
   if (name == "square") return PegShape::kSquare;
@@ -263,7 +289,15 @@ std::string build_mjcf(const SceneParams& p) {
   s << "  <default>\n    <geom condim=\"3\" friction=\"" << p.friction
     << " 0.005 0.0001\" solref=\"0.002 1\" solimp=\"0.99 0.999 1e-5 0.5 2\" margin=\"0\"/>\n  </default>\n";
   s << "  <worldbody>\n";
-  write_hole(s, p);
+  const std::vector<HoleBox> hole = make_hole_boxes(p);
+  if (hole_as_one_geom(p)) {
+    // One stand-in geom whose collision functions (hole_collision.hpp) test the boxes of the
+    // numeric "hole_boxes"; its bounding sphere covers the whole workspace.
+    s << "    <geom name=\"hole\" type=\"ellipsoid\" size=\"" << kHoleGeomRadius << ' ' << kHoleGeomRadius << ' '
+      << kHoleGeomRadius << "\" rgba=\"0.6 0.6 0.65 0\"/>\n";
+  } else {
+    for (const HoleBox& b : hole) write_box_geom(s, b);
+  }
   s << "    <body name=\"carriage_x\" pos=\"0 0 " << z0 << "\">\n";
   s << "      <inertial pos=\"0 0 0\" mass=\"" << kCarriageMass << "\" diaginertia=\"1e-3 1e-3 1e-3\"/>\n";
   s << "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\" damping=\"" << damping(kt, m_x) << "\"/>\n";
@@ -287,6 +321,18 @@ std::string build_mjcf(const SceneParams& p) {
   write_peg(s, p);
   s << "          </body>\n          </body>\n        </body>\n      </body>\n    </body>\n";
   s << "  </worldbody>\n";
+  if (hole_as_one_geom(p)) {
+    // MuJoCo 2.2.2's parser fails on one long numeric: a count, then one numeric a box.
+    s << "  <custom>\n    <numeric name=\"hole_boxes\" size=\"1\" data=\"" << hole.size() << "\"/>\n";
+    for (const HoleBox& b : hole) {
+      s << "    <numeric name=\"hole_" << b.name << "\" size=\"" << kHoleBoxNumbers << "\" data=\"";
+      for (double v : b.centre) s << v << ' ';
+      for (double v : b.rotation) s << v << ' ';
+      for (double v : b.half) s << v << ' ';
+      s << "\"/>\n";
+    }
+    s << "  </custom>\n";
+  }
   s << "  <actuator>\n";
   s << "    <position name=\"x\" joint=\"x\" kp=\"" << kt << "\"/>\n";
   s << "    <position name=\"y\" joint=\"y\" kp=\"" << kt << "\"/>\n";

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace ftskill::sim {
 
@@ -57,6 +58,28 @@ struct SceneParams {
 
 // The MJCF text of the scene. Calls validate() first (so it throws like it).
 std::string build_mjcf(const SceneParams& p);
+
+// One box of the hole's material, in world coordinates.
+struct HoleBox {
+  std::string name;       // "wall<i>", "top<i>", "chamfer<i>", "floor"
+  double centre[3];
+  double rotation[9];     // row-major; the columns are the box's axes
+  double half[3];
+};
+
+// The boxes of the hole (per facet wall, top, chamfer wedge; the top and wedge only with a
+// chamfer; then the floor). Calls validate() first.
+std::vector<HoleBox> hole_boxes(const SceneParams& p);
+
+// Whether build_mjcf() writes the hole as one stand-in geom (type ellipsoid, named "hole") plus
+// the numerics "hole_boxes" (the count) and "hole_<box name>" (kHoleBoxNumbers numbers a box:
+// centre, rotation, half sizes) instead of one box geom a box. True for the circle and the radiused square (145 and 101 boxes): MuJoCo
+// then poses, culls and calls one geom pair instead of one a box, which was most of their
+// physics time (docs/performance.md, "Simulation"); the square keeps its 13 box geoms. The
+// stand-in's collision functions are hole_collision.hpp's.
+bool hole_as_one_geom(const SceneParams& p);
+inline constexpr int kHoleBoxNumbers = 15;
+inline constexpr double kHoleGeomRadius = 0.2;  // m: the stand-in's bounding sphere covers the workspace
 
 // Masses of the moving bodies, for the servo damping and gravity compensation.
 double peg_mass_kg(const SceneParams& p);

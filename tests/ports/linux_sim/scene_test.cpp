@@ -75,8 +75,16 @@ TEST(Scene, BuildsEveryPegWithAndWithoutChamfer) {
       cell.reset({0, 0, 0});
       DOUBLES_EQUAL(-p.start_height_mm * 1e-3, cell.depth_m(), 1e-9);
       // Three boxes a facet with a chamfer (wall, top, wedge), one without, plus the floor.
-      const bool has_top = cell.mjcf().find("name=\"top0\"") != std::string::npos;
-      CHECK_EQUAL(chamfer > 0, has_top);
+      const std::vector<HoleBox> boxes = hole_boxes(p);
+      const int facets = s == PegShape::kSquare ? 4 : (s == PegShape::kCircle ? p.circle_facets : p.circle_facets / 4 + 4);
+      CHECK_EQUAL((chamfer > 0 ? 3 : 1) * facets + 1, static_cast<int>(boxes.size()));
+      CHECK_EQUAL(chamfer > 0, boxes[1].name == "top0");
+      // The square's boxes are geoms; the others' a table behind one stand-in geom.
+      const bool as_geoms = cell.mjcf().find("name=\"wall0\" type=\"box\"") != std::string::npos;
+      const bool as_table = cell.mjcf().find("name=\"hole\" type=\"ellipsoid\"") != std::string::npos;
+      CHECK_EQUAL(s == PegShape::kSquare, as_geoms);
+      CHECK_EQUAL(s != PegShape::kSquare, as_table);
+      CHECK_EQUAL(s != PegShape::kSquare, hole_as_one_geom(p));
     }
   }
 }
