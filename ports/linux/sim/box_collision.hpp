@@ -13,7 +13,7 @@
 // convention); dist < 0 is penetration; pos is the midpoint; the full contact frame is filled.
 //
 // Also installed: our cylinder-box narrow phase (cylinder_collision.hpp) in place of MuJoCo's
-// libccd test, which gave one contact per pair and cost most of the circle's physics time.
+// libccd test, which gave one contact per pair.
 //
 // install_box_collision() patches the process-wide mjCOLLISIONFUNC table (box-box and
 // cylinder-box); idempotent; call it before the first mj_step. Cost of one box pair: 15 axis

@@ -1,9 +1,8 @@
 // ports/linux/sim/cylinder_collision.hpp — our cylinder-box narrow phase for MuJoCo 2.2.2.
 //
 // Why: MuJoCo 2.2.2 sends cylinder-box pairs through libccd (a general convex test), which gives
-// one contact per pair (so a side lying on a wall carries a wrong moment, notes/sim-mujoco.md
-// pitfall 4) and was most of the physics time of the circular and radiused pegs (their holes are
-// 48 facets of three boxes each). This one is a separating-axis test followed by feature clipping:
+// one contact per pair, so a side lying on a wall carries a wrong moment (notes/sim-mujoco.md
+// pitfall 4). This one is a separating-axis test followed by feature clipping:
 //   axes tried: the box's 3 face normals, the cylinder's axis, the axis crossed with the box's 3
 //   edge directions (side against edge), and the 8 directions from the cylinder's axis to the
 //   box's vertices (side against vertex). The largest separation names the contact; face axes are
@@ -23,8 +22,9 @@
 // normals point from geom 1 (the cylinder) to geom 2 (the box), MuJoCo's convention; dist < 0 is
 // penetration; pos is the midpoint between the two surfaces; the full contact frame is filled.
 //
-// Cost: 15 axis projections (about 300 flops, 9 square roots) when separated, which is nearly
-// every pair; a face contact adds at most 20 candidate points. No allocation, no state.
+// Cost: the radial test below (one square root, about 30 flops) rejects nearly every pair of a
+// hole; otherwise up to 15 axis projections (about 300 flops, 9 square roots), and a face
+// contact adds at most 20 candidate points. No allocation, no state.
 #pragma once
 
 #include <mujoco/mujoco.h>
