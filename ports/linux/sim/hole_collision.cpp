@@ -25,6 +25,18 @@ const mjtNum* hole_table(const mjModel* m, int& boxes) {
 
 int at_most(int a, int b) { return a < b ? a : b; }
 
+// True when one of the hole box's face normals (unit: no square root) separates it from the peg
+// box by more than margin; a wall's or top's own normal nearly always does.
+bool apart_along_hole_box_faces(const mjtNum pp[3], const mjtNum rp[9], const mjtNum hp[3], const mjtNum pb[3],
+                                const mjtNum rb[9], const mjtNum hb[3], mjtNum margin) {
+  const mjtNum d[3] = {pb[0] - pp[0], pb[1] - pp[1], pb[2] - pp[2]};
+  for (int i = 0; i < 3; ++i) {
+    const mjtNum u[3] = {rb[i], rb[3 + i], rb[6 + i]};
+    if (std::fabs(d[0] * u[0] + d[1] * u[1] + d[2] * u[2]) - hb[i] - box_reach(rp, hp, u) > margin) return true;
+  }
+  return false;
+}
+
 // The boxes' radial pre-test (cylinder_box_apart_radially()'s for a box peg): true when the
 // direction from the peg box's long axis to the hole box's centre, square to that axis, separates
 // them by more than margin. Rejects the hole's wall, top and chamfer boxes around the peg with one
@@ -69,6 +81,7 @@ int collide_hole_box(const mjModel* m, const mjData* d, mjContact* con, int /*g1
   int n = 0;
   for (int i = 0; i < boxes && n < mjMAXCONPAIR; ++i) {
     const mjtNum* b = table + kHoleBoxNumbers * i;
+    if (apart_along_hole_box_faces(pb, rb, hb, b, b + 3, b + 12, margin)) continue;
     if (boxes_apart_radially(pb, rb, hb, b, b + 3, b + 12, margin)) continue;
     // The hole's box first, as geom 1 of the box-geom scene: normals from the hole to the peg.
     n += collide_boxes(b, b + 3, b + 12, pb, rb, hb, margin, con + n, at_most(8, mjMAXCONPAIR - n));
