@@ -37,17 +37,31 @@ int joint_id(const mjModel* m, const char* name, bool required) {
   return id;
 }
 
-// Is the world point p inside box geom g (with tolerance)?
-bool inside_box(const mjModel* m, const mjData* d, int g, const mjtNum p[3], double tol) {
-  const mjtNum* c = d->geom_xpos + 3 * g;
-  const mjtNum* r = d->geom_xmat + 9 * g;
-  const mjtNum* h = m->geom_size + 3 * g;
+// Is the world point p inside the box given by centre c, row-major rotation r, half sizes h?
+bool inside_box_numbers(const mjtNum* c, const mjtNum* r, const mjtNum* h, const mjtNum p[3], double tol) {
   const mjtNum v[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
   for (int i = 0; i < 3; ++i) {
     const mjtNum local = v[0] * r[i] + v[1] * r[3 + i] + v[2] * r[6 + i];
     if (std::fabs(local) > h[i] + tol) return false;
   }
   return true;
+}
+
+// Is the world point p inside box geom g (with tolerance)?
+bool inside_box(const mjModel* m, const mjData* d, int g, const mjtNum p[3], double tol) {
+  return inside_box_numbers(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g, m->geom_size + 3 * g, p, tol);
+}
+
+// Is p inside one of the boxes of the hole's table (scene.hpp, hole_as_one_geom())?
+bool inside_hole_table(const mjModel* m, const mjtNum p[3], double tol) {
+  if (m->nnumeric < 2) return false;
+  const int n = static_cast<int>(m->numeric_data[m->numeric_adr[0]]);
+  const mjtNum* table = m->numeric_data + m->numeric_adr[1];
+  for (int i = 0; i < n && i < m->nnumeric - 1; ++i) {
+    const mjtNum* b = table + kHoleBoxNumbers * i;
+    if (inside_box_numbers(b, b + 3, b + 12, p, tol)) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -78,7 +92,15 @@ Cell::Cell(const SceneParams& params) : params_(params), mjcf_(build_mjcf(params
     qry_ = model_->jnt_qposadr[jry];
     vry_ = model_->jnt_dofadr[jry];
   }
+  // Without the tilt hinges every dof is a slide or the hinge about z through the bodies' centres
+  // of mass (scene.cpp), so the compensating forces do not depend on the pose: work them out once.
+  // J^T f of a vertical force on the rz hinge is an exact zero, so the cached vector equals, bit for
+  // bit, what the per-step computation gives.
   mj_forward(model_, data_);
+  apply_gravity_compensation();  // needs the kinematics (mj_jac)
+  gravity_qfrc_.assign(data_->qfrc_applied, data_->qfrc_applied + model_->nv);
+  gravity_constant_ = jrx < 0;
+  mju_zero(data_->qfrc_applied, model_->nv);  // as before: step() applies it
   mj_copyData(initial_, model_, data_);
 }
 
@@ -116,6 +138,10 @@ void Cell::command_primitive(MotionPrimitive primitive, double step_mm, double s
 }
 
 void Cell::apply_gravity_compensation() {
+  if (gravity_constant_) {
+    mju_copy(data_->qfrc_applied, gravity_qfrc_.data(), model_->nv);
+    return;
+  }
   mju_zero(data_->qfrc_applied, model_->nv);
   for (int b = 1; b < model_->nbody; ++b) {
     const mjtNum f[3] = {-model_->opt.gravity[0] * model_->body_mass[b], -model_->opt.gravity[1] * model_->body_mass[b],
@@ -243,9 +269,14 @@ int Cell::ghost_contacts(double tol) const {
   int ghosts = 0;
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
-    if (model_->geom_type[c.geom1] != mjGEOM_BOX || model_->geom_type[c.geom2] != mjGEOM_BOX) continue;
     // The midpoint of a genuine contact lies within tol + |dist| of both boxes.
     const double t = tol + std::fabs(c.dist);
+    const int type1 = model_->geom_type[c.geom1], type2 = model_->geom_type[c.geom2];
+    if (type1 == mjGEOM_ELLIPSOID && type2 == mjGEOM_BOX) {  // the hole's stand-in (hole_collision.hpp)
+      if (!inside_hole_table(model_, c.pos, t) || !inside_box(model_, data_, c.geom2, c.pos, t)) ++ghosts;
+      continue;
+    }
+    if (type1 != mjGEOM_BOX || type2 != mjGEOM_BOX) continue;
     if (!inside_box(model_, data_, c.geom1, c.pos, t) || !inside_box(model_, data_, c.geom2, c.pos, t)) ++ghosts;
   }
   return ghosts;

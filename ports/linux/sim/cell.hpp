@@ -22,6 +22,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -94,7 +95,7 @@ class Cell {
   long long steps_total() const { return steps_total_; }
 
   // Number of contacts whose point lies outside both geoms by more than tol (a "ghost" check for
-  // tests): box geoms only.
+  // tests): box geoms, and a box against the hole's stand-in geom (a point inside one of its boxes).
   int ghost_contacts(double tol_m = 1e-6) const;
   const mjModel* model() const { return model_; }
   const mjData* data() const { return data_; }
@@ -112,6 +113,8 @@ class Cell {
   int qx_ = 0, qy_ = 0, qz_ = 0, qrz_ = 0, qrx_ = -1, qry_ = -1;  // qpos addresses
   int vx_ = 0, vy_ = 0, vz_ = 0, vrz_ = 0, vrx_ = -1, vry_ = -1;  // dof addresses
   long long steps_total_ = 0;
+  bool gravity_constant_ = false;       // no tilt hinges: the compensation is the same every step
+  std::vector<mjtNum> gravity_qfrc_;    // that compensation (nv), from the constructor
 };
 
 }  // namespace ftskill::sim

@@ -211,7 +211,7 @@ void write_peg(std::ostringstream& s, const SceneParams& p) {
 
 }  // namespace
 
-bool hole_as_one_geom(const SceneParams& p) { return p.peg != PegShape::kSquare; }
+bool hole_as_one_geom(const SceneParams& p) { return !p.hole_box_geoms; }
 
 std::vector<HoleBox> hole_boxes(const SceneParams& p) {
   p.validate();
@@ -282,9 +282,11 @@ std::string build_mjcf(const SceneParams& p) {
 
   s << "<mujoco model=\"ftskill_peg_in_hole\">\n";
   s << "  <compiler angle=\"radian\"/>\n";
+  // Newton to 1e-8, not 1e-10: the same runs (every Table row and Monte-Carlo figure), 6 % fewer
+  // solver iterations in contact (docs/performance.md, "Simulation").
   s << "  <option timestep=\"" << p.timestep_s
     << "\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"1\" solver=\"Newton\" iterations=\"100\""
-       " tolerance=\"1e-10\" noslip_iterations=\"20\" gravity=\"0 0 -9.81\"/>\n";
+       " tolerance=\"1e-8\" noslip_iterations=\"20\" gravity=\"0 0 -9.81\"/>\n";
   s << "  <size nstack=\"400000\" njmax=\"600\" nconmax=\"200\"/>\n";
   s << "  <default>\n    <geom condim=\"3\" friction=\"" << p.friction
     << " 0.005 0.0001\" solref=\"0.002 1\" solimp=\"0.99 0.999 1e-5 0.5 2\" margin=\"0\"/>\n  </default>\n";

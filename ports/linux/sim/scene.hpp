@@ -38,6 +38,9 @@ struct SceneParams {
   int circle_facets = 48;          // facets of a round hole (and of the rounded corner: facets/4)
   double start_height_mm = 4.0;    // peg bottom above the top surface at the start of an episode
   double density_kg_m3 = 2700.0;   // aluminium
+  // Write the hole as one box geom a box instead of one stand-in geom over the box table
+  // (hole_as_one_geom()). The contacts are the same; kept to check that, and for a viewer.
+  bool hole_box_geoms = false;
 
   // Robot servos (finite stiffness: the arm is compliant).
   double k_translation_n_per_m = 5.0e4;
@@ -73,10 +76,12 @@ std::vector<HoleBox> hole_boxes(const SceneParams& p);
 
 // Whether build_mjcf() writes the hole as one stand-in geom (type ellipsoid, named "hole") plus
 // the numerics "hole_boxes" (the count) and "hole_<box name>" (kHoleBoxNumbers numbers a box:
-// centre, rotation, half sizes) instead of one box geom a box. True for the circle and the radiused square (145 and 101 boxes): MuJoCo
-// then poses, culls and calls one geom pair instead of one a box, which was most of their
-// physics time (docs/performance.md, "Simulation"); the square keeps its 13 box geoms. The
-// stand-in's collision functions are hole_collision.hpp's.
+// centre, rotation, half sizes) instead of one box geom a box. True unless hole_box_geoms: MuJoCo
+// then poses, culls and calls one geom pair instead of one a box, which was most of the circle's
+// and the radiused square's physics time (145 and 101 boxes) and about 7 % of the square's (13
+// boxes) (docs/performance.md, "Simulation"). The stand-in's collision functions are
+// hole_collision.hpp's; the square's contacts are the same (in another order, so the solver
+// differs in its last bits; its Table rows and Monte-Carlo figures came out the same).
 bool hole_as_one_geom(const SceneParams& p);
 inline constexpr int kHoleBoxNumbers = 15;
 inline constexpr double kHoleGeomRadius = 0.2;  // m: the stand-in's bounding sphere covers the workspace

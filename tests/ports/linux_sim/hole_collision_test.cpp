@@ -61,10 +61,44 @@ TEST(HoleCollision, StandInGivesEachBoxsContactsWithTheNormalTowardsThePeg) {
   CHECK(d->contact[0].frame[2] > 0.5);
 }
 
-TEST(HoleCollision, SquareKeepsItsBoxGeoms) {
+TEST(HoleCollision, SquareBoxGeomsOnlyWhenAsked) {
   SceneParams p;
+  p.hole_box_geoms = true;
   Cell cell(p);
   CHECK_EQUAL(-1, mj_name2id(cell.model(), mjOBJ_GEOM, "hole"));
   CHECK(mj_name2id(cell.model(), mjOBJ_GEOM, "wall0") >= 0);
   CHECK_EQUAL(0, cell.model()->nnumeric);
+}
+
+// The square's hole as one stand-in geom moves like its box geoms: the same contacts (MuJoCo may
+// list them in another order, so the solver's result can differ in its last bits), the same
+// settling, pose and wrench after every move.
+TEST(HoleCollision, SquareAsOneGeomMovesExactlyLikeItsBoxGeoms) {
+  SceneParams geoms;
+  geoms.hole_box_geoms = true;
+  Cell a(SceneParams{}), b(geoms);
+  const Offset o{0.7, 0.8, 0.8};
+  a.reset(o);
+  b.reset(o);
+  float max_fz = 0;
+  int touched = 0;
+  for (int i = 0; i < 60; ++i) {  // down onto the chamfer (first touch after about 42 moves) and on
+    a.command_increment(0, 0, -0.2e-3, 0);
+    b.command_increment(0, 0, -0.2e-3, 0);
+    const SettleResult ra = a.settle(), rb = b.settle();
+    CHECK(std::abs(ra.steps - rb.steps) <= 1);
+    CHECK_EQUAL(b.contact_count(), a.contact_count());
+    const ftskill::Wrench wa = a.contact_wrench(), wb = b.contact_wrench();
+    DOUBLES_EQUAL(wb.fx, wa.fx, 1e-3);
+    DOUBLES_EQUAL(wb.fy, wa.fy, 1e-3);
+    DOUBLES_EQUAL(wb.fz, wa.fz, 1e-3);
+    DOUBLES_EQUAL(wb.mz, wa.mz, 1e-5);
+    DOUBLES_EQUAL(b.pose().x_m, a.pose().x_m, 1e-9);
+    DOUBLES_EQUAL(b.pose().z_m, a.pose().z_m, 1e-9);
+    CHECK_EQUAL(0, a.ghost_contacts());
+    if (a.contact_count() > 0) ++touched;
+    if (wa.fz > max_fz) max_fz = wa.fz;
+  }
+  CHECK(touched > 5);
+  CHECK(max_fz > 5.0f);
 }

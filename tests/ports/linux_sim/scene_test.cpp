@@ -79,12 +79,16 @@ TEST(Scene, BuildsEveryPegWithAndWithoutChamfer) {
       const int facets = s == PegShape::kSquare ? 4 : (s == PegShape::kCircle ? p.circle_facets : p.circle_facets / 4 + 4);
       CHECK_EQUAL((chamfer > 0 ? 3 : 1) * facets + 1, static_cast<int>(boxes.size()));
       CHECK_EQUAL(chamfer > 0, boxes[1].name == "top0");
-      // The square's boxes are geoms; the others' a table behind one stand-in geom.
+      // Every hole is a table behind one stand-in geom unless its boxes are asked for as geoms.
       const bool as_geoms = cell.mjcf().find("name=\"wall0\" type=\"box\"") != std::string::npos;
       const bool as_table = cell.mjcf().find("name=\"hole\" type=\"ellipsoid\"") != std::string::npos;
-      CHECK_EQUAL(s == PegShape::kSquare, as_geoms);
-      CHECK_EQUAL(s != PegShape::kSquare, as_table);
-      CHECK_EQUAL(s != PegShape::kSquare, hole_as_one_geom(p));
+      CHECK_FALSE(as_geoms);
+      CHECK_TRUE(as_table);
+      CHECK_TRUE(hole_as_one_geom(p));
+      SceneParams q = p;
+      q.hole_box_geoms = true;
+      CHECK_FALSE(hole_as_one_geom(q));
+      CHECK(build_mjcf(q).find("name=\"wall0\" type=\"box\"") != std::string::npos);
     }
   }
 }
