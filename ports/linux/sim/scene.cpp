@@ -282,8 +282,8 @@ std::string build_mjcf(const SceneParams& p) {
 
   s << "<mujoco model=\"ftskill_peg_in_hole\">\n";
   s << "  <compiler angle=\"radian\"/>\n";
-  // Newton to 1e-8, not 1e-10: the same runs (every Table row and Monte-Carlo figure), 6 % fewer
-  // solver iterations in contact (docs/performance.md, "Simulation").
+  // Newton to 1e-8, not 1e-10: 6 % fewer solver iterations in contact, every seed Table row the
+  // same, the Monte-Carlo figures within their spread (docs/performance.md, "Simulation").
   s << "  <option timestep=\"" << p.timestep_s
     << "\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"1\" solver=\"Newton\" iterations=\"100\""
        " tolerance=\"1e-8\" noslip_iterations=\"20\" gravity=\"0 0 -9.81\"/>\n";
