@@ -54,10 +54,9 @@ bool inside_box(const mjModel* m, const mjData* d, int g, const mjtNum p[3], dou
 
 // Is p inside one of the boxes of the hole's table (scene.hpp, hole_as_one_geom())?
 bool inside_hole_table(const mjModel* m, const mjtNum p[3], double tol) {
-  if (m->nnumeric < 2) return false;
-  const int n = static_cast<int>(m->numeric_data[m->numeric_adr[0]]);
-  const mjtNum* table = m->numeric_data + m->numeric_adr[1];
-  for (int i = 0; i < n && i < m->nnumeric - 1; ++i) {
+  int n = 0;
+  const mjtNum* table = hole_table(m, n);
+  for (int i = 0; i < n; ++i) {
     const mjtNum* b = table + kHoleBoxNumbers * i;
     if (inside_box_numbers(b, b + 3, b + 12, p, tol)) return true;
   }

@@ -12,17 +12,6 @@
 namespace ftskill::sim {
 namespace {
 
-// The hole's box numbers and how many boxes they hold (nullptr, 0 when the model has none):
-// numeric 0 "hole_boxes" holds the count, numerics 1 to count one box each, contiguous.
-const mjtNum* hole_table(const mjModel* m, int& boxes) {
-  boxes = 0;
-  if (m->nnumeric < 2 || std::strcmp(m->names + m->name_numericadr[0], "hole_boxes") != 0) return nullptr;
-  const int n = static_cast<int>(m->numeric_data[m->numeric_adr[0]]);
-  if (n < 1 || n > m->nnumeric - 1) return nullptr;
-  boxes = n;
-  return m->numeric_data + m->numeric_adr[1];
-}
-
 int at_most(int a, int b) { return a < b ? a : b; }
 
 // True when one of the hole box's face normals (unit: no square root) separates it from the peg
@@ -50,6 +39,15 @@ bool boxes_apart_radially(const mjtNum pp[3], const mjtNum rp[9], const mjtNum h
 }
 
 }  // namespace
+
+const mjtNum* hole_table(const mjModel* m, int& boxes) {
+  boxes = 0;
+  if (m->nnumeric < 2 || std::strcmp(m->names + m->name_numericadr[0], "hole_boxes") != 0) return nullptr;
+  const int n = static_cast<int>(m->numeric_data[m->numeric_adr[0]]);
+  if (n < 1 || n > m->nnumeric - 1) return nullptr;
+  boxes = n;
+  return m->numeric_data + m->numeric_adr[1];
+}
 
 int collide_hole_cylinder(const mjModel* m, const mjData* d, mjContact* con, int /*g1*/, int g2, mjtNum margin) {
   int boxes = 0;

@@ -24,6 +24,11 @@
 
 namespace ftskill::sim {
 
+// The hole's box table of a model and how many boxes it holds (nullptr and 0 when the model has
+// none): numeric 0 "hole_boxes" holds the count, numerics 1 to count one box each, contiguous,
+// kHoleBoxNumbers numbers a box (centre, row-major rotation, half sizes). O(1).
+const mjtNum* hole_table(const mjModel* m, int& boxes);
+
 int collide_hole_cylinder(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin);
 int collide_hole_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin);
 
