@@ -88,3 +88,34 @@ add_test(NAME cli.sim.same_seed_gives_identical_candump_capture
 add_test(NAME cli.sim.same_seed_gives_identical_pcap_capture
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DFORMAT=pcap
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_determinism.cmake)
+# Golden digests: short runs whose captures (and one --record session) must stay byte for byte what
+# they were when the behaviour last changed on purpose (golden_digest.cmake says how to update them).
+# A refactoring of the core, the link or the harness keeps every one.
+function(sim_golden name rc digest)
+  cmake_parse_arguments(G "" "RECORD;FORMAT" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" args "${G_ARGS}")
+  set(extra "")
+  if(G_RECORD)
+    list(APPEND extra -DRECORD_DIGEST=${G_RECORD})
+  endif()
+  if(G_FORMAT)
+    list(APPEND extra -DFORMAT=${G_FORMAT})
+  endif()
+  add_test(NAME cli.sim.golden_digest_${name}
+    COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DOUT=${sim_out} -DNAME=${name} "-DARGS=${args}"
+            -DEXPECT_RC=${rc} -DDIGEST=${digest} ${extra} -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_digest.cmake)
+endfunction()
+set(golden_offsets ${CMAKE_CURRENT_SOURCE_DIR}/golden_offsets.csv)
+# seed 000 Tables I and II as docs/experiments.md runs them (16 insertions each, about 5 s each).
+sim_golden(table_one_acq 0 4c25c524c5d944d891b649c0e4b54f9322da6327d81b901e415cd7d214e483a5 ARGS --kb acq --seed 1)
+sim_golden(table_one_gvn 0 5698cd1f1a85c3a4b07bed3bbcf5a3967f0a5e892529d34fb3e23e80b9d814d5 ARGS --kb gvn --seed 1)
+# Short runs: the rim search and the press take-back, random offsets with learning, the pcap
+# writer, and the lockstep link in process with its --record session (the same frames as built in).
+sim_golden(chamferless 0 7ad28228898e8e38497097ab8d09da1660315a663206b52a4e780d71b85cf1a7
+  ARGS --chamfer none --kb acq --seed 1 --offsets ${golden_offsets})
+sim_golden(monte_carlo_learning 0 db39fde300e733ddf2ad9ec298d6c9ebb1937aefb46c854c2b40cca09f5a3883
+  ARGS --kb gvn --monte-carlo 3 --seed 7 --max-offset 1.5,1.5,1.5 --learning on)
+sim_golden(gvn_pcap 0 0672c936a15b56f5116928fdfebb481e556af6c5e10822b5b0b6bc75f1b7e8f3 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
+sim_golden(target_host 0 277e3c8010d8bb7a5406554be9ad7954a9c5644ccad0528dc20009793daa7816
+  RECORD 0c4ed67fd98fc5390e53c468594b9c99e9b95f800e01906fd977900cc9ef3060
+  ARGS --kb gvn --seed 1 --offsets ${golden_offsets} --target host)
