@@ -1,10 +1,12 @@
-// firmware/core/motion.hpp — the twelve motion primitives (DESIGN.md §4.2), in the seed's order.
+// firmware/core/motion.hpp — the twelve motion primitives, in the seed's order (docs/conventions.md,
+// "Motion primitives").
 //
 // Seed 000 numbers them X+, X-, Y+, Y-, Z+, Z-, Rz+, Rz-, X+Y+, X+Y-, X-Y+, X-Y-; the enum values
 // are that order from 0 and are what CAN frames and knowledge-base images carry. kNone is "no
 // motion" (no rule fired); it is never sent as a correction.
 // ARTMAP's ARTb input is the 6-component motion vector (x, y, z, rx, ry, rz) with 0.5 = no motion,
-// 1 = positive, 0 = negative (seed 000: I_b = 6).
+// 1 = positive, 0 = negative (seed 000: I_b = 6); rx and ry are always 0.5. The application gives
+// each primitive its own ARTb class instead (docs/conventions.md, "ARTb motion vector").
 #pragma once
 
 #include <cstdint>

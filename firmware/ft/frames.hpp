@@ -5,7 +5,9 @@
 //   f_load = m g ĝ,   m_load = c x f_load
 // where ĝ is the unit gravity direction in the sensor frame. ĝ is either fixed (configuration;
 // a sensor that never tilts) or set from outside with set_gravity_direction() whenever the robot
-// reports its tool orientation (a CAN frame, DESIGN.md §4.3). compensate() subtracts the load.
+// reports its tool orientation (ROBOT_TOOL_ORIENTATION; that frame gives the direction in the tool
+// frame, equal to the sensor frame only while the tool frame is not rotated: docs/conventions.md,
+// "Tool orientation"). compensate() subtracts the load.
 //
 // ToolFrame: the tool frame T has its origin at p and its axes as the columns of R, both in the
 // sensor frame S. The wrench adjoint moves (f, m) measured at S to the tool point, in tool axes:

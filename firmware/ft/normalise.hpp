@@ -1,11 +1,12 @@
 // firmware/ft/normalise.hpp — the wrench as the classifiers see it, and the merit figure.
 //
-// Normalisation (DESIGN.md §4.1, seed 000 §4.2.2): each component v against its full scale s > 0
+// Normalisation (seed 000 §4.2.2; docs/conventions.md, "Normalised wrench"): each component v
+// against its full scale s > 0,
 //   u = 0.5 + 0.5 v / s, clipped to [0, 1],
 // so 0.5 is zero, 1 is +full scale, 0 is -full scale; as a Unorm (core/unorm.hpp, 0.5 = 16384).
 // Merit figure (seed 000, Eq. (2)):
 //   F = sqrt(fx² + fy² + fz² + S (mx² + my² + mz²))
-// with S = 100 for N·m (the paper's S = 1 with N·dm).
+// with S = 100 for N·m (the paper's S = 1 with N·dm; docs/conventions.md, "Merit figure").
 // Cost: normalise() six multiplies by precomputed reciprocals and six conversions; merit() one sqrt.
 #pragma once
 
@@ -17,7 +18,7 @@
 
 namespace ftskill::ft {
 
-constexpr float kMeritScaleNm = 100.0f;  // S for moments in N·m (DESIGN.md §4.1)
+constexpr float kMeritScaleNm = 100.0f;  // S for moments in N·m (docs/conventions.md, "Merit figure")
 
 inline float merit_figure(const Vec6& w, float s = kMeritScaleNm) {
   return std::sqrt(w.head<3>().squaredNorm() + s * w.tail<3>().squaredNorm());

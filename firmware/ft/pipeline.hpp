@@ -8,9 +8,10 @@
 // comes out with valid = false, its normalised vector held at 0.5 (zero) and its fault counted;
 // it does not update the tare, the drift watch or the filter, so a faulted sample never reaches
 // the classifiers nor leaves a trace in the state. Overload is judged on the unfiltered tool
-// wrench, so it is flagged in the same sample. Before the first tare (TareConfig::at_startup)
-// samples are not valid either (tared = false). The filter state starts at the first unfaulted
-// sample (no start-up transient) and again after every tare.
+// wrench, so it is flagged in the same sample. When TareConfig::at_startup is set, samples before
+// the first tare are not valid either (tared = false); without it an untared sample is valid. The
+// filter state starts at the first unfaulted sample (no start-up transient) and again after every
+// tare.
 //
 // Integration: configure() once from the configuration store; feed process() from the front end
 // (FtAcquisition does) or process_wrench() from a host source that already gives N and N·m.
@@ -77,14 +78,16 @@ constexpr const char* to_string(FtConfigError e) {
 }
 
 struct FtOutput {
-  Wrench wrench{};                 // tool frame, compensated, tared, filtered (unfiltered if faulted), SI
+  Wrench wrench{};                 // tool frame, compensated, tared, filtered, SI; when faulted the
+                                   // unfiltered tool wrench, or zero if the fault came before one existed
   Unorm normalized[kAxes] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
                                    // fx fy fz mx my mz, 0.5 = zero; all 0.5 when not valid
   float merit = 0.0f;              // seed 000 Eq. (2) of `wrench`
   FtFault fault = FtFault::kNone;  // the first fault found (pipeline order), kNone if none
   std::uint16_t fault_mask = 0;    // every fault found, as fault_bit()s
   bool tared = false;              // a bias exists
-  bool valid = false;              // no fault and tared: the classifiers may use it
+  bool valid = false;              // no fault, and tared (or no tare at start-up configured): the
+                                   // classifiers may use it
 };
 
 struct FtCounters {

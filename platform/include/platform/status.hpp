@@ -51,8 +51,9 @@ constexpr const char* to_string(Status s) {
 constexpr bool ok(Status s) { return s == Status::kOk; }
 
 // A value or the reason there is none. T must be default-constructible and trivially copyable
-// enough to live in a register or on the stack; value() on a failed result is a contract
-// violation the caller must avoid by checking ok() first.
+// enough to live in a register or on the stack. value() is not checked: on a failed result it
+// returns a default-constructed T (platform/ cannot reach the contract handler), so check ok()
+// first or use value_or().
 template <typename T>
 class [[nodiscard]] Result {
  public:
