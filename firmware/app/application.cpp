@@ -134,8 +134,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
       network_(config.artmap),
-      controller_(config.controller, skill::Network{this, &network_predict, &network_learn},
-                  skill::RuleBook{this, &rules_classify, &rules_chamfered}, skill::KnowledgeSink{this, &kb_store}),
+      controller_(config.controller, network_seam_, rules_seam_, kb_seam_),
       tasks_{bind(kTaskSpecs[0], &Application::safety_entry, this),
              bind(kTaskSpecs[1], &Application::ft_entry, this),
              bind(kTaskSpecs[2], &Application::control_entry, this),
@@ -166,44 +165,39 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
 // the 6-component motion vector with rho_b = 0.9, but on that vector a diagonal and its axis motion
 // match at 11/12 = 0.917 >= 0.9 and would share one ARTb category (X+Y+ read as X+); one class per
 // primitive is what "as selective as possible to cluster all different patterns" asks for.
-MotionPrimitive Application::network_predict(void* self, const skill::Pattern& p) {
-  auto* app = static_cast<Application*>(self);
-  const artmap::Prediction r = app->network_.predict(p.v);
+MotionPrimitive Application::ArtmapNetwork::predict(const skill::Pattern& p) {
+  const artmap::Prediction r = network_.predict(p.v);
   if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) {
     return MotionPrimitive::kNone;
   }
   return static_cast<MotionPrimitive>(r.category_b);
 }
 
-Status Application::network_learn(void* self, const skill::Pattern& p, MotionPrimitive m) {
-  auto* app = static_cast<Application*>(self);
+Status Application::ArtmapNetwork::learn(const skill::Pattern& p, MotionPrimitive m) {
   if (!is_valid_primitive(static_cast<std::uint8_t>(m))) return Status::kInvalidArgument;
-  return app->network_.learn_class(p.v, static_cast<std::uint16_t>(m));
+  return network_.learn_class(p.v, static_cast<std::uint16_t>(m));
 }
 
-MotionPrimitive Application::rules_classify(void* self, const skill::Pattern& p, bool chamfered) {
-  auto* app = static_cast<Application*>(self);
-  return app->classifier_.classify(to_fuzzy(p), chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless)
+MotionPrimitive Application::FuzzyRuleBook::classify(const skill::Pattern& p, bool chamfered) {
+  return classifier_.classify(to_fuzzy(p), chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless)
       .motion;
 }
 
-bool Application::rules_chamfered(void* self, const skill::Pattern& p) {
-  auto* app = static_cast<Application*>(self);
-  const fuzzy::ChamferDecision d = fuzzy::decide_chamfer(to_fuzzy(p), app->config_.chamfer);
+bool Application::FuzzyRuleBook::chamfered(const skill::Pattern& p) {
+  const fuzzy::ChamferDecision d = fuzzy::decide_chamfer(to_fuzzy(p), chamfer_);
   return !d.conclusive || d.rules == fuzzy::RuleSet::kChamfered;
 }
 
-Status Application::kb_store(void* self, const skill::Pattern& p, MotionPrimitive m, skill::KnowledgeOrigin origin) {
-  auto* app = static_cast<Application*>(self);
-  const Status s = app->kb_.add(to_fuzzy(p), m);
-  if (ok(s) && origin == skill::KnowledgeOrigin::kEnhanced) app->kb_.set_origin(kb::Kind::kEnhanced, app->kb_.source());
+Status Application::KnowledgeBaseSeam::store(const skill::Pattern& p, MotionPrimitive m,
+                                             skill::KnowledgeOrigin origin) {
+  const Status s = kb_.add(to_fuzzy(p), m);
+  if (ok(s) && origin == skill::KnowledgeOrigin::kEnhanced) kb_.set_origin(kb::Kind::kEnhanced, kb_.source());
   return s;
 }
 
-bool Application::kb_pair(void* self, std::size_t i, skill::Pattern& p, MotionPrimitive& m) {
-  auto* app = static_cast<Application*>(self);
-  if (i >= app->kb_.size()) return false;
-  const kb::Entry& e = app->kb_.entry(i);
+bool Application::KnowledgeBaseSeam::pair(std::size_t i, skill::Pattern& p, MotionPrimitive& m) {
+  if (i >= kb_.size()) return false;
+  const kb::Entry& e = kb_.entry(i);
   for (int k = 0; k < 6; ++k) p.v[k] = e.pattern[static_cast<std::size_t>(k)];
   m = e.motion;
   return true;
@@ -212,7 +206,7 @@ bool Application::kb_pair(void* self, std::size_t i, skill::Pattern& p, MotionPr
 void Application::pretrain_from_kb() {
   skill::PretrainReport r;
   const auto epochs = static_cast<std::uint8_t>(config_.artmap.epochs > 255 ? 255 : config_.artmap.epochs);
-  (void)skill::pretrain(skill::Network{this, &network_predict, &network_learn}, &kb_pair, this, epochs, r);
+  (void)skill::pretrain(network_seam_, kb_seam_, epochs, r);
   boot_.pretrained_pairs = r.learned;
 }
 

@@ -232,13 +232,36 @@ class Application {
   [[nodiscard]] Status load();
   void write_line(const char* text, std::size_t len);
 
-  // Seams of the controller onto the modules.
-  static MotionPrimitive network_predict(void* self, const skill::Pattern& p);
-  static Status network_learn(void* self, const skill::Pattern& p, MotionPrimitive m);
-  static MotionPrimitive rules_classify(void* self, const skill::Pattern& p, bool chamfered);
-  static bool rules_chamfered(void* self, const skill::Pattern& p);
-  static Status kb_store(void* self, const skill::Pattern& p, MotionPrimitive m, skill::KnowledgeOrigin origin);
-  static bool kb_pair(void* self, std::size_t i, skill::Pattern& p, MotionPrimitive& m);
+  // Seams of the controller onto the modules (skill/seams.hpp).
+  class ArtmapNetwork final : public skill::Network {
+   public:
+    explicit ArtmapNetwork(ControllerNetwork& network) : network_(network) {}
+    MotionPrimitive predict(const skill::Pattern& p) override;
+    [[nodiscard]] Status learn(const skill::Pattern& p, MotionPrimitive m) override;
+
+   private:
+    ControllerNetwork& network_;
+  };
+  class FuzzyRuleBook final : public skill::RuleBook {
+   public:
+    FuzzyRuleBook(const fuzzy::Classifier& classifier, const fuzzy::ChamferDecisionConfig& chamfer)
+        : classifier_(classifier), chamfer_(chamfer) {}
+    MotionPrimitive classify(const skill::Pattern& p, bool chamfered) override;
+    bool chamfered(const skill::Pattern& p) override;
+
+   private:
+    const fuzzy::Classifier& classifier_;
+    const fuzzy::ChamferDecisionConfig& chamfer_;
+  };
+  class KnowledgeBaseSeam final : public skill::KnowledgeSink, public skill::KnowledgeSource {
+   public:
+    explicit KnowledgeBaseSeam(kb::KnowledgeBase& base) : kb_(base) {}
+    [[nodiscard]] Status store(const skill::Pattern& p, MotionPrimitive m, skill::KnowledgeOrigin origin) override;
+    bool pair(std::size_t i, skill::Pattern& p, MotionPrimitive& m) override;
+
+   private:
+    kb::KnowledgeBase& kb_;
+  };
 
   const Clock& clock_;
   SerialPort& console_;
@@ -251,6 +274,9 @@ class Application {
   fuzzy::Classifier classifier_;
   kb::KnowledgeBase kb_;
   ControllerNetwork network_;
+  ArtmapNetwork network_seam_{network_};
+  FuzzyRuleBook rules_seam_{classifier_, config_.chamfer};
+  KnowledgeBaseSeam kb_seam_{kb_};
   skill::NeuralNetworkController controller_;
 
   BootReport boot_;

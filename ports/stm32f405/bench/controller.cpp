@@ -55,21 +55,34 @@ std::uint16_t random_unorm() {
   return static_cast<std::uint16_t>((g_seed >> 8) % (kUnormOne + 1u));
 }
 
-MotionPrimitive predict(void*, const skill::Pattern& p) {
-  const artmap::Prediction r = g_network.predict(p.v);
-  if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) return MotionPrimitive::kNone;
-  return static_cast<MotionPrimitive>(r.category_b);
-}
-Status learn(void*, const skill::Pattern& p, MotionPrimitive m) {
-  return g_network.learn_class(p.v, static_cast<std::uint16_t>(m));
-}
-MotionPrimitive classify(void*, const skill::Pattern& p, bool chamfered) {
-  fuzzy::Pattern f{};
-  for (int i = 0; i < 6; ++i) f[static_cast<std::size_t>(i)] = p.v[i];
-  return g_rules.classify(f, chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless).motion;
-}
-bool chamfered(void*, const skill::Pattern&) { return true; }
-Status store(void*, const skill::Pattern&, MotionPrimitive, skill::KnowledgeOrigin) { return Status::kOk; }
+// The application's seams, on the bench's network and rules.
+class BenchNetwork final : public skill::Network {
+ public:
+  MotionPrimitive predict(const skill::Pattern& p) override {
+    const artmap::Prediction r = g_network.predict(p.v);
+    if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) return MotionPrimitive::kNone;
+    return static_cast<MotionPrimitive>(r.category_b);
+  }
+  Status learn(const skill::Pattern& p, MotionPrimitive m) override {
+    return g_network.learn_class(p.v, static_cast<std::uint16_t>(m));
+  }
+};
+class BenchRules final : public skill::RuleBook {
+ public:
+  MotionPrimitive classify(const skill::Pattern& p, bool chamfered) override {
+    fuzzy::Pattern f{};
+    for (int i = 0; i < 6; ++i) f[static_cast<std::size_t>(i)] = p.v[i];
+    return g_rules.classify(f, chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless).motion;
+  }
+  bool chamfered(const skill::Pattern&) override { return true; }
+};
+class BenchSink final : public skill::KnowledgeSink {
+ public:
+  Status store(const skill::Pattern&, MotionPrimitive, skill::KnowledgeOrigin) override { return Status::kOk; }
+};
+BenchNetwork g_network_seam;
+BenchRules g_rules_seam;
+BenchSink g_sink_seam;
 
 void inject_and_poll(const CanFrame& f) {
   g_now += 1000;
@@ -154,9 +167,7 @@ skill::ControllerSettings bench_settings() {
 }
 
 skill::NeuralNetworkController make_controller() {
-  return skill::NeuralNetworkController(bench_settings(), skill::Network{nullptr, &predict, &learn},
-                                        skill::RuleBook{nullptr, &classify, &chamfered},
-                                        skill::KnowledgeSink{nullptr, &store});
+  return skill::NeuralNetworkController(bench_settings(), g_network_seam, g_rules_seam, g_sink_seam);
 }
 
 constexpr std::uint32_t kIterations = 50;
@@ -169,8 +180,7 @@ void bench_free_space() {
   std::uint64_t accumulate = 0, decide = 0;
   skill::ControllerSettings windowed = bench_settings();
   windowed.average_samples = 8;
-  skill::NeuralNetworkController w(windowed, skill::Network{nullptr, &predict, &learn},
-                                   skill::RuleBook{nullptr, &classify, &chamfered}, skill::KnowledgeSink{nullptr, &store});
+  skill::NeuralNetworkController w(windowed, g_network_seam, g_rules_seam, g_sink_seam);
   (void)w.start_insertion(g_now);
   for (std::uint32_t i = 0; i < kIterations; ++i) {
     const skill::Percept p = percept(100, kUnormHalf);  // 0.1 N: free space
@@ -179,9 +189,7 @@ void bench_free_space() {
       w.on_percept(p);  // the first sample of an 8-sample window: accumulate only
       accumulate += m.instructions();
     }
-    w = skill::NeuralNetworkController(windowed, skill::Network{nullptr, &predict, &learn},
-                                       skill::RuleBook{nullptr, &classify, &chamfered},
-                                       skill::KnowledgeSink{nullptr, &store});
+    w = skill::NeuralNetworkController(windowed, g_network_seam, g_rules_seam, g_sink_seam);
     (void)w.start_insertion(g_now);
     {
       bench::Measure m;

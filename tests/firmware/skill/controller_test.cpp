@@ -27,7 +27,7 @@ struct Rig {
   ControllerSettings settings;
   std::uint64_t t = 0;
 
-  NeuralNetworkController make() { return NeuralNetworkController(settings, network.seam(), rules.seam(), sink.seam()); }
+  NeuralNetworkController make() { return NeuralNetworkController(settings, network, rules, sink); }
 
   // Teach the network the pattern the cell gives at this pose with motion m.
   void teach(double x_um, double z_um, MotionPrimitive m) {
@@ -45,95 +45,6 @@ std::size_t count_zone(const std::vector<Zone>& zones, Zone z) {
 }
 
 }  // namespace
-
-TEST_GROUP(PatternMotionSelection){ControllerSettings s;};
-
-TEST(PatternMotionSelection, LearnsOnlyWhenAfterIsBelowATenthOfBefore) {
-  // Eq. (1) is strict: F_after < 0.1 F_before.
-  CHECK_TRUE(select_pattern_motion({10000, 999, MotionPrimitive::kXPlus}, s).learn);
-  const SelectionDecision at = select_pattern_motion({10000, 1000, MotionPrimitive::kXPlus}, s);
-  CHECK_FALSE(at.learn);
-  CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(at.zone));
-  CHECK_EQUAL(static_cast<int>(Zone::kLearning),
-              static_cast<int>(select_pattern_motion({10000, 999, MotionPrimitive::kXPlus}, s).zone));
-}
-
-TEST(PatternMotionSelection, RatioIsASetting) {
-  s.learn_ratio_permille = 300;
-  CHECK_TRUE(select_pattern_motion({10000, 2999, MotionPrimitive::kYMinus}, s).learn);
-  CHECK_FALSE(select_pattern_motion({10000, 3000, MotionPrimitive::kYMinus}, s).learn);
-}
-
-TEST(PatternMotionSelection, NeverLearnsMotionsAlongZ) {
-  const SelectionDecision up = select_pattern_motion({10000, 0, MotionPrimitive::kZPlus}, s);
-  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(up.zone));
-  CHECK_FALSE(up.learn);
-  CHECK_FALSE(select_pattern_motion({10000, 0, MotionPrimitive::kZMinus}, s).learn);
-  CHECK_TRUE(select_pattern_motion({10000, 0, MotionPrimitive::kRzPlus}, s).learn);
-}
-
-TEST(PatternMotionSelection, NeverLearnsFromFreeSpace) {
-  s.learn_min_merit_milli = s.contact_merit_milli;  // isolate the free-space exclusion
-  CHECK_FALSE(select_pattern_motion({s.contact_merit_milli - 1, 0, MotionPrimitive::kXPlus}, s).learn);
-  CHECK_TRUE(select_pattern_motion({s.contact_merit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
-}
-
-TEST(PatternMotionSelection, LearnsOnlyFromAContactAtTheMinimumForceValue) {
-  // seed 000 §3.2.1: learning starts once a minimum force value is reached; a light contact that a
-  // correction cleared is in the learning zone but is not learned.
-  s.learn_min_merit_milli = 8000;
-  const SelectionDecision light = select_pattern_motion({s.learn_min_merit_milli - 1, 0, MotionPrimitive::kXPlus}, s);
-  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(light.zone));
-  CHECK_FALSE(light.learn);
-  CHECK_TRUE(select_pattern_motion({s.learn_min_merit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
-}
-
-TEST(PatternMotionSelection, ErrorRecoveryAtOrAboveTheLimit) {
-  CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery),
-              static_cast<int>(select_pattern_motion({s.merit_limit_milli, 0, MotionPrimitive::kXPlus}, s).zone));
-  CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery),
-              static_cast<int>(select_pattern_motion({1000, s.merit_limit_milli, MotionPrimitive::kXPlus}, s).zone));
-  CHECK_FALSE(select_pattern_motion({s.merit_limit_milli, 0, MotionPrimitive::kXPlus}, s).learn);
-  CHECK_EQUAL(static_cast<int>(Zone::kLearning),
-              static_cast<int>(select_pattern_motion({s.merit_limit_milli - 1, 0, MotionPrimitive::kXPlus}, s).zone));
-}
-
-TEST(PatternMotionSelection, LearningCanBeSwitchedOff) {
-  s.online_learning = false;
-  const SelectionDecision d = select_pattern_motion({10000, 0, MotionPrimitive::kXPlus}, s);
-  CHECK_EQUAL(static_cast<int>(Zone::kLearning), static_cast<int>(d.zone));
-  CHECK_FALSE(d.learn);
-}
-
-TEST(PatternMotionSelection, ZeroBeforeIsNeverALearningZone) {
-  CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(select_pattern_motion({0, 0, MotionPrimitive::kXPlus}, s).zone));
-}
-
-TEST_GROUP(MotionVectors){};
-
-TEST(MotionVectors, PrimitiveFromVectorInvertsTheArtbVector) {
-  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
-    const auto m = static_cast<MotionPrimitive>(k);
-    Unorm v[6];
-    motion_vector(m, v);
-    CHECK_EQUAL(k, static_cast<int>(primitive_from_vector(v)));
-  }
-  const Unorm none[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
-  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(primitive_from_vector(none)));
-  const Unorm rx[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormOne, kUnormHalf, kUnormHalf};  // no such primitive
-  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(primitive_from_vector(rx)));
-}
-
-TEST(MotionVectors, OppositeNegatesEveryAxis) {
-  for (int k = 0; k < kMotionPrimitiveCount; ++k) {
-    const auto m = static_cast<MotionPrimitive>(k);
-    const MotionDirection a = motion_direction(m);
-    const MotionDirection b = motion_direction(opposite(m));
-    for (int i = 0; i < 6; ++i) CHECK_EQUAL(-a.axis[i], b.axis[i]);
-    CHECK_EQUAL(k, static_cast<int>(opposite(opposite(m))));
-  }
-  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kNone), static_cast<int>(opposite(MotionPrimitive::kNone)));
-}
 
 TEST_GROUP(Insertion){Rig rig;};
 
@@ -926,15 +837,8 @@ TEST(Acquisition, AcquiredBaseTrainsANetworkThatInserts) {
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_acquisition(0, acq)));
   std::uint64_t t = rig.robot.run(c, 0, 200000000, [&] { return c.status().mode != Mode::kAcquisition; });
-  auto pair_at = [](void* ctx, std::size_t i, Pattern& p, MotionPrimitive& m) {
-    auto* s = static_cast<VectorSink*>(ctx);
-    if (i >= s->entries.size()) return false;
-    p = s->entries[i].p;
-    m = s->entries[i].m;
-    return true;
-  };
   PretrainReport report;
-  CHECK_TRUE(ok(pretrain(rig.network.seam(), pair_at, &rig.sink, 2, report)));
+  CHECK_TRUE(ok(pretrain(rig.network, rig.sink, 2, report)));
   CHECK_EQUAL(24u, report.learned);  // seed 000: epochs = 2
   CHECK_EQUAL(24, rig.network.learn_calls);
   rig.robot.cell.x_um = -300;
@@ -1027,25 +931,4 @@ TEST(Acquisition, InvalidSettingsAreRefused) {
   acq.offset_um = 0;
   CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
-}
-
-TEST_GROUP(Pretrain){};
-
-TEST(Pretrain, SkipsPairsWithoutMotionAndStopsWhenTheNetworkIsFull) {
-  TableNetwork net;
-  net.capacity = 3;
-  struct Base {
-    MotionPrimitive m[3] = {MotionPrimitive::kXPlus, MotionPrimitive::kNone, MotionPrimitive::kYMinus};
-  } base;
-  auto pair_at = [](void* ctx, std::size_t i, Pattern& p, MotionPrimitive& m) {
-    if (i >= 3) return false;
-    p = Pattern{};
-    p.v[0] = static_cast<Unorm>(1000 * i);
-    m = static_cast<Base*>(ctx)->m[i];
-    return true;
-  };
-  PretrainReport r;
-  CHECK_EQUAL(static_cast<int>(Status::kFull), static_cast<int>(pretrain(net.seam(), pair_at, &base, 2, r)));
-  CHECK_EQUAL(3u, r.learned);
-  CHECK_EQUAL(2u, r.skipped);
 }

@@ -81,7 +81,7 @@ inline skill::Percept percept_of(const CellModel& cell, std::uint64_t t_us) {
 
 // Nearest-neighbour stand-in for the Fuzzy ARTMAP: learns pairs, predicts the motion of the nearest
 // stored pattern (L1), kNone when empty or the nearest is farther than radius.
-struct TableNetwork {
+struct TableNetwork final : skill::Network {
   struct Pair {
     skill::Pattern p;
     ftskill::MotionPrimitive m;
@@ -91,11 +91,10 @@ struct TableNetwork {
   unsigned radius = 65536 * 6;
   int learn_calls = 0;
 
-  static ftskill::MotionPrimitive predict_fn(void* self, const skill::Pattern& p) {
-    auto* n = static_cast<TableNetwork*>(self);
+  ftskill::MotionPrimitive predict(const skill::Pattern& p) override {
     ftskill::MotionPrimitive best = ftskill::MotionPrimitive::kNone;
-    unsigned best_d = n->radius + 1;
-    for (const Pair& q : n->pairs) {
+    unsigned best_d = radius + 1;
+    for (const Pair& q : pairs) {
       unsigned d = 0;
       for (int i = 0; i < 6; ++i) d += static_cast<unsigned>(std::abs(int(p.v[i]) - int(q.p.v[i])));
       if (d < best_d) {
@@ -105,25 +104,22 @@ struct TableNetwork {
     }
     return best;
   }
-  static ftskill::Status learn_fn(void* self, const skill::Pattern& p, ftskill::MotionPrimitive m) {
-    auto* n = static_cast<TableNetwork*>(self);
-    ++n->learn_calls;
-    if (n->pairs.size() >= n->capacity) return ftskill::Status::kFull;
-    n->pairs.push_back({p, m});
+  ftskill::Status learn(const skill::Pattern& p, ftskill::MotionPrimitive m) override {
+    ++learn_calls;
+    if (pairs.size() >= capacity) return ftskill::Status::kFull;
+    pairs.push_back({p, m});
     return ftskill::Status::kOk;
   }
-  skill::Network seam() { return {this, &predict_fn, &learn_fn}; }
 };
 
 // Sign rules standing in for the fuzzy classifier: the axis the pattern deviates most on names the
 // correction (fx pos -> X+, mz pos -> Rz+, only fz pos -> Z+, nothing -> Z-).
-struct SignRules {
+struct SignRules final : skill::RuleBook {
   bool chamfered_answer = true;
   bool silent = false;
   int chamfer_calls = 0;
-  static ftskill::MotionPrimitive classify_fn(void* self, const skill::Pattern& p, bool) {
-    auto* r = static_cast<SignRules*>(self);
-    if (r->silent) return ftskill::MotionPrimitive::kNone;
+  ftskill::MotionPrimitive classify(const skill::Pattern& p, bool) override {
+    if (silent) return ftskill::MotionPrimitive::kNone;
     auto sign = [&](int i) { return p.v[i] > 16600 ? 1 : (p.v[i] < 16168 ? -1 : 0); };
     const int sx = sign(0), sy = sign(1), sz = sign(2), smz = sign(5);
     using M = ftskill::MotionPrimitive;
@@ -140,15 +136,14 @@ struct SignRules {
     if (sz > 0) return M::kZPlus;
     return M::kZMinus;
   }
-  static bool chamfered_fn(void* self, const skill::Pattern&) {
-    auto* r = static_cast<SignRules*>(self);
-    ++r->chamfer_calls;
-    return r->chamfered_answer;
+  bool chamfered(const skill::Pattern&) override {
+    ++chamfer_calls;
+    return chamfered_answer;
   }
-  skill::RuleBook seam() { return {this, &classify_fn, &chamfered_fn}; }
 };
 
-struct VectorSink {
+// Also a KnowledgeSource of what it stored, for pre-training.
+struct VectorSink final : skill::KnowledgeSink, skill::KnowledgeSource {
   struct Entry {
     skill::Pattern p;
     ftskill::MotionPrimitive m;
@@ -156,14 +151,17 @@ struct VectorSink {
   };
   std::vector<Entry> entries;
   std::size_t capacity = 1000;
-  static ftskill::Status store_fn(void* self, const skill::Pattern& p, ftskill::MotionPrimitive m,
-                                  skill::KnowledgeOrigin o) {
-    auto* s = static_cast<VectorSink*>(self);
-    if (s->entries.size() >= s->capacity) return ftskill::Status::kFull;
-    s->entries.push_back({p, m, o});
+  ftskill::Status store(const skill::Pattern& p, ftskill::MotionPrimitive m, skill::KnowledgeOrigin o) override {
+    if (entries.size() >= capacity) return ftskill::Status::kFull;
+    entries.push_back({p, m, o});
     return ftskill::Status::kOk;
   }
-  skill::KnowledgeSink seam() { return {this, &store_fn}; }
+  bool pair(std::size_t i, skill::Pattern& p, ftskill::MotionPrimitive& m) override {
+    if (i >= entries.size()) return false;
+    p = entries[i].p;
+    m = entries[i].m;
+    return true;
+  }
 };
 
 // The robot side: executes motions after a delay and acknowledges them; records every action.
