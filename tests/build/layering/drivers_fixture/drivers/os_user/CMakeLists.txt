@@ -1,0 +1,3 @@
+# fixture: a host-only driver
+ftskill_driver(os_user HOST_ONLY
+  SOURCES os_user.cpp)
