@@ -36,24 +36,28 @@ target_compile_options(ftskill_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual>
   $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror>)
 
-# The firmware rules (DESIGN.md §3) for everything that can go on the board, checked on the host
-# build too so a rule break fails early: no exceptions, no RTTI, Eigen fixed-size only.
+# The firmware rules (docs/architecture.md, "Firmware rules") for everything that can go on the
+# board, checked on the host build too so a rule break fails early: no exceptions, no RTTI, Eigen
+# fixed-size only.
 find_path(EIGEN3_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH)
 if(NOT EIGEN3_INCLUDE_DIR)
   message(FATAL_ERROR "Eigen 3 not found: install libeigen3-dev (cmake/install-deps.sh does)")
 endif()
-# ftskill_eigen: public to users of a module (headers may use Eigen fixed-size types).
+# ftskill_eigen: Eigen with its allocations refused (EIGEN_NO_MALLOC), for the modules that use it
+# only (the EIGEN keyword of ftskill_firmware_module and ftskill_driver), public to their users
+# since their headers may use Eigen fixed-size types.
 add_library(ftskill_eigen INTERFACE)
 # EIGEN_DONT_VECTORIZE: the board has no SIMD, and SSE reductions on the host would sum in another
-# order; scalar code on both rounds the same operations in the same order (issue 9's replay).
+# order; scalar code on both rounds the same operations in the same order (the board's replay
+# equivalence with the host build: docs/experiments.md, "Against the board image").
 target_compile_definitions(ftskill_eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE)
 target_include_directories(ftskill_eigen SYSTEM INTERFACE ${EIGEN3_INCLUDE_DIR})
 # ftskill_firmware_rules: private to each board-capable module, so host-only code that links a
 # module keeps its exceptions.
 add_library(ftskill_firmware_rules INTERFACE)
-target_link_libraries(ftskill_firmware_rules INTERFACE ftskill_warnings ftskill_eigen)
+target_link_libraries(ftskill_firmware_rules INTERFACE ftskill_warnings)
 # -ffp-contract=off: no fused multiply-add, so the board and the host round every float operation
-# the same way and send byte-identical frames (issue 9's replay equivalence).
+# the same way and send byte-identical frames (replay equivalence, docs/experiments.md).
 target_compile_options(ftskill_firmware_rules INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -ffp-contract=off>)
 if(FTSKILL_BOARD)
   target_compile_options(ftskill_firmware_rules INTERFACE -Wdouble-promotion)

@@ -1,5 +1,5 @@
 # firmware/ft: the F/T acquisition path (docs/ft-pipeline.md).
-ftskill_firmware_module(ft
+ftskill_firmware_module(ft EIGEN
   SOURCES calibration.cpp filter.cpp frames.cpp tare.cpp health.cpp pipeline.cpp acquisition.cpp
   DEPENDS core)
 # Per-sample code at -O2 on the board too (the image is -Os): keeps the pipeline under its
