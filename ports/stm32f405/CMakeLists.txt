@@ -74,45 +74,15 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
   target_compile_definitions(${image}-lockstep PRIVATE FTSKILL_LOCKSTEP=1)
 endif()
 
-# Probes for the build's own rules: built only by the tests in tests/build (via this tree).
+# Probes for the build's own rules: built only by their tests (tests/target/CMakeLists.txt declares
+# every board.* test).
 ftskill_board_image(probe-heap EXCLUDE_FROM_ALL SOURCES probes/heap_probe.cpp LINK fw_core)
 add_library(probe-layering OBJECT EXCLUDE_FROM_ALL probes/layering_probe.cpp)
 target_link_libraries(probe-layering PRIVATE fw_core)
 
-add_test(NAME board.image.heap_symbols_fail_the_build
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=probe-heap
-          "-DEXPECT=forbidden symbol.*malloc"
-          -P ${PROJECT_SOURCE_DIR}/tests/build/expect_build_failure.cmake)
-add_test(NAME board.layering.firmware_cannot_include_ports
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=probe-layering
-          "-DEXPECT=board.hpp: No such file or directory"
-          -P ${PROJECT_SOURCE_DIR}/tests/build/expect_build_failure.cmake)
-add_test(NAME board.image.size_within_budget
-  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${image}> -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE}
-          -P ${PROJECT_SOURCE_DIR}/cmake/check_image.cmake)
-
-if(FTSKILL_TARGET STREQUAL "netduinoplus2")
-  find_program(QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
-  add_test(NAME board.qemu.contract_violation_stops_motion
-    COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}-contract-test>
-            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/contract-test
-            -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_safe_state_test.cmake)
-  # The lockstep image driven by a host script over a unix socket (tests/target/lockstep_smoke.py):
-  # 2000 ticks with zero gauge samples, two robot heartbeats, X; frame periods and the report.
-  # The link socket goes to a temporary directory (a unix socket path has at most 107 characters).
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  add_test(NAME board.qemu.lockstep_runs_ticks_and_ends
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/target/lockstep_smoke.py
-            --qemu ${QEMU_SYSTEM_ARM} --elf $<TARGET_FILE:${image}-lockstep> --ticks 2000)
-  set_tests_properties(board.qemu.lockstep_runs_ticks_and_ends PROPERTIES TIMEOUT 300)
-  add_test(NAME board.qemu.boots_runs_scheduler_and_reports
-    COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}>
-            -DTICKS=${FTSKILL_QEMU_RUN_TICKS}
-            -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_boot_test.cmake)
-endif()
-
 # Instruction-count benchmarks (QEMU variant only): every bench/NAME.cpp but bench_main.cpp is an
 # image bench-NAME.elf; an optional bench/NAME.cmake sets BENCH_LINK (firmware modules it needs).
+# Each NAME goes to the global FTSKILL_BOARD_BENCHES, the test board.bench.NAME (tests/target).
 if(FTSKILL_TARGET STREQUAL "netduinoplus2")
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   list(FILTER bench_sources EXCLUDE REGEX "bench_main\\.cpp$")
@@ -123,10 +93,6 @@ if(FTSKILL_TARGET STREQUAL "netduinoplus2")
       include(${CMAKE_CURRENT_SOURCE_DIR}/bench/${bench}.cmake)
     endif()
     ftskill_board_image(bench-${bench} SOURCES ${src} bench/bench_main.cpp LINK ${BENCH_LINK} fw_core)
-    add_test(NAME board.bench.${bench}
-      COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:bench-${bench}>
-              -P ${PROJECT_SOURCE_DIR}/tests/target/qemu_bench.cmake)
+    set_property(GLOBAL APPEND PROPERTY FTSKILL_BOARD_BENCHES ${bench})
   endforeach()
-  set_tests_properties(board.bench.calibration PROPERTIES
-    PASS_REGULAR_EXPRESSION "bench calibration.six_instruction_loop instructions_per_op=6\\.0 ")
 endif()
