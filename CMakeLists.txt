@@ -1,10 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
 project(ftskill VERSION 0.1.0 LANGUAGES C CXX ASM)
 
-# One source tree, four builds (CMakePresets.json): host, host-asan, stm32f405, qemu.
+# One source tree, five builds (CMakePresets.json): host, host-asan, stm32f405, qemu, and fuzz
+# (the host tree with clang's libFuzzer, built on demand: tests/fuzz).
 set(FTSKILL_TARGET host CACHE STRING "host | stm32f405 | netduinoplus2 (QEMU variant of the board image)")
 set_property(CACHE FTSKILL_TARGET PROPERTY STRINGS host stm32f405 netduinoplus2)
 option(FTSKILL_SANITIZE "Build the host with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FTSKILL_FUZZ "Build the fuzz targets with clang's libFuzzer, ASan and UBSan (the fuzz preset)" OFF)
 
 if(FTSKILL_TARGET STREQUAL "host")
   set(FTSKILL_HOST TRUE)
@@ -69,6 +71,17 @@ if(FTSKILL_BOARD)
   # Per-function stack usage (.su) and the call graph with it (.ci) next to the objects: the stack
   # budget of each task is walked from them (cmake/stack_report.py, board.image.stack_per_task).
   add_compile_options(-fstack-usage -fcallgraph-info=su)
+endif()
+
+if(FTSKILL_FUZZ)
+  # The fuzz preset: every library a fuzz target links gets libFuzzer's coverage hooks and the
+  # sanitizers; the targets themselves link libFuzzer (tests/fuzz/CMakeLists.txt). vptr is left out
+  # as in FTSKILL_SANITIZE (board-capable libraries have no RTTI).
+  if(NOT FTSKILL_HOST OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR FTSKILL_SANITIZE)
+    message(FATAL_ERROR "FTSKILL_FUZZ needs the host target, clang and FTSKILL_SANITIZE off: use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 if(FTSKILL_SANITIZE)
