@@ -1,4 +1,5 @@
-# The dependency rule of ../shared/DESIGN.md §2, checked on the sources at configure time.
+# The dependency rule (docs/architecture.md, "The dependency rule"), checked on the sources at
+# configure time.
 #
 #   platform/  includes nothing of ours but platform/ headers
 #   firmware/  includes platform/ and firmware/ only; no vendor, OS or heap-using headers

@@ -1,5 +1,5 @@
 # Cross toolchain for the STM32F405 (Cortex-M4F) board images: Debian's gcc-arm-none-eabi with
-# newlib-nano. Flags from ../shared/notes/toolchain.md; see docs/porting.md.
+# newlib-nano. The flags and why: docs/platform-facts.md, "Cross toolchain"; see docs/porting.md.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)

@@ -7,7 +7,7 @@ pkg_check_modules(CPPUTEST REQUIRED cpputest)
 
 add_library(ftskill_test_support STATIC doubles/mock_spi_bus.cpp doubles/flash_storage_fake.cpp)
 target_include_directories(ftskill_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CPPUTEST_INCLUDE_DIRS})
-# CppUTestExt before CppUTest when linking statically (../shared/notes/toolchain.md).
+# CppUTestExt before CppUTest when linking statically (docs/platform-facts.md, "CppUTest 4.0").
 target_link_libraries(ftskill_test_support PUBLIC CppUTestExt CppUTest platform fw_core ftskill_warnings)
 
 # ftskill_cli_test(NAME RC 0|nonzero|N ARGS ... [OUT regex] [FILE path FILE_MATCH regex])

@@ -1,11 +1,11 @@
-# Replay equivalence (issue 9, item 2): a session recorded from the host simulation is played
-# into the QEMU lockstep image and into the host build; the CAN frames each sends must be
-# identical, frame for frame and byte for byte, and the same as the frames the simulation's own
-# board sent. The session holds the ACQ-PKB acquisition, on-line learning (the third Table II
-# offset, (-0.7, -0.5, 0.8°), learning on: one pattern learned) and a force-limit stop (a collision run), and the test
-# checks that it does, from the frames themselves (FT_STATUS mode, FT_PROGRESS patterns learned,
-# FT_STOP reason bytes). About 42 s of board time, 42,000 ticks: about 2 minutes through QEMU,
-# whose one-byte USART sets the pace (docs/experiments.md, "Against the board image").
+# Replay equivalence: a session recorded from the host simulation is played into the QEMU lockstep
+# image and into the host build; the CAN frames each sends must be identical, frame for frame and
+# byte for byte, and the same as the frames the simulation's own board sent. The session holds the
+# ACQ-PKB acquisition, on-line learning (the third Table II offset, (-0.7, -0.5, 0.8°), learning on:
+# one pattern learned) and a force-limit stop (a collision run), and the test checks that it does,
+# from the frames themselves (FT_STATUS mode, FT_PROGRESS patterns learned, FT_STOP reason bytes).
+# About 42 s of board time, 42,000 ticks: about 2 minutes through QEMU, whose one-byte USART sets
+# the pace (docs/experiments.md, "Against the board image").
 #   cmake -DFTSKILL=build/host/bin/ftskill -DIMAGE=ftskill-netduinoplus2-lockstep.elf -DWORK=DIR
 #         -P replay_equivalence.cmake
 foreach(v FTSKILL IMAGE WORK)

@@ -1,8 +1,9 @@
-# Closed loop (issue 9, item 3): `ftskill sim --target qemu:IMAGE` runs the simulated cell against
-# the QEMU lockstep image: the ACQ-PKB acquisition, then the first Table II insertion (0.7 mm,
-# 0.8 mm, 0.8 deg, learning on), which must complete; the program must say it ran over the
-# lockstep link. The run's session (--record: what QEMU took in and sent) replayed into the host
-# build must give QEMU's frames again, byte for byte. About 42 s of board time: some 5 minutes.
+# Closed loop (docs/experiments.md, "Against the board image"): `ftskill sim --target qemu:IMAGE`
+# runs the simulated cell against the QEMU lockstep image: the ACQ-PKB acquisition, then the first
+# Table II insertion (0.7 mm, 0.8 mm, 0.8 deg, learning on), which must complete; the program must
+# say it ran over the lockstep link. The run's session (--record: what QEMU took in and sent)
+# replayed into the host build must give QEMU's frames again, byte for byte. About 42 s of board
+# time: some 5 minutes.
 #   cmake -DFTSKILL=build/host/bin/ftskill -DIMAGE=ftskill-netduinoplus2-lockstep.elf -DWORK=DIR
 #         -P sim_target_qemu.cmake
 if(NOT EXISTS "${FTSKILL}")

@@ -1,5 +1,5 @@
-# The dependency rule (DESIGN.md §2) is checked at configure time over the whole tree; these tests
-# prove the check refuses a violation and accepts the real tree.
+# The dependency rule (docs/architecture.md) is checked at configure time over the whole tree; these
+# tests prove the check refuses a violation and accepts the real tree.
 add_test(NAME build.layering.refuses_firmware_including_a_driver
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixture -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
 set_tests_properties(build.layering.refuses_firmware_including_a_driver PROPERTIES
