@@ -5,7 +5,7 @@
 #include "can_sim/can_sim.hpp"
 #include "host/host_clock.hpp"
 #include "proto/board_link.hpp"
-#include "proto/robot_link.hpp"
+#include "robot/robot_link.hpp"
 
 namespace ftskill::canio {
 

@@ -1,5 +1,6 @@
-// firmware/proto/robot_link.hpp — the robot controller's end of the link, for the simulated robot
-// controller (ports/linux/sim), the demo capture and tests. Same codec, same E2E rules, mirrored.
+// ports/linux/robot/robot_link.hpp — the robot controller's end of the link, for the demo capture
+// and tests. Same codec, same E2E rules, mirrored. It is the protocol's other end (namespace proto)
+// but never runs on the board, so it lives with the host code, not in firmware/.
 //
 //   proto::RobotLink robot(bus, proto::RobotLinkConfig{});
 //   loop: robot.poll(now);                  // receives FT_*, sends ROBOT_HEARTBEAT on its period
@@ -19,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/ring.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/status.hpp"
 #include "proto/e2e.hpp"
@@ -83,9 +85,7 @@ class RobotLink {
   std::uint8_t robot_state_ = 1;
   bool have_sequence_ = false;
   std::uint16_t last_sequence_ = 0;
-  RobotEvent events_[kEventCapacity] = {};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
+  Ring<RobotEvent, kEventCapacity> events_;
   RobotLinkCounters counters_;
 };
 

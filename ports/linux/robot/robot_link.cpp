@@ -1,4 +1,4 @@
-#include "proto/robot_link.hpp"
+#include "robot/robot_link.hpp"
 
 #include "core/contract.hpp"
 
@@ -8,21 +8,10 @@ RobotLink::RobotLink(CanBus& bus, const RobotLinkConfig& config) : bus_(bus), co
   FTSKILL_EXPECT(valid_node_id(config.node_id));
 }
 
-bool RobotLink::next_event(RobotEvent& out) {
-  if (count_ == 0) return false;
-  out = events_[head_];
-  head_ = (head_ + 1) % kEventCapacity;
-  --count_;
-  return true;
-}
+bool RobotLink::next_event(RobotEvent& out) { return events_.pop(out); }
 
 void RobotLink::emit(const RobotEvent& e) {
-  if (count_ == kEventCapacity) {
-    ++counters_.events_dropped;
-    return;
-  }
-  events_[(head_ + count_) % kEventCapacity] = e;
-  ++count_;
+  if (!events_.push(e)) ++counters_.events_dropped;
 }
 
 Status RobotLink::send(const CanFrame& f) {

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_robot SOURCES robot_link_test.cpp LINK ftskill_robot fw_proto drv_can_sim)
