@@ -1,5 +1,7 @@
 #include "bxcan/bxcan.hpp"
 
+#include "core/bytes.hpp"
+
 namespace ftskill::bxcan {
 
 Result<std::uint32_t> bit_timing(std::uint32_t pclk_hz, std::uint32_t bitrate) {
@@ -113,10 +115,8 @@ CanSendResult BxCan::send(const CanFrame& frame) {
     if ((tsr & (bits::kTsrTme0 << m)) == 0) continue;
     BxCanRegisters::TxMailbox& box = regs_.tx[m];
     box.TDTR = frame.dlc;
-    box.TDLR = static_cast<std::uint32_t>(frame.data[0]) | (static_cast<std::uint32_t>(frame.data[1]) << 8) |
-               (static_cast<std::uint32_t>(frame.data[2]) << 16) | (static_cast<std::uint32_t>(frame.data[3]) << 24);
-    box.TDHR = static_cast<std::uint32_t>(frame.data[4]) | (static_cast<std::uint32_t>(frame.data[5]) << 8) |
-               (static_cast<std::uint32_t>(frame.data[6]) << 16) | (static_cast<std::uint32_t>(frame.data[7]) << 24);
+    box.TDLR = get_le32(frame.data);  // the mailbox's data registers hold the bytes little-endian
+    box.TDHR = get_le32(frame.data + 4);
     const std::uint32_t id = frame.extended ? (frame.id << 3) | bits::kTirIde : frame.id << 21;
     box.TIR = id | (frame.remote ? bits::kTirRtr : 0u) | bits::kTirTxrq;
     ++counters_.tx_frames;
@@ -147,12 +147,8 @@ void BxCan::service() {
     rx.frame.id = rx.frame.extended ? (rir >> 3) : (rir >> 21);
     const std::uint32_t dlc = box.RDTR & 0xFu;
     rx.frame.dlc = static_cast<std::uint8_t>(dlc > 8 ? 8 : dlc);
-    const std::uint32_t lo = box.RDLR;
-    const std::uint32_t hi = box.RDHR;
-    for (int b = 0; b < 4; ++b) {
-      rx.frame.data[b] = static_cast<std::uint8_t>(lo >> (8 * b));
-      rx.frame.data[4 + b] = static_cast<std::uint8_t>(hi >> (8 * b));
-    }
+    put_le32(rx.frame.data, box.RDLR);
+    put_le32(rx.frame.data + 4, box.RDHR);
     rx.timestamp_us = clock_.now_us();
     regs_.RF0R |= bits::kRfrRfom;  // release the output mailbox
     const std::size_t tail = ring_tail_;

@@ -23,10 +23,7 @@ CanSendResult SimCanEndpoint::send(const CanFrame& frame) {
 }
 
 bool SimCanEndpoint::receive(CanRxFrame& out) {
-  if (rx_size_ == 0) return false;
-  out = rx_[rx_head_];
-  rx_head_ = (rx_head_ + 1) % kRxCapacity;
-  --rx_size_;
+  if (!rx_.pop(out)) return false;
   ++counters_.rx_frames;
   return true;
 }
@@ -38,12 +35,7 @@ void SimCanEndpoint::set_bus_off(bool off) {
 
 void SimCanEndpoint::deliver(const CanFrame& frame, std::uint64_t timestamp_us) {
   if (bus_off_) return;  // a bus-off controller does not take part in the bus
-  if (rx_size_ == kRxCapacity) {
-    ++counters_.rx_overruns;
-    return;
-  }
-  rx_[(rx_head_ + rx_size_) % kRxCapacity] = CanRxFrame{frame, timestamp_us};
-  ++rx_size_;
+  if (!rx_.push(CanRxFrame{frame, timestamp_us})) ++counters_.rx_overruns;
 }
 
 SimCanEndpoint& SimCanNetwork::endpoint(std::size_t i) {

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/ring.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
 
@@ -32,16 +33,14 @@ class SimCanEndpoint final : public CanBus {
 
   void set_bus_off(bool off);
   void set_tx_blocked(bool blocked) { tx_blocked_ = blocked; }
-  std::size_t pending() const { return rx_size_; }
+  std::size_t pending() const { return rx_.size(); }
 
  private:
   friend class SimCanNetwork;
   void deliver(const CanFrame& frame, std::uint64_t timestamp_us);
 
   SimCanNetwork* network_ = nullptr;
-  CanRxFrame rx_[kRxCapacity] = {};
-  std::size_t rx_head_ = 0;
-  std::size_t rx_size_ = 0;
+  Ring<CanRxFrame, kRxCapacity> rx_;
   bool bus_off_ = false;
   bool tx_blocked_ = false;
   CanCounters counters_;

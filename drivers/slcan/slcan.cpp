@@ -1,5 +1,7 @@
 #include "slcan/slcan.hpp"
 
+#include "core/hex.hpp"
+
 namespace ftskill::slcan {
 
 // ---- SerialTx -----------------------------------------------------------------------------------
@@ -66,10 +68,7 @@ CanSendResult SlcanBus::send(const CanFrame& frame) {
 
 bool SlcanBus::receive(CanRxFrame& out) {
   service();
-  if (rx_size_ == 0) return false;
-  out = rx_[rx_head_];
-  rx_head_ = (rx_head_ + 1) % kRxFrames;
-  --rx_size_;
+  if (!rx_.pop(out)) return false;
   ++counters_.rx_frames;
   return true;
 }
@@ -121,12 +120,7 @@ void SlcanBus::handle_line() {
     ++counters_.rx_malformed;
     return;
   }
-  if (rx_size_ == kRxFrames) {
-    ++counters_.rx_overruns;
-    return;
-  }
-  rx_[(rx_head_ + rx_size_) % kRxFrames] = CanRxFrame{f, clock_.now_us()};
-  ++rx_size_;
+  if (!rx_.push(CanRxFrame{f, clock_.now_us()})) ++counters_.rx_overruns;
 }
 
 // ---- SlcanAdapter -------------------------------------------------------------------------------
@@ -202,8 +196,7 @@ void SlcanAdapter::handle_command(const char* line, std::size_t len) {
       break;
     case 'F':
       if (len == 1) {
-        static constexpr char kHex[] = "0123456789ABCDEF";
-        const char text[] = {'F', kHex[flags_ >> 4], kHex[flags_ & 0xF], kCr};
+        const char text[] = {'F', hex_digit(static_cast<std::uint32_t>(flags_) >> 4), hex_digit(flags_), kCr};
         flags_ = 0;
         reply(text, sizeof text);
         return;

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/ring.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
 #include "platform/serial_port.hpp"
@@ -79,9 +80,7 @@ class SlcanBus final : public CanBus {
   const Clock& clock_;
   SerialTx tx_;
   SlcanLineAssembler lines_;
-  CanRxFrame rx_[kRxFrames] = {};
-  std::size_t rx_head_ = 0;
-  std::size_t rx_size_ = 0;
+  Ring<CanRxFrame, kRxFrames> rx_;
   bool open_ = false;
   CanCounters counters_;
   SlcanCounters slcan_counters_;

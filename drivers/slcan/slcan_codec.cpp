@@ -1,34 +1,8 @@
 #include "slcan/slcan_codec.hpp"
 
+#include "core/hex.hpp"
+
 namespace ftskill::slcan {
-namespace {
-
-constexpr char kHex[] = "0123456789ABCDEF";
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
-// Reads n hex digits; false on a non-hex character.
-bool read_hex(const char* p, std::size_t n, std::uint32_t& out) {
-  std::uint32_t v = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int d = hex_value(p[i]);
-    if (d < 0) return false;
-    v = (v << 4) | static_cast<std::uint32_t>(d);
-  }
-  out = v;
-  return true;
-}
-
-void write_hex(std::uint32_t v, std::size_t digits, char* out) {
-  for (std::size_t i = 0; i < digits; ++i) out[digits - 1 - i] = kHex[(v >> (4 * i)) & 0xFu];
-}
-
-}  // namespace
 
 int bitrate_code(std::uint32_t bitrate) {
   for (int i = 0; i < 9; ++i) {

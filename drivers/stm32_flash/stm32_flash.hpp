@@ -29,6 +29,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/bytes.hpp"
 #include "platform/storage.hpp"
 
 namespace ftskill::stm32 {
@@ -111,10 +112,7 @@ class Stm32Flash final : public Storage {
     if (!ok(s)) return s;
     bus_.write32(flash::kCr, flash::kCrPsizeX32 | flash::kCrPg);
     for (std::size_t i = 0; i < len && ok(s); i += 4) {
-      const std::uint32_t word = static_cast<std::uint32_t>(data[i]) | (static_cast<std::uint32_t>(data[i + 1]) << 8) |
-                                 (static_cast<std::uint32_t>(data[i + 2]) << 16) |
-                                 (static_cast<std::uint32_t>(data[i + 3]) << 24);
-      bus_.write32(flash::kPartitionBase + static_cast<std::uint32_t>(offset + i), word);
+      bus_.write32(flash::kPartitionBase + static_cast<std::uint32_t>(offset + i), get_le32(data + i));
       s = finish_operation();
     }
     return end(s);

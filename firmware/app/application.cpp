@@ -583,7 +583,7 @@ Status Application::save() {
   if (!n.ok()) return n.status();
   return store_.save(kPersistLayout, [&](persist::ImageWriter& w) {
     std::uint8_t length[4];
-    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    put_le32(length, static_cast<std::uint32_t>(n.value()));
     Status s = w.write(length, sizeof length);
     if (ok(s)) s = w.write(kb_image_, n.value());
     if (ok(s)) s = network_.export_weights(w);
@@ -599,7 +599,7 @@ Status Application::load() {
     std::uint8_t length[4];
     Status s = r.read(length, sizeof length);
     if (!ok(s)) return s;
-    const std::uint32_t n = persist::detail::get32(length);
+    const std::uint32_t n = get_le32(length);
     if (n > sizeof kb_image_) return Status::kCorrupt;
     s = r.read(kb_image_, n);
     if (!ok(s)) return s;
@@ -630,7 +630,7 @@ Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& ba
   if (!ok(m) && m != Status::kEmpty) return m;
   return store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
     std::uint8_t length[4];
-    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    put_le32(length, static_cast<std::uint32_t>(n.value()));
     const Status s = w.write(length, sizeof length);
     return ok(s) ? w.write(image, n.value()) : s;
   });

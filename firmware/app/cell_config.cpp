@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/hex.hpp"
+
 namespace ftskill {
 namespace {
 
@@ -58,23 +60,6 @@ bool field_in_range(std::size_t i, std::uint32_t v) {
   }
 }
 
-constexpr char kHex[] = "0123456789ABCDEF";
-
-bool hex_value(const char* s, std::size_t digits, std::uint32_t& out) {
-  std::uint32_t v = 0;
-  for (std::size_t i = 0; i < digits; ++i) {
-    const char ch = s[i];
-    std::uint32_t d;
-    if (ch >= '0' && ch <= '9') d = static_cast<std::uint32_t>(ch - '0');
-    else if (ch >= 'A' && ch <= 'F') d = static_cast<std::uint32_t>(ch - 'A' + 10);
-    else if (ch >= 'a' && ch <= 'f') d = static_cast<std::uint32_t>(ch - 'a' + 10);
-    else return false;
-    v = (v << 4) | d;
-  }
-  out = v;
-  return true;
-}
-
 }  // namespace
 
 ApplicationConfig cell_application_config(const CellParameters& cell) {
@@ -104,22 +89,23 @@ std::size_t encode_cell_parameters(const CellParameters& cell, char* out, std::s
   std::uint32_t w[kCellFieldCount];
   to_words(cell, w);
   std::size_t n = 0;
-  out[n++] = kHex[(kCellFieldCount >> 4) & 0xF];
-  out[n++] = kHex[kCellFieldCount & 0xF];
+  write_hex(static_cast<std::uint8_t>(kCellFieldCount), 2, out + n);
+  n += 2;
   for (std::uint32_t v : w) {
-    for (int shift = 28; shift >= 0; shift -= 4) out[n++] = kHex[(v >> shift) & 0xF];
+    write_hex(v, 8, out + n);
+    n += 8;
   }
   return n;
 }
 
 Status decode_cell_parameters(const char* text, std::size_t len, CellParameters& cell) {
   std::uint32_t count = 0;
-  if (text == nullptr || len < 2 || !hex_value(text, 2, count)) return Status::kInvalidArgument;
+  if (text == nullptr || len < 2 || !read_hex(text, 2, count)) return Status::kInvalidArgument;
   if (count > kCellFieldCount || len != 2 + static_cast<std::size_t>(count) * 8) return Status::kInvalidArgument;
   CellParameters next = cell;
   for (std::size_t i = 0; i < count; ++i) {
     std::uint32_t v = 0;
-    if (!hex_value(text + 2 + i * 8, 8, v) || !field_in_range(i, v)) return Status::kInvalidArgument;
+    if (!read_hex(text + 2 + i * 8, 8, v) || !field_in_range(i, v)) return Status::kInvalidArgument;
     from_word(i, v, next);
   }
   cell = next;

@@ -51,6 +51,7 @@
 #include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __uqsub16
 #endif
 
+#include "core/bytes.hpp"
 #include "core/unorm.hpp"
 #include "platform/status.hpp"
 
@@ -524,19 +525,14 @@ class FuzzyArtmap {
   template <typename Sink>
   static Status put_words(Sink& sink, const std::uint16_t* words, int count) {
     std::uint8_t bytes[2 * 2 * 64];
-    for (int i = 0; i < count; ++i) {
-      bytes[2 * i] = static_cast<std::uint8_t>(words[i] & 0xFFu);
-      bytes[2 * i + 1] = static_cast<std::uint8_t>(words[i] >> 8);
-    }
+    for (int i = 0; i < count; ++i) put_le16(bytes + 2 * i, words[i]);
     return sink.write(bytes, static_cast<std::size_t>(count) * 2u);
   }
   template <typename Source>
   static Status get_words(Source& source, std::uint16_t* words, int count) {
     std::uint8_t bytes[2 * 2 * 64];
     if (!ok(source.read(bytes, static_cast<std::size_t>(count) * 2u))) return Status::kCorrupt;
-    for (int i = 0; i < count; ++i) {
-      words[i] = static_cast<std::uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8));
-    }
+    for (int i = 0; i < count; ++i) words[i] = get_le16(bytes + 2 * i);
     return Status::kOk;
   }
   static bool valid_weights(const Unorm* w, int d, std::uint32_t& s) {

@@ -1,5 +1,7 @@
 #include "core/text_writer.hpp"
 
+#include "core/hex.hpp"
+
 namespace ftskill {
 
 TextWriter::TextWriter(char* buffer, std::size_t capacity) : buffer_(buffer), capacity_(capacity) {
@@ -48,8 +50,7 @@ TextWriter& TextWriter::i64(std::int64_t v) {
 }
 
 TextWriter& TextWriter::hex32(std::uint32_t v) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  for (int shift = 28; shift >= 0; shift -= 4) ch(kHex[(v >> shift) & 0xFu]);
+  for (int shift = 28; shift >= 0; shift -= 4) ch(hex_digit(v >> shift, true));
   return *this;
 }
 

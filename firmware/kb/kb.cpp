@@ -1,6 +1,7 @@
 // firmware/kb/kb.cpp — see kb.hpp (the manual, with the image layout).
 #include "kb/kb.hpp"
 
+#include "core/bytes.hpp"
 #include "core/contract.hpp"
 #include "core/crc.hpp"
 
@@ -29,22 +30,9 @@ bool valid_entry(const Pattern& p, MotionPrimitive m) {
 bool valid_kind(std::uint8_t k) { return k <= static_cast<std::uint8_t>(Kind::kEnhanced); }
 bool valid_source(std::uint8_t s) { return s == 0 || s == 1 || s == 0xFF; }
 
-void put16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v & 0xFFu);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFu);
-}
-std::uint16_t get16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-std::uint32_t get32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
-}
-
 Entry read_entry(const std::uint8_t* p) {
   Entry e{};
-  for (std::size_t i = 0; i < e.pattern.size(); ++i) e.pattern[i] = get16(p + 2 * i);
+  for (std::size_t i = 0; i < e.pattern.size(); ++i) e.pattern[i] = get_le16(p + 2 * i);
   e.motion = static_cast<MotionPrimitive>(p[12]);
   return e;
 }
@@ -119,19 +107,19 @@ Result<std::size_t> KnowledgeBase::serialise(std::uint8_t* out, std::size_t out_
   const std::size_t size = image_size();
   if (out == nullptr || out_size < size) return Status::kOutOfRange;
   for (std::size_t i = 0; i < 4; ++i) out[i] = kImageMagic[i];
-  put16(out + 4, kImageVersion);
-  put16(out + 6, static_cast<std::uint16_t>(kHeaderSize));
+  put_le16(out + 4, kImageVersion);
+  put_le16(out + 6, static_cast<std::uint16_t>(kHeaderSize));
   out[8] = static_cast<std::uint8_t>(kind_);
   out[9] = static_cast<std::uint8_t>(source_);
-  put16(out + 10, static_cast<std::uint16_t>(size_));
-  put16(out + 12, static_cast<std::uint16_t>(kEntrySize));
-  put16(out + 14, 0);
+  put_le16(out + 10, static_cast<std::uint16_t>(size_));
+  put_le16(out + 12, static_cast<std::uint16_t>(kEntrySize));
+  put_le16(out + 14, 0);
   for (std::size_t e = 0; e < size_; ++e) {
     std::uint8_t* p = out + kHeaderSize + e * kEntrySize;
-    for (std::size_t i = 0; i < entries_[e].pattern.size(); ++i) put16(p + 2 * i, entries_[e].pattern[i]);
+    for (std::size_t i = 0; i < entries_[e].pattern.size(); ++i) put_le16(p + 2 * i, entries_[e].pattern[i]);
     p[12] = static_cast<std::uint8_t>(entries_[e].motion);
   }
-  put32(out + kCrcOffset, image_crc(out, size));
+  put_le32(out + kCrcOffset, image_crc(out, size));
   return size;
 }
 
@@ -140,13 +128,13 @@ ImageError KnowledgeBase::parse(const std::uint8_t* image, std::size_t size) {
   for (std::size_t i = 0; i < 4; ++i) {
     if (image[i] != kImageMagic[i]) return ImageError::kBadMagic;
   }
-  if (get16(image + 4) != kImageVersion) return ImageError::kUnsupportedVersion;
-  if (get16(image + 6) != kHeaderSize || get16(image + 12) != kEntrySize) return ImageError::kBadLayout;
-  if (!valid_kind(image[8]) || !valid_source(image[9]) || get16(image + 14) != 0) return ImageError::kBadMetadata;
-  const std::size_t count = get16(image + 10);
+  if (get_le16(image + 4) != kImageVersion) return ImageError::kUnsupportedVersion;
+  if (get_le16(image + 6) != kHeaderSize || get_le16(image + 12) != kEntrySize) return ImageError::kBadLayout;
+  if (!valid_kind(image[8]) || !valid_source(image[9]) || get_le16(image + 14) != 0) return ImageError::kBadMetadata;
+  const std::size_t count = get_le16(image + 10);
   if (count > kCapacity) return ImageError::kTooManyEntries;
   if (size != image_size_for(count)) return ImageError::kLengthMismatch;
-  if (get32(image + kCrcOffset) != image_crc(image, size)) return ImageError::kCrcMismatch;
+  if (get_le32(image + kCrcOffset) != image_crc(image, size)) return ImageError::kCrcMismatch;
   for (std::size_t e = 0; e < count; ++e) {
     const Entry entry = read_entry(image + kHeaderSize + e * kEntrySize);
     if (!valid_entry(entry.pattern, entry.motion)) return ImageError::kBadEntry;

@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/bytes.hpp"
 #include "core/crc.hpp"
 #include "platform/status.hpp"
 #include "platform/storage.hpp"
@@ -63,16 +64,6 @@ struct StoreCounters {
   std::uint32_t verify_failures = 0;  // read-back CRC mismatches during save
   std::uint32_t invalid_slots = 0;    // slots rejected by the last mount()
 };
-
-namespace detail {
-inline void put32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-inline std::uint32_t get32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
-}
-}  // namespace detail
 
 // The sink a serialiser writes to during save(). Buffers to the program unit; the first error
 // sticks and is what save() returns.
@@ -230,19 +221,19 @@ class FlashImageStore {
     bool erased = true;
     for (std::uint8_t b : h) erased = erased && b == Storage::kErasedByte;
     if (erased) return Status::kEmpty;
-    const std::uint32_t length = detail::get32(h + 12);
-    if (detail::get32(h) != kImageMagic || (h[4] | (h[5] << 8)) != kImageVersion ||
-        detail::get32(h + kCommitOffset) != kCommitMark || length > max_payload()) {
+    const std::uint32_t length = get_le32(h + 12);
+    if (get_le32(h) != kImageMagic || get_le16(h + 4) != kImageVersion ||
+        get_le32(h + kCommitOffset) != kCommitMark || length > max_payload()) {
       return Status::kCorrupt;
     }
     std::uint32_t crc = 0xFFFFFFFFu;
     s = crc_of(base(slot), length, crc);
     if (!ok(s)) return s;
     crc = crc32_update(crc, h, 16) ^ 0xFFFFFFFFu;
-    if (crc != detail::get32(h + 16)) return Status::kCorrupt;
+    if (crc != get_le32(h + 16)) return Status::kCorrupt;
     info.slot = slot;
-    info.layout = static_cast<std::uint16_t>(h[6] | (h[7] << 8));
-    info.sequence = detail::get32(h + 8);
+    info.layout = get_le16(h + 6);
+    info.sequence = get_le32(h + 8);
     info.length = length;
     info.crc = crc;
     return Status::kOk;
@@ -280,15 +271,13 @@ class FlashImageStore {
     const std::uint32_t sequence = current_.slot == kNoSlot ? 1u : current_.sequence + 1u;
     std::uint8_t h[kHeaderSize];
     for (std::uint8_t& b : h) b = Storage::kErasedByte;
-    detail::put32(h, kImageMagic);
-    h[4] = static_cast<std::uint8_t>(kImageVersion & 0xFFu);
-    h[5] = static_cast<std::uint8_t>(kImageVersion >> 8);
-    h[6] = static_cast<std::uint8_t>(layout & 0xFFu);
-    h[7] = static_cast<std::uint8_t>(layout >> 8);
-    detail::put32(h + 8, sequence);
-    detail::put32(h + 12, static_cast<std::uint32_t>(writer.length()));
+    put_le32(h, kImageMagic);
+    put_le16(h + 4, kImageVersion);
+    put_le16(h + 6, layout);
+    put_le32(h + 8, sequence);
+    put_le32(h + 12, static_cast<std::uint32_t>(writer.length()));
     const std::uint32_t crc = crc32_update(writer.crc_, h, 16) ^ 0xFFFFFFFFu;
-    detail::put32(h + 16, crc);
+    put_le32(h + 16, crc);
     s = storage_.program(base(target), h, kCommitOffset);
     if (!ok(s)) return s;
     // Verify everything but the commit mark before the image can become current.
@@ -306,12 +295,12 @@ class FlashImageStore {
       return Status::kCorrupt;
     }
     std::uint8_t mark[4];
-    detail::put32(mark, kCommitMark);
+    put_le32(mark, kCommitMark);
     s = storage_.program(base(target) + kCommitOffset, mark, sizeof mark);
     if (!ok(s)) return s;
     s = storage_.read(base(target) + kCommitOffset, back, 4);
     if (!ok(s)) return s;
-    if (detail::get32(back) != kCommitMark) {
+    if (get_le32(back) != kCommitMark) {
       ++counters_.verify_failures;
       return Status::kCorrupt;
     }

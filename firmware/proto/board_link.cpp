@@ -25,21 +25,10 @@ void BoardLink::poll(std::uint64_t now_us) {
   transmit(now_us);
 }
 
-bool BoardLink::next_event(LinkEvent& out) {
-  if (event_count_ == 0) return false;
-  out = events_[event_head_];
-  event_head_ = (event_head_ + 1) % kEventCapacity;
-  --event_count_;
-  return true;
-}
+bool BoardLink::next_event(LinkEvent& out) { return events_.pop(out); }
 
 void BoardLink::emit(const LinkEvent& e) {
-  if (event_count_ == kEventCapacity) {
-    ++counters_.events_dropped;
-    return;
-  }
-  events_[(event_head_ + event_count_) % kEventCapacity] = e;
-  ++event_count_;
+  if (!events_.push(e)) ++counters_.events_dropped;
 }
 
 LinkEvent BoardLink::event(LinkEventKind kind, std::uint64_t now_us) const {

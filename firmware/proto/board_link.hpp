@@ -44,6 +44,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/ring.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/status.hpp"
 #include "platform/wrench.hpp"
@@ -203,9 +204,7 @@ class BoardLink {
   BoardMode mode_ = BoardMode::kIdle;
   std::uint16_t fault_bits_ = 0;
 
-  LinkEvent events_[kEventCapacity] = {};
-  std::size_t event_head_ = 0;
-  std::size_t event_count_ = 0;
+  Ring<LinkEvent, kEventCapacity> events_;
   LinkCounters counters_;
 };
 

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/ring.hpp"
 #include "platform/can_frame.hpp"
 #include "platform/status.hpp"
 
@@ -17,34 +18,6 @@ namespace ftskill::proto {
 
 enum class TxClass : std::uint8_t { kSafety = 0, kMotion = 1, kStatus = 2, kTelemetry = 3 };
 constexpr std::size_t kTxClassCount = 4;
-
-template <std::size_t Capacity>
-class FrameRing {
-  static_assert(Capacity >= 1, "a ring holds at least one frame");
-
- public:
-  [[nodiscard]] Status push(const CanFrame& f) {
-    if (size_ == Capacity) return Status::kFull;
-    frames_[(head_ + size_) % Capacity] = f;
-    ++size_;
-    return Status::kOk;
-  }
-  const CanFrame& front() const { return frames_[head_]; }  // only when !empty()
-  void pop() {
-    if (size_ == 0) return;
-    head_ = (head_ + 1) % Capacity;
-    --size_;
-  }
-  void clear() { head_ = size_ = 0; }
-  bool empty() const { return size_ == 0; }
-  std::size_t size() const { return size_; }
-  static constexpr std::size_t capacity() { return Capacity; }
-
- private:
-  CanFrame frames_[Capacity] = {};
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
-};
 
 // Capacities: safety 8, motion 2 (one motion plus its retry), status 4, telemetry 8.
 class PriorityTxQueue {
@@ -62,10 +35,10 @@ class PriorityTxQueue {
   // Free slots in a class (to push two frames atomically).
   std::size_t free_slots(TxClass c) const {
     switch (c) {
-      case TxClass::kSafety: return safety_.capacity() - safety_.size();
-      case TxClass::kMotion: return motion_.capacity() - motion_.size();
-      case TxClass::kStatus: return status_.capacity() - status_.size();
-      case TxClass::kTelemetry: return telemetry_.capacity() - telemetry_.size();
+      case TxClass::kSafety: return safety_.kCapacity - safety_.size();
+      case TxClass::kMotion: return motion_.kCapacity - motion_.size();
+      case TxClass::kStatus: return status_.kCapacity - status_.size();
+      case TxClass::kTelemetry: return telemetry_.kCapacity - telemetry_.size();
     }
     return 0;
   }
@@ -81,10 +54,10 @@ class PriorityTxQueue {
   }
   void pop(TxClass c) {
     switch (c) {
-      case TxClass::kSafety: safety_.pop(); break;
-      case TxClass::kMotion: motion_.pop(); break;
-      case TxClass::kStatus: status_.pop(); break;
-      case TxClass::kTelemetry: telemetry_.pop(); break;
+      case TxClass::kSafety: (void)safety_.discard_front(); break;
+      case TxClass::kMotion: (void)motion_.discard_front(); break;
+      case TxClass::kStatus: (void)status_.discard_front(); break;
+      case TxClass::kTelemetry: (void)telemetry_.discard_front(); break;
     }
   }
   void purge(TxClass c) {
@@ -101,18 +74,18 @@ class PriorityTxQueue {
  private:
   Status push_raw(TxClass c, const CanFrame& f) {
     switch (c) {
-      case TxClass::kSafety: return safety_.push(f);
-      case TxClass::kMotion: return motion_.push(f);
-      case TxClass::kStatus: return status_.push(f);
-      case TxClass::kTelemetry: return telemetry_.push(f);
+      case TxClass::kSafety: return safety_.push(f) ? Status::kOk : Status::kFull;
+      case TxClass::kMotion: return motion_.push(f) ? Status::kOk : Status::kFull;
+      case TxClass::kStatus: return status_.push(f) ? Status::kOk : Status::kFull;
+      case TxClass::kTelemetry: return telemetry_.push(f) ? Status::kOk : Status::kFull;
     }
     return Status::kInvalidArgument;
   }
 
-  FrameRing<kSafetyCapacity> safety_;
-  FrameRing<kMotionCapacity> motion_;
-  FrameRing<kStatusCapacity> status_;
-  FrameRing<kTelemetryCapacity> telemetry_;
+  Ring<CanFrame, kSafetyCapacity> safety_;
+  Ring<CanFrame, kMotionCapacity> motion_;
+  Ring<CanFrame, kStatusCapacity> status_;
+  Ring<CanFrame, kTelemetryCapacity> telemetry_;
   std::uint32_t dropped_[kTxClassCount] = {};
 };
 

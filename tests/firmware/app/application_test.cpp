@@ -498,7 +498,7 @@ TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
   (void)store.mount();
   CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
     std::uint8_t length[4];
-    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    put_le32(length, static_cast<std::uint32_t>(n.value()));
     Status s = w.write(length, sizeof length);
     if (ok(s)) s = w.write(image, n.value());
     const std::uint8_t extra[4] = {1, 2, 3, 4};
