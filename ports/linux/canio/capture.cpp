@@ -3,34 +3,32 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/bytes.hpp"
+#include "core/hex.hpp"
+
 namespace ftskill::canio {
 namespace {
 
-constexpr char kHex[] = "0123456789ABCDEF";
-
+// pcap's headers are little-endian (we write the 0xA1B2C3D4 magic that way); the SocketCAN
+// header's identifier inside a record is big-endian, the one big-endian field we write.
 void put_be32(std::ofstream& out, std::uint32_t v) {
   const char b[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
                      static_cast<char>(v)};
   out.write(b, 4);
 }
-void put_le32(std::ofstream& out, std::uint32_t v) {
-  const char b[4] = {static_cast<char>(v), static_cast<char>(v >> 8), static_cast<char>(v >> 16),
-                     static_cast<char>(v >> 24)};
-  out.write(b, 4);
+void write_le32(std::ofstream& out, std::uint32_t v) {
+  std::uint8_t b[4];
+  put_le32(b, v);
+  out.write(reinterpret_cast<const char*>(b), 4);
 }
-void put_le16(std::ofstream& out, std::uint16_t v) {
-  const char b[2] = {static_cast<char>(v), static_cast<char>(v >> 8)};
-  out.write(b, 2);
+void write_le16(std::ofstream& out, std::uint16_t v) {
+  std::uint8_t b[2];
+  put_le16(b, v);
+  out.write(reinterpret_cast<const char*>(b), 2);
 }
 bool ends_with(const std::string& s, const char* suffix) {
   const std::size_t n = std::strlen(suffix);
   return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
 }
 
 }  // namespace
@@ -59,15 +57,15 @@ std::size_t format_candump_line(const CanFrame& frame, std::uint64_t timestamp_u
   for (const char* p = interface; *p != '\0' && n < 40; ++p) out[n++] = *p;
   out[n++] = ' ';
   const int id_digits = frame.extended ? 8 : 3;
-  for (int i = id_digits - 1; i >= 0; --i) out[n++] = kHex[(frame.id >> (4 * i)) & 0xFu];
+  for (int i = id_digits - 1; i >= 0; --i) out[n++] = hex_digit(frame.id >> (4 * i));
   out[n++] = '#';
   if (frame.remote) {
     out[n++] = 'R';
-    if (frame.dlc != 0) out[n++] = kHex[frame.dlc & 0xFu];
+    if (frame.dlc != 0) out[n++] = hex_digit(frame.dlc);
   } else {
     for (std::uint8_t i = 0; i < frame.dlc && i < 8; ++i) {
-      out[n++] = kHex[frame.data[i] >> 4];
-      out[n++] = kHex[frame.data[i] & 0xFu];
+      out[n++] = hex_digit(static_cast<std::uint32_t>(frame.data[i]) >> 4);
+      out[n++] = hex_digit(frame.data[i]);
     }
   }
   out[n] = '\0';
@@ -93,20 +91,20 @@ void CandumpLogWriter::flush() { out_.flush(); }
 
 PcapWriter::PcapWriter(const std::string& path) : out_(path, std::ios::binary | std::ios::trunc), path_(path) {
   if (!out_) throw std::runtime_error("--capture: cannot write " + path);
-  put_le32(out_, 0xA1B2C3D4u);  // microsecond timestamps, written little-endian
-  put_le16(out_, 2);
-  put_le16(out_, 4);
-  put_le32(out_, 0);      // thiszone
-  put_le32(out_, 0);      // sigfigs
-  put_le32(out_, 65535);  // snaplen
-  put_le32(out_, kLinkTypeCanSocketCan);
+  write_le32(out_, 0xA1B2C3D4u);  // microsecond timestamps, written little-endian
+  write_le16(out_, 2);
+  write_le16(out_, 4);
+  write_le32(out_, 0);      // thiszone
+  write_le32(out_, 0);      // sigfigs
+  write_le32(out_, 65535);  // snaplen
+  write_le32(out_, kLinkTypeCanSocketCan);
 }
 
 void PcapWriter::write(const CanFrame& frame, std::uint64_t timestamp_us) {
-  put_le32(out_, static_cast<std::uint32_t>(timestamp_us / 1000000u));
-  put_le32(out_, static_cast<std::uint32_t>(timestamp_us % 1000000u));
-  put_le32(out_, 16);
-  put_le32(out_, 16);
+  write_le32(out_, static_cast<std::uint32_t>(timestamp_us / 1000000u));
+  write_le32(out_, static_cast<std::uint32_t>(timestamp_us % 1000000u));
+  write_le32(out_, 16);
+  write_le32(out_, 16);
   std::uint32_t id = frame.id;
   if (frame.extended) id |= 0x80000000u;
   if (frame.remote) id |= 0x40000000u;
@@ -138,71 +136,6 @@ bool CapturingCanBus::receive(CanRxFrame& out) {
   if (!inner_.receive(out)) return false;
   capture_.write(out.frame, epoch_us_ + out.timestamp_us);
   return true;
-}
-
-CandumpRecord parse_candump_line(const std::string& line) {
-  auto fail = [](std::size_t column, const std::string& what) {
-    throw std::invalid_argument("column " + std::to_string(column + 1) + ": " + what);
-  };
-  CandumpRecord r;
-  std::size_t i = 0;
-  if (line.empty() || line[0] != '(') fail(0, "expected '(' and a timestamp");
-  ++i;
-  std::uint64_t sec = 0;
-  const std::size_t sec_start = i;
-  while (i < line.size() && line[i] >= '0' && line[i] <= '9') sec = sec * 10 + static_cast<std::uint64_t>(line[i++] - '0');
-  if (i == sec_start || i >= line.size() || line[i] != '.') fail(i, "expected seconds and '.'");
-  ++i;
-  std::uint64_t us = 0;
-  for (int k = 0; k < 6; ++k, ++i) {
-    if (i >= line.size() || line[i] < '0' || line[i] > '9') fail(i, "expected six digits of microseconds");
-    us = us * 10 + static_cast<std::uint64_t>(line[i] - '0');
-  }
-  if (i >= line.size() || line[i] != ')') fail(i, "expected ')'");
-  ++i;
-  if (i >= line.size() || line[i] != ' ') fail(i, "expected a space before the interface");
-  ++i;
-  const std::size_t if_start = i;
-  while (i < line.size() && line[i] != ' ') ++i;
-  if (i == if_start || i >= line.size()) fail(i, "expected an interface name and a space");
-  r.interface = line.substr(if_start, i - if_start);
-  ++i;
-  const std::size_t id_start = i;
-  std::uint32_t id = 0;
-  while (i < line.size() && line[i] != '#') {
-    const int h = hex_value(line[i]);
-    if (h < 0) fail(i, "expected a hex identifier");
-    id = (id << 4) | static_cast<std::uint32_t>(h);
-    ++i;
-  }
-  const std::size_t id_len = i - id_start;
-  if (i >= line.size() || (id_len != 3 && id_len != 8)) fail(i, "expected 3 or 8 hex digits of identifier, then '#'");
-  r.frame.extended = id_len == 8;
-  r.frame.id = id;
-  if (!r.frame.valid()) fail(id_start, "identifier out of range");
-  ++i;
-  if (i < line.size() && line[i] == 'R') {
-    r.frame.remote = true;
-    ++i;
-    if (i < line.size()) {
-      const int h = hex_value(line[i]);
-      if (h < 0 || h > 8) fail(i, "expected a DLC digit 0..8 after R");
-      r.frame.dlc = static_cast<std::uint8_t>(h);
-      ++i;
-    }
-  } else {
-    while (i + 1 < line.size() + 1 && i < line.size()) {
-      if (r.frame.dlc == 8) fail(i, "more than 8 data bytes");
-      const int hi = hex_value(line[i]);
-      const int lo = i + 1 < line.size() ? hex_value(line[i + 1]) : -1;
-      if (hi < 0 || lo < 0) fail(i, "expected two hex digits per data byte");
-      r.frame.data[r.frame.dlc++] = static_cast<std::uint8_t>((hi << 4) | lo);
-      i += 2;
-    }
-  }
-  if (i != line.size()) fail(i, "unexpected characters at the end");
-  r.timestamp_us = sec * 1000000u + us;
-  return r;
 }
 
 }  // namespace ftskill::canio

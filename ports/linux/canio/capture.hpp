@@ -11,8 +11,8 @@
 //   CapturingCanBus   a CanBus decorator: every frame sent (when the bus took it) and every frame
 //                     received goes to the capture, stamped with epoch_us + the clock (tx) or the
 //                     receive timestamp (rx).
-//   parse_candump_line()  reads one log line back (for `ftskill can decode` and tests); errors
-//                     name the column.
+// Reading a log back is the capture library's (ports/linux/capture/candump_reader.hpp): one
+// candump parser for `ftskill can decode`, `ftskill capture` and the tests.
 // Timestamps are microseconds; writers print seconds.micros. Host-only; throws on I/O errors.
 #pragma once
 
@@ -83,12 +83,5 @@ class CapturingCanBus final : public CanBus {
   std::uint64_t epoch_us_;
 };
 
-struct CandumpRecord {
-  std::uint64_t timestamp_us = 0;
-  std::string interface;
-  CanFrame frame;
-};
-// Throws std::invalid_argument("column N: ...") for a malformed line.
-CandumpRecord parse_candump_line(const std::string& line);
 
 }  // namespace ftskill::canio

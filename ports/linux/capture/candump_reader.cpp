@@ -3,18 +3,16 @@
 
 #include <cstring>
 
+#include "core/hex.hpp"
+
 namespace ftskill::capture {
 namespace {
 
+// core's hex_value() as a table: one lookup a digit on the reader's hot path.
 struct HexTable {
   std::int8_t v[256];
   constexpr HexTable() : v() {
-    for (int i = 0; i < 256; ++i) v[i] = -1;
-    for (int i = 0; i < 10; ++i) v['0' + i] = static_cast<std::int8_t>(i);
-    for (int i = 0; i < 6; ++i) {
-      v['a' + i] = static_cast<std::int8_t>(10 + i);
-      v['A' + i] = static_cast<std::int8_t>(10 + i);
-    }
+    for (int i = 0; i < 256; ++i) v[i] = static_cast<std::int8_t>(hex_value(static_cast<char>(i)));
   }
 };
 constexpr HexTable kHex;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/can_frame.hpp"
+
 namespace ftskill::capture {
 
 enum class FrameKind : std::uint8_t { kData, kRemote, kError };
@@ -57,6 +59,12 @@ enum class IssueKind : std::uint8_t {
 };
 
 const char* to_string(IssueKind k);
+
+// The classic CAN frame a capture frame carries, for code that works on the platform's CanFrame
+// (the protocol decoder, `ftskill can decode`): false, with `out` untouched, for an error frame, a
+// CAN FD frame or a remote frame asking for more than 8 bytes. Time, source and direction are not
+// part of a CanFrame.
+bool to_can_frame(const CaptureFrame& in, CanFrame& out);
 
 struct CaptureIssue {
   IssueKind kind;

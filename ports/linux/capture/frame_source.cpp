@@ -13,6 +13,20 @@
 
 namespace ftskill::capture {
 
+bool to_can_frame(const CaptureFrame& in, CanFrame& out) {
+  if (in.kind == FrameKind::kError || in.fd || in.len > CanFrame::kMaxDlc) return false;
+  CanFrame f;
+  f.id = in.id;
+  f.extended = in.extended;
+  f.remote = in.kind == FrameKind::kRemote;
+  f.dlc = in.len;
+  if (!f.remote) {
+    for (std::uint8_t i = 0; i < in.len; ++i) f.data[i] = in.data[i];
+  }
+  out = f;
+  return true;
+}
+
 const char* to_string(IssueKind k) {
   switch (k) {
     case IssueKind::kMalformed: return "malformed";

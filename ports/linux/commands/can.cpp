@@ -20,12 +20,14 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "canio/capture.hpp"
+#include "capture/candump_reader.hpp"
 #include "canio/demo.hpp"
 #include "canio/message_fields.hpp"
 #include "canio/serial.hpp"
@@ -39,6 +41,7 @@ namespace {
 
 using ftskill::host::CommandError;
 namespace canio = ftskill::canio;
+namespace capture = ftskill::capture;
 namespace proto = ftskill::proto;
 
 struct CanOptions {
@@ -102,17 +105,26 @@ int decode_command(const CanOptions& o) {
   std::map<std::string, int> per_message;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.empty()) continue;
-    canio::CandumpRecord r;
-    try {
-      r = canio::parse_candump_line(line);
-    } catch (const std::invalid_argument& e) {
-      throw CommandError(ftskill::host::kExitBadInput, o.file + ":" + std::to_string(line_no) + ": " + e.what());
+    const std::string where = o.file + ":" + std::to_string(line_no) + ": ";
+    capture::CaptureFrame cf;
+    std::string_view iface;
+    capture::CandumpLineError error;
+    const capture::CandumpLineResult parsed =
+        capture::parse_candump_line(line.data(), line.data() + line.size(), cf, iface, error);
+    if (parsed == capture::CandumpLineResult::kBlank) continue;
+    if (parsed == capture::CandumpLineResult::kError) {
+      throw CommandError(ftskill::host::kExitBadInput, where + "column " + std::to_string(error.column) + ": " + error.what);
+    }
+    ftskill::CanFrame frame;
+    if (!capture::to_can_frame(cf, frame)) {
+      throw CommandError(ftskill::host::kExitBadInput,
+                         where + (cf.fd ? "a CAN FD frame" : "an error frame") + ": ftskill frames are classic CAN");
     }
     proto::AnyMessage m{};
-    const proto::DecodeResult d = proto::decode_any(r.frame, static_cast<std::uint8_t>(o.node), m);
-    const double t = static_cast<double>(r.timestamp_us) * 1e-6;
-    nlohmann::json j{{"time", t}, {"id", r.frame.id}, {"line", line_no}};
+    const proto::DecodeResult d = proto::decode_any(frame, static_cast<std::uint8_t>(o.node), m);
+    // Microseconds, as the log writer prints them (the reader keeps nanoseconds).
+    const double t = static_cast<double>(cf.time_ns / 1000) * 1e-6;
+    nlohmann::json j{{"time", t}, {"id", frame.id}, {"line", line_no}};
     std::string text;
     if (d != proto::DecodeResult::kOk) {
       text = std::string("- (") + proto::to_string(d) + ")";
@@ -127,7 +139,7 @@ int decode_command(const CanOptions& o) {
         j["fields"][f.name] = f.raw;
       }
     }
-    std::printf("%.6f %03X %s\n", t, r.frame.id, text.c_str());
+    std::printf("%.6f %03X %s\n", t, frame.id, text.c_str());
     out.push_back(j);
   }
   if (!o.json.empty()) {

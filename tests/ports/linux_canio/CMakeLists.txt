@@ -1,4 +1,4 @@
-ftskill_add_cpputest(test_canio SOURCES canio_test.cpp LINK ftskill_canio)
+ftskill_add_cpputest(test_canio SOURCES canio_test.cpp LINK ftskill_canio ftskill_capture)
 target_compile_definitions(test_canio PRIVATE FTSKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # tests/CMakeLists.txt walks only firmware/drivers/ports/build: the CAN interop tests, the fuzz
 # targets and the CAN host benchmark are added from here (guarded: another folder may add them).

@@ -3,6 +3,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unistd.h>
 
 #include "canio/canio.hpp"
@@ -10,6 +11,7 @@
 #include "canio/demo.hpp"
 #include "canio/message_fields.hpp"
 #include "canio/serial.hpp"
+#include "capture/candump_reader.hpp"
 #include "doubles/fake_clock.hpp"
 #include "firmware/proto/dbc_reader.hpp"
 #include "host/exit_code.hpp"
@@ -66,24 +68,38 @@ TEST(Canio, CandumpLineHasTheExactCanUtilsFormat) {
   STRCMP_EQUAL("(0.000000) can0 123#R8", line);
 }
 
-TEST(Canio, CandumpLinesParseBackAndErrorsNameTheColumn) {
-  const CandumpRecord r = parse_candump_line("(1700000000.123456) can0 101#C301AB");
-  CHECK_EQUAL(1700000000123456ull, r.timestamp_us);
-  STRCMP_EQUAL("can0", r.interface.c_str());
-  CHECK_TRUE(r.frame == frame(0x101, {0xC3, 0x01, 0xAB}));
-  std::string m;
-  try {
-    (void)parse_candump_line("(1700000000.12345) can0 101#C3");
-  } catch (const std::invalid_argument& e) {
-    m = e.what();
-  }
-  STRCMP_EQUAL("column 18: expected six digits of microseconds", m.c_str());
-  try {
-    (void)parse_candump_line("(1.000000) can0 101#C3F");
-  } catch (const std::invalid_argument& e) {
-    m = e.what();
-  }
-  STRCMP_EQUAL("column 23: expected two hex digits per data byte", m.c_str());
+// The writer's lines read back through the one candump parser (the capture library's).
+TEST(Canio, CandumpLinesReadBackThroughTheCaptureReader) {
+  char line[96];
+  const CanFrame sent = frame(0x101, {0xC3, 0x01, 0xAB});
+  const std::size_t n = format_candump_line(sent, 1700000000123456ull, "can0", line);
+  capture::CaptureFrame cf;
+  std::string_view iface;
+  capture::CandumpLineError error;
+  CHECK_TRUE(capture::parse_candump_line(line, line + n, cf, iface, error) == capture::CandumpLineResult::kFrame);
+  CHECK_EQUAL(1700000000123456000ll, cf.time_ns);
+  STRCMP_EQUAL("can0", std::string(iface).c_str());
+  CanFrame back;
+  CHECK_TRUE(capture::to_can_frame(cf, back));
+  CHECK_TRUE(back == sent);
+}
+
+TEST(Canio, OnlyClassicFramesBecomeCanFrames) {
+  capture::CaptureFrame cf;
+  cf.len = 3;
+  CanFrame out = frame(0x7FF, {1});
+  cf.fd = true;
+  CHECK_FALSE(capture::to_can_frame(cf, out));
+  cf.fd = false;
+  cf.kind = capture::FrameKind::kError;
+  CHECK_FALSE(capture::to_can_frame(cf, out));
+  CHECK_TRUE(out == frame(0x7FF, {1}));  // untouched
+  cf.kind = capture::FrameKind::kRemote;
+  cf.id = 0x123;
+  CHECK_TRUE(capture::to_can_frame(cf, out));
+  CHECK_TRUE(out.remote);
+  LONGS_EQUAL(3, out.dlc);
+  LONGS_EQUAL(0, out.data[0]);  // a remote frame carries no data
 }
 
 TEST(Canio, PcapHasLinktype227AndBigEndianSocketCanIds) {
@@ -199,9 +215,15 @@ TEST(Canio, DemoSessionCarriesEveryMessageAndDecodesCleanly) {
   bool seen[proto::kMessageCount] = {};
   std::uint64_t n = 0;
   while (std::getline(lines, line)) {
-    const CandumpRecord rec = parse_candump_line(line);
+    capture::CaptureFrame cf;
+    std::string_view iface;
+    capture::CandumpLineError error;
+    CHECK_TRUE(capture::parse_candump_line(line.data(), line.data() + line.size(), cf, iface, error) ==
+               capture::CandumpLineResult::kFrame);
+    CanFrame rec;
+    CHECK_TRUE(capture::to_can_frame(cf, rec));
     proto::AnyMessage m{};
-    CHECK_TRUE(proto::decode_any(rec.frame, 1, m) == proto::DecodeResult::kOk);
+    CHECK_TRUE(proto::decode_any(rec, 1, m) == proto::DecodeResult::kOk);
     seen[static_cast<std::size_t>(m.kind)] = true;
     ++n;
   }
