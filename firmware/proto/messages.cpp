@@ -1,23 +1,12 @@
 #include "proto/messages.hpp"
 
+#include "core/bytes.hpp"
 #include "proto/e2e.hpp"
 
 namespace ftskill::proto {
 namespace {
 
-void put16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v & 0xFFu);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put32(std::uint8_t* p, std::uint32_t v) {
-  put16(p, static_cast<std::uint16_t>(v & 0xFFFFu));
-  put16(p + 2, static_cast<std::uint16_t>(v >> 16));
-}
-std::uint16_t get16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-std::uint32_t get32(const std::uint8_t* p) {
-  return static_cast<std::uint32_t>(get16(p)) | (static_cast<std::uint32_t>(get16(p + 2)) << 16);
-}
-std::int16_t get_s16(const std::uint8_t* p) { return static_cast<std::int16_t>(get16(p)); }
+std::int16_t get_s16(const std::uint8_t* p) { return static_cast<std::int16_t>(get_le16(p)); }
 
 // A zeroed frame with the id and length of message k; false for an invalid node id.
 bool start(MessageKind k, std::uint8_t node_id, CanFrame& f) {
@@ -83,24 +72,41 @@ const char* to_string(DecodeResult r) {
   return "invalid";
 }
 
-const char* to_string(FaultCode c) {
-  switch (c) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kHeartbeatLost: return "heartbeat lost";
-    case FaultCode::kAckTimeout: return "ack timeout";
-    case FaultCode::kMotionFailed: return "motion failed";
-    case FaultCode::kBusOff: return "bus off";
-    case FaultCode::kForceOverload: return "force overload";
-    case FaultCode::kTorqueOverload: return "torque overload";
-    case FaultCode::kSensorFault: return "sensor fault";
-    case FaultCode::kArtmapFull: return "artmap full";
-    case FaultCode::kKnowledgeBaseCorrupt: return "knowledge base corrupt";
-    case FaultCode::kContractViolation: return "contract violation";
-    case FaultCode::kTxOverflow: return "tx overflow";
-    case FaultCode::kUnknownContactState: return "unknown contact state";
-  }
-  return "invalid";
+namespace {
+
+// Value tables in wire order (docs/ftskill.dbc VAL_); index = the code on the wire.
+constexpr const char* kFaultCodeNames[kFaultCodeCount] = {
+    "none",           "heartbeat lost",  "ack timeout",  "motion failed", "bus off",
+    "force overload", "torque overload", "sensor fault", "artmap full",   "knowledge base corrupt",
+    "contract violation", "tx overflow", "unknown contact state"};
+constexpr const char* kStopReasonNames[kStopReasonCount] = {
+    "robot command", "insertion complete", "fault", "heartbeat lost", "ack timeout", "overload", "sensor fault",
+    "unknown contact state"};
+constexpr const char* kCommandNames[] = {"acquire knowledge base", "insert", "monitor", "stop", "tare",
+                                         "clear knowledge base", "reposition done"};  // codes 1..7
+constexpr const char* kBoardModeNames[kBoardModeCount] = {
+    "idle", "acquiring knowledge base", "inserting", "monitoring", "stopped", "fault", "taring"};
+constexpr const char* kZoneNames[kZoneCount] = {"none", "learning", "recall", "error recovery"};
+constexpr const char* kMotionPhaseNames[kMotionPhaseCount] = {"alignment", "insertion", "exploration", "recovery"};
+constexpr const char* kAckResultNames[] = {"done", "failed"};
+
+template <std::size_t N>
+const char* name_of(const char* const (&names)[N], std::size_t code) {
+  return code < N ? names[code] : "invalid";
 }
+
+}  // namespace
+
+const char* to_string(FaultCode c) { return name_of(kFaultCodeNames, static_cast<std::size_t>(c)); }
+const char* to_string(StopReason r) { return name_of(kStopReasonNames, static_cast<std::size_t>(r)); }
+const char* to_string(RobotCommandCode c) {
+  const auto code = static_cast<std::uint8_t>(c);
+  return is_valid_command(code) ? kCommandNames[code - 1] : "invalid";
+}
+const char* to_string(BoardMode m) { return name_of(kBoardModeNames, static_cast<std::size_t>(m)); }
+const char* to_string(Zone z) { return name_of(kZoneNames, static_cast<std::size_t>(z)); }
+const char* to_string(MotionPhase p) { return name_of(kMotionPhaseNames, static_cast<std::size_t>(p)); }
+const char* to_string(AckResult r) { return name_of(kAckResultNames, static_cast<std::size_t>(r)); }
 
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample) {
   return FtWrenchForce{saturate_s16(w.fx / kForceLsbNewton), saturate_s16(w.fy / kForceLsbNewton),
@@ -118,10 +124,10 @@ Status encode(const FtFault& m, std::uint8_t node_id, CanFrame& out) {
   if (static_cast<std::uint8_t>(m.fault_code) >= kFaultCodeCount || !start(m.kKind, node_id, f)) {
     return Status::kInvalidArgument;
   }
-  put16(&f.data[0], m.emcy_code);
+  put_le16(&f.data[0], m.emcy_code);
   f.data[2] = m.error_register;
   f.data[3] = static_cast<std::uint8_t>(m.fault_code);
-  put32(&f.data[4], m.fault_data);
+  put_le32(&f.data[4], m.fault_data);
   out = f;
   return Status::kOk;
 }
@@ -134,7 +140,7 @@ Status encode(const FtStop& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[2] = static_cast<std::uint8_t>(m.reason);
   f.data[3] = static_cast<std::uint8_t>(m.fault_code);
-  put16(&f.data[4], m.last_sequence);
+  put_le16(&f.data[4], m.last_sequence);
   e2e_protect(f, m.counter);
   out = f;
   return Status::kOk;
@@ -148,7 +154,7 @@ Status encode(const RobotCommand& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[2] = static_cast<std::uint8_t>(m.command);
   f.data[3] = m.option;
-  put32(&f.data[4], m.argument);
+  put_le32(&f.data[4], m.argument);
   e2e_protect(f, m.counter);
   out = f;
   return Status::kOk;
@@ -162,8 +168,8 @@ Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[2] = static_cast<std::uint8_t>(m.primitive);
   f.data[3] = static_cast<std::uint8_t>(m.phase);
-  put16(&f.data[4], m.step);
-  put16(&f.data[6], m.sequence);
+  put_le16(&f.data[4], m.step);
+  put_le16(&f.data[6], m.sequence);
   e2e_protect(f, m.counter);
   out = f;
   return Status::kOk;
@@ -172,7 +178,7 @@ Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out) {
 Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (static_cast<std::uint8_t>(m.result) > 1 || !start(m.kKind, node_id, f)) return Status::kInvalidArgument;
-  put16(&f.data[0], m.sequence);
+  put_le16(&f.data[0], m.sequence);
   f.data[2] = static_cast<std::uint8_t>(m.result);
   out = f;
   return Status::kOk;
@@ -181,9 +187,9 @@ Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out) {
 Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
-  put16(&f.data[0], static_cast<std::uint16_t>(m.gx));
-  put16(&f.data[2], static_cast<std::uint16_t>(m.gy));
-  put16(&f.data[4], static_cast<std::uint16_t>(m.gz));
+  put_le16(&f.data[0], static_cast<std::uint16_t>(m.gx));
+  put_le16(&f.data[2], static_cast<std::uint16_t>(m.gy));
+  put_le16(&f.data[4], static_cast<std::uint16_t>(m.gz));
   out = f;
   return Status::kOk;
 }
@@ -198,8 +204,8 @@ Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out) {
   f.data[1] = static_cast<std::uint8_t>(m.zone);
   f.data[2] = m.progress_half_percent;
   f.data[3] = m.pkb_count;
-  put16(&f.data[4], m.ekb_count);
-  put16(&f.data[6], m.fault_bits);
+  put_le16(&f.data[4], m.ekb_count);
+  put_le16(&f.data[6], m.fault_bits);
   out = f;
   return Status::kOk;
 }
@@ -210,10 +216,10 @@ Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out) {
       !start(m.kKind, node_id, f)) {
     return Status::kInvalidArgument;
   }
-  put16(&f.data[0], m.motions);
-  put16(&f.data[2], m.alignment_motions);
-  put16(&f.data[4], m.patterns_learned);
-  put16(&f.data[6], m.z_minus_motions);
+  put_le16(&f.data[0], m.motions);
+  put_le16(&f.data[2], m.alignment_motions);
+  put_le16(&f.data[4], m.patterns_learned);
+  put_le16(&f.data[6], m.z_minus_motions);
   out = f;
   return Status::kOk;
 }
@@ -230,10 +236,10 @@ Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
 Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
-  put16(&f.data[0], static_cast<std::uint16_t>(m.fx));
-  put16(&f.data[2], static_cast<std::uint16_t>(m.fy));
-  put16(&f.data[4], static_cast<std::uint16_t>(m.fz));
-  put16(&f.data[6], m.sample);
+  put_le16(&f.data[0], static_cast<std::uint16_t>(m.fx));
+  put_le16(&f.data[2], static_cast<std::uint16_t>(m.fy));
+  put_le16(&f.data[4], static_cast<std::uint16_t>(m.fz));
+  put_le16(&f.data[6], m.sample);
   out = f;
   return Status::kOk;
 }
@@ -241,10 +247,10 @@ Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out) {
 Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
-  put16(&f.data[0], static_cast<std::uint16_t>(m.mx));
-  put16(&f.data[2], static_cast<std::uint16_t>(m.my));
-  put16(&f.data[4], static_cast<std::uint16_t>(m.mz));
-  put16(&f.data[6], m.sample);
+  put_le16(&f.data[0], static_cast<std::uint16_t>(m.mx));
+  put_le16(&f.data[2], static_cast<std::uint16_t>(m.my));
+  put_le16(&f.data[4], static_cast<std::uint16_t>(m.mz));
+  put_le16(&f.data[6], m.sample);
   out = f;
   return Status::kOk;
 }
@@ -256,7 +262,7 @@ Status encode(const FtHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[0] = m.nmt_state;
   f.data[1] = static_cast<std::uint8_t>(m.mode);
-  put16(&f.data[2], m.uptime_s);
+  put_le16(&f.data[2], m.uptime_s);
   out = f;
   return Status::kOk;
 }
@@ -267,10 +273,10 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtFault& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
   if (f.data[3] >= kFaultCodeCount) return DecodeResult::kBadValue;
-  out.emcy_code = get16(&f.data[0]);
+  out.emcy_code = get_le16(&f.data[0]);
   out.error_register = f.data[2];
   out.fault_code = static_cast<FaultCode>(f.data[3]);
-  out.fault_data = get32(&f.data[4]);
+  out.fault_data = get_le32(&f.data[4]);
   return DecodeResult::kOk;
 }
 
@@ -281,7 +287,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStop& out) {
   out.counter = e2e_counter(f);
   out.reason = static_cast<StopReason>(f.data[2]);
   out.fault_code = static_cast<FaultCode>(f.data[3]);
-  out.last_sequence = get16(&f.data[4]);
+  out.last_sequence = get_le16(&f.data[4]);
   return DecodeResult::kOk;
 }
 
@@ -292,7 +298,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotCommand& out) 
   out.counter = e2e_counter(f);
   out.command = static_cast<RobotCommandCode>(f.data[2]);
   out.option = f.data[3];
-  out.argument = get32(&f.data[4]);
+  out.argument = get_le32(&f.data[4]);
   return DecodeResult::kOk;
 }
 
@@ -303,8 +309,8 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMotion& out) {
   out.counter = e2e_counter(f);
   out.primitive = static_cast<MotionPrimitive>(f.data[2]);
   out.phase = static_cast<MotionPhase>(f.data[3]);
-  out.step = get16(&f.data[4]);
-  out.sequence = get16(&f.data[6]);
+  out.step = get_le16(&f.data[4]);
+  out.sequence = get_le16(&f.data[6]);
   return DecodeResult::kOk;
 }
 
@@ -312,7 +318,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
   if (f.data[2] > 1) return DecodeResult::kBadValue;
-  out.sequence = get16(&f.data[0]);
+  out.sequence = get_le16(&f.data[0]);
   out.result = static_cast<AckResult>(f.data[2]);
   return DecodeResult::kOk;
 }
@@ -342,21 +348,21 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out) {
   out.zone = static_cast<Zone>(f.data[1]);
   out.progress_half_percent = f.data[2];
   out.pkb_count = f.data[3];
-  out.ekb_count = get16(&f.data[4]);
-  out.fault_bits = get16(&f.data[6]);
+  out.ekb_count = get_le16(&f.data[4]);
+  out.fault_bits = get_le16(&f.data[6]);
   return DecodeResult::kOk;
 }
 
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
-  const std::uint16_t motions = get16(&f.data[0]);
-  const std::uint16_t alignment = get16(&f.data[2]);
-  const std::uint16_t z_minus = get16(&f.data[6]);
+  const std::uint16_t motions = get_le16(&f.data[0]);
+  const std::uint16_t alignment = get_le16(&f.data[2]);
+  const std::uint16_t z_minus = get_le16(&f.data[6]);
   if (static_cast<std::uint32_t>(alignment) + z_minus != motions) return DecodeResult::kBadValue;
   out.motions = motions;
   out.alignment_motions = alignment;
-  out.patterns_learned = get16(&f.data[4]);
+  out.patterns_learned = get_le16(&f.data[4]);
   out.z_minus_motions = z_minus;
   return DecodeResult::kOk;
 }
@@ -376,7 +382,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out)
   out.fx = get_s16(&f.data[0]);
   out.fy = get_s16(&f.data[2]);
   out.fz = get_s16(&f.data[4]);
-  out.sample = get16(&f.data[6]);
+  out.sample = get_le16(&f.data[6]);
   return DecodeResult::kOk;
 }
 
@@ -386,7 +392,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out
   out.mx = get_s16(&f.data[0]);
   out.my = get_s16(&f.data[2]);
   out.mz = get_s16(&f.data[4]);
-  out.sample = get16(&f.data[6]);
+  out.sample = get_le16(&f.data[6]);
   return DecodeResult::kOk;
 }
 
@@ -396,7 +402,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out) {
   if (f.data[1] >= kBoardModeCount) return DecodeResult::kBadValue;
   out.nmt_state = f.data[0];
   out.mode = static_cast<BoardMode>(f.data[1]);
-  out.uptime_s = get16(&f.data[2]);
+  out.uptime_s = get_le16(&f.data[2]);
   return DecodeResult::kOk;
 }
 

@@ -207,7 +207,16 @@ constexpr EmcyClass emcy_class(FaultCode c) {
   }
   return {0xFF00, kErrorRegisterGeneric};
 }
-const char* to_string(FaultCode c);  // "heartbeat lost", ...; "invalid" outside the codes
+// The names of the codes as the DBC's value tables (docs/ftskill.dbc, VAL_) spell them: the one
+// spelling of each code in consoles, JSON and reports ("heartbeat lost", ...; JSON keys replace the
+// spaces by '_'); "invalid" outside the codes. The DBC test checks every one against the DBC.
+const char* to_string(FaultCode c);
+const char* to_string(StopReason r);
+const char* to_string(RobotCommandCode c);
+const char* to_string(BoardMode m);
+const char* to_string(Zone z);
+const char* to_string(MotionPhase p);
+const char* to_string(AckResult r);
 
 // CANopen NMT states carried in FT_HEARTBEAT.NmtState.
 constexpr std::uint8_t kNmtStopped = 0x04;

@@ -1,5 +1,6 @@
 #include "canio/message_fields.hpp"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace ftskill::canio {
@@ -10,30 +11,20 @@ using K = proto::MessageKind;
 const char* primitive_text(std::int64_t v) {
   return is_valid_primitive(static_cast<std::uint8_t>(v)) ? to_string(static_cast<MotionPrimitive>(v)) : nullptr;
 }
-const char* command_text(std::int64_t v) {
-  static const char* const names[] = {nullptr, "acquire knowledge base", "insert", "monitor", "stop", "tare",
-                                      "clear knowledge base", "reposition done"};
-  return v >= 1 && v <= 7 ? names[v] : nullptr;
+// The DBC's name of a code (proto::to_string, the one spelling); nullptr for a value without one.
+template <typename Code>
+const char* code_text(std::int64_t v) {
+  if (v < 0 || v > 255) return nullptr;
+  const char* name = proto::to_string(static_cast<Code>(v));
+  return std::strcmp(name, "invalid") == 0 ? nullptr : name;
 }
-const char* mode_text(std::int64_t v) {
-  static const char* const names[] = {"idle", "acquiring knowledge base", "inserting", "monitoring", "stopped", "fault", "taring"};
-  return v >= 0 && v < 7 ? names[v] : nullptr;
-}
-const char* zone_text(std::int64_t v) {
-  static const char* const names[] = {"none", "learning", "recall", "error recovery"};
-  return v >= 0 && v < 4 ? names[v] : nullptr;
-}
-const char* reason_text(std::int64_t v) {
-  static const char* const names[] = {"robot command", "insertion complete", "fault", "heartbeat lost",
-                                      "ack timeout", "overload", "sensor fault", "unknown contact state"};
-  return v >= 0 && v < 8 ? names[v] : nullptr;
-}
-const char* phase_text(std::int64_t v) {
-  static const char* const names[] = {"alignment", "insertion", "exploration", "recovery"};
-  return v >= 0 && v < 4 ? names[v] : nullptr;
-}
-const char* fault_text(std::int64_t v) { return proto::to_string(static_cast<proto::FaultCode>(v)); }
-const char* result_text(std::int64_t v) { return v == 0 ? "done" : (v == 1 ? "failed" : nullptr); }
+const char* command_text(std::int64_t v) { return code_text<proto::RobotCommandCode>(v); }
+const char* mode_text(std::int64_t v) { return code_text<proto::BoardMode>(v); }
+const char* zone_text(std::int64_t v) { return code_text<proto::Zone>(v); }
+const char* reason_text(std::int64_t v) { return code_text<proto::StopReason>(v); }
+const char* phase_text(std::int64_t v) { return code_text<proto::MotionPhase>(v); }
+const char* fault_text(std::int64_t v) { return code_text<proto::FaultCode>(v); }
+const char* result_text(std::int64_t v) { return code_text<proto::AckResult>(v); }
 
 FieldValue field(const char* name, std::int64_t raw, double factor = 1.0, const char* text = nullptr) {
   return FieldValue{name, raw, static_cast<double>(raw) * factor, text};

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/exit_code.hpp"
+#include "host/json_key.hpp"
 #include "proto/messages.hpp"
 #include "sim/lockstep_host.hpp"
 #include "sim/session.hpp"
@@ -42,21 +43,6 @@ struct ReplayOptions {
   std::string console_path;
   std::string json_path;
 };
-
-const char* stop_reason_name(ftskill::proto::StopReason r) {
-  using ftskill::proto::StopReason;
-  switch (r) {
-    case StopReason::kRobotCommand: return "robot_command";
-    case StopReason::kInsertionComplete: return "insertion_complete";
-    case StopReason::kFault: return "fault";
-    case StopReason::kHeartbeatLost: return "heartbeat_lost";
-    case StopReason::kAckTimeout: return "ack_timeout";
-    case StopReason::kOverload: return "overload";
-    case StopReason::kSensorFault: return "sensor_fault";
-    case StopReason::kUnknownContactState: return "unknown_contact_state";
-  }
-  return "invalid";
-}
 
 // What the board's frames show: acquisition, learning, stops.
 struct FrameFacts {
@@ -77,7 +63,7 @@ struct FrameFacts {
     } else if (m.kind == MessageKind::kFtProgress) {
       if (m.progress.patterns_learned > patterns_learned) patterns_learned = m.progress.patterns_learned;
     } else if (m.kind == MessageKind::kFtStop) {
-      ++stops[stop_reason_name(m.stop.reason)];
+      ++stops[ftskill::host::json_key(ftskill::proto::to_string(m.stop.reason))];
     }
   }
 };

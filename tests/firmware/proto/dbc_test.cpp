@@ -200,3 +200,29 @@ TEST(Dbc, ValueTablesSpellPrimitivesAndFaultCodesAsTheCodeDoes) {
   CHECK_EQUAL(proto::kFaultCodeCount, codes.size());
   for (const auto& c : codes) STRCMP_EQUAL(proto::to_string(static_cast<proto::FaultCode>(c.first)), c.second.c_str());
 }
+
+// Every code's name in the code (proto::to_string) is the DBC's, both ways: the DBC lists each code
+// once, and a value just past the table is "invalid".
+template <typename Enum>
+void check_value_table(const char* message, const char* signal, std::size_t count, std::int64_t first = 0) {
+  const auto& table = dbc_message(message).values.at(signal);
+  CHECK_EQUAL(count, table.size());
+  for (std::int64_t code = first; code < first + static_cast<std::int64_t>(count); ++code) {
+    const auto it = table.find(code);
+    CHECK_TEXT(it != table.end(), (std::string(message) + "." + signal + " has no value " + std::to_string(code)).c_str());
+    STRCMP_EQUAL(it->second.c_str(), proto::to_string(static_cast<Enum>(code)));
+  }
+  STRCMP_EQUAL("invalid", proto::to_string(static_cast<Enum>(first + static_cast<std::int64_t>(count))));
+}
+
+TEST(Dbc, EveryWireCodeIsNamedAsTheDbcNamesIt) {
+  check_value_table<proto::FaultCode>("FT_STOP", "FaultCode", proto::kFaultCodeCount);
+  check_value_table<proto::StopReason>("FT_STOP", "Reason", proto::kStopReasonCount);
+  check_value_table<proto::RobotCommandCode>("ROBOT_COMMAND", "Command", 7, 1);
+  STRCMP_EQUAL("invalid", proto::to_string(static_cast<proto::RobotCommandCode>(0)));
+  check_value_table<proto::BoardMode>("FT_STATUS", "Mode", proto::kBoardModeCount);
+  check_value_table<proto::BoardMode>("FT_HEARTBEAT", "Mode", proto::kBoardModeCount);
+  check_value_table<proto::Zone>("FT_STATUS", "Zone", proto::kZoneCount);
+  check_value_table<proto::MotionPhase>("FT_MOTION", "Phase", proto::kMotionPhaseCount);
+  check_value_table<proto::AckResult>("ROBOT_MOTION_ACK", "Result", 2);
+}
