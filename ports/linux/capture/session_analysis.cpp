@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/crc.hpp"
+#include "proto/e2e.hpp"
 
 namespace ftskill::capture {
 namespace {
@@ -72,7 +72,8 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
   for (std::size_t i = 0; i < dbc.messages.size(); ++i) {
     const DbcMessage& m = dbc.messages[i];
     if (m.signals.size() > max_signals) max_signals = m.signals.size();
-    e2e_state_[i].protect = m.signal_index("Crc") >= 0 && m.signal_index("Counter") >= 0 && m.length >= 2;
+    // E2E protects classic frames of 2..8 bytes (proto::e2e_crc's contract).
+    e2e_state_[i].protect = m.signal_index("Crc") >= 0 && m.signal_index("Counter") >= 0 && m.length >= 2 && m.length <= 8;
     const std::int64_t id = static_cast<std::int64_t>(m.id) + shift;
     if (!m.extended && id >= 0 && id < 0x800) std_index_[static_cast<std::size_t>(id)] = static_cast<std::int16_t>(i);
   }
@@ -214,10 +215,8 @@ bool SessionAnalysis::check_e2e(int mi, const CaptureFrame& f) {
   E2eState& s = e2e_state_[static_cast<std::size_t>(mi)];
   const std::string& name = dbc_.messages[static_cast<std::size_t>(mi)].name;
   ++t.checked;
-  // docs/can-protocol.md: CRC-8 J1850, init 0x00, no final XOR, over Data ID low, high, bytes 1..len-1.
-  const std::uint8_t id_bytes[2] = {static_cast<std::uint8_t>(f.id & 0xFFu), static_cast<std::uint8_t>(f.id >> 8)};
-  std::uint8_t crc = crc8_j1850_update(0x00, id_bytes, 2);
-  crc = crc8_j1850_update(crc, f.data + 1, static_cast<std::size_t>(f.len - 1));
+  // The board's own E2E check (docs/can-protocol.md), on a length the DBC and the frame agree on.
+  const std::uint8_t crc = proto::e2e_crc(static_cast<std::uint16_t>(f.id), f.data, f.len);
   if (crc != f.data[0]) {
     ++t.crc_failures;
     char b[96];
@@ -506,7 +505,7 @@ void SessionAnalysis::on_wrench(const CaptureFrame& f, bool force) {
 }
 
 void SessionAnalysis::on_fault(const CaptureFrame& f) {
-  FaultRecord fr;
+  CapturedFault fr;
   fr.time_ns = f.time_ns;
   fr.emcy = static_cast<unsigned>(value(fault_, 0, f));
   fr.code = static_cast<unsigned>(value(fault_, 2, f));

@@ -87,7 +87,8 @@ struct EventRecord {
   std::uint64_t record = 0;
 };
 
-struct FaultRecord {
+// An FT_FAULT as a capture shows it (the board's own crash record is ports/stm32f405's).
+struct CapturedFault {
   std::int64_t time_ns = 0;
   unsigned code = 0;
   std::string name;
@@ -115,7 +116,7 @@ struct Insertion {
   std::vector<int> zone_sequence;  // zones in the order entered (first kKeptEvents)
   double progress_max = 0.0;
   unsigned fault_bits = 0;         // OR of FT_STATUS FaultBits seen
-  std::vector<FaultRecord> faults;
+  std::vector<CapturedFault> faults;
   RunningStats force, torque, merit;  // N, N·m, merit figure
   LatencyStats wrench_to_correction, correction_to_ack;
   RunningStats every_wrench_to_correction;
@@ -159,7 +160,7 @@ struct AnalysisResult {
   std::uint64_t heartbeat_gaps = 0;
   std::uint64_t events_total = 0;                    // everything in `events`, kept or not
   std::vector<EventRecord> events;                   // errors in time order (first kKeptEvents)
-  std::vector<FaultRecord> faults;                   // every FT_FAULT (first kKeptEvents)
+  std::vector<CapturedFault> faults;                 // every FT_FAULT (first kKeptEvents)
   std::uint64_t faults_total = 0;
   std::vector<Insertion> insertions;                 // kind insert and acquire
   std::vector<std::string> notes;                    // e.g. DBC lacks a message the reconstruction needs
