@@ -1,5 +1,3 @@
-# drivers/ft_replay: recorded F/T traces (CSV) and the TOML configuration of the F/T pipeline,
-# for `ftskill ft` and the host tools. Host only.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
-ftskill_driver(ft_replay HOST_ONLY SOURCES ft_replay.cpp ft_config.cpp DEPENDS fw_ft PkgConfig::TOMLPLUSPLUS)
+# drivers/ft_replay: recorded F/T traces (CSV) as an F/T front end, for `ftskill ft`, `ftskill run`
+# and the host tools. Host only. (The pipeline's TOML configuration is ports/linux/ft_config.)
+ftskill_driver(ft_replay HOST_ONLY SOURCES ft_replay.cpp DEPENDS fw_ft)

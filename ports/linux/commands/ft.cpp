@@ -7,7 +7,7 @@
 //              [--config FILE.toml] [--rate HZ] [--timeout-ms MS] [--output FILE] [--json FILE] [--quiet]
 // Input: drivers/ft_replay's CSV (raw gauge counts "timestamp_us,g0..g5[,g6,g7]" or wrenches
 // "timestamp_us,fx,fy,fz,mx,my,mz"), or Net F/T records (counts per force/torque -> a diagonal
-// calibration). --config: the pipeline's TOML configuration (drivers/ft_replay/ft_config.hpp);
+// calibration). --config: the pipeline's TOML configuration (drivers/ft_config/ft_config.hpp);
 // --rate overrides its sample_rate_hz. A gap between two trace timestamps longer than
 // --timeout-ms is reported as a data_ready_timeout row before the late sample.
 // Output CSV (stdout or --output), one row a sample:
@@ -30,7 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ft/pipeline.hpp"
-#include "ft_replay/ft_config.hpp"
+#include "ft_config/ft_config.hpp"
 #include "ft_replay/ft_replay.hpp"
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
@@ -189,10 +189,10 @@ int run(const FtOptions& o) {
   std::string source = "defaults";
   try {
     if (!o.config.empty()) {
-      cfg = ftskill::ft_replay::read_ft_config_file(o.config, cfg);
+      cfg = ftskill::host::read_ft_config_file(o.config, cfg);
       source = o.config;
     }
-  } catch (const ftskill::ft_replay::ConfigError& e) {
+  } catch (const ftskill::host::ConfigError& e) {
     throw CommandError(ftskill::host::kExitBadInput, e.what());
   }
   if (cfg.calibration.channels == 0) {

@@ -12,7 +12,7 @@
 //     --ft            zero: a quiet sensor, zero load, one sample a millisecond on the run's clock;
 //                     replay:FILE: a recorded raw-counts trace (drivers/ft_replay CSV), one
 //                     record per 1 ms acquisition period, then data-ready timeouts (a sensor fault)
-//     --ft-config     the F/T pipeline configuration (TOML, drivers/ft_replay/ft_config.hpp) over
+//     --ft-config     the F/T pipeline configuration (TOML, drivers/ft_config/ft_config.hpp) over
 //                     the development calibration (1 count = 1 mN or 0.1 mN·m)
 //     --storage FILE  keep the knowledge base and ARTMAP weights in FILE (NOR-flash semantics,
 //                     64 KiB, created if missing); default: a blank in-memory partition
@@ -37,7 +37,7 @@
 #include "canio/canio.hpp"
 #include "canio/capture.hpp"
 #include "file_storage/file_storage.hpp"
-#include "ft_replay/ft_config.hpp"
+#include "ft_config/ft_config.hpp"
 #include "ft_replay/ft_replay.hpp"
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
@@ -151,7 +151,7 @@ void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
   config.report_to_console = !o.quiet;
   if (!o.ft_config_path.empty()) {
     try {
-      config.ft = ft_replay::read_ft_config_file(o.ft_config_path, config.ft);
+      config.ft = host::read_ft_config_file(o.ft_config_path, config.ft);
     } catch (const std::exception& e) {
       throw host::CommandError(host::kExitBadInput, std::string("--ft-config: ") + e.what());
     }

@@ -1,12 +1,12 @@
 // drivers/ft_replay configuration: TOML to FtConfig, errors at the offending key or value.
 #include <string>
 
-#include "ft_replay/ft_config.hpp"
+#include "ft_config/ft_config.hpp"
 
 #include "CppUTest/TestHarness.h"
 
 using namespace ftskill;
-using namespace ftskill::ft_replay;
+using namespace ftskill::host;
 
 namespace {
 std::string error_of(const std::string& text, std::size_t* line = nullptr, std::size_t* col = nullptr) {

@@ -1,4 +1,4 @@
-#include "ft_replay/ft_config.hpp"
+#include "ft_config/ft_config.hpp"
 
 #include <cstdint>
 #include <fstream>
@@ -9,7 +9,7 @@
 
 #include <toml++/toml.h>
 
-namespace ftskill::ft_replay {
+namespace ftskill::host {
 
 namespace {
 
@@ -221,4 +221,4 @@ ft::FtConfig read_ft_config_file(const std::string& path, const ft::FtConfig& ba
   return parse_ft_config(ss.str(), path, base);
 }
 
-}  // namespace ftskill::ft_replay
+}  // namespace ftskill::host

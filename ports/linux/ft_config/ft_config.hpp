@@ -1,5 +1,6 @@
-// drivers/ft_replay/ft_config.hpp — the F/T pipeline's configuration (firmware/ft FtConfig) from
-// a TOML file, for `ftskill ft` and the host tools. Host only.
+// ports/linux/ft_config/ft_config.hpp — the F/T pipeline's configuration (firmware/ft FtConfig)
+// from a TOML file, for `ftskill ft`, `ftskill run` and the host tools. Host only (a file format
+// reader, not a driver of a device).
 //
 // Every key is optional (FtConfig's defaults apply); an unknown key, a value of the wrong type or
 // shape, or a syntax error throws ConfigError "NAME:LINE:COLUMN: what" at the offending key or
@@ -32,13 +33,14 @@
 #include "ft/pipeline.hpp"
 #include "ft_replay/file_error.hpp"
 
-namespace ftskill::ft_replay {
+namespace ftskill::host {
 
-using ConfigError = FileError;  // drivers/ft_replay/file_error.hpp
+// "NAME:LINE:COLUMN: what", the same error type as the trace reader's (drivers/ft_replay/file_error.hpp).
+using ConfigError = ft_replay::FileError;
 
 // Parse TOML text; `name` prefixes messages. Starts from `base` (defaults unless given).
 ft::FtConfig parse_ft_config(const std::string& text, const std::string& name, const ft::FtConfig& base = ft::FtConfig{});
 // Read a file; an unreadable file is ConfigError at 0:0.
 ft::FtConfig read_ft_config_file(const std::string& path, const ft::FtConfig& base = ft::FtConfig{});
 
-}  // namespace ftskill::ft_replay
+}  // namespace ftskill::host

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_ft_config SOURCES ft_config_test.cpp LINK ftskill_ft_config fw_ft)
