@@ -33,6 +33,7 @@
 
 #include "host/csv_fields.hpp"
 #include "host/exit_code.hpp"
+#include "kb_json/kb_json.hpp"
 #include "kb/given_pkb.hpp"
 #include "kb/kb.hpp"
 
@@ -107,37 +108,6 @@ std::string to_csv(const kb::KnowledgeBase& base) {
   return s;
 }
 
-nlohmann::json to_json(const kb::KnowledgeBase& base) {
-  nlohmann::json j;
-  j["format"] = "ftskill-kb";
-  j["version"] = kb::kImageVersion;
-  j["kind"] = kb::to_string(base.kind());
-  j["source"] = kb::to_string(base.source());
-  j["entries"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < base.size(); ++i) {
-    const kb::Entry& e = base.entry(i);
-    nlohmann::json p = nlohmann::json::array();
-    for (Unorm v : e.pattern) p.push_back(static_cast<double>(v) / 32768.0);
-    j["entries"].push_back({{"pattern", p}, {"motion", ftskill::to_string(e.motion)}});
-  }
-  return j;
-}
-
-Unorm parse_value(double v, const std::string& where) {
-  if (!std::isfinite(v) || v < 0.0 || v > 1.0) {
-    throw CommandError(kExitBadInput, where + ": " + std::to_string(v) + " is outside [0,1]");
-  }
-  return static_cast<Unorm>(std::lround(v * 32768.0));
-}
-
-ftskill::MotionPrimitive parse_motion(const std::string& s, const std::string& where) {
-  ftskill::MotionPrimitive m = ftskill::MotionPrimitive::kNone;
-  if (!ftskill::parse_primitive(s.c_str(), m)) {
-    throw CommandError(kExitBadInput, where + ": '" + s + "' is not a motion primitive (X+ X- Y+ Y- Z+ Z- Rz+ Rz- X+Y+ X+Y- X-Y+ X-Y-)");
-  }
-  return m;
-}
-
 struct Imported {
   std::vector<kb::Entry> entries;
   std::string kind;
@@ -180,47 +150,23 @@ Imported from_csv(const std::string& text, const std::string& name) {
       if (f[i].empty() || end == f[i].c_str() || *end != '\0' || errno == ERANGE) {
         throw CommandError(kExitBadInput, col + ": '" + f[i] + "' is not a number");
       }
-      e.pattern[i] = parse_value(v, col);
+      e.pattern[i] = ftskill::host::kb_value(v, col);
     }
-    e.motion = parse_motion(f[6], where + ", column 7");
+    e.motion = ftskill::host::kb_motion(f[6], where + ", column 7");
     r.entries.push_back(e);
   }
   return r;
 }
 
 Imported from_json(const std::string& text, const std::string& name) {
-  Imported r;
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw CommandError(kExitBadInput, name + ": not JSON: " + e.what());
   }
-  try {
-    if (j.value("format", "") != "ftskill-kb") throw CommandError(kExitBadInput, name + ": \"format\" must be \"ftskill-kb\"");
-    if (j.value("version", 0) != kb::kImageVersion) throw CommandError(kExitBadInput, name + ": unsupported \"version\"");
-    r.kind = j.value("kind", "");
-    r.source = j.value("source", "");
-    if (!j.contains("entries") || !j["entries"].is_array()) throw CommandError(kExitBadInput, name + ": \"entries\" array missing");
-    std::size_t index = 0;
-    for (const auto& item : j["entries"]) {
-      const std::string where = name + ": entries[" + std::to_string(index++) + "]";
-      if (!item.contains("pattern") || !item["pattern"].is_array() || item["pattern"].size() != 6) {
-        throw CommandError(kExitBadInput, where + ": \"pattern\" must be an array of 6 numbers");
-      }
-      kb::Entry e{};
-      for (std::size_t i = 0; i < 6; ++i) {
-        if (!item["pattern"][i].is_number()) throw CommandError(kExitBadInput, where + ".pattern[" + std::to_string(i) + "]: not a number");
-        e.pattern[i] = parse_value(item["pattern"][i].get<double>(), where + ".pattern[" + std::to_string(i) + "]");
-      }
-      if (!item.contains("motion") || !item["motion"].is_string()) throw CommandError(kExitBadInput, where + ": \"motion\" missing");
-      e.motion = parse_motion(item["motion"].get<std::string>(), where + ".motion");
-      r.entries.push_back(e);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw CommandError(kExitBadInput, name + ": " + e.what());
-  }
-  return r;
+  ftskill::host::KbDocument d = ftskill::host::read_kb_json(j, name);
+  return Imported{std::move(d.entries), d.kind, d.source};
 }
 
 std::string format_of(const std::string& option, const std::string& path) {
@@ -246,7 +192,7 @@ int run_show(const KbOptions& o) {
 int run_export(const KbOptions& o) {
   const auto base = load(o);
   const std::string format = format_of(o.format, o.output);
-  const std::string text = format == "json" ? to_json(*base).dump(2) + "\n" : to_csv(*base);
+  const std::string text = format == "json" ? ftskill::host::kb_document_json(*base).dump(2) + "\n" : to_csv(*base);
   if (o.output.empty() || o.output == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {

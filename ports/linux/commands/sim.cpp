@@ -55,6 +55,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/exit_code.hpp"
+#include "kb_json/kb_json.hpp"
 #include "kb/kb.hpp"
 #include "sim/capture_writer.hpp"
 #include "sim/experiment.hpp"
@@ -209,45 +210,19 @@ std::vector<std::uint8_t> read_kb_file(const std::string& path) {
     throw CommandError(kExitBadInput, where + "neither a knowledge-base image (FTKB) nor JSON; convert a CSV base with "
                                               "`ftskill kb import FILE.csv -o FILE.kb`");
   }
-  kb::Kind kind = kb::Kind::kAcquired;
-  kb::Source source = kb::Source::kChamferedRules;
-  const nlohmann::json* entries = nullptr;
-  if (j.contains("acquisition") && j["acquisition"].is_object() && j["acquisition"].contains("entries")) {
-    entries = &j["acquisition"]["entries"];
-    if (j["acquisition"].value("chamfered", true) == false) source = kb::Source::kChamferlessRules;
-  } else if (j.value("format", "") == "ftskill-kb") {
-    if (j.value("version", 0) != kb::kImageVersion) throw CommandError(kExitBadInput, where + "unsupported \"version\"");
-    if (j.contains("entries")) entries = &j["entries"];
-    const std::string k = j.value("kind", "acquired"), src = j.value("source", "chamfered");
-    if (!kb::parse_kind(k.c_str(), kind)) throw CommandError(kExitBadInput, where + "kind '" + k + "' is not given, acquired or enhanced");
-    if (!kb::parse_source(src.c_str(), source)) {
-      throw CommandError(kExitBadInput, where + "source '" + src + "' is not chamfered, chamferless or hand");
-    }
-  }
-  if (entries == nullptr || !entries->is_array() || entries->empty()) {
+  const ftskill::host::KbDocument d = ftskill::host::read_kb_json(j, "--kb " + path);
+  if (d.entries.empty()) {
     throw CommandError(kExitBadInput, where + "no knowledge base in it (\"entries\" of `ftskill kb export --format json`, or "
                                               "\"acquisition.entries\" of `ftskill sim --kb acq --json`)");
   }
-  std::vector<kb::Entry> list;
-  for (std::size_t i = 0; i < entries->size(); ++i) {
-    const nlohmann::json& item = (*entries)[i];
-    const std::string at = where + "entries[" + std::to_string(i) + "]: ";
-    if (!item.is_object() || !item.contains("pattern") || !item["pattern"].is_array() || item["pattern"].size() != 6) {
-      throw CommandError(kExitBadInput, at + "\"pattern\" must be an array of 6 numbers in [0,1]");
-    }
-    kb::Entry e{};
-    for (std::size_t k = 0; k < 6; ++k) {
-      const nlohmann::json& v = item["pattern"][k];
-      const double d = v.is_number() ? v.get<double>() : -1.0;
-      if (!(d >= 0.0 && d <= 1.0)) throw CommandError(kExitBadInput, at + "pattern[" + std::to_string(k) + "] is not a number in [0,1]");
-      e.pattern[k] = static_cast<ftskill::Unorm>(std::lround(d * 32768.0));
-    }
-    const std::string motion = item.contains("motion") && item["motion"].is_string() ? item["motion"].get<std::string>() : "";
-    if (!ftskill::parse_primitive(motion.c_str(), e.motion)) {
-      throw CommandError(kExitBadInput, at + "motion '" + motion + "' is not a motion primitive (X+ ... X-Y-)");
-    }
-    list.push_back(e);
+  kb::Kind kind = kb::Kind::kAcquired;
+  kb::Source source = kb::Source::kChamferedRules;
+  const std::string k = d.kind.empty() ? "acquired" : d.kind, src = d.source.empty() ? "chamfered" : d.source;
+  if (!kb::parse_kind(k.c_str(), kind)) throw CommandError(kExitBadInput, where + "kind '" + k + "' is not given, acquired or enhanced");
+  if (!kb::parse_source(src.c_str(), source)) {
+    throw CommandError(kExitBadInput, where + "source '" + src + "' is not chamfered, chamferless or hand");
   }
+  const std::vector<kb::Entry>& list = d.entries;
   if (list.size() > kb::kCapacity || !ftskill::ok(base->assign(list.data(), list.size(), kind, source))) {
     throw CommandError(kExitBadInput, where + std::to_string(list.size()) + " entries: the board holds at most " +
                                           std::to_string(kb::kCapacity));

@@ -57,8 +57,8 @@ file(WRITE ${sim_out}/bad_value.json "{\"format\": \"ftskill-kb\", \"version\": 
   {\"pattern\": [0.5, 0.5, 1.5, 0.5, 0.5, 0.5], \"motion\": \"Z+\"}]}\n")
 sim_cli_test(kb_file_that_is_no_kb_exits_3 3 "not_a_kb.txt: neither a knowledge-base image" --kb ${sim_out}/not_a_kb.txt)
 sim_cli_test(kb_file_missing_exits_3 3 "cannot read the file" --kb ${sim_out}/does_not_exist.kb)
-sim_cli_test(kb_json_with_a_bad_motion_names_the_entry 3 "entries\\[1\\]: motion 'Q'" --kb ${sim_out}/bad_motion.json)
-sim_cli_test(kb_json_with_a_value_above_one_names_it 3 "entries\\[0\\]: pattern\\[2\\]" --kb ${sim_out}/bad_value.json)
+sim_cli_test(kb_json_with_a_bad_motion_names_the_entry 3 "entries\\[1\\].motion: 'Q'" --kb ${sim_out}/bad_motion.json)
+sim_cli_test(kb_json_with_a_value_above_one_names_it 3 "entries\\[0\\].pattern\\[2\\]: 1.500000 is outside" --kb ${sim_out}/bad_value.json)
 add_test(NAME cli.sim.kb_image_with_a_bad_crc_exits_3
   COMMAND ${CMAKE_COMMAND} "-DBEFORE=$<TARGET_FILE:ftskill>|kb|import|${PROJECT_SOURCE_DIR}/docs/data/gvn-pkb.csv|-o|${sim_out}/corrupt.kb"
           -DCORRUPT=${sim_out}/corrupt.kb -DCORRUPT_OFFSET=30
