@@ -4,7 +4,7 @@
 # scenes, with the firmware core in the loop, and prints each table beside the seed's numbers.
 # Writes JSON, candump captures and PNG plots into out/experiments (docs/experiments.md).
 # Installs what it needs first. FTSKILL_MONTE_CARLO=N sets the Monte-Carlo size (default 500, the
-# issue's goal: at least 99 % of 500 random offsets; 0 leaves it out).
+# goal of docs/experiments.md: at least 99 % of 500 random offsets; 0 leaves it out).
 set -euo pipefail
 cd "$(dirname "$0")"
 bash cmake/install-deps.sh

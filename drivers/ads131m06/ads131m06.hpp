@@ -1,7 +1,7 @@
 // drivers/ads131m06/ads131m06.hpp — TI ADS131M06 six-channel 24-bit delta-sigma ADC on SPI, as
 // the board's FtFrontEnd (one strain-gauge bridge per channel).
 //
-// Wire format (datasheet SBAS949A; shared/notes/datasheets.md §4): SPI mode 1, frames of 8 words
+// Wire format (TI datasheet SBAS949A; docs/datasheet-facts.md, "ADS131M06 wire format"): SPI mode 1, frames of 8 words
 // of 24 bits (MODE.WLENGTH = 01, the default). DIN: command word, 7 zero words (input CRC off).
 // DOUT: the response to the previous frame's command (STATUS after NULL), CH0..CH5 (24-bit two's
 // complement), then the output CRC: CRC-16-CCITT (poly 0x1021, seed 0xFFFF, MSB first;

@@ -1,6 +1,6 @@
 // drivers/bxcan/bxcan.hpp — the STM32F4 bxCAN controller (CAN1) as a CanBus.
 //
-// Register facts: RM0090 ch. 32 via shared/notes/datasheets.md §1. The driver takes the register
+// Register facts: RM0090 ch. 32 (docs/datasheet-facts.md, "bxCAN"). The driver takes the register
 // block by reference, so tests hand it a plain struct (a fake register block) and the board hands
 // it `*reinterpret_cast<BxCanRegisters*>(0x40006400)`.
 //

@@ -1,6 +1,6 @@
 // drivers/stm32_flash/stm32_flash.hpp — the STM32F405 flash controller as platform Storage over
 // sectors 10 and 11 (2 x 128 KB at 0x080C0000 and 0x080E0000, RM0090 Table 5): the two slots of
-// firmware/persist. Facts: shared/notes/datasheets.md §2 (RM0090 §3, CMSIS).
+// firmware/persist. Facts: RM0090 §3, DS8626, CMSIS (docs/datasheet-facts.md, "Flash sectors, programming and erase").
 //
 //   size() 256 KB, block_size() 128 KB (block 0 = sector 10, block 1 = sector 11),
 //   program_unit() 4 (PSIZE = x32, the parallelism allowed at 2.7-3.6 V without Vpp).
@@ -20,7 +20,7 @@
 // Bus: the register and memory access, a type with
 //   std::uint32_t read32(std::uint32_t address);  void write32(std::uint32_t address, std::uint32_t v);
 // MmioBus (below) on the board; a fake register block in the tests. Cost: erase blocks for the
-// sector erase time (RM0090: 1-2 s typical for 128 KB at x32, run from RAM or accept the stall);
+// sector erase time (DS8626: 1 s typical, 2 s maximum for 128 KB at x32; docs/datasheet-facts.md, "Flash sectors, programming and erase"; run from RAM or accept the stall);
 // program: one bus write and a BSY poll a word. Flash reads stall while an operation runs (one
 // bank: instruction fetches too): on the board call these outside the control loop, with the
 // watchdog timeout above the erase time (the core cannot kick it while stalled).

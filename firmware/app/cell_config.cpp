@@ -21,7 +21,7 @@ float bits_float(std::uint32_t u) {
   return f;
 }
 
-// The words of a record, in kCellFields order.
+// The words of a record, in record order (kCellFieldCount of them; new fields are appended).
 void to_words(const CellParameters& c, std::uint32_t (&w)[kCellFieldCount]) {
   w[0] = float_bits(c.peg_mass_kg);
   w[1] = float_bits(c.peg_length_m);

@@ -8,7 +8,7 @@
 // simulation's simulation_board_config() and the lockstep image both call it.
 //
 // Text form (the payload of a "K" line): two hex digits N, then N words of eight hex digits, in
-// the order of kCellFields; a float travels as its IEEE-754 bits, so nothing is rounded. A record
+// the order to_words() in cell_config.cpp writes them (kCellFieldCount words); a float travels as its IEEE-754 bits, so nothing is rounded. A record
 // with fewer words than this build knows keeps the defaults of the rest (so new fields are
 // appended, never reordered); one with more words is refused.
 // Cost: encode / decode O(fields), no allocation; board-capable.

@@ -3,7 +3,7 @@
 //
 // WHAT IT IS
 //   Two Fuzzy ART modules and a map field. ARTa clusters contact patterns a in [0,1]^M, ARTb
-//   clusters targets b in [0,1]^MB (the motion vector, DESIGN.md §4.2), and the map field ties
+//   clusters targets b in [0,1]^MB (the motion vector, docs/conventions.md, "ARTb motion vector"), and the map field ties
 //   each ARTa category to one ARTb category. docs/artmap.md gives the equations; in brief:
 //     complement coding   I = (a, 1 - a), |I| = M
 //     choice              T_j = |I ^ w_j| / (alpha + |w_j|)         (^ = component-wise min)

@@ -2,10 +2,10 @@
 //
 // A Unorm is a std::uint16_t with 1.0 = 32768 (kUnormOne), so 0.5 = 16384 exactly and the
 // resolution is 1/32768 (3.05e-5). It carries the normalised F/T components (0.5 = zero force,
-// DESIGN.md §4.1), fuzzy memberships and activations, and the ARTMAP inputs and weights.
+// docs/conventions.md, "Normalised wrench"), fuzzy memberships and activations, and the ARTMAP inputs and weights.
 // Products of two Unorms fit in 32 bits (<= 2^30); sums of up to 65536 products fit in 64 bits.
 // Conversions clip to [0,1] and round to nearest; NaN becomes 0.
-// Cost: every function is a few integer instructions; no division except in from_ratio().
+// Cost: every function is a few instructions, no integer division (the float conversions scale by 32768, a power of two).
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // firmware/fuzzy/fuzzy.hpp — the fuzzy contact-state classifier of seed 000 §4.2.2, in fixed point.
 //
 // What it does. Six normalised F/T components (fx, fy, fz, mx, my, mz; each a Unorm in [0,1] with
-// 0.5 = zero, DESIGN.md §4.1) are fuzzified into three linguistic values each (neg, med, pos) by
+// 0.5 = zero, docs/conventions.md, "Normalised wrench") are fuzzified into three linguistic values each (neg, med, pos) by
 // the seed's membership code; each rule's activation is the PRODUCT of its antecedents' memberships
 // (the seed's "AND" = product criterion); the rule with the MAXIMUM activation names the motion
 // primitive. When every activation is zero the answer is MotionPrimitive::kNone ("no rule fired"),

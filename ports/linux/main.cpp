@@ -2,7 +2,7 @@
 //
 //   ftskill --help | --version
 //   ftskill SUBCOMMAND --help
-// Subcommands are contracts for users who script them (DESIGN.md §4.4): keep names, options and
+// Subcommands are contracts for users who script them (docs/conventions.md, "Host program contracts"): keep names, options and
 // JSON fields stable, extend rather than rename. Each one lives in commands/NAME.cpp.
 #include <cstdio>
 

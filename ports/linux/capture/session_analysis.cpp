@@ -496,7 +496,7 @@ void SessionAnalysis::on_wrench(const CaptureFrame& f, bool force) {
   if (force_sample_ == torque_sample_) {
     const double tf = std::sqrt(f_[0] * f_[0] + f_[1] * f_[1] + f_[2] * f_[2]);
     const double tm2 = m_[0] * m_[0] + m_[1] * m_[1] + m_[2] * m_[2];
-    const double merit = std::sqrt(tf * tf + opt_.torque_scale * tm2);  // seed 000 Eq. (2), DESIGN.md §4.1
+    const double merit = std::sqrt(tf * tf + opt_.torque_scale * tm2);  // seed 000 Eq. (2); S: docs/conventions.md, "Merit figure"
     if (ins != nullptr) ins->merit.add(merit);
     if (obs_ != nullptr) obs_->on_wrench(f.time_ns, f_, m_, tf, std::sqrt(tm2), merit);
     force_sample_ = -1;

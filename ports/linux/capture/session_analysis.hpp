@@ -25,7 +25,7 @@
 //   after the end and sends them once more right behind FT_STOP); acquisitions ignore it (the
 //   counts are of the last insertion). The last such frame wins.
 // - Forces: total force and total torque are seed 000 Eqs. (3) and (4) of each telemetry frame;
-//   the merit figure is Eq. (2), F = sqrt(|f|^2 + S |m|^2) with S = 100 for N·m (DESIGN.md §4.1),
+//   the merit figure is Eq. (2), F = sqrt(|f|^2 + S |m|^2) with S = 100 for N·m (docs/conventions.md, "Merit figure"),
 //   from the force and torque frames of the same Sample.
 // - Latencies: "wrench -> correction" for each FT_MOTION with a new Sequence, the time since the
 //   latest wrench telemetry frame (what the board reacted to); "every wrench -> next correction"

@@ -1,5 +1,5 @@
 // `ftskill replay-session`: plays a board session recorded by `ftskill sim --record` into a
-// lockstep board and writes the frames that board sends (issue 9: replay equivalence).
+// lockstep board and writes the frames that board sends (replay equivalence, docs/experiments.md, "Against the board image").
 //
 //   ftskill replay-session SESSION --target host|qemu[:IMAGE]|recorded --frames OUT [--console FILE]
 //                          [--json FILE]

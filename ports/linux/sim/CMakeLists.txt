@@ -1,6 +1,6 @@
 # ports/linux/sim: the simulated peg-in-hole cell (MuJoCo 2.2.2), its F/T front end, the simulated
 # robot controller and the experiment harness of `ftskill sim`. Host only. Linked directly against
-# libmujoco (its CMake config also needs libqhull-dev at generate time; notes/sim-mujoco.md).
+# libmujoco (its CMake config also needs libqhull-dev at generate time; docs/platform-facts.md, "The MuJoCo package").
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY NAMES mujoco)
 if(NOT MUJOCO_INCLUDE_DIR OR NOT MUJOCO_LIBRARY)

@@ -1,8 +1,8 @@
 // ports/linux/sim/box_collision.hpp — the replacement box-box narrow phase for MuJoCo 2.2.2.
 //
 // Why: MuJoCo 2.2.2's own box-box test emits "ghost" contacts (points outside both boxes) when
-// flat faces touch, which corrupts the moments at 0.1 mm clearance (../shared/notes/sim-mujoco.md,
-// pitfall 1). This one is a separating-axis test over the 15 axes followed by face clipping:
+// flat faces touch, which corrupts the moments at 0.1 mm clearance (docs/platform-facts.md,
+// "Box-box ghost contacts"). This one is a separating-axis test over the 15 axes followed by face clipping:
 //   - face axis (one of either box's 3): the incident face of the other box, the face most
 //     anti-parallel to the normal, is clipped (Sutherland-Hodgman) against the side planes of the
 //     reference face; every clipped vertex below the reference face is a contact (up to 8).

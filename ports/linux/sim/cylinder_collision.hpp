@@ -1,8 +1,8 @@
 // ports/linux/sim/cylinder_collision.hpp — our cylinder-box narrow phase for MuJoCo 2.2.2.
 //
 // Why: MuJoCo 2.2.2 sends cylinder-box pairs through libccd (a general convex test), which gives
-// one contact per pair, so a side lying on a wall carries a wrong moment (notes/sim-mujoco.md
-// pitfall 4). This one is a separating-axis test followed by feature clipping:
+// one contact per pair, so a side lying on a wall carries a wrong moment (docs/platform-facts.md,
+// "Cylinder-box contacts"). This one is a separating-axis test followed by feature clipping:
 //   axes tried: the box's 3 face normals, the cylinder's axis, the axis crossed with the box's 3
 //   edge directions (side against edge), and the 8 directions from the cylinder's axis to the
 //   box's vertices (side against vertex). The largest separation names the contact; face axes are

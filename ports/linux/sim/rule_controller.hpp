@@ -1,5 +1,5 @@
 // ports/linux/sim/rule_controller.hpp — the naive rule controller that validates the physics
-// without the firmware (../shared/notes/sim-mujoco.md): each motion is
+// without the firmware (docs/experiments.md, "Physics validation (no firmware)"): each motion is
 //   - 0.1 mm towards the lateral force when |fx| or |fy| exceeds the force threshold
 //     (both axes: a diagonal), and/or
 //   - 0.1 degree following mz when |mz| exceeds the moment threshold,

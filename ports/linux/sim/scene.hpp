@@ -7,7 +7,7 @@
 // the world body: per facet a wall box, a chamfer wedge (a box rotated 45 degrees) and a top box
 // behind the chamfer. Each box lies behind its own facet plane, so the union is exactly the
 // material outside the convex hole whatever the boxes' tangential overlap
-// (../shared/notes/sim-mujoco.md).
+// (docs/experiments.md, "The cell (ports/linux/sim)").
 //
 // The robot: slide joints x, y, z and a hinge rz (optionally rx, ry at the wrist), each driven by
 // a position servo of finite stiffness with near-critical damping, so commanded and actual pose
@@ -49,7 +49,7 @@ struct SceneParams {
   double k_tilt_nm_per_rad = 200.0;
   double damping_ratio = 1.0;
 
-  // Solver (../shared/notes/sim-mujoco.md: options that held at 0.1 mm clearance).
+  // Solver (docs/platform-facts.md, "Solver options the cell uses": what held at 0.1 mm clearance).
   double timestep_s = 0.0005;
 
   double three_quarter_depth_mm() const { return 0.75 * peg_length_mm; }

@@ -1,4 +1,4 @@
-// Host benchmark of issue 5: nanoseconds per classification of the board's fixed-point fuzzy
+// Host benchmark (docs/performance.md, "Fuzzy classifier"): nanoseconds per classification of the board's fixed-point fuzzy
 // classifier against fuzzylite 6 (the same rules, shapes and product conjunction) on the same
 // inputs. Goal: the board code at least 20 times faster.
 //

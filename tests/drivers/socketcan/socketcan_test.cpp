@@ -1,4 +1,4 @@
-// SocketCAN. This machine's kernel has no AF_CAN (shared/notes/toolchain.md), so what runs here is
+// SocketCAN. This machine's kernel has no AF_CAN (docs/platform-facts.md, "Linux CAN on this machine"), so what runs here is
 // the failure path: it must say the kernel lacks AF_CAN and name the alternatives. On a kernel
 // with AF_CAN the same tests check the "no such interface" path instead, and, when a vcan0 exists,
 // a frame goes out and comes back through a second socket.

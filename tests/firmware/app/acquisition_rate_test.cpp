@@ -1,4 +1,4 @@
-// The F/T task runs at the application's acquisition rate (FTSKILL_FT_RATE_HZ, issue 3: 1 kHz
+// The F/T task runs at the application's acquisition rate (FTSKILL_FT_RATE_HZ: 1 kHz
 // default, up to 8 kHz), and the pipeline filters at that rate. Built twice: test_app (the
 // default) and test_app_8k (the top rate).
 #include <cstdint>

@@ -270,7 +270,7 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   CHECK_TRUE(saw_inserting);
   CHECK_EQUAL(200, cell.robot.statuses.back().progress_half_percent);
   // Every FT_STATUS came with its FT_PROGRESS, and the pair right behind FT_STOP carried the final
-  // counts of the insertion (issue 6: motions, alignment motions, patterns learned).
+  // counts of the insertion (seed 000 §3: motions, alignment motions, patterns learned; FT_PROGRESS in docs/can-protocol.md).
   CHECK_FALSE(cell.robot.progresses.empty());
   CHECK_EQUAL(0u, cell.robot.status_not_followed_by_progress);
   CHECK_FALSE(cell.robot.progresses_after_stop.empty());

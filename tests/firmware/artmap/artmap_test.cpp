@@ -245,7 +245,7 @@ TEST(FuzzyArtmap, TrainRunsTheConfiguredEpochs) {
 }
 
 // A finding about the seed's settings, kept as a test so nobody is surprised: with the motion
-// encoding of DESIGN.md §4.2 (0, 0.5, 1), X+ and X+Y+ differ by 0.5 in one of 12 complement-coded
+// encoding of docs/conventions.md, "ARTb motion vector" (0, 0.5, 1), X+ and X+Y+ differ by 0.5 in one of 12 complement-coded
 // components, match 11/12 = 0.917 >= rho_b 0.9, and share one ARTb category. rho_b above 11/12
 // keeps all twelve primitives apart.
 TEST(FuzzyArtmap, SeedRhoBMergesPrimitivesThatDifferByHalfInOneAxis) {

@@ -1,4 +1,4 @@
-// Check values from the CRC catalogue and from ../shared/notes/datasheets.md §5.
+// Check values from the CRC catalogue and from AUTOSAR E2E profile 1 (docs/datasheet-facts.md, "CRC check values").
 #include <cstdint>
 #include <cstring>
 

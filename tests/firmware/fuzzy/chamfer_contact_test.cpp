@@ -1,4 +1,4 @@
-// The frame check of issue 5: for each chamfered rule, the offset the rule corrects produces, in a
+// The frame check (docs/fuzzy.md, "The analytic check"): for each chamfered rule, the offset the rule corrects produces, in a
 // quasi-static chamfer contact model, exactly the pattern that makes the rule win. It also shows
 // why the moment reference must be the TCP: about a wrist sensor 100 mm up the signs of Mx/My flip.
 #include <array>
@@ -65,7 +65,7 @@ TEST(ChamferContact, EachChamferedRuleIsWhatTheContactProducesForTheOffsetItCorr
 TEST(ChamferContact, LateralForcePointsToTheHoleAtTheChamfersFrictionRatio) {
   contact::Geometry g;
   const contact::Wrench w = contact::settle(g, 0, kOffset, 0, kContactForce);  // peg at +y
-  // Force on the peg toward the hole centre (-y), Fy/Fz = -(1 - mu)/(1 + mu) (notes/sim-mujoco.md).
+  // Force on the peg toward the hole centre (-y), Fy/Fz = -(1 - mu)/(1 + mu) (docs/experiments.md, "Physics validation (no firmware)").
   DOUBLES_EQUAL(-(1 - g.mu) / (1 + g.mu), w.force[1] / w.force[2], 1e-6);
   DOUBLES_EQUAL(0.0, w.force[0], 1e-9);
 }

@@ -1,5 +1,5 @@
 // tests/firmware/fuzzy/fuzzylite_engine.hpp — seed 000's fuzzy classifier built in fuzzylite 6,
-// the independent oracle of issue 5 (and the host benchmark's competitor).
+// the classifier's independent oracle (docs/fuzzy.md, "5. Verification") and the host benchmark's competitor.
 //
 // Same shapes as the seed's code: neg = Trapezoid(-1, -1, m_neg, 0.5) (a shoulder), med =
 // Triangle(m_neg, 0.5, m_med), pos = Trapezoid(0.5, m_med, 2, 2); conjunction AlgebraicProduct.

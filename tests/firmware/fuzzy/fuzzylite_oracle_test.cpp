@@ -1,4 +1,4 @@
-// The oracle test of issue 5: the board's fixed-point classifier against fuzzylite 6 built with the
+// The oracle test (docs/fuzzy.md, "5. Verification"): the board's fixed-point classifier against fuzzylite 6 built with the
 // same membership shapes and the AlgebraicProduct conjunction, over 200,000 random inputs (random
 // limits too): every activation within 1e-3, and the same winning rule except for ties (top two
 // within the fixed-point resolution, 2 x kActivationErrorLsb) and activations below 1e-6, which
@@ -20,7 +20,7 @@ using namespace ftskill::fuzzy;
 namespace {
 
 // Built during static initialisation, before CppUTest's leak checks start: fuzzylite's factories
-// allocate singletons on first use (shared/notes/toolchain.md).
+// allocate singletons on first use (docs/platform-facts.md, "fuzzylite 6").
 oracle::FuzzyliteClassifier& oracle_for(RuleSet r) {
   // Never destroyed: their memory may come from either side of CppUTest's new/delete switch below.
   static auto* chamfered = new oracle::FuzzyliteClassifier(false);

@@ -1,4 +1,4 @@
-# The command-line contracts of `ftskill classify` and `ftskill kb` (issue 5). The pattern of
+# The command-line contracts of `ftskill classify` and `ftskill kb` (docs/fuzzy.md, "9. Command line"; docs/conventions.md, "Host program contracts"). The pattern of
 # tests/ports/linux/CMakeLists.txt, with stdin, exact-output and file comparisons added.
 set(fuzzy_cli_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(fuzzy_cli_out ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,5 +1,5 @@
 // The simulated cell: contact signs at first touch (the conventions of cell.hpp and the behaviour
-// recorded in ../shared/notes/sim-mujoco.md), no ghost contacts, and the naive rule controller
+// recorded in docs/experiments.md, "Physics validation (no firmware)"), no ghost contacts, and the naive rule controller
 // reaching three-quarter depth from the seed's Table I offsets with all three pegs.
 #include <cmath>
 #include <cstdio>
