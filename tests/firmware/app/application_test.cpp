@@ -270,7 +270,7 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   CHECK_TRUE(saw_inserting);
   CHECK_EQUAL(200, cell.robot.statuses.back().progress_half_percent);
   // Every FT_STATUS came with its FT_PROGRESS, and the pair right behind FT_STOP carried the final
-  // counts of the insertion (issue 6: motions, alignment motions, patterns learned).
+  // counts of the insertion (seed 000 §3: motions, alignment motions, patterns learned; FT_PROGRESS in docs/can-protocol.md).
   CHECK_FALSE(cell.robot.progresses.empty());
   CHECK_EQUAL(0u, cell.robot.status_not_followed_by_progress);
   CHECK_FALSE(cell.robot.progresses_after_stop.empty());
@@ -498,7 +498,7 @@ TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
   (void)store.mount();
   CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
     std::uint8_t length[4];
-    persist::detail::put32(length, static_cast<std::uint32_t>(n.value()));
+    put_le32(length, static_cast<std::uint32_t>(n.value()));
     Status s = w.write(length, sizeof length);
     if (ok(s)) s = w.write(image, n.value());
     const std::uint8_t extra[4] = {1, 2, 3, 4};
