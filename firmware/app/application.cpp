@@ -2,6 +2,7 @@
 
 #include "core/text_writer.hpp"
 #include "kb/given_pkb.hpp"
+#include "proto/fault_wire.hpp"
 
 namespace ftskill {
 
@@ -39,12 +40,6 @@ std::uint32_t to_milli_unsigned(float v) {
   return static_cast<std::uint32_t>(m + 0.5f);
 }
 
-fuzzy::Pattern to_fuzzy(const skill::Pattern& p) {
-  fuzzy::Pattern out{};
-  for (int i = 0; i < 6; ++i) out[static_cast<std::size_t>(i)] = p.v[i];
-  return out;
-}
-
 proto::MotionPhase phase_of(skill::MotionPurpose p) {
   switch (p) {
     case skill::MotionPurpose::kInsertion: return proto::MotionPhase::kInsertion;
@@ -55,45 +50,6 @@ proto::MotionPhase phase_of(skill::MotionPurpose p) {
     case skill::MotionPurpose::kAcquisitionReturn: return proto::MotionPhase::kExploration;
   }
   return proto::MotionPhase::kRecovery;
-}
-
-proto::FaultCode proto_fault(skill::FaultCode c) {
-  using S = skill::FaultCode;
-  using P = proto::FaultCode;
-  switch (c) {
-    case S::kNone: return P::kNone;
-    case S::kForceLimit: return P::kForceOverload;
-    case S::kTorqueLimit: return P::kTorqueOverload;
-    case S::kMeritLimit: return P::kForceOverload;
-    case S::kSensorFault: return P::kSensorFault;
-    case S::kHeartbeatLost: return P::kHeartbeatLost;
-    case S::kMotionTimeout: return P::kAckTimeout;
-    case S::kMotionRejected: return P::kMotionFailed;
-    case S::kNoContact:
-    case S::kAcquisitionTimeout:
-    case S::kNoPrediction:
-    case S::kMotionBudget: return P::kUnknownContactState;
-    case S::kLinkFault: return P::kTxOverflow;
-    case S::kContract: return P::kContractViolation;
-  }
-  return P::kContractViolation;
-}
-
-proto::StopReason stop_reason(skill::FaultCode c) {
-  using S = skill::FaultCode;
-  using R = proto::StopReason;
-  switch (c) {
-    case S::kNone: return R::kRobotCommand;
-    case S::kForceLimit:
-    case S::kTorqueLimit:
-    case S::kMeritLimit: return R::kOverload;
-    case S::kSensorFault: return R::kSensorFault;
-    case S::kHeartbeatLost: return R::kHeartbeatLost;
-    case S::kMotionTimeout: return R::kAckTimeout;
-    case S::kNoContact:
-    case S::kNoPrediction: return R::kUnknownContactState;
-    default: return R::kFault;
-  }
 }
 
 proto::BoardMode board_mode(skill::Mode m) {
@@ -109,6 +65,24 @@ proto::BoardMode board_mode(skill::Mode m) {
 }
 
 bool is_limit(ft::FtFault f) { return f == ft::FtFault::kForceLimit || f == ft::FtFault::kTorqueLimit; }
+
+// The board's cause of a latched F/T fault: a force or torque over its limit is that limit (error
+// recovery), anything else the sensor.
+Fault fault_of(ft::FtFault f) {
+  if (f == ft::FtFault::kForceLimit) return Fault::kForceLimit;
+  if (f == ft::FtFault::kTorqueLimit) return Fault::kTorqueLimit;
+  return Fault::kSensorFault;
+}
+
+// The board's cause of a link event that stopped motion.
+Fault fault_of(proto::LinkEventKind k) {
+  switch (k) {
+    case proto::LinkEventKind::kMotionFailed: return Fault::kMotionRejected;
+    case proto::LinkEventKind::kMotionTimedOut: return Fault::kMotionTimeout;
+    case proto::LinkEventKind::kHeartbeatLost: return Fault::kHeartbeatLost;
+    default: return Fault::kLinkFault;
+  }
+}
 
 }  // namespace
 
@@ -165,7 +139,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
 // the 6-component motion vector with rho_b = 0.9, but on that vector a diagonal and its axis motion
 // match at 11/12 = 0.917 >= 0.9 and would share one ARTb category (X+Y+ read as X+); one class per
 // primitive is what "as selective as possible to cluster all different patterns" asks for.
-MotionPrimitive Application::ArtmapNetwork::predict(const skill::Pattern& p) {
+MotionPrimitive Application::ArtmapNetwork::predict(const NormalisedWrench& p) {
   const artmap::Prediction r = network_.predict(p.v);
   if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) {
     return MotionPrimitive::kNone;
@@ -173,32 +147,32 @@ MotionPrimitive Application::ArtmapNetwork::predict(const skill::Pattern& p) {
   return static_cast<MotionPrimitive>(r.category_b);
 }
 
-Status Application::ArtmapNetwork::learn(const skill::Pattern& p, MotionPrimitive m) {
+Status Application::ArtmapNetwork::learn(const NormalisedWrench& p, MotionPrimitive m) {
   if (!is_valid_primitive(static_cast<std::uint8_t>(m))) return Status::kInvalidArgument;
   return network_.learn_class(p.v, static_cast<std::uint16_t>(m));
 }
 
-MotionPrimitive Application::FuzzyRuleBook::classify(const skill::Pattern& p, bool chamfered) {
-  return classifier_.classify(to_fuzzy(p), chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless)
+MotionPrimitive Application::FuzzyRuleBook::classify(const NormalisedWrench& p, bool chamfered) {
+  return classifier_.classify(p, chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless)
       .motion;
 }
 
-bool Application::FuzzyRuleBook::chamfered(const skill::Pattern& p) {
-  const fuzzy::ChamferDecision d = fuzzy::decide_chamfer(to_fuzzy(p), chamfer_);
+bool Application::FuzzyRuleBook::chamfered(const NormalisedWrench& p) {
+  const fuzzy::ChamferDecision d = fuzzy::decide_chamfer(p, chamfer_);
   return !d.conclusive || d.rules == fuzzy::RuleSet::kChamfered;
 }
 
-Status Application::KnowledgeBaseSeam::store(const skill::Pattern& p, MotionPrimitive m,
+Status Application::KnowledgeBaseSeam::store(const NormalisedWrench& p, MotionPrimitive m,
                                              skill::KnowledgeOrigin origin) {
-  const Status s = kb_.add(to_fuzzy(p), m);
+  const Status s = kb_.add(p, m);
   if (ok(s) && origin == skill::KnowledgeOrigin::kEnhanced) kb_.set_origin(kb::Kind::kEnhanced, kb_.source());
   return s;
 }
 
-bool Application::KnowledgeBaseSeam::pair(std::size_t i, skill::Pattern& p, MotionPrimitive& m) {
+bool Application::KnowledgeBaseSeam::pair(std::size_t i, NormalisedWrench& p, MotionPrimitive& m) {
   if (i >= kb_.size()) return false;
   const kb::Entry& e = kb_.entry(i);
-  for (int k = 0; k < 6; ++k) p.v[k] = e.pattern[static_cast<std::size_t>(k)];
+  p = e.pattern;
   m = e.motion;
   return true;
 }
@@ -220,7 +194,7 @@ void Application::safety() {
   const std::uint64_t now = clock_.now_us();
   if (!ok(boot_.ft_config) && !sensor_fault_latched_) {
     sensor_fault_latched_ = true;
-    controller_.on_fault(skill::FaultCode::kSensorFault, now);
+    controller_.on_fault(Fault::kSensorFault, now);
     drain_actions(now);
   }
   link_.poll(now);
@@ -231,9 +205,7 @@ void Application::safety() {
   if (f != ft::FtFault::kNone) {
     acquisition_.clear_latched_fault();
     ++counters_.sensor_faults;
-    controller_.on_fault(is_limit(f) ? (f == ft::FtFault::kForceLimit ? skill::FaultCode::kForceLimit
-                                                                      : skill::FaultCode::kTorqueLimit)
-                                     : skill::FaultCode::kSensorFault,
+    controller_.on_fault(fault_of(f),
                          now);
     drain_actions(now);
   }
@@ -246,9 +218,11 @@ void Application::handle(const proto::LinkEvent& e) {
       command(e.command, now);
       break;
     case proto::LinkEventKind::kMotionAcked:
-      if (motion_pending_ack_ && e.ack.sequence == link_sequence_) {
+      // The link has matched the acknowledgement to its motion in flight (one sequence number a
+      // motion, the one on the wire); it is the controller's when the controller has one out.
+      if (motion_pending_ack_) {
         motion_pending_ack_ = false;
-        controller_.on_motion_ack(controller_sequence_, true, now);
+        controller_.on_motion_ack(true, now);
       }
       break;
     case proto::LinkEventKind::kMotionFailed:
@@ -258,11 +232,7 @@ void Application::handle(const proto::LinkEvent& e) {
       // The link already sent FT_STOP and FT_FAULT (or cannot, bus-off): the controller only latches.
       motion_pending_ack_ = false;
       link_reported_ = true;
-      const skill::FaultCode code = e.kind == proto::LinkEventKind::kMotionFailed     ? skill::FaultCode::kMotionRejected
-                                    : e.kind == proto::LinkEventKind::kMotionTimedOut ? skill::FaultCode::kMotionTimeout
-                                    : e.kind == proto::LinkEventKind::kHeartbeatLost  ? skill::FaultCode::kHeartbeatLost
-                                                                                      : skill::FaultCode::kLinkFault;
-      controller_.on_fault(code, now);
+      controller_.on_fault(fault_of(e.kind), now);
       break;
     }
     case proto::LinkEventKind::kToolOrientation:
@@ -329,7 +299,7 @@ void Application::command(const proto::RobotCommand& c, std::uint64_t now) {
         sensor_fault_latched_ = false;
         if (ok(s) && !ok(boot_.ft_config)) {
           sensor_fault_latched_ = true;  // a pipeline that never configured stays a fault
-          controller_.on_fault(skill::FaultCode::kSensorFault, now);
+          controller_.on_fault(Fault::kSensorFault, now);
         }
       }
       break;
@@ -347,17 +317,13 @@ void Application::drain_actions(std::uint64_t now) {
             link_.queue_motion(a.primitive, phase_of(a.purpose), static_cast<std::uint16_t>(amount));
         if (r.ok()) {
           ++counters_.motions_queued;
-          link_sequence_ = r.value();
-          controller_sequence_ = a.sequence;
           motion_pending_ack_ = true;
         } else {
           // The controller believes the motion left: it did not. Stop and latch (the outbox is
-          // empty again by now, so this cannot overflow it).
+          // empty again by now, so this cannot overflow it). The stop and fault it queues are
+          // drained by this same loop, under the same link_reported_ as the rest of the event.
           ++counters_.motions_refused;
-          const bool reported = link_reported_;
-          link_reported_ = false;
-          controller_.on_fault(skill::FaultCode::kLinkFault, now);
-          link_reported_ = reported;
+          controller_.on_fault(Fault::kLinkFault, now);
         }
         break;
       }
@@ -365,14 +331,15 @@ void Application::drain_actions(std::uint64_t now) {
         motion_pending_ack_ = false;
         if (!link_reported_) {
           ++counters_.stops_queued;
-          if (!ok(link_.queue_stop(stop_reason(a.fault), proto_fault(a.fault)))) ++counters_.frames_refused;
+          const proto::FaultOnTheWire& wire = proto::on_the_wire(a.fault);
+          if (!ok(link_.queue_stop(wire.stop, wire.code))) ++counters_.frames_refused;
         }
         queue_status_now();  // the final counts of the run it ended, right behind the stop
         break;
       case skill::ActionKind::kFault:
         if (!link_reported_) {
           ++counters_.faults_queued;
-          if (!ok(link_.queue_fault(proto_fault(a.fault), static_cast<std::uint32_t>(a.fault)))) {
+          if (!ok(link_.queue_fault(proto::on_the_wire(a.fault).code, static_cast<std::uint32_t>(a.fault)))) {
             ++counters_.frames_refused;
           }
         }
@@ -417,7 +384,7 @@ void Application::control() {
     if (o.tared || o.fault != ft::FtFault::kNone) {
       skill::Percept p;
       p.time_us = o.wrench.timestamp_us;
-      for (int i = 0; i < 6; ++i) p.pattern.v[i] = o.normalized[i];
+      p.pattern = o.normalised;
       p.merit_milli = to_milli_unsigned(o.merit);
       p.force_mN[0] = to_milli(o.wrench.fx);
       p.force_mN[1] = to_milli(o.wrench.fy);
@@ -461,15 +428,7 @@ proto::FtStatus Application::status_frame() const {
   f.ekb_count = network_.categories_a();
   std::uint16_t bits = 0;
   if (s.learn_refused > 0 || network_.diagnostics().refused > 0) bits |= proto::kFaultBitArtmapFull;
-  if (s.fault == skill::FaultCode::kForceLimit || s.fault == skill::FaultCode::kTorqueLimit ||
-      s.fault == skill::FaultCode::kMeritLimit) {
-    bits |= proto::kFaultBitOverload;
-  }
-  if (s.fault == skill::FaultCode::kSensorFault) bits |= proto::kFaultBitSensorFault;
-  if (s.fault == skill::FaultCode::kNoPrediction || s.fault == skill::FaultCode::kNoContact) {
-    bits |= proto::kFaultBitUnknownContactState;
-  }
-  if (s.fault == skill::FaultCode::kMotionRejected) bits |= proto::kFaultBitMotionFailed;
+  bits |= proto::on_the_wire(s.fault).status_bit;
   if (!boot_.loaded_image && ok(boot_.load) == false && boot_.load == Status::kCorrupt) {
     bits |= proto::kFaultBitKnowledgeBaseCorrupt;
   }
@@ -542,8 +501,8 @@ void Application::write_report() {
   }
   const skill::ControllerStatus& s = controller_.status();
   w.clear();
-  w.str("skill mode=").str(skill::to_string(s.mode)).str(" zone=").str(skill::to_string(s.last_zone))
-      .str(" fault=").str(skill::to_string(s.fault)).str(" z_minus=").u64(s.z_minus_motions)
+  w.str("skill mode=").str(skill::to_string(s.mode)).str(" zone=").token(proto::to_string(s.last_zone))
+      .str(" fault=").str(to_string(s.fault)).str(" z_minus=").u64(s.z_minus_motions)
       .str(" alignment=").u64(s.alignment_motions).str(" motions=").u64(s.motions)
       .str(" learned=").u64(s.patterns_learned).str(" learned_total=").u64(s.patterns_learned_total)
       .str(" refused=").u64(s.learn_refused).str(" insertions=").u64(s.insertions_completed)

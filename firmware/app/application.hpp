@@ -236,8 +236,8 @@ class Application {
   class ArtmapNetwork final : public skill::Network {
    public:
     explicit ArtmapNetwork(ControllerNetwork& network) : network_(network) {}
-    MotionPrimitive predict(const skill::Pattern& p) override;
-    [[nodiscard]] Status learn(const skill::Pattern& p, MotionPrimitive m) override;
+    MotionPrimitive predict(const NormalisedWrench& p) override;
+    [[nodiscard]] Status learn(const NormalisedWrench& p, MotionPrimitive m) override;
 
    private:
     ControllerNetwork& network_;
@@ -246,8 +246,8 @@ class Application {
    public:
     FuzzyRuleBook(const fuzzy::Classifier& classifier, const fuzzy::ChamferDecisionConfig& chamfer)
         : classifier_(classifier), chamfer_(chamfer) {}
-    MotionPrimitive classify(const skill::Pattern& p, bool chamfered) override;
-    bool chamfered(const skill::Pattern& p) override;
+    MotionPrimitive classify(const NormalisedWrench& p, bool chamfered) override;
+    bool chamfered(const NormalisedWrench& p) override;
 
    private:
     const fuzzy::Classifier& classifier_;
@@ -256,8 +256,8 @@ class Application {
   class KnowledgeBaseSeam final : public skill::KnowledgeSink, public skill::KnowledgeSource {
    public:
     explicit KnowledgeBaseSeam(kb::KnowledgeBase& base) : kb_(base) {}
-    [[nodiscard]] Status store(const skill::Pattern& p, MotionPrimitive m, skill::KnowledgeOrigin origin) override;
-    bool pair(std::size_t i, skill::Pattern& p, MotionPrimitive& m) override;
+    [[nodiscard]] Status store(const NormalisedWrench& p, MotionPrimitive m, skill::KnowledgeOrigin origin) override;
+    bool pair(std::size_t i, NormalisedWrench& p, MotionPrimitive& m) override;
 
    private:
     kb::KnowledgeBase& kb_;
@@ -284,9 +284,7 @@ class Application {
   std::uint32_t heartbeats_ = 0;
   std::uint32_t last_outputs_ = 0;
   std::uint16_t wrench_sample_ = 0;
-  std::uint16_t link_sequence_ = 0;        // the link's sequence of the motion in flight
-  std::uint16_t controller_sequence_ = 0;  // the controller's sequence of the same motion
-  bool motion_pending_ack_ = false;
+  bool motion_pending_ack_ = false;  // the controller's motion is in flight on the link
   bool link_reported_ = false;  // the link already sent FT_STOP + FT_FAULT for the current event
   bool dirty_ = false;          // learning not yet saved
   bool sensor_fault_latched_ = false;

@@ -190,7 +190,7 @@ class FuzzyArtmap {
  public:
   static constexpr int kInputs = M;
   static constexpr int kTargets = MB;
-  using Pattern = Unorm[M];
+  using Input = Unorm[M];  // one ARTa input (for the controller: a NormalisedWrench's v)
   using Target = Unorm[MB];
 
   // One training pair for train(): a pattern and its target (motion vector).
@@ -230,7 +230,7 @@ class FuzzyArtmap {
   // also passes the base vigilance rho_a (|I ^ w_J| >= rho_a |I|); a caller that wants "no
   // prediction" for unfamiliar patterns tests it. Not found only when the network is empty or a
   // component is > 1 (counted as invalid). O(N_a x 2M).
-  Prediction predict(const Pattern& a) const {
+  Prediction predict(const Input& a) const {
     Prediction p;
     Unorm in[2 * M];
     if (!complement_code(a, in)) {
@@ -261,7 +261,7 @@ class FuzzyArtmap {
   // ((u + v) / 2 per component, rounded down; equal to the learned vector while a category holds
   // one target). kEmpty when nothing is predicted or the choice is not familiar (fails rho_a),
   // kNotSupported when the category was made by learn_class() and has no prototype. O(N_a x 2M + MB).
-  Status predict_target(const Pattern& a, Target& out) const {
+  Status predict_target(const Input& a, Target& out) const {
     const Prediction p = predict(a);
     if (!p.found() || !p.familiar) return Status::kEmpty;
     return prototype_b(p.category_b, out);
@@ -286,7 +286,7 @@ class FuzzyArtmap {
   //   kRefused           match tracking passed vigilance 1: the same pattern (to the last Unorm
   //                      unit) is already tied to another ARTb category; nothing changed
   //   kInvalidArgument   a component > 1; nothing changed
-  Status learn(const Pattern& a, const Target& b) {
+  Status learn(const Input& a, const Target& b) {
     Unorm in_b[2 * MB];
     if (!complement_code(b, in_b)) {
       ++diag_.invalid;
@@ -304,7 +304,7 @@ class FuzzyArtmap {
   // Learn one pair whose target is given as an ARTb class index ("each label its own ARTb
   // class", the classifier use of ftskill fam). class_b < effective capacity_b, else
   // kInvalidArgument. Statuses as learn(). Classes above used_b commit the ones in between.
-  Status learn_class(const Pattern& a, std::uint16_t class_b) {
+  Status learn_class(const Input& a, std::uint16_t class_b) {
     if (class_b >= capacity_b()) {
       ++diag_.invalid;
       return Status::kInvalidArgument;
@@ -429,7 +429,7 @@ class FuzzyArtmap {
 
   // ARTa search with match tracking for ARTb category k, then learning in both modules.
   // in_b: the complement-coded target (learn()) or nullptr (learn_class()).
-  Status learn_pair(const Pattern& a, std::uint16_t k, const Unorm* in_b) {
+  Status learn_pair(const Input& a, std::uint16_t k, const Unorm* in_b) {
     Unorm in[2 * M];
     if (!complement_code(a, in)) {
       ++diag_.invalid;

@@ -29,6 +29,11 @@ TextWriter& TextWriter::str(const char* s) {
   return *this;
 }
 
+TextWriter& TextWriter::token(const char* name) {
+  for (; *name != '\0'; ++name) ch(*name == ' ' ? '-' : *name);
+  return *this;
+}
+
 TextWriter& TextWriter::u64(std::uint64_t v) {
   char digits[20];
   int n = 0;

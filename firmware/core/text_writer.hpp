@@ -17,6 +17,9 @@ class TextWriter {
   TextWriter(char* buffer, std::size_t capacity);
 
   TextWriter& str(const char* s);
+  // A name as one console token: each space written as '-' ("error recovery" -> "error-recovery"),
+  // so that `key=value` lines split on spaces.
+  TextWriter& token(const char* name);
   TextWriter& ch(char c);
   TextWriter& u64(std::uint64_t v);
   TextWriter& i64(std::int64_t v);

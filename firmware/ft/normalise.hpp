@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "core/normalised_wrench.hpp"
 #include "core/unorm.hpp"
 #include "ft/ft_types.hpp"
 #include "platform/status.hpp"
@@ -41,8 +42,8 @@ class Normaliser {
     merit_scale_ = config.merit_scale;
     return Status::kOk;
   }
-  void normalise(const Vec6& w, Unorm (&out)[kAxes]) const {
-    for (int i = 0; i < kAxes; ++i) out[i] = unorm_from_float(0.5f + w(i) * half_over_scale_[i]);
+  void normalise(const Vec6& w, NormalisedWrench& out) const {
+    for (int i = 0; i < kAxes; ++i) out.v[i] = unorm_from_float(0.5f + w(i) * half_over_scale_[i]);
   }
   float merit(const Vec6& w) const { return merit_figure(w, merit_scale_); }
 

@@ -152,7 +152,7 @@ FtOutput FtPipeline::finish(const Vec6& sensor_wrench, std::uint16_t faults, std
   out.valid = out.tared || !config_.tare.at_startup;
   ++counters_.samples;
   if (out.valid) {
-    normaliser_.normalise(filtered, out.normalized);
+    normaliser_.normalise(filtered, out.normalised);
     ++counters_.valid;
   }
   return out;

@@ -24,6 +24,7 @@
 
 #include <cstdint>
 
+#include "core/normalised_wrench.hpp"
 #include "core/unorm.hpp"
 #include "ft/calibration.hpp"
 #include "ft/filter.hpp"
@@ -80,8 +81,7 @@ constexpr const char* to_string(FtConfigError e) {
 struct FtOutput {
   Wrench wrench{};                 // tool frame, compensated, tared, filtered, SI; when faulted the
                                    // unfiltered tool wrench, or zero if the fault came before one existed
-  Unorm normalized[kAxes] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
-                                   // fx fy fz mx my mz, 0.5 = zero; all 0.5 when not valid
+  NormalisedWrench normalised{};    // fx fy fz mx my mz, 0.5 = zero; all 0.5 when not valid
   float merit = 0.0f;              // seed 000 Eq. (2) of `wrench`
   FtFault fault = FtFault::kNone;  // the first fault found (pipeline order), kNone if none
   std::uint16_t fault_mask = 0;    // every fault found, as fault_bit()s

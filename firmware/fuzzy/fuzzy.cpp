@@ -81,7 +81,7 @@ Status Classifier::configure(const Thresholds& t) {
   return Status::kOk;
 }
 
-void Classifier::fuzzify_all(const Pattern& p, Membership out[kComponentCount]) const {
+void Classifier::fuzzify_all(const NormalisedWrench& p, Membership out[kComponentCount]) const {
   for (int i = kFx; i <= kFz; ++i) out[i] = fuzzify(p[i], thresholds_.force_neg, thresholds_.force_med);
   for (int i = kMx; i <= kMz; ++i) out[i] = fuzzify(p[i], thresholds_.moment_neg, thresholds_.moment_med);
 }
@@ -126,7 +126,7 @@ struct Grades {
   std::uint32_t maybe_nonzero;
 };
 
-Grades grades_of(const Pattern& p, const Thresholds& t) {
+Grades grades_of(const NormalisedWrench& p, const Thresholds& t) {
   Grades g;
   g.maybe_nonzero = 0;
   for (int i = 0; i < kComponentCount; ++i) {
@@ -151,13 +151,13 @@ const CompiledSet& compiled(RuleSet rules) { return rules == RuleSet::kChamfered
 
 }  // namespace
 
-void Classifier::activations(const Pattern& p, RuleSet rules, Unorm out[kRuleCount]) const {
+void Classifier::activations(const NormalisedWrench& p, RuleSet rules, Unorm out[kRuleCount]) const {
   const Grades g = grades_of(p, thresholds_);
   const CompiledSet& set = compiled(rules);
   for (int r = 0; r < kRuleCount; ++r) out[r] = activation_of(set.rule[r], g);
 }
 
-Classification Classifier::classify(const Pattern& p, RuleSet rules) const {
+Classification Classifier::classify(const NormalisedWrench& p, RuleSet rules) const {
   const Grades g = grades_of(p, thresholds_);
   const CompiledSet& set = compiled(rules);
   int best = -1;
@@ -177,7 +177,7 @@ Classification Classifier::classify(const Pattern& p, RuleSet rules) const {
   return {rules_of(rules)[best].motion, best_value, second, static_cast<std::int8_t>(best)};
 }
 
-ChamferDecision decide_chamfer(const Pattern& p, const ChamferDecisionConfig& config) {
+ChamferDecision decide_chamfer(const NormalisedWrench& p, const ChamferDecisionConfig& config) {
   for (Unorm v : p) FTSKILL_EXPECT(v <= kUnormOne);
   const Unorm force = unorm_max(deviation_from_zero(p[kFx]), deviation_from_zero(p[kFy]));
   const Unorm moment = unorm_max(deviation_from_zero(p[kMx]), deviation_from_zero(p[kMy]));

@@ -42,6 +42,7 @@
 #include <cstdint>
 
 #include "core/motion.hpp"
+#include "core/normalised_wrench.hpp"
 #include "core/unorm.hpp"
 #include "platform/status.hpp"
 
@@ -50,7 +51,6 @@ namespace ftskill::fuzzy {
 // One normalised wrench, in this order. Values above kUnormOne are a caller bug (contract).
 enum Component : std::uint8_t { kFx = 0, kFy = 1, kFz = 2, kMx = 3, kMy = 4, kMz = 5 };
 constexpr int kComponentCount = 6;
-using Pattern = std::array<Unorm, kComponentCount>;
 
 constexpr int kRuleCount = 12;           // seed 000 §4.2.2: "only 12 were used"
 constexpr int kActivationErrorLsb = 6;   // proven bound 5.5 LSB (6 x 0.5 membership + 5 x 0.5 product)
@@ -151,13 +151,13 @@ class Classifier {
 
   // The memberships of all six inputs (forces with the force limits, moments with the moment ones).
   // Contract: every component <= kUnormOne. Cost: 6 divisions.
-  void fuzzify_all(const Pattern& p, Membership out[kComponentCount]) const;
+  void fuzzify_all(const NormalisedWrench& p, Membership out[kComponentCount]) const;
 
   // Every rule's activation, in the rule set's order. Contract as fuzzify_all. Cost as classify().
-  void activations(const Pattern& p, RuleSet rules, Unorm out[kRuleCount]) const;
+  void activations(const NormalisedWrench& p, RuleSet rules, Unorm out[kRuleCount]) const;
 
   // The winning rule (maximum activation; first listed wins a tie) or kNone with activation 0.
-  Classification classify(const Pattern& p, RuleSet rules) const;
+  Classification classify(const NormalisedWrench& p, RuleSet rules) const;
 
  private:
   Thresholds thresholds_;
@@ -185,7 +185,7 @@ struct ChamferDecision {
 };
 
 // Contract: every component <= kUnormOne. Cost: a few comparisons and one multiply.
-ChamferDecision decide_chamfer(const Pattern& first_contact,
+ChamferDecision decide_chamfer(const NormalisedWrench& first_contact,
                                const ChamferDecisionConfig& config = kDefaultChamferDecision);
 
 }  // namespace ftskill::fuzzy

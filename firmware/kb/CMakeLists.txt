@@ -1,1 +1,1 @@
-ftskill_firmware_module(kb SOURCES kb.cpp DEPENDS core fuzzy)
+ftskill_firmware_module(kb SOURCES kb.cpp DEPENDS core)

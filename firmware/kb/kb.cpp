@@ -1,6 +1,8 @@
 // firmware/kb/kb.cpp — see kb.hpp (the manual, with the image layout).
 #include "kb/kb.hpp"
 
+#include <initializer_list>
+
 #include "core/bytes.hpp"
 #include "core/contract.hpp"
 #include "core/crc.hpp"
@@ -19,7 +21,7 @@ bool same(const char* a, const char* b) {
   return *a == *b;
 }
 
-bool valid_entry(const Pattern& p, MotionPrimitive m) {
+bool valid_entry(const NormalisedWrench& p, MotionPrimitive m) {
   if (!is_valid_primitive(static_cast<std::uint8_t>(m))) return false;
   for (Unorm v : p) {
     if (v > kUnormOne) return false;
@@ -66,7 +68,7 @@ bool parse_source(const char* s, Source& out) {
   return false;
 }
 
-Status KnowledgeBase::add(const Pattern& pattern, MotionPrimitive motion) {
+Status KnowledgeBase::add(const NormalisedWrench& pattern, MotionPrimitive motion) {
   if (!valid_entry(pattern, motion)) {
     ++refused_adds_;
     return Status::kInvalidArgument;

@@ -34,17 +34,15 @@
 #include <cstdint>
 
 #include "core/motion.hpp"
-#include "fuzzy/fuzzy.hpp"
+#include "core/normalised_wrench.hpp"
 #include "platform/status.hpp"
 
 namespace ftskill::kb {
 
-using fuzzy::Pattern;
-
 constexpr std::size_t kCapacity = 128;
 
 struct Entry {
-  Pattern pattern;
+  NormalisedWrench pattern;
   MotionPrimitive motion;
 };
 
@@ -56,9 +54,6 @@ constexpr const char* to_string(Kind k) {
 }
 constexpr const char* to_string(Source s) {
   return s == Source::kChamferedRules ? "chamfered" : (s == Source::kChamferlessRules ? "chamferless" : "hand");
-}
-constexpr Source source_of(fuzzy::RuleSet r) {
-  return r == fuzzy::RuleSet::kChamfered ? Source::kChamferedRules : Source::kChamferlessRules;
 }
 // Parse the spellings of to_string(); false (out unchanged) for anything else.
 bool parse_kind(const char* s, Kind& out);
@@ -110,7 +105,7 @@ class KnowledgeBase {
 
   // Appends a pair. kInvalidArgument if motion is not one of the twelve (kNone included) or a
   // component is above kUnormOne; kFull at capacity. Nothing changes unless kOk.
-  [[nodiscard]] Status add(const Pattern& pattern, MotionPrimitive motion);
+  [[nodiscard]] Status add(const NormalisedWrench& pattern, MotionPrimitive motion);
   [[nodiscard]] Status add(const Entry& e) { return add(e.pattern, e.motion); }
 
   // Replaces the whole content with entries[0..n) (all or nothing: the same checks as add(), and

@@ -38,6 +38,7 @@
 #include <cstdint>
 
 #include "core/motion.hpp"
+#include "core/zone.hpp"
 #include "platform/can_frame.hpp"
 #include "platform/status.hpp"
 #include "platform/wrench.hpp"
@@ -140,8 +141,9 @@ enum class BoardMode : std::uint8_t {
 };
 constexpr std::uint8_t kBoardModeCount = 7;
 
-enum class Zone : std::uint8_t { kNone = 0, kLearning = 1, kRecall = 2, kErrorRecovery = 3 };
-constexpr std::uint8_t kZoneCount = 4;
+// FT_STATUS.Zone is the controller's zone itself (core/zone.hpp): one type, its value on the wire.
+using ::ftskill::Zone;
+using ::ftskill::kZoneCount;
 
 // FT_STATUS.FaultBits: latched conditions since the last clear (bit numbers).
 enum FaultBit : std::uint16_t {

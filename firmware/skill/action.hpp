@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "core/fault.hpp"
 #include "core/motion.hpp"
 
 namespace ftskill::skill {
@@ -20,26 +21,9 @@ enum class Mode : std::uint8_t {
   kFault = 5,          // latched fault: stopped, waiting for clear_fault()
 };
 
-enum class FaultCode : std::uint8_t {
-  kNone = 0,
-  kForceLimit = 1,
-  kTorqueLimit = 2,
-  kMeritLimit = 3,
-  kSensorFault = 4,
-  kHeartbeatLost = 5,
-  kMotionTimeout = 6,
-  kMotionRejected = 7,
-  kNoContact = 8,        // acquisition descent hit max_descent_steps
-  kAcquisitionTimeout = 9,
-  kNoPrediction = 10,    // neither network nor rules named a motion in contact
-  kMotionBudget = 11,    // insertion exceeded max_insertion_motions
-  kLinkFault = 12,       // CAN link: bus-off, E2E failure, queue full on a safety frame
-  kContract = 13,        // internal contract violation reported by the port
-};
 
-// Lower-case names for consoles and JSON ("force-limit", "error-recovery"); "unknown" for a value
-// outside the enum. O(1).
-const char* to_string(FaultCode c);
+// Lower-case names for consoles and JSON ("error-recovery"); "unknown" for a value outside the enum.
+// O(1). (The fault causes are core/fault.hpp's Fault, the board's one fault vocabulary.)
 const char* to_string(Mode m);
 
 enum class MotionPurpose : std::uint8_t {
@@ -52,7 +36,7 @@ enum class MotionPurpose : std::uint8_t {
 };
 
 enum class ActionKind : std::uint8_t {
-  kMotion = 0,      // send FT_MOTION(sequence, primitive, amount)
+  kMotion = 0,      // send FT_MOTION(primitive, amount); the link gives it its sequence number
   kStop = 1,        // send FT_STOP; no motion follows until recovered
   kFault = 2,       // send FT_FAULT(code)
   kLearned = 3,     // a pair was learned (network and EKB changed): schedule a save
@@ -61,11 +45,10 @@ enum class ActionKind : std::uint8_t {
 
 struct Action {
   ActionKind kind = ActionKind::kMotion;
-  std::uint16_t sequence = 0;      // kMotion: the sequence the acknowledgement must carry
   MotionPrimitive primitive = MotionPrimitive::kNone;
   std::int32_t amount = 0;         // kMotion: um (translations, per axis) or mdeg (Rz)
   MotionPurpose purpose = MotionPurpose::kInsertion;
-  FaultCode fault = FaultCode::kNone;  // kFault, kStop: the cause
+  Fault fault = Fault::kNone;  // kFault, kStop: the cause
   Mode mode = Mode::kIdle;         // kFinished: which behaviour finished
 };
 

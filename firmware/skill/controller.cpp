@@ -19,26 +19,6 @@ constexpr std::uint64_t limit_squared(std::uint32_t limit) {
 
 }  // namespace
 
-const char* to_string(FaultCode c) {
-  switch (c) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kForceLimit: return "force-limit";
-    case FaultCode::kTorqueLimit: return "torque-limit";
-    case FaultCode::kMeritLimit: return "merit-limit";
-    case FaultCode::kSensorFault: return "sensor-fault";
-    case FaultCode::kHeartbeatLost: return "heartbeat-lost";
-    case FaultCode::kMotionTimeout: return "motion-timeout";
-    case FaultCode::kMotionRejected: return "motion-rejected";
-    case FaultCode::kNoContact: return "no-contact";
-    case FaultCode::kAcquisitionTimeout: return "acquisition-timeout";
-    case FaultCode::kNoPrediction: return "no-prediction";
-    case FaultCode::kMotionBudget: return "motion-budget";
-    case FaultCode::kLinkFault: return "link-fault";
-    case FaultCode::kContract: return "contract";
-  }
-  return "unknown";
-}
-
 const char* to_string(Mode m) {
   switch (m) {
     case Mode::kIdle: return "idle";
@@ -63,10 +43,8 @@ NeuralNetworkController::NeuralNetworkController(const ControllerSettings& setti
 
 void NeuralNetworkController::issue_motion(MotionPrimitive m, std::int32_t amount, MotionPurpose purpose,
                                            std::uint64_t now_us) {
-  ++sequence_;
   Action a;
   a.kind = ActionKind::kMotion;
-  a.sequence = sequence_;
   a.primitive = m;
   a.amount = amount;
   a.purpose = purpose;
@@ -78,7 +56,7 @@ void NeuralNetworkController::issue_motion(MotionPrimitive m, std::int32_t amoun
   if (status_.mode == Mode::kAcquisition) ++status_.acquisition_motions;
 }
 
-void NeuralNetworkController::trip(FaultCode code, Mode next) {
+void NeuralNetworkController::trip(Fault code, Mode next) {
   Action stop;
   stop.kind = ActionKind::kStop;
   stop.fault = code;
@@ -99,19 +77,19 @@ void NeuralNetworkController::trip(FaultCode code, Mode next) {
 
 bool NeuralNetworkController::safety_check(const Percept& p) {
   if (!p.sensor_ok) {
-    trip(FaultCode::kSensorFault, Mode::kFault);
+    trip(Fault::kSensorFault, Mode::kFault);
     return false;
   }
   if (magnitude_squared(p.force_mN) >= limit_squared(settings_.force_limit_mN)) {
-    trip(FaultCode::kForceLimit, Mode::kErrorRecovery);
+    trip(Fault::kForceLimit, Mode::kErrorRecovery);
     return false;
   }
   if (magnitude_squared(p.moment_mNm) >= limit_squared(settings_.torque_limit_mNm)) {
-    trip(FaultCode::kTorqueLimit, Mode::kErrorRecovery);
+    trip(Fault::kTorqueLimit, Mode::kErrorRecovery);
     return false;
   }
   if (p.merit_milli >= settings_.merit_limit_milli) {
-    trip(FaultCode::kMeritLimit, Mode::kErrorRecovery);
+    trip(Fault::kMeritLimit, Mode::kErrorRecovery);
     return false;
   }
   return true;
@@ -177,7 +155,7 @@ Status NeuralNetworkController::start_acquisition(std::uint64_t now_us, const Ac
 
 Status NeuralNetworkController::reposition_done(std::uint64_t) {
   if (status_.mode != Mode::kErrorRecovery) return Status::kRefused;
-  status_.fault = FaultCode::kNone;
+  status_.fault = Fault::kNone;
   if (resume_insertion_) {
     status_.mode = Mode::kInsertion;
     correction_.pending = false;
@@ -194,7 +172,7 @@ Status NeuralNetworkController::reposition_done(std::uint64_t) {
 Status NeuralNetworkController::clear_fault(std::uint64_t) {
   if (status_.mode != Mode::kFault && status_.mode != Mode::kErrorRecovery) return Status::kRefused;
   status_.mode = Mode::kIdle;
-  status_.fault = FaultCode::kNone;
+  status_.fault = Fault::kNone;
   correction_.pending = false;
   phase_ = Phase::kMeasure;
   return Status::kOk;
@@ -213,22 +191,22 @@ void NeuralNetworkController::stop(std::uint64_t) {
   phase_ = Phase::kMeasure;
 }
 
-void NeuralNetworkController::on_motion_ack(std::uint16_t sequence, bool accepted, std::uint64_t) {
-  if (!moving() || phase_ != Phase::kAwaitAck || sequence != sequence_) {
+void NeuralNetworkController::on_motion_ack(bool accepted, std::uint64_t) {
+  if (!moving() || phase_ != Phase::kAwaitAck) {
     ++status_.stale_acks;
     return;
   }
   if (!accepted) {
-    trip(FaultCode::kMotionRejected, Mode::kFault);
+    trip(Fault::kMotionRejected, Mode::kFault);
     return;
   }
   status_.motion_in_flight = false;
   begin_measurement();
 }
 
-void NeuralNetworkController::on_fault(FaultCode code, std::uint64_t) {
-  if (status_.mode == Mode::kFault || code == FaultCode::kNone) return;
-  const bool limit = code == FaultCode::kForceLimit || code == FaultCode::kTorqueLimit || code == FaultCode::kMeritLimit;
+void NeuralNetworkController::on_fault(Fault code, std::uint64_t) {
+  if (status_.mode == Mode::kFault || code == Fault::kNone) return;
+  const bool limit = code == Fault::kForceLimit || code == Fault::kTorqueLimit || code == Fault::kMeritLimit;
   if (limit && status_.mode == Mode::kErrorRecovery) return;
   trip(code, limit ? Mode::kErrorRecovery : Mode::kFault);
 }
@@ -236,11 +214,11 @@ void NeuralNetworkController::on_fault(FaultCode code, std::uint64_t) {
 void NeuralNetworkController::on_tick(std::uint64_t now_us) {
   if (!moving()) return;
   if (phase_ == Phase::kAwaitAck && now_us - motion_sent_us_ > settings_.motion_timeout_us) {
-    trip(FaultCode::kMotionTimeout, Mode::kFault);
+    trip(Fault::kMotionTimeout, Mode::kFault);
     return;
   }
   if (status_.mode == Mode::kAcquisition && acquisition_.expired(now_us)) {
-    trip(FaultCode::kAcquisitionTimeout, Mode::kFault);
+    trip(Fault::kAcquisitionTimeout, Mode::kFault);
   }
 }
 
@@ -275,7 +253,7 @@ void NeuralNetworkController::insertion_decide(std::uint64_t now_us) {
     return;
   }
   if (status_.motions >= settings_.max_insertion_motions) {
-    trip(FaultCode::kMotionBudget, Mode::kFault);
+    trip(Fault::kMotionBudget, Mode::kFault);
     return;
   }
   if (!contact) {
@@ -354,7 +332,7 @@ void NeuralNetworkController::decide_in_contact(const Measurement& m, std::uint6
   }
   const MotionPrimitive recalled = recall(m);
   if (!is_valid_primitive(static_cast<std::uint8_t>(recalled))) {
-    trip(FaultCode::kNoPrediction, Mode::kErrorRecovery);
+    trip(Fault::kNoPrediction, Mode::kErrorRecovery);
     return;
   }
   issue_correction(steer(recalled, m), m, now_us);
@@ -415,7 +393,7 @@ void NeuralNetworkController::issue_correction(MotionPrimitive m, const Measurem
 
 void NeuralNetworkController::acquisition_decide(std::uint64_t now_us) {
   if (acquisition_.expired(now_us)) {
-    trip(FaultCode::kAcquisitionTimeout, Mode::kFault);
+    trip(Fault::kAcquisitionTimeout, Mode::kFault);
     return;
   }
   const Measurement& m = window_.result();
@@ -454,7 +432,7 @@ void NeuralNetworkController::acquisition_apply(const AcquisitionCommand& c, std
     case AcquisitionCommand::Kind::kMeasure: begin_measurement(); return;
     case AcquisitionCommand::Kind::kMotion: issue_motion(c.primitive, c.amount, c.purpose, now_us); return;
     case AcquisitionCommand::Kind::kFinished: finish(Mode::kAcquisition); return;
-    case AcquisitionCommand::Kind::kNoContact: trip(FaultCode::kNoContact, Mode::kFault); return;
+    case AcquisitionCommand::Kind::kNoContact: trip(Fault::kNoContact, Mode::kFault); return;
   }
 }
 

@@ -88,7 +88,7 @@ struct InsertionRequest {
 struct ControllerStatus {
   Mode mode = Mode::kIdle;
   Zone last_zone = Zone::kNone;
-  FaultCode fault = FaultCode::kNone;
+  Fault fault = Fault::kNone;
   bool in_contact = false;
   bool chamfered = true;          // rule set chosen at the first contact
   bool chamfer_decided = false;
@@ -137,12 +137,15 @@ class NeuralNetworkController {
   // Operator stop: any mode but fault -> idle, with a kStop action if a motion was commanded.
   void stop(std::uint64_t now_us);
 
-  // The robot finished (accepted = true) or refused (false) motion `sequence`. An acknowledgement
-  // for no motion in flight is counted and ignored; a refusal is a kMotionRejected fault.
-  void on_motion_ack(std::uint16_t sequence, bool accepted, std::uint64_t now_us);
+  // The robot finished (accepted = true) or refused (false) the motion in flight. The motion has
+  // one sequence number, the one the link puts on the wire: the link matches the acknowledgement
+  // to it (proto::BoardLink) and the application passes on only those of the controller's motion.
+  // An acknowledgement with no motion in flight is counted and ignored; a refusal is a
+  // kMotionRejected fault.
+  void on_motion_ack(bool accepted, std::uint64_t now_us);
   // A fault found outside the controller (sensor, heartbeat, link, contract): stop and latch
   // (kFault). The limit codes (force, torque, merit) enter error recovery instead, as on_percept.
-  void on_fault(FaultCode code, std::uint64_t now_us);
+  void on_fault(Fault code, std::uint64_t now_us);
   // One filtered sample: safety check, then the behaviour of the current mode.
   void on_percept(const Percept& p);
   // Time passing without samples (e.g. the F/T source stalled): checks the motion timeout and the
@@ -163,13 +166,13 @@ class NeuralNetworkController {
   struct Correction {
     bool pending = false;
     bool searched = false;  // decided during a rim search: not learned
-    Pattern pattern;
+    NormalisedWrench pattern;
     MotionPrimitive motion = MotionPrimitive::kNone;
     std::uint32_t merit_before_milli = 0;
   };
 
   void issue_motion(MotionPrimitive m, std::int32_t amount, MotionPurpose purpose, std::uint64_t now_us);
-  void trip(FaultCode code, Mode next);
+  void trip(Fault code, Mode next);
   bool safety_check(const Percept& p);
   void begin_measurement();
   void finish(Mode behaviour);
@@ -199,7 +202,6 @@ class NeuralNetworkController {
   ControllerStatus status_;
 
   Phase phase_ = Phase::kMeasure;
-  std::uint16_t sequence_ = 0;
   std::uint64_t motion_sent_us_ = 0;
   bool resume_insertion_ = false;  // error recovery interrupted an insertion
 

@@ -27,7 +27,7 @@ namespace ftskill::skill {
 
 // The averages of one window.
 struct Measurement {
-  Pattern pattern;
+  NormalisedWrench pattern;
   std::uint32_t merit_milli = 0;  // merit figure x 1000
   std::int32_t mz_mNm = 0;        // moment about Z, mN·m
 };

@@ -4,16 +4,6 @@
 
 namespace ftskill::skill {
 
-const char* to_string(Zone z) {
-  switch (z) {
-    case Zone::kNone: return "none";
-    case Zone::kLearning: return "learning";
-    case Zone::kRecall: return "recall";
-    case Zone::kErrorRecovery: return "error-recovery";
-  }
-  return "unknown";
-}
-
 SelectionDecision select_pattern_motion(const SelectionInput& in, const ControllerSettings& s) {
   if (in.merit_before_milli >= s.merit_limit_milli || in.merit_after_milli >= s.merit_limit_milli) {
     return {Zone::kErrorRecovery, false};

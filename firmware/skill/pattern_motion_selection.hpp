@@ -5,13 +5,12 @@
 #include <cstdint>
 
 #include "core/motion.hpp"
+#include "core/zone.hpp"
 #include "skill/settings.hpp"
 
 namespace ftskill::skill {
 
-// Fig. 2 zones of the last evaluated correction.
-enum class Zone : std::uint8_t { kNone = 0, kLearning = 1, kRecall = 2, kErrorRecovery = 3 };
-const char* to_string(Zone z);  // "none", "learning", "recall", "error-recovery"; O(1)
+// The decision's Fig. 2 zone is core/zone.hpp's Zone (the one FT_STATUS carries).
 
 struct SelectionInput {
   std::uint32_t merit_before_milli;

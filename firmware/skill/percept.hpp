@@ -9,21 +9,14 @@
 
 #include <cstdint>
 
-#include "core/unorm.hpp"
+#include "core/normalised_wrench.hpp"
 
 namespace ftskill::skill {
-
-// A normalised F/T pattern (docs/conventions.md, "Normalised wrench"): fx, fy, fz, mx, my, mz, each
-// in [0,1] against its full scale (clipped), 0.5 = zero, 1 = +full scale, 0 = -full scale. The
-// default is the zero wrench.
-struct Pattern {
-  Unorm v[6] = {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
-};
 
 // One filtered F/T sample as the controller sees it.
 struct Percept {
   std::uint64_t time_us = 0;            // monotonic time of the sample
-  Pattern pattern;
+  NormalisedWrench pattern;             // the sample's normalised wrench (core/normalised_wrench.hpp)
   std::uint32_t merit_milli = 0;        // seed 000 Eq. (2) x 1000
   std::int32_t force_mN[3] = {0, 0, 0};
   std::int32_t moment_mNm[3] = {0, 0, 0};

@@ -4,7 +4,7 @@ namespace ftskill::skill {
 
 Status pretrain(Network& network, KnowledgeSource& base, std::uint8_t epochs, PretrainReport& report) {
   for (std::uint8_t e = 0; e < epochs; ++e) {
-    Pattern p;
+    NormalisedWrench p;
     MotionPrimitive m = MotionPrimitive::kNone;
     for (std::size_t i = 0; base.pair(i, p, m); ++i) {
       if (!is_valid_primitive(static_cast<std::uint8_t>(m))) {

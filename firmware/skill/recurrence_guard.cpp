@@ -7,7 +7,7 @@ namespace ftskill::skill {
 namespace {
 
 // The sign of component i of the pattern, outside the dead band around zero (0.5).
-int sign_of(const Pattern& p, int i, Unorm deadband) {
+int sign_of(const NormalisedWrench& p, int i, Unorm deadband) {
   const std::int32_t v = static_cast<std::int32_t>(p.v[i]) - static_cast<std::int32_t>(kUnormHalf);
   const std::int32_t band = static_cast<std::int32_t>(deadband);
   return v > band ? 1 : (v < -band ? -1 : 0);
@@ -72,7 +72,7 @@ bool RecurrenceGuard::within_bound(MotionPrimitive c, const ControllerSettings& 
   return (next[3] < 0 ? -next[3] : next[3]) <= s.max_recovery_rotation_mdeg;
 }
 
-MotionPrimitive RecurrenceGuard::avoid(MotionPrimitive m, const Pattern& pattern, bool absorbed,
+MotionPrimitive RecurrenceGuard::avoid(MotionPrimitive m, const NormalisedWrench& pattern, bool absorbed,
                                        const ControllerSettings& s) {
   // A Z- right after one the parts absorbed would only press harder: treated as a recurrence.
   const bool recurring = s.rotate_on_recurrence &&
@@ -96,7 +96,7 @@ MotionPrimitive RecurrenceGuard::avoid(MotionPrimitive m, const Pattern& pattern
 }
 
 // The first candidate, best first, that leads to a pose not in the window (m when none does).
-MotionPrimitive RecurrenceGuard::replacement(MotionPrimitive m, const Pattern& pattern, const ControllerSettings& s) {
+MotionPrimitive RecurrenceGuard::replacement(MotionPrimitive m, const NormalisedWrench& pattern, const ControllerSettings& s) {
   const int sx = sign_of(pattern, 0, s.rotation_deadband);
   const int sy = sign_of(pattern, 1, s.rotation_deadband);
   const int smz = sign_of(pattern, 5, s.rotation_deadband);

@@ -54,7 +54,7 @@ class RecurrenceGuard {
 
   // The motion to make instead of m (m itself when nothing recurs); remembers the current pose.
   // pattern is the measurement m was recalled for; absorbed: the Z- judged last was absorbed.
-  MotionPrimitive avoid(MotionPrimitive m, const Pattern& pattern, bool absorbed, const ControllerSettings& s);
+  MotionPrimitive avoid(MotionPrimitive m, const NormalisedWrench& pattern, bool absorbed, const ControllerSettings& s);
   // Remembers the current pose without judging a motion.
   void remember();
 
@@ -72,7 +72,7 @@ class RecurrenceGuard {
 
  private:
   void step_pose(MotionPrimitive m, const ControllerSettings& s, std::int32_t out[4]) const;
-  MotionPrimitive replacement(MotionPrimitive m, const Pattern& pattern, const ControllerSettings& s);
+  MotionPrimitive replacement(MotionPrimitive m, const NormalisedWrench& pattern, const ControllerSettings& s);
   bool within_bound(MotionPrimitive c, const ControllerSettings& s) const;
 
   std::int32_t pose_[4] = {0, 0, 0, 0};  // x, y, z (um), Rz (mdeg)

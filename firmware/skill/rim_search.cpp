@@ -7,7 +7,7 @@ namespace ftskill::skill {
 namespace {
 
 // Mx or My (component i) within the overhang band around 0.5.
-bool level(const Pattern& p, int i, Unorm overhang) {
+bool level(const NormalisedWrench& p, int i, Unorm overhang) {
   const std::int32_t v = static_cast<std::int32_t>(p.v[i]) - static_cast<std::int32_t>(kUnormHalf);
   return (v < 0 ? -v : v) <= static_cast<std::int32_t>(overhang);
 }

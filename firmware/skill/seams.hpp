@@ -22,10 +22,10 @@ namespace ftskill::skill {
 class Network {
  public:
   // The primitive recalled for p, or kNone when nothing resonates.
-  virtual MotionPrimitive predict(const Pattern& p) = 0;
+  virtual MotionPrimitive predict(const NormalisedWrench& p) = 0;
   // Learn the pair (p, m). kOk, kFull when the network is at capacity (nothing changed), or
   // kInvalidArgument for an m that is no primitive.
-  [[nodiscard]] virtual Status learn(const Pattern& p, MotionPrimitive m) = 0;
+  [[nodiscard]] virtual Status learn(const NormalisedWrench& p, MotionPrimitive m) = 0;
 
  protected:
   ~Network() = default;
@@ -35,9 +35,9 @@ class Network {
 class RuleBook {
  public:
   // The primitive the chamfered or chamferless rule set names for p, or kNone.
-  virtual MotionPrimitive classify(const Pattern& p, bool chamfered) = 0;
+  virtual MotionPrimitive classify(const NormalisedWrench& p, bool chamfered) = 0;
   // The chamfer decision at a first contact: true for the chamfered rules (also when inconclusive).
-  virtual bool chamfered(const Pattern& p) = 0;
+  virtual bool chamfered(const NormalisedWrench& p) = 0;
 
  protected:
   ~RuleBook() = default;
@@ -53,7 +53,7 @@ enum class KnowledgeOrigin : std::uint8_t {
 class KnowledgeSink {
  public:
   // Store (p, m). kOk, or kFull when the base is at capacity (nothing stored).
-  [[nodiscard]] virtual Status store(const Pattern& p, MotionPrimitive m, KnowledgeOrigin origin) = 0;
+  [[nodiscard]] virtual Status store(const NormalisedWrench& p, MotionPrimitive m, KnowledgeOrigin origin) = 0;
 
  protected:
   ~KnowledgeSink() = default;
@@ -63,7 +63,7 @@ class KnowledgeSink {
 class KnowledgeSource {
  public:
   // Pair i into p and m and true; false when i is past the end (p and m untouched).
-  virtual bool pair(std::size_t i, Pattern& p, MotionPrimitive& m) = 0;
+  virtual bool pair(std::size_t i, NormalisedWrench& p, MotionPrimitive& m) = 0;
 
  protected:
   ~KnowledgeSource() = default;

@@ -75,8 +75,8 @@ Unorm parse_value(const std::string& field, const std::string& where, std::size_
   return ftskill::unorm_from_float(static_cast<float>(v));
 }
 
-std::vector<fuzzy::Pattern> read_rows(std::istream& in, const std::string& name) {
-  std::vector<fuzzy::Pattern> rows;
+std::vector<ftskill::NormalisedWrench> read_rows(std::istream& in, const std::string& name) {
+  std::vector<ftskill::NormalisedWrench> rows;
   std::string line;
   std::size_t number = 0;
   bool first = true;
@@ -93,7 +93,7 @@ std::vector<fuzzy::Pattern> read_rows(std::istream& in, const std::string& name)
       throw CommandError(ftskill::host::kExitBadInput,
                          where + ": expected 6 values fx,fy,fz,mx,my,mz, found " + std::to_string(fields.size()));
     }
-    fuzzy::Pattern p{};
+    ftskill::NormalisedWrench p{};
     for (std::size_t i = 0; i < 6; ++i) p[i] = parse_value(fields[i], where, i + 1);
     rows.push_back(p);
   }
@@ -122,7 +122,7 @@ int run_classify(const ClassifyOptions& o) {
   fuzzy::Classifier classifier;
   if (!ftskill::ok(classifier.configure(t))) throw CommandError(ftskill::host::kExitUsage, "invalid membership limits");
 
-  std::vector<fuzzy::Pattern> rows;
+  std::vector<ftskill::NormalisedWrench> rows;
   if (o.input == "-") {
     rows = read_rows(std::cin, "stdin");
   } else {
@@ -132,7 +132,7 @@ int run_classify(const ClassifyOptions& o) {
   }
   std::string out;
   char line[64];
-  for (const fuzzy::Pattern& p : rows) {
+  for (const ftskill::NormalisedWrench& p : rows) {
     const fuzzy::Classification k = classifier.classify(p, rules);
     if (k.motion == ftskill::MotionPrimitive::kNone) {
       out += "none,0\n";

@@ -68,9 +68,9 @@ class CsvWriter {
     const int n = std::snprintf(line, sizeof line,
                                 "%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%s\n",
                                 static_cast<unsigned long long>(w.timestamp_us), w.fx, w.fy, w.fz, w.mx, w.my, w.mz,
-                                ftskill::unorm_to_float(o.normalized[0]), ftskill::unorm_to_float(o.normalized[1]),
-                                ftskill::unorm_to_float(o.normalized[2]), ftskill::unorm_to_float(o.normalized[3]),
-                                ftskill::unorm_to_float(o.normalized[4]), ftskill::unorm_to_float(o.normalized[5]),
+                                ftskill::unorm_to_float(o.normalised[0]), ftskill::unorm_to_float(o.normalised[1]),
+                                ftskill::unorm_to_float(o.normalised[2]), ftskill::unorm_to_float(o.normalised[3]),
+                                ftskill::unorm_to_float(o.normalised[4]), ftskill::unorm_to_float(o.normalised[5]),
                                 o.merit, o.valid ? 1 : 0, ft::to_string(o.fault));
     out_.write(line, n);
   }

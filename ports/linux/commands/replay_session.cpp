@@ -24,7 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/exit_code.hpp"
-#include "host/json_key.hpp"
+#include "host/names.hpp"
 #include "proto/messages.hpp"
 #include "sim/lockstep_host.hpp"
 #include "sim/session.hpp"

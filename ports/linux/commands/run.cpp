@@ -40,6 +40,7 @@
 #include "ft_config/ft_config.hpp"
 #include "ft_replay/ft_replay.hpp"
 #include "host/exit_code.hpp"
+#include "host/names.hpp"
 #include "host/host_clock.hpp"
 #include "host/stdio_console.hpp"
 
@@ -122,8 +123,8 @@ void write_json(const RunOptions& o, const ftskill::Application& app, std::uint6
   }
   const auto& s = app.controller().status();
   j["controller"] = {{"mode", ftskill::skill::to_string(s.mode)},
-                     {"zone", ftskill::skill::to_string(s.last_zone)},
-                     {"fault", ftskill::skill::to_string(s.fault)},
+                     {"zone", ftskill::host::token(ftskill::proto::to_string(s.last_zone))},
+                     {"fault", ftskill::to_string(s.fault)},
                      {"z_minus_motions", s.z_minus_motions},
                      {"alignment_motions", s.alignment_motions},
                      {"motions", s.motions},

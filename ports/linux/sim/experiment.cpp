@@ -324,7 +324,7 @@ AcquisitionOutcome Experiment::acquire_pkb() {
     out.message = "acquisition did not finish within the time limit";
   } else if (st.mode != skill::Mode::kDone && !(app_ == nullptr && st.mode == skill::Mode::kIdle)) {
     out.message = std::string("acquisition ended in mode ") + skill::to_string(st.mode);
-    if (app_ != nullptr) out.message += std::string(" (fault ") + skill::to_string(app_->controller().status().fault) + ")";
+    if (app_ != nullptr) out.message += std::string(" (fault ") + to_string(app_->controller().status().fault) + ")";
   } else {
     out.message = "ok";
   }

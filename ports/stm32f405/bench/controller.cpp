@@ -58,27 +58,27 @@ std::uint16_t random_unorm() {
 // The application's seams, on the bench's network and rules.
 class BenchNetwork final : public skill::Network {
  public:
-  MotionPrimitive predict(const skill::Pattern& p) override {
+  MotionPrimitive predict(const NormalisedWrench& p) override {
     const artmap::Prediction r = g_network.predict(p.v);
     if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) return MotionPrimitive::kNone;
     return static_cast<MotionPrimitive>(r.category_b);
   }
-  Status learn(const skill::Pattern& p, MotionPrimitive m) override {
+  Status learn(const NormalisedWrench& p, MotionPrimitive m) override {
     return g_network.learn_class(p.v, static_cast<std::uint16_t>(m));
   }
 };
 class BenchRules final : public skill::RuleBook {
  public:
-  MotionPrimitive classify(const skill::Pattern& p, bool chamfered) override {
-    fuzzy::Pattern f{};
+  MotionPrimitive classify(const NormalisedWrench& p, bool chamfered) override {
+    NormalisedWrench f{};
     for (int i = 0; i < 6; ++i) f[static_cast<std::size_t>(i)] = p.v[i];
     return g_rules.classify(f, chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless).motion;
   }
-  bool chamfered(const skill::Pattern&) override { return true; }
+  bool chamfered(const NormalisedWrench&) override { return true; }
 };
 class BenchSink final : public skill::KnowledgeSink {
  public:
-  Status store(const skill::Pattern&, MotionPrimitive, skill::KnowledgeOrigin) override { return Status::kOk; }
+  Status store(const NormalisedWrench&, MotionPrimitive, skill::KnowledgeOrigin) override { return Status::kOk; }
 };
 BenchNetwork g_network_seam;
 BenchRules g_rules_seam;
@@ -104,17 +104,13 @@ void robot_heartbeat_and_insert() {
 
 // The controller's actions into the link, as the application's drain does.
 std::uint16_t g_link_seq = 0;
-std::uint16_t g_ctrl_seq = 0;
 void drain(skill::NeuralNetworkController& c) {
   skill::Action a;
   while (c.take_action(a)) {
     if (a.kind != skill::ActionKind::kMotion) continue;
     const Result<std::uint16_t> r = g_link.queue_motion(a.primitive, proto::MotionPhase::kAlignment,
                                                         static_cast<std::uint16_t>(a.amount));
-    if (r.ok()) {
-      g_link_seq = r.value();
-      g_ctrl_seq = a.sequence;
-    }
+    if (r.ok()) g_link_seq = r.value();
   }
 }
 
@@ -126,7 +122,7 @@ void acknowledge(skill::NeuralNetworkController& c) {
   (void)proto::encode(proto::RobotMotionAck{g_link_seq, proto::AckResult::kDone}, proto::kDefaultNodeId, f);
   g_bus.inject(f, g_now);
   robot_heartbeat_and_insert();  // keeps the heartbeat alive and motion enabled
-  c.on_motion_ack(g_ctrl_seq, true, g_now);
+  c.on_motion_ack(true, g_now);
 }
 
 skill::Percept percept(std::uint32_t merit_milli, Unorm fx) {
@@ -151,7 +147,7 @@ void fill_network(int categories) {
   }
   // The contact pattern of the bench is a category of its own that says X+ (not along Z, so
   // Pattern-Motion Selection may learn it).
-  const skill::Pattern contact = percept(10000, 20000).pattern;
+  const NormalisedWrench contact = percept(10000, 20000).pattern;
   (void)g_network.learn_class(contact.v, static_cast<std::uint16_t>(MotionPrimitive::kXPlus));
   (void)g_network.configure(artmap::Config{});  // the seed's settings again (rho_a 0.2)
 }

@@ -11,7 +11,7 @@ namespace {
 using namespace ftskill;
 
 constexpr std::uint32_t kPatterns = 240;
-fuzzy::Pattern g_patterns[kPatterns];
+NormalisedWrench g_patterns[kPatterns];
 volatile std::int32_t g_sink;
 
 std::uint32_t g_lcg = 12345u;
@@ -40,7 +40,7 @@ void make_patterns(const fuzzy::Thresholds& t) {
   }
 }
 
-void measure(const char* name, const fuzzy::Classifier& c, fuzzy::RuleSet rules, const fuzzy::Pattern* p,
+void measure(const char* name, const fuzzy::Classifier& c, fuzzy::RuleSet rules, const NormalisedWrench* p,
              std::uint32_t count, std::uint32_t repeat) {
   std::int32_t acc = 0;
   bench::Measure m;
@@ -59,14 +59,14 @@ void bench_run() {
   make_patterns(c.thresholds());
   measure("fuzzy.classify.chamfered_mixed", c, fuzzy::RuleSet::kChamfered, g_patterns, kPatterns, 1);
   measure("fuzzy.classify.chamferless_mixed", c, fuzzy::RuleSet::kChamferless, g_patterns, kPatterns, 1);
-  const fuzzy::Pattern free_space{kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
+  const NormalisedWrench free_space{kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
   measure("fuzzy.classify.free_space", c, fuzzy::RuleSet::kChamfered, &free_space, 1, 100);
   // A chamfer contact of a peg at -x (tests/firmware/fuzzy/chamfer_contact_test.cpp's X+ pattern).
-  const fuzzy::Pattern contact{20808, kUnormHalf, 24576, kUnormHalf, 18416, kUnormHalf};
+  const NormalisedWrench contact{20808, kUnormHalf, 24576, kUnormHalf, 18416, kUnormHalf};
   measure("fuzzy.classify.chamfer_contact", c, fuzzy::RuleSet::kChamfered, &contact, 1, 100);
   // The worst case by construction: every input on a ramp so that 6 rules (the most that can fire
   // together, tests/firmware/fuzzy) pass the mask test and multiply all their memberships.
-  const fuzzy::Pattern worst_case{unorm_from_float(0.45f), unorm_from_float(0.45f), unorm_from_float(0.55f),
+  const NormalisedWrench worst_case{unorm_from_float(0.45f), unorm_from_float(0.45f), unorm_from_float(0.55f),
                                   unorm_from_float(0.525f), unorm_from_float(0.475f), unorm_from_float(0.475f)};
   measure("fuzzy.classify.worst_case", c, fuzzy::RuleSet::kChamfered, &worst_case, 1, 100);
   // The most expensive single classification among the mixed inputs, of either rule set.

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const fuzzy::Thresholds t = fuzzy::kDefaultThresholds;
-  std::vector<fuzzy::Pattern> patterns(static_cast<std::size_t>(inputs));
+  std::vector<NormalisedWrench> patterns(static_cast<std::size_t>(inputs));
   std::vector<std::array<double, 6>> doubles(static_cast<std::size_t>(inputs));
   for (std::size_t n = 0; n < patterns.size(); ++n) {
     const fuzzy::Rule& proto = fuzzy::kChamferedRules[rng() % fuzzy::kRuleCount];
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < rounds; ++r) {
     auto t0 = Clock::now();
     int acc = 0;
-    for (const fuzzy::Pattern& p : patterns) acc += board.classify(p, fuzzy::RuleSet::kChamfered).rule;
+    for (const NormalisedWrench& p : patterns) acc += board.classify(p, fuzzy::RuleSet::kChamfered).rule;
     auto t1 = Clock::now();
     for (const auto& x : doubles) acc += fl_engine.classify(x.data());
     auto t2 = Clock::now();

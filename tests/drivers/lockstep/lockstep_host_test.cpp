@@ -76,7 +76,7 @@ TEST(LockstepHostFlash, EachRunOfProgrammedBytesGoesAsOneVerifiedTransfer) {
 
 TEST(LockstepHostFlash, AKbProvisioningImageIsTheStoresHeaderAndTheKb) {
   kb::KnowledgeBase base;
-  const kb::Pattern pattern = {kUnormHalf, kUnormHalf, kUnormOne, kUnormHalf, kUnormHalf, kUnormHalf};
+  const NormalisedWrench pattern = {kUnormHalf, kUnormHalf, kUnormOne, kUnormHalf, kUnormHalf, kUnormHalf};
   CHECK(Status::kOk == base.add(pattern, MotionPrimitive::kZPlus));
   const std::vector<std::uint8_t> image = sim::kb_provisioning_flash(base);
   CHECK_EQUAL(lockstep::BoardRamFlash::kSize, image.size());

@@ -235,7 +235,7 @@ TEST(Application, RefusedFtConfigurationIsASensorFault) {
   CHECK_FALSE(ok(app.boot().ft_config));
   cell.run(app, 20000);
   CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
-  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.controller().status().fault));
   CHECK_FALSE(cell.robot.faults.empty());
 }
 
@@ -302,7 +302,7 @@ TEST(Application, LostRobotHeartbeatStopsMotionOutput) {
   cell.robot.heartbeat = false;
   cell.run(app, cell.clock.now_us() + 1000000);
   CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
-  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kHeartbeatLost), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kHeartbeatLost), static_cast<int>(app.controller().status().fault));
   CHECK_EQUAL(1u, cell.robot.stops.size());
   CHECK_EQUAL(static_cast<int>(proto::StopReason::kHeartbeatLost), static_cast<int>(cell.robot.stops[0].reason));
   CHECK_EQUAL(0u, cell.robot.motions_after_stop);
@@ -344,7 +344,7 @@ TEST(Application, StalledSensorIsASensorFault) {
   cell.run(app, cell.clock.now_us() + 100000);
   cell.front_end.stalled = true;
   cell.run(app, cell.clock.now_us() + 100000);
-  CHECK_EQUAL(static_cast<int>(skill::FaultCode::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.controller().status().fault));
   CHECK_EQUAL(1u, cell.robot.stops.size());
   CHECK_EQUAL(static_cast<int>(proto::StopReason::kSensorFault), static_cast<int>(cell.robot.stops[0].reason));
 }

@@ -46,7 +46,7 @@ TEST(Pipeline, ZeroWrenchNormalisesToOneHalf) {
   CHECK_TRUE(out.valid);
   CHECK_TRUE(out.fault == FtFault::kNone);
   CHECK_EQUAL(5u, out.wrench.timestamp_us);
-  for (Unorm u : out.normalized) CHECK_EQUAL(kUnormHalf, u);
+  for (Unorm u : out.normalised) CHECK_EQUAL(kUnormHalf, u);
   DOUBLES_EQUAL(0.0, out.merit, 0.0);
 }
 
@@ -59,14 +59,14 @@ TEST(Pipeline, NormalisesAgainstFullScaleAndClips) {
   // fx = 10 N of 20 -> 0.75; fy = -40 N of 40 -> 0; mz = 0.25 N·m of 1 -> 0.625; fz 39 N of 40 -> 0.9875.
   const FtOutput out = p.process(sample_of(10, -39.99f, 39, 0, 0, 0.25f));
   CHECK_TRUE(out.valid);
-  CHECK_EQUAL(unorm_from_float(0.75f), out.normalized[0]);
-  CHECK_TRUE(std::abs(static_cast<int>(out.normalized[1]) - static_cast<int>(unorm_from_float(0.5f - 0.5f * 39.99f / 40.0f))) <= 1);
-  CHECK_EQUAL(unorm_from_float(0.5f + 0.5f * 39.0f / 40.0f), out.normalized[2]);
-  CHECK_EQUAL(unorm_from_float(0.625f), out.normalized[5]);
+  CHECK_EQUAL(unorm_from_float(0.75f), out.normalised[0]);
+  CHECK_TRUE(std::abs(static_cast<int>(out.normalised[1]) - static_cast<int>(unorm_from_float(0.5f - 0.5f * 39.99f / 40.0f))) <= 1);
+  CHECK_EQUAL(unorm_from_float(0.5f + 0.5f * 39.0f / 40.0f), out.normalised[2]);
+  CHECK_EQUAL(unorm_from_float(0.625f), out.normalised[5]);
   // Beyond full scale (but within the limit) clips to 1.
   const FtOutput over = p.process(sample_of(50, 0, 0, 0, 0, 0));
   CHECK_TRUE(over.valid);
-  CHECK_EQUAL(kUnormOne, over.normalized[0]);
+  CHECK_EQUAL(kUnormOne, over.normalised[0]);
 }
 
 TEST(Pipeline, MeritFigureIsSeedEquationTwoWithSOfOneHundred) {
@@ -84,7 +84,7 @@ TEST(Pipeline, ForceOverLimitFaultsInTheSameSample) {
   const FtOutput over = p.process(sample_of(0, 0, 40.5f, 0, 0, 0));
   CHECK_FALSE(over.valid);
   CHECK_TRUE(over.fault == FtFault::kForceLimit);
-  for (Unorm u : over.normalized) CHECK_EQUAL(kUnormHalf, u);
+  for (Unorm u : over.normalised) CHECK_EQUAL(kUnormHalf, u);
   DOUBLES_EQUAL(40.5, over.wrench.fz, 1e-3);  // the offending value is reported (unfiltered)
   CHECK_EQUAL(1u, p.counters().faults[static_cast<int>(FtFault::kForceLimit)]);
 }

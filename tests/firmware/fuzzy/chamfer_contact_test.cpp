@@ -23,7 +23,7 @@ constexpr double kAngle = 0.8 * M_PI / 180.0;
 
 Unorm normalise(double v, double full_scale) { return unorm_from_float(static_cast<float>(0.5 + 0.5 * v / full_scale)); }
 
-Pattern pattern_of(const contact::Wrench& w, bool sensor_frame) {
+NormalisedWrench pattern_of(const contact::Wrench& w, bool sensor_frame) {
   const auto& m = sensor_frame ? w.moment_sensor : w.moment_tcp;
   return {normalise(w.force[0], kForceFullScale),  normalise(w.force[1], kForceFullScale),
           normalise(w.force[2], kForceFullScale),  normalise(m[0], kMomentFullScale),
@@ -38,7 +38,7 @@ contact::Wrench contact_for(MotionPrimitive m, contact::Geometry g) {
   return contact::settle(g, -d.axis[0] * kOffset, -d.axis[1] * kOffset, -d.axis[5] * kAngle, kContactForce);
 }
 
-void print(MotionPrimitive m, const Pattern& p, const Classification& k) {
+void print(MotionPrimitive m, const NormalisedWrench& p, const Classification& k) {
   std::printf("\n  %-5s fx %.3f fy %.3f fz %.3f mx %.3f my %.3f mz %.3f -> %s %.3f", to_string(m),
               unorm_to_float(p[0]), unorm_to_float(p[1]), unorm_to_float(p[2]), unorm_to_float(p[3]),
               unorm_to_float(p[4]), unorm_to_float(p[5]), to_string(k.motion), unorm_to_float(k.activation));
@@ -54,7 +54,7 @@ TEST(ChamferContact, EachChamferedRuleIsWhatTheContactProducesForTheOffsetItCorr
   contact::Geometry g;
   for (int i = 0; i < kMotionPrimitiveCount; ++i) {
     const auto m = static_cast<MotionPrimitive>(i);
-    const Pattern p = pattern_of(contact_for(m, g), false);
+    const NormalisedWrench p = pattern_of(contact_for(m, g), false);
     const Classification k = classifier.classify(p, RuleSet::kChamfered);
     print(m, p, k);
     CHECK_TEXT(k.motion == m, to_string(m));
@@ -93,7 +93,7 @@ TEST(ChamferContact, ChamferlessContactIsDecidedChamferlessAndItsRulesNameTheCor
                             MotionPrimitive::kXMinusYPlus, MotionPrimitive::kXMinusYMinus}) {
     const contact::Wrench w = contact_for(m, g);
     DOUBLES_EQUAL(0.0, w.force[0], 1e-9);  // lands flat: no lateral force, only moments
-    const Pattern p = pattern_of(w, false);
+    const NormalisedWrench p = pattern_of(w, false);
     const ChamferDecision d = decide_chamfer(p);
     CHECK_TEXT(d.rules == RuleSet::kChamferless && d.conclusive, to_string(m));
     const Classification k = classifier.classify(p, RuleSet::kChamferless);

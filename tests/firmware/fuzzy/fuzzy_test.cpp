@@ -20,7 +20,7 @@ constexpr double kLsb = 1.0 / 32768.0;
 
 double to_double(Unorm u) { return static_cast<double>(u) / 32768.0; }
 
-Pattern neutral() { return {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf}; }
+NormalisedWrench neutral() { return {kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf}; }
 
 reference::Limits limits_of(const Thresholds& t) {
   return {to_double(t.force_neg), to_double(t.force_med), to_double(t.moment_neg), to_double(t.moment_med)};
@@ -129,8 +129,8 @@ TEST_GROUP(Classifier) {
   void use_exact_limits() {
     CHECK(ok(c.configure({kUnormHalf - 3276, kUnormHalf + 3276, kUnormHalf - 1638, kUnormHalf + 1638})));
   }
-  Pattern x_plus_halfway() {
-    Pattern p = neutral();
+  NormalisedWrench x_plus_halfway() {
+    NormalisedWrench p = neutral();
     p[kFx] = kUnormHalf + 1638;  // pos 0.5, med 0.5
     p[kFz] = kUnormOne;          // pos 1
     p[kMy] = kUnormHalf + 819;   // pos 0.5, med 0.5
@@ -157,7 +157,7 @@ TEST(Classifier, ActivationIsTheProductOfTheAntecedentMemberships) {
 
 TEST(Classifier, MaximumWinsAndATieGoesToTheRuleListedFirst) {
   use_exact_limits();
-  Pattern p = x_plus_halfway();
+  NormalisedWrench p = x_plus_halfway();
   const Classification k = c.classify(p, RuleSet::kChamfered);  // X+ and Z+ tie at 0.25
   CHECK(k.motion == MotionPrimitive::kXPlus);
   LONGS_EQUAL(k.activation, k.runner_up);
@@ -169,7 +169,7 @@ TEST(Classifier, MaximumWinsAndATieGoesToTheRuleListedFirst) {
 
 TEST(Classifier, NoRuleFiredIsAnExplicitAnswer) {
   // Fx pos with My neg and Fz pos: no rule pairs them, every activation is 0.
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFx] = kUnormOne;
   p[kFz] = kUnormOne;
   p[kMy] = 0;
@@ -181,7 +181,7 @@ TEST(Classifier, NoRuleFiredIsAnExplicitAnswer) {
 
 TEST(Classifier, ChamferlessRulesIgnoreLateralForces) {
   // A chamferless contact: Fz pos, My pos and an arbitrary Fx: X+ regardless of Fx.
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFz] = kUnormOne;
   p[kMy] = kUnormOne;
   for (Unorm fx : {Unorm{0}, kUnormHalf, kUnormOne}) {
@@ -195,7 +195,7 @@ TEST(Classifier, ChamferlessRulesIgnoreLateralForces) {
 }
 
 TEST(Classifier, ForcesAndMomentsUseTheirOwnLimits) {
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFz] = kUnormOne;
   p[kMz] = unorm_from_float(0.57f);
   p[kFx] = unorm_from_float(0.57f);
@@ -234,7 +234,7 @@ TEST(Classifier, FixedPointAgreesWithTheDoubleReference) {
                        unorm_from_float(static_cast<float>(0.30 + 0.19 * u(rng))),
                        unorm_from_float(static_cast<float>(0.51 + 0.19 * u(rng)))};
     CHECK(ok(c.configure(t)));
-    Pattern p{};
+    NormalisedWrench p{};
     double x[6];
     // Most inputs near a random rule's prototype (so that rules fire and compete), some anywhere.
     const auto& proto = reference::term_table()[static_cast<std::size_t>(rng() % 12)];
@@ -288,7 +288,7 @@ TEST(Classifier, FixedPointAgreesWithTheDoubleReference) {
 TEST_GROUP(ChamferDecision){};
 
 TEST(ChamferDecision, LateralForcesAboveTheMomentsMeanChamfered) {
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFz] = unorm_from_float(0.75f);
   p[kFx] = unorm_from_float(0.63f);   // 0.13 off zero
   p[kMy] = unorm_from_float(0.56f);   // 0.06 off zero
@@ -300,7 +300,7 @@ TEST(ChamferDecision, LateralForcesAboveTheMomentsMeanChamfered) {
 }
 
 TEST(ChamferDecision, MomentsWithoutLateralForceMeanChamferless) {
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFz] = unorm_from_float(0.75f);
   p[kFy] = unorm_from_float(0.49f);   // friction noise
   p[kMx] = unorm_from_float(0.44f);
@@ -311,7 +311,7 @@ TEST(ChamferDecision, MomentsWithoutLateralForceMeanChamferless) {
 }
 
 TEST(ChamferDecision, TheRatioIsTheBoundary) {
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kMx] = kUnormHalf + 1000;
   p[kFx] = kUnormHalf + 500;  // exactly 0.5 x the moment: chamfered (>=)
   CHECK(decide_chamfer(p).rules == RuleSet::kChamfered);
@@ -320,7 +320,7 @@ TEST(ChamferDecision, TheRatioIsTheBoundary) {
 }
 
 TEST(ChamferDecision, AFlatCentredContactIsInconclusive) {
-  Pattern p = neutral();
+  NormalisedWrench p = neutral();
   p[kFz] = kUnormOne;
   p[kFx] = kUnormHalf + 100;
   CHECK_FALSE(decide_chamfer(p).conclusive);

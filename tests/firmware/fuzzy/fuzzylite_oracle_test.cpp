@@ -73,7 +73,7 @@ TEST(FuzzyliteOracle, WinnerAndActivationsMatchFuzzyliteOnRandomInputs) {
     // One input in eight anywhere in [0,1], the others near a random rule's prototype so that rules compete.
     const Rule& proto = kChamferedRules[rng() % kRuleCount];
     const bool anywhere = (rng() & 7u) == 0;
-    Pattern p{};
+    NormalisedWrench p{};
     double x[6];
     for (int i = 0; i < 6; ++i) {
       const double lo = to_double(i < 3 ? t.force_neg : t.moment_neg), hi = to_double(i < 3 ? t.force_med : t.moment_med);
@@ -127,7 +127,7 @@ TEST(FuzzyliteOracle, WinnerAndActivationsMatchFuzzyliteOnRandomInputs) {
 
 TEST(FuzzyliteOracle, TheSeedsExampleContactsAgreeExactly) {
   Classifier board;
-  const Pattern free_space{kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
+  const NormalisedWrench free_space{kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf, kUnormHalf};
   const double x[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
   oracle_for(RuleSet::kChamfered).set_limits(to_double(kDefaultThresholds.force_neg), to_double(kDefaultThresholds.force_med),
                                              to_double(kDefaultThresholds.moment_neg), to_double(kDefaultThresholds.moment_med));

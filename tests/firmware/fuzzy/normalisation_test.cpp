@@ -36,10 +36,8 @@ MotionPrimitive classify(const Record& r, float force_fs, float tilt_fs, float m
   CHECK_TRUE(n.configure(c) == Status::kOk);
   ft::Vec6 w;
   for (int i = 0; i < 6; ++i) w(i) = r.wrench[i];
-  Unorm u[ft::kAxes];
-  n.normalise(w, u);
-  fuzzy::Pattern p;
-  for (int i = 0; i < 6; ++i) p[static_cast<std::size_t>(i)] = u[i];
+  NormalisedWrench p;
+  n.normalise(w, p);
   return fuzzy::Classifier{}.classify(p, fuzzy::RuleSet::kChamfered).motion;
 }
 

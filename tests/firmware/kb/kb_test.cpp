@@ -15,7 +15,7 @@ using namespace ftskill::kb;
 
 namespace {
 
-Pattern pattern(Unorm base) {
+NormalisedWrench pattern(Unorm base) {
   return {base, static_cast<Unorm>(base + 1), static_cast<Unorm>(base + 2), static_cast<Unorm>(base + 3),
           static_cast<Unorm>(base + 4), static_cast<Unorm>(base + 5)};
 }
@@ -68,7 +68,7 @@ TEST(KnowledgeBase, FullStoreRefusesAndNeverOverwrites) {
 TEST(KnowledgeBase, RefusesNoMotionAndComponentsAboveOne) {
   CHECK(kb.add(pattern(0), MotionPrimitive::kNone) == Status::kInvalidArgument);
   CHECK(kb.add(pattern(0), static_cast<MotionPrimitive>(12)) == Status::kInvalidArgument);
-  Pattern p = pattern(0);
+  NormalisedWrench p = pattern(0);
   p[3] = static_cast<Unorm>(kUnormOne + 1);
   CHECK(kb.add(p, MotionPrimitive::kXPlus) == Status::kInvalidArgument);
   LONGS_EQUAL(0, kb.size());

@@ -1,14 +1,19 @@
 // The DBC, the prose and the codec cannot drift: this suite reads docs/ftskill.dbc with its own
 // reader and bit packer (dbc_reader.hpp) and checks every encoder and decoder against it.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "any_codec.hpp"
 #include "dbc_reader.hpp"
 #include "proto/e2e.hpp"
+#include "proto/fault_wire.hpp"
 
 #include "CppUTest/TestHarness.h"
 
@@ -225,4 +230,83 @@ TEST(Dbc, EveryWireCodeIsNamedAsTheDbcNamesIt) {
   check_value_table<proto::Zone>("FT_STATUS", "Zone", proto::kZoneCount);
   check_value_table<proto::MotionPhase>("FT_MOTION", "Phase", proto::kMotionPhaseCount);
   check_value_table<proto::AckResult>("ROBOT_MOTION_ACK", "Result", 2);
+}
+
+namespace {
+
+// The fault bits' names, from the DBC's comment on FT_STATUS.FaultBits ("bit0 ARTMAP full, 1
+// heartbeat lost, ..."), read here independently of the code.
+std::map<int, std::string> fault_bit_names() {
+  std::ifstream in(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
+  std::string line;
+  std::map<int, std::string> names;
+  while (std::getline(in, line)) {
+    const std::string key = "CM_ SG_ 401 FaultBits \"";
+    if (line.rfind(key, 0) != 0) continue;
+    std::string text = line.substr(key.size(), line.rfind('"') - key.size());
+    if (text.rfind("bit", 0) == 0) text = text.substr(3);
+    if (!text.empty() && text.back() == '.') text.pop_back();
+    std::stringstream items(text);
+    std::string item;
+    while (std::getline(items, item, ',')) {
+      std::stringstream words(item);
+      int bit = -1;
+      words >> bit;
+      std::string name, word;
+      while (words >> word) name += (name.empty() ? "" : " ") + word;
+      names[bit] = name;
+    }
+  }
+  return names;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+// The one table from the board's fault causes to the wire: every row's codes are DBC values, and
+// a row's status bit is the bit the DBC names after the row's stop reason or fault code.
+TEST(Dbc, EveryFaultCauseGoesOnTheWireAsTheDbcNamesIt) {
+  const std::map<int, std::string> bits = fault_bit_names();
+  CHECK_EQUAL(12u, bits.size());
+  const auto& reasons = dbc_message("FT_STOP").values.at("Reason");
+  const auto& codes = dbc_message("FT_FAULT").values.at("FaultCode");
+  int with_a_bit = 0;
+  for (std::uint8_t f = 0; f < kFaultCount; ++f) {
+    const proto::FaultOnTheWire& w = proto::on_the_wire(static_cast<Fault>(f));
+    const std::string cause = to_string(static_cast<Fault>(f));
+    CHECK_TEXT(reasons.count(static_cast<std::int64_t>(w.stop)) == 1, cause.c_str());
+    CHECK_TEXT(codes.count(static_cast<std::int64_t>(w.code)) == 1, cause.c_str());
+    if (w.status_bit == 0) continue;
+    ++with_a_bit;
+    CHECK_TEXT((w.status_bit & (w.status_bit - 1)) == 0, (cause + ": one bit").c_str());
+    int bit = 0;
+    while ((1u << bit) != w.status_bit) ++bit;
+    const std::string name = lower(bits.at(bit));
+    CHECK_TEXT(name == proto::to_string(w.stop) || name == proto::to_string(w.code),
+               (cause + " sets bit " + std::to_string(bit) + " '" + name + "'").c_str());
+  }
+  CHECK_EQUAL(7, with_a_bit);  // three overloads, sensor, motion failed, two unknown contacts
+  // A value outside the causes goes out as a contract violation, never as "none".
+  CHECK_TRUE(proto::on_the_wire(static_cast<Fault>(kFaultCount)).code == proto::FaultCode::kContractViolation);
+}
+
+// The causes the wire cannot tell apart (docs/can-protocol.md, "Fault codes"): listed so that a
+// change of the table is a change of this test and of the document.
+TEST(Dbc, TheLossyFaultMappingsAreTheDocumentedOnes) {
+  CHECK_TRUE(proto::on_the_wire(Fault::kMeritLimit).code == proto::FaultCode::kForceOverload);
+  CHECK_TRUE(proto::on_the_wire(Fault::kLinkFault).code == proto::FaultCode::kTxOverflow);
+  CHECK_TRUE(proto::on_the_wire(Fault::kNoContact).code == proto::FaultCode::kUnknownContactState);
+  CHECK_TRUE(proto::on_the_wire(Fault::kAcquisitionTimeout).code == proto::FaultCode::kUnknownContactState);
+  CHECK_TRUE(proto::on_the_wire(Fault::kMotionBudget).code == proto::FaultCode::kUnknownContactState);
+  int shared = 0;
+  for (std::uint8_t a = 0; a < kFaultCount; ++a) {
+    for (std::uint8_t b = static_cast<std::uint8_t>(a + 1); b < kFaultCount; ++b) {
+      if (proto::on_the_wire(static_cast<Fault>(a)).code == proto::on_the_wire(static_cast<Fault>(b)).code) ++shared;
+    }
+  }
+  CHECK_EQUAL(7, shared);  // force/merit, and the six pairs among the four unknown-contact causes
 }

@@ -131,7 +131,7 @@ TEST(Insertion, RecallsCorrectionAtContactAndLearnsThePairThatClearedIt) {
   test::CellModel at = rig.robot.cell;
   at.x_um = -100;
   at.z_um = -100;
-  const Pattern expected = test::percept_of(at, 0).pattern;
+  const NormalisedWrench expected = test::percept_of(at, 0).pattern;
   for (int i = 0; i < 6; ++i) CHECK_EQUAL(expected.v[i], rig.sink.entries[0].p.v[i]);
   CHECK_EQUAL(3u, rig.network.pairs.size());
   CHECK_EQUAL(1, rig.network.learn_calls);
@@ -176,12 +176,12 @@ TEST(Insertion, ForceOverLimitStopsRaisesFaultAndWaitsForReposition) {
   const std::size_t motions_before = rig.robot.count(ActionKind::kMotion);
   t = rig.robot.run(c, t, t + 2000);
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kForceLimit), static_cast<int>(c.status().fault));
   CHECK_EQUAL(static_cast<int>(Zone::kErrorRecovery), static_cast<int>(c.status().last_zone));
   const std::size_t n = rig.robot.actions.size();
   CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(rig.robot.actions[n - 2].kind));
   CHECK_EQUAL(static_cast<int>(ActionKind::kFault), static_cast<int>(rig.robot.actions[n - 1].kind));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(rig.robot.actions[n - 1].fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kForceLimit), static_cast<int>(rig.robot.actions[n - 1].fault));
   // Silence: no motion, no second fault, while waiting; nothing learned from the unsafe samples.
   t = rig.robot.run(c, t, t + 1000000);
   CHECK_EQUAL(n, rig.robot.actions.size());
@@ -200,14 +200,14 @@ TEST(Insertion, ForceOverLimitStopsRaisesFaultAndWaitsForReposition) {
 
 TEST(Insertion, ExternalLimitFaultEntersErrorRecoveryOtherFaultsLatch) {
   auto c = rig.make();
-  c.on_fault(FaultCode::kForceLimit, 0);
+  c.on_fault(Fault::kForceLimit, 0);
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  c.on_fault(FaultCode::kTorqueLimit, 1);  // already stopped for a limit: no second frame pair
+  c.on_fault(Fault::kTorqueLimit, 1);  // already stopped for a limit: no second frame pair
   Action a;
   std::size_t n = 0;
   while (c.take_action(a)) ++n;
   CHECK_EQUAL(2u, n);
-  c.on_fault(FaultCode::kSensorFault, 2);  // a sensor fault escalates to a latched fault
+  c.on_fault(Fault::kSensorFault, 2);  // a sensor fault escalates to a latched fault
   CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
   CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.reposition_done(3)));
 }
@@ -225,7 +225,7 @@ TEST(Insertion, TorqueLimitIsTheMomentMagnitude) {
   CHECK_TRUE(c.take_action(a));
   CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(a.kind));
   CHECK_TRUE(c.take_action(a));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kTorqueLimit), static_cast<int>(a.fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kTorqueLimit), static_cast<int>(a.fault));
   CHECK_FALSE(c.take_action(a));
 }
 
@@ -239,7 +239,7 @@ TEST(Insertion, MeritLimitIsTheErrorRecoveryZone) {
   p.merit_milli = 5000;
   c.on_percept(p);
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMeritLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMeritLimit), static_cast<int>(c.status().fault));
 }
 
 TEST(Insertion, SensorFaultLatchesUntilCleared) {
@@ -252,7 +252,7 @@ TEST(Insertion, SensorFaultLatchesUntilCleared) {
   c.on_percept(bad);
   rig.robot.take(c, t);
   CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kSensorFault), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(c.status().fault));
   const std::size_t n = rig.robot.actions.size();
   t = rig.robot.run(c, t + 1000, t + 500000);
   CHECK_EQUAL(n, rig.robot.actions.size());
@@ -268,15 +268,14 @@ TEST(Insertion, LostHeartbeatStopsMotionOutput) {
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_insertion(0)));
   std::uint64_t t = rig.robot.run(c, 0, 40000, [&] { return c.status().motion_in_flight; });
-  const std::uint16_t seq = rig.robot.in_flight.sequence;
-  c.on_fault(FaultCode::kHeartbeatLost, t);
+  c.on_fault(Fault::kHeartbeatLost, t);
   rig.robot.take(c, t);
   const std::size_t n = rig.robot.actions.size();
   CHECK_EQUAL(static_cast<int>(ActionKind::kStop), static_cast<int>(rig.robot.actions[n - 2].kind));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kHeartbeatLost), static_cast<int>(rig.robot.actions[n - 1].fault));
-  c.on_motion_ack(seq, true, t + 1000);  // the late ack of the stopped motion changes nothing
+  CHECK_EQUAL(static_cast<int>(Fault::kHeartbeatLost), static_cast<int>(rig.robot.actions[n - 1].fault));
+  c.on_motion_ack(true, t + 1000);  // the late ack of the stopped motion changes nothing
   CHECK_EQUAL(1u, c.status().stale_acks);
-  c.on_fault(FaultCode::kHeartbeatLost, t + 2000);  // latched: no second fault frame
+  c.on_fault(Fault::kHeartbeatLost, t + 2000);  // latched: no second fault frame
   rig.robot.run(c, t + 3000, t + 500000);
   CHECK_EQUAL(n, rig.robot.actions.size());
 }
@@ -290,7 +289,7 @@ TEST(Insertion, UnacknowledgedMotionTimesOut) {
   CHECK_EQUAL(static_cast<int>(Mode::kInsertion), static_cast<int>(c.status().mode));
   rig.robot.run(c, 1900000, 2200000);
   CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionTimeout), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMotionTimeout), static_cast<int>(c.status().fault));
   CHECK_EQUAL(1u, rig.robot.count(ActionKind::kMotion));
 }
 
@@ -300,20 +299,8 @@ TEST(Insertion, RefusedMotionIsAFault) {
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_insertion(0)));
   rig.robot.run(c, 0, 200000);
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionRejected), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMotionRejected), static_cast<int>(c.status().fault));
   CHECK_EQUAL(1u, rig.robot.count(ActionKind::kMotion));
-}
-
-TEST(Insertion, AckWithAnotherSequenceIsCountedAndIgnored) {
-  rig.robot.cell.x_um = 0;
-  rig.robot.acknowledge = false;
-  auto c = rig.make();
-  CHECK_TRUE(ok(c.start_insertion(0)));
-  rig.robot.run(c, 0, 100000);
-  CHECK_TRUE(c.status().motion_in_flight);
-  c.on_motion_ack(static_cast<std::uint16_t>(rig.robot.in_flight.sequence + 1), true, 100000);
-  CHECK_EQUAL(1u, c.status().stale_acks);
-  CHECK_TRUE(c.status().motion_in_flight);
 }
 
 TEST(Insertion, CommandsAreRefusedInTheWrongMode) {
@@ -374,7 +361,7 @@ TEST(Insertion, NoPredictionAtAllIsErrorRecovery) {
   CHECK_TRUE(ok(c.start_insertion(0)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kNoPrediction), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kNoPrediction), static_cast<int>(c.status().fault));
 }
 
 TEST(Insertion, MotionBudgetBoundsAStuckInsertion) {
@@ -384,7 +371,7 @@ TEST(Insertion, MotionBudgetBoundsAStuckInsertion) {
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_insertion(0)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMotionBudget), static_cast<int>(c.status().fault));
   CHECK_EQUAL(30u, c.status().motions);
 }
 
@@ -413,7 +400,7 @@ TEST(Insertion, ZMinusPressingOnARimIsNotCountedForTheEndCondition) {
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
   CHECK_EQUAL(0u, rig.robot.count(ActionKind::kFinished));
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kForceLimit), static_cast<int>(c.status().fault));
   CHECK_EQUAL(5u, c.status().z_minus_progress);  // 500 um of free space: 5 steps that moved the peg
   CHECK_EQUAL(13u, c.status().z_minus_motions);  // and 8 presses up to the 40 N limit
   CHECK_EQUAL(c.status().motions, static_cast<std::uint16_t>(c.status().z_minus_motions + c.status().alignment_motions));
@@ -542,7 +529,7 @@ TEST(Insertion, WithoutRecurrenceAvoidanceTheRotationJamCyclesToTheMotionBudget)
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_insertion(0)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kInsertion; });
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMotionBudget), static_cast<int>(c.status().fault));
   CHECK_EQUAL(0u, c.status().recurrences);
   CHECK_EQUAL(0u, count_primitive(rig.robot, MotionPrimitive::kRzMinus));
 }
@@ -622,7 +609,7 @@ TEST(Insertion, RecurrenceTurnsThePegNoFurtherThanItsBound) {
     }
     return c.status().mode != Mode::kInsertion;
   });
-  CHECK_EQUAL(static_cast<int>(FaultCode::kMotionBudget), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kMotionBudget), static_cast<int>(c.status().fault));
   CHECK_EQUAL(100, widest);
   CHECK_TRUE(c.status().recurrences >= 1);
 }
@@ -753,7 +740,7 @@ TEST(Insertion, TheTakeBackIsASettingAndWithoutItTheReleaseDescendsIntoTheForceL
   CHECK_TRUE(hop.done);
   CHECK_EQUAL(static_cast<int>(MotionPrimitive::kZMinus), static_cast<int>(rig.robot.actions[hop.at].primitive));
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kForceLimit), static_cast<int>(c.status().fault));
   CHECK_EQUAL(0u, c.status().press_take_backs);
 }
 
@@ -859,7 +846,7 @@ TEST(Acquisition, AbortsWithAFaultWhenContactIsNeverMade) {
   CHECK_TRUE(ok(c.start_acquisition(0, acq)));
   rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kAcquisition; });
   CHECK_EQUAL(static_cast<int>(Mode::kFault), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kNoContact), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kNoContact), static_cast<int>(c.status().fault));
   CHECK_EQUAL(30u, rig.robot.count_motions(MotionPurpose::kAcquisitionDescent));
   CHECK_EQUAL(1u, rig.robot.count(ActionKind::kStop));
   CHECK_EQUAL(0u, rig.sink.entries.size());
@@ -871,7 +858,7 @@ TEST(Acquisition, ForceLimitAbortsAndIsNotResumed) {
   CHECK_TRUE(ok(c.start_acquisition(0, acq)));
   std::uint64_t t = rig.robot.run(c, 0, 60000000, [&] { return c.status().mode != Mode::kAcquisition; });
   CHECK_EQUAL(static_cast<int>(Mode::kErrorRecovery), static_cast<int>(c.status().mode));
-  CHECK_EQUAL(static_cast<int>(FaultCode::kForceLimit), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kForceLimit), static_cast<int>(c.status().fault));
   CHECK_EQUAL(0u, rig.sink.entries.size());
   CHECK_TRUE(ok(c.reposition_done(t)));
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
@@ -891,7 +878,7 @@ TEST(Acquisition, IsBoundedInTime) {
   auto c = rig.make();
   CHECK_TRUE(ok(c.start_acquisition(0, acq)));
   rig.robot.run(c, 0, 10000000, [&] { return c.status().mode != Mode::kAcquisition; });
-  CHECK_EQUAL(static_cast<int>(FaultCode::kAcquisitionTimeout), static_cast<int>(c.status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kAcquisitionTimeout), static_cast<int>(c.status().fault));
 }
 
 TEST(Acquisition, RulesThatNameNothingAreCountedAsMisses) {
@@ -912,7 +899,7 @@ TEST(Acquisition, RecordsOnlyOnceTheContactPressesWithTheRecordForce) {
   test::CellModel at = rig.robot.cell;
   at.x_um = -acq.offset_um;
   at.z_um = -400;
-  const Pattern expected = test::percept_of(at, 0).pattern;
+  const NormalisedWrench expected = test::percept_of(at, 0).pattern;
   for (int i = 0; i < 6; ++i) CHECK_EQUAL(expected.v[i], rig.sink.entries[0].p.v[i]);
   // Retreat: by the whole descent, 500 um of free space plus 400 um of pressing.
   for (const Action& a : rig.robot.actions) {

@@ -83,7 +83,7 @@ inline skill::Percept percept_of(const CellModel& cell, std::uint64_t t_us) {
 // stored pattern (L1), kNone when empty or the nearest is farther than radius.
 struct TableNetwork final : skill::Network {
   struct Pair {
-    skill::Pattern p;
+    NormalisedWrench p;
     ftskill::MotionPrimitive m;
   };
   std::vector<Pair> pairs;
@@ -91,7 +91,7 @@ struct TableNetwork final : skill::Network {
   unsigned radius = 65536 * 6;
   int learn_calls = 0;
 
-  ftskill::MotionPrimitive predict(const skill::Pattern& p) override {
+  ftskill::MotionPrimitive predict(const NormalisedWrench& p) override {
     ftskill::MotionPrimitive best = ftskill::MotionPrimitive::kNone;
     unsigned best_d = radius + 1;
     for (const Pair& q : pairs) {
@@ -104,7 +104,7 @@ struct TableNetwork final : skill::Network {
     }
     return best;
   }
-  ftskill::Status learn(const skill::Pattern& p, ftskill::MotionPrimitive m) override {
+  ftskill::Status learn(const NormalisedWrench& p, ftskill::MotionPrimitive m) override {
     ++learn_calls;
     if (pairs.size() >= capacity) return ftskill::Status::kFull;
     pairs.push_back({p, m});
@@ -118,7 +118,7 @@ struct SignRules final : skill::RuleBook {
   bool chamfered_answer = true;
   bool silent = false;
   int chamfer_calls = 0;
-  ftskill::MotionPrimitive classify(const skill::Pattern& p, bool) override {
+  ftskill::MotionPrimitive classify(const NormalisedWrench& p, bool) override {
     if (silent) return ftskill::MotionPrimitive::kNone;
     auto sign = [&](int i) { return p.v[i] > 16600 ? 1 : (p.v[i] < 16168 ? -1 : 0); };
     const int sx = sign(0), sy = sign(1), sz = sign(2), smz = sign(5);
@@ -136,7 +136,7 @@ struct SignRules final : skill::RuleBook {
     if (sz > 0) return M::kZPlus;
     return M::kZMinus;
   }
-  bool chamfered(const skill::Pattern&) override {
+  bool chamfered(const NormalisedWrench&) override {
     ++chamfer_calls;
     return chamfered_answer;
   }
@@ -145,18 +145,18 @@ struct SignRules final : skill::RuleBook {
 // Also a KnowledgeSource of what it stored, for pre-training.
 struct VectorSink final : skill::KnowledgeSink, skill::KnowledgeSource {
   struct Entry {
-    skill::Pattern p;
+    NormalisedWrench p;
     ftskill::MotionPrimitive m;
     skill::KnowledgeOrigin origin;
   };
   std::vector<Entry> entries;
   std::size_t capacity = 1000;
-  ftskill::Status store(const skill::Pattern& p, ftskill::MotionPrimitive m, skill::KnowledgeOrigin o) override {
+  ftskill::Status store(const NormalisedWrench& p, ftskill::MotionPrimitive m, skill::KnowledgeOrigin o) override {
     if (entries.size() >= capacity) return ftskill::Status::kFull;
     entries.push_back({p, m, o});
     return ftskill::Status::kOk;
   }
-  bool pair(std::size_t i, skill::Pattern& p, ftskill::MotionPrimitive& m) override {
+  bool pair(std::size_t i, NormalisedWrench& p, ftskill::MotionPrimitive& m) override {
     if (i >= entries.size()) return false;
     p = entries[i].p;
     m = entries[i].m;
@@ -201,7 +201,7 @@ struct FakeRobot {
       if (pending && acknowledge && t >= due_us) {
         pending = false;
         if (!refuse) cell.apply(in_flight.primitive, in_flight.amount);
-        c.on_motion_ack(in_flight.sequence, !refuse, t);
+        c.on_motion_ack(!refuse, t);
         take(c, t);
       }
       c.on_percept(percept_of(cell, t));

@@ -10,10 +10,10 @@ using namespace ftskill::skill;
 
 namespace {
 
-Action motion(std::uint16_t sequence) {
+Action motion(std::int32_t amount) {
   Action a;
   a.kind = ActionKind::kMotion;
-  a.sequence = sequence;
+  a.amount = amount;
   return a;
 }
 
@@ -22,33 +22,33 @@ Action motion(std::uint16_t sequence) {
 TEST_GROUP(Outbox){Outbox box; Action out;};
 
 TEST(Outbox, EmptyTakesNothingAndLeavesTheOutputAlone) {
-  out.sequence = 77;
+  out.amount = 77;
   CHECK_TRUE(box.empty());
   CHECK_FALSE(box.take(out));
-  CHECK_EQUAL(77, out.sequence);
+  CHECK_EQUAL(77, out.amount);
 }
 
 TEST(Outbox, TakesInTheOrderPushedAcrossTheWrap) {
   for (std::uint16_t round = 0; round < 3; ++round) {
-    for (std::uint16_t i = 0; i < 5; ++i) box.push(motion(static_cast<std::uint16_t>(round * 10 + i)));
+    for (std::uint16_t i = 0; i < 5; ++i) box.push(motion(round * 10 + i));
     CHECK_EQUAL(5u, box.size());
     for (std::uint16_t i = 0; i < 5; ++i) {
       CHECK_TRUE(box.take(out));
-      CHECK_EQUAL(round * 10 + i, out.sequence);
+      CHECK_EQUAL(round * 10 + i, out.amount);
     }
     CHECK_TRUE(box.empty());
   }
 }
 
 TEST(Outbox, HoldsItsCapacity) {
-  for (std::size_t i = 0; i < Outbox::kCapacity; ++i) box.push(motion(static_cast<std::uint16_t>(i)));
+  for (std::size_t i = 0; i < Outbox::kCapacity; ++i) box.push(motion(static_cast<std::int32_t>(i)));
   CHECK_EQUAL(Outbox::kCapacity, box.size());
   CHECK_TRUE(box.take(out));
-  CHECK_EQUAL(0, out.sequence);
+  CHECK_EQUAL(0, out.amount);
 }
 
 TEST(Outbox, PushIntoAFullOutboxIsAContractViolation) {
-  for (std::size_t i = 0; i < Outbox::kCapacity; ++i) box.push(motion(static_cast<std::uint16_t>(i)));
+  for (std::size_t i = 0; i < Outbox::kCapacity; ++i) box.push(motion(static_cast<std::int32_t>(i)));
   test::expect_contract_violation();
   box.push(motion(99));
   FAIL("a full outbox took another action");

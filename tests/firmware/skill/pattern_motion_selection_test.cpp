@@ -68,10 +68,3 @@ TEST(PatternMotionSelection, LearningCanBeSwitchedOff) {
 TEST(PatternMotionSelection, ZeroBeforeIsNeverALearningZone) {
   CHECK_EQUAL(static_cast<int>(Zone::kRecall), static_cast<int>(select_pattern_motion({0, 0, MotionPrimitive::kXPlus}, s).zone));
 }
-
-TEST(PatternMotionSelection, ZonesHaveNames) {
-  STRCMP_EQUAL("none", to_string(Zone::kNone));
-  STRCMP_EQUAL("learning", to_string(Zone::kLearning));
-  STRCMP_EQUAL("recall", to_string(Zone::kRecall));
-  STRCMP_EQUAL("error-recovery", to_string(Zone::kErrorRecovery));
-}

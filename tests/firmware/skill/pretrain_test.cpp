@@ -16,9 +16,9 @@ namespace {
 // Three pairs, the middle one without a motion.
 struct ThreePairs final : KnowledgeSource {
   MotionPrimitive m[3] = {MotionPrimitive::kXPlus, MotionPrimitive::kNone, MotionPrimitive::kYMinus};
-  bool pair(std::size_t i, Pattern& p, MotionPrimitive& motion) override {
+  bool pair(std::size_t i, NormalisedWrench& p, MotionPrimitive& motion) override {
     if (i >= 3) return false;
-    p = Pattern{};
+    p = NormalisedWrench{};
     p.v[0] = static_cast<Unorm>(1000 * i);
     motion = m[i];
     return true;

@@ -12,8 +12,8 @@ namespace {
 constexpr Unorm kPos = kUnormHalf + 4000;  // clearly outside the dead band
 constexpr Unorm kNeg = kUnormHalf - 4000;
 
-Pattern pattern(Unorm fx, Unorm fy, Unorm mz) {
-  Pattern p;
+NormalisedWrench pattern(Unorm fx, Unorm fy, Unorm mz) {
+  NormalisedWrench p;
   p.v[0] = fx;
   p.v[1] = fy;
   p.v[5] = mz;
@@ -29,7 +29,7 @@ TEST_GROUP(RecurrenceGuard) {
   ControllerSettings s;
   void setup() override { g.start(); }
   // One contact decision as the controller makes it: avoid, then made with what goes out.
-  MotionPrimitive decide(MotionPrimitive m, const Pattern& p, bool absorbed = false) {
+  MotionPrimitive decide(MotionPrimitive m, const NormalisedWrench& p, bool absorbed = false) {
     const MotionPrimitive out = g.avoid(m, p, absorbed, s);
     g.made(out, 0, s);
     return out;
@@ -37,13 +37,13 @@ TEST_GROUP(RecurrenceGuard) {
 };
 
 TEST(RecurrenceGuard, ANewPoseGoesOutUnchanged) {
-  const Pattern p = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench p = pattern(kPos, kUnormHalf, kPos);
   CHECK_EQUAL(as_int(MotionPrimitive::kXPlus), as_int(decide(MotionPrimitive::kXPlus, p)));
   CHECK_EQUAL(as_int(MotionPrimitive::kYPlus), as_int(decide(MotionPrimitive::kYPlus, p)));
 }
 
 TEST(RecurrenceGuard, ATranslationBackBecomesTheRotationMzAsksFor) {
-  const Pattern p = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench p = pattern(kPos, kUnormHalf, kPos);
   (void)decide(MotionPrimitive::kXPlus, p);
   CHECK_TRUE(g.visited(MotionPrimitive::kXMinus, s));
   CHECK_EQUAL(as_int(MotionPrimitive::kRzPlus), as_int(decide(MotionPrimitive::kXMinus, p)));
@@ -52,39 +52,39 @@ TEST(RecurrenceGuard, ATranslationBackBecomesTheRotationMzAsksFor) {
 }
 
 TEST(RecurrenceGuard, WithoutMzTheTranslationAlongTheLateralForceGoesFirst) {
-  const Pattern p = pattern(kPos, kNeg, kUnormHalf);
+  const NormalisedWrench p = pattern(kPos, kNeg, kUnormHalf);
   (void)decide(MotionPrimitive::kXPlus, p);
   CHECK_EQUAL(as_int(MotionPrimitive::kXPlusYMinus), as_int(decide(MotionPrimitive::kXMinus, p)));
 }
 
 TEST(RecurrenceGuard, ARotationRunTurnsRecalledTranslationsWhileMzKeepsItsSign) {
-  const Pattern asks = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kPos, kUnormHalf, kPos);
   (void)decide(MotionPrimitive::kXPlus, asks);
   (void)decide(MotionPrimitive::kXMinus, asks);  // replaced by Rz+: the run starts
   CHECK_EQUAL(as_int(MotionPrimitive::kRzPlus), as_int(decide(MotionPrimitive::kYPlus, asks)));
   CHECK_EQUAL(as_int(MotionPrimitive::kRzPlus), as_int(decide(MotionPrimitive::kXMinus, asks)));
   // Mz lost its sign: the run ends and the network's translation goes out.
-  const Pattern no_mz = pattern(kPos, kUnormHalf, kUnormHalf);
+  const NormalisedWrench no_mz = pattern(kPos, kUnormHalf, kUnormHalf);
   CHECK_EQUAL(as_int(MotionPrimitive::kYPlus), as_int(decide(MotionPrimitive::kYPlus, no_mz)));
 }
 
 TEST(RecurrenceGuard, WithoutRotationRunsTheNextTranslationGoesOut) {
   s.rotation_runs = false;
-  const Pattern asks = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kPos, kUnormHalf, kPos);
   (void)decide(MotionPrimitive::kXPlus, asks);
   (void)decide(MotionPrimitive::kXMinus, asks);
   CHECK_EQUAL(as_int(MotionPrimitive::kYPlus), as_int(decide(MotionPrimitive::kYPlus, asks)));
 }
 
 TEST(RecurrenceGuard, AZMinusRightAfterAnAbsorbedOneIsReplaced) {
-  const Pattern flat = pattern(kUnormHalf, kUnormHalf, kUnormHalf);
+  const NormalisedWrench flat = pattern(kUnormHalf, kUnormHalf, kUnormHalf);
   // No Mz, no lateral force, no rotation made yet: Rz- first.
   CHECK_EQUAL(as_int(MotionPrimitive::kRzMinus), as_int(decide(MotionPrimitive::kZMinus, flat, true)));
   CHECK_EQUAL(as_int(MotionPrimitive::kZMinus), as_int(decide(MotionPrimitive::kZMinus, flat, false)));
 }
 
 TEST(RecurrenceGuard, ARotationThatWoundUpMzIsBlockedForOneDecision) {
-  const Pattern asks = pattern(kUnormHalf, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kUnormHalf, kUnormHalf, kPos);
   g.made(MotionPrimitive::kRzPlus, 100, s);  // decided with Mz 100 mN·m
   g.rotation_check(true, 100 + s.rotation_block_mNm + 1, s);
   const MotionPrimitive out = g.avoid(MotionPrimitive::kRzPlus, asks, false, s);
@@ -95,7 +95,7 @@ TEST(RecurrenceGuard, ARotationThatWoundUpMzIsBlockedForOneDecision) {
 
 TEST(RecurrenceGuard, NoReplacementTurnsThePegPastItsBound) {
   s.max_recovery_rotation_mdeg = s.alignment_step_mdeg;
-  const Pattern asks = pattern(kUnormHalf, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kUnormHalf, kUnormHalf, kPos);
   g.made(MotionPrimitive::kRzPlus, 0, s);  // at the bound
   (void)decide(MotionPrimitive::kXPlus, asks);
   // Back to a remembered pose: Rz+ (what Mz asks for) would pass the bound, the other rotation goes.
@@ -105,13 +105,13 @@ TEST(RecurrenceGuard, NoReplacementTurnsThePegPastItsBound) {
 
 TEST(RecurrenceGuard, SwitchedOffEveryMotionGoesOut) {
   s.rotate_on_recurrence = false;
-  const Pattern asks = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kPos, kUnormHalf, kPos);
   (void)decide(MotionPrimitive::kXPlus, asks);
   CHECK_EQUAL(as_int(MotionPrimitive::kXMinus), as_int(decide(MotionPrimitive::kXMinus, asks)));
 }
 
 TEST(RecurrenceGuard, ACountedZMinusForgetsTheWindow) {
-  const Pattern asks = pattern(kPos, kUnormHalf, kPos);
+  const NormalisedWrench asks = pattern(kPos, kUnormHalf, kPos);
   (void)decide(MotionPrimitive::kXPlus, asks);
   g.progressed();
   CHECK_FALSE(g.visited(MotionPrimitive::kXMinus, s));
@@ -126,7 +126,7 @@ TEST(RecurrenceGuard, FreeSpaceStepsAndTakeBacksAreRemembered) {
 }
 
 TEST(RecurrenceGuard, TheWindowHoldsItsCapacityOfPoses) {
-  const Pattern none = pattern(kUnormHalf, kUnormHalf, kUnormHalf);
+  const NormalisedWrench none = pattern(kUnormHalf, kUnormHalf, kUnormHalf);
   s.rotate_on_recurrence = false;
   for (std::size_t i = 0; i < RecurrenceGuard::kRecurrenceWindow + 1; ++i) (void)decide(MotionPrimitive::kXPlus, none);
   // The origin was the first remembered pose and has been overwritten; the pose one step on has not.
