@@ -2,7 +2,7 @@
 //
 // Register facts: RM0090 ch. 32 via shared/notes/datasheets.md §1. The driver takes the register
 // block by reference, so tests hand it a plain struct (a fake register block) and the board hands
-// it `*reinterpret_cast<BxCanRegisters*>(0x40006400)`.
+// it `*reinterpret_cast<BxCanRegisters*>(stm32f405::kCan1Base)` (drivers/stm32f405_map).
 //
 // Integration (board):
 //   BxCan can(regs, clock);                       // static instance
@@ -37,6 +37,7 @@
 #include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
 #include "platform/status.hpp"
+#include "stm32f405_map/stm32f405_map.hpp"
 
 namespace ftskill::bxcan {
 
@@ -66,7 +67,7 @@ static_assert(offsetof(BxCanRegisters, FMR) == 0x200, "FMR offset");
 static_assert(offsetof(BxCanRegisters, FA1R) == 0x21C, "FA1R offset");
 static_assert(offsetof(BxCanRegisters, filter) == 0x240, "F0R1 offset");
 
-constexpr std::uintptr_t kCan1Base = 0x40006400u;
+constexpr std::uintptr_t kCan1Base = stm32f405::kCan1Base;
 
 // Register bits used (RM0090 §32.9).
 namespace bits {

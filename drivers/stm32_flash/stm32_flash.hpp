@@ -30,11 +30,12 @@
 #include <cstdint>
 
 #include "platform/storage.hpp"
+#include "stm32f405_map/stm32f405_map.hpp"
 
 namespace ftskill::stm32 {
 
 namespace flash {
-constexpr std::uint32_t kRegBase = 0x40023C00u;
+constexpr std::uint32_t kRegBase = stm32f405::kFlashIfBase;
 constexpr std::uint32_t kAcr = kRegBase + 0x00;
 constexpr std::uint32_t kKeyr = kRegBase + 0x04;
 constexpr std::uint32_t kOptkeyr = kRegBase + 0x08;

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_null_storage SOURCES null_storage_test.cpp LINK drv_null_storage)

@@ -1,0 +1,1 @@
+ftskill_add_cpputest(test_quiet_front_end SOURCES quiet_front_end_test.cpp LINK drv_quiet_front_end)
