@@ -2,9 +2,10 @@
 //
 // The host owns time, the raw gauge samples and the robot's CAN frames; the board runs the same
 // Application as everywhere else on them and answers each tick with the frames it sent. The QEMU
-// image (ports/stm32f405, FTSKILL_LOCKSTEP) runs this on USART2; the host build runs the same
-// classes on an in-memory or pty link (ports/linux). Both then send the same frames, byte for
-// byte, for the same session (issue 9: replay equivalence, `ftskill sim --target qemu`).
+// image (ports/stm32f405/lockstep_main.cpp) runs this on USART2 and the host build on an
+// in-memory link (ports/linux/sim), both through the one board loop of ports/lockstep_board. Both
+// then send the same frames, byte for byte, for the same session (replay equivalence,
+// `ftskill sim --target qemu`, docs/board.md).
 //
 // Protocol: ASCII lines, each ending with '\r' (as SLCAN). Hex digits upper case when written,
 // either case when read.
@@ -37,7 +38,7 @@
 //     X                end of the session.
 //     F<offset:8><length:8><crc:8>
 //                      opens a flash transfer: length bytes to program into the board's flash
-//                      (the link's Storage, e.g. lockstep::BoardRamFlash) from offset on, whose
+//                      (the link's Storage, e.g. the lockstep board's RamFlash) from offset on, whose
 //                      CRC-32 (core/crc.hpp, ISO-HDLC) is crc. This is how a host flashes a
 //                      knowledge base (a provisioning image, write_kb_provisioning_image) before
 //                      the board boots. Only before K and the first tick (E07 after them, and on

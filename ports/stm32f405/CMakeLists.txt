@@ -21,7 +21,7 @@ endif()
 
 # Port sources shared by the image and the probes below.
 add_library(port_stm32f405 STATIC board.cpp startup.cpp)
-target_link_libraries(port_stm32f405 PUBLIC fw_core PRIVATE ftskill_firmware_rules)
+target_link_libraries(port_stm32f405 PUBLIC fw_core drv_stm32f405_map PRIVATE ftskill_firmware_rules)
 target_compile_definitions(port_stm32f405 PUBLIC ${board_defs})
 
 # ftskill_board_image(NAME SOURCES ... LINK ... [RAM_BUDGET bytes] [EXCLUDE_FROM_ALL])
@@ -56,22 +56,23 @@ function(ftskill_board_image name)
     VERBATIM)
 endfunction()
 
+# One root file per image: board_main.cpp (the board), qemu_smoke_main.cpp (the QEMU smoke image
+# and its safe-state test twin), lockstep_main.cpp (the QEMU lockstep image); image.cpp is what
+# every image prints.
 if(FTSKILL_TARGET STREQUAL "netduinoplus2")
-  set(image_drivers drv_slcan)
-else()
-  set(image_drivers drv_bxcan drv_ads131m06 drv_stm32_flash)
-endif()
-ftskill_board_image(${image} SOURCES main.cpp LINK fw_app ${image_drivers})
-if(FTSKILL_TARGET STREQUAL "netduinoplus2")
+  set(smoke_link fw_app drv_slcan drv_stm32_usart2 drv_quiet_front_end drv_null_storage)
+  ftskill_board_image(${image} SOURCES qemu_smoke_main.cpp image.cpp LINK ${smoke_link})
   # The same image with a contract violation at 300 ms: the safe-state test below.
-  ftskill_board_image(${image}-contract-test SOURCES main.cpp LINK fw_app ${image_drivers})
+  ftskill_board_image(${image}-contract-test SOURCES qemu_smoke_main.cpp image.cpp LINK ${smoke_link})
   target_compile_definitions(${image}-contract-test PRIVATE FTSKILL_INJECT_CONTRACT_VIOLATION_AT_MS=300)
-  # The lockstep image (issue 9): the whole controller driven by a host over USART2
-  # (drivers/lockstep, docs/board.md "The lockstep image"). Its 64 KiB RAM flash counts against the
-  # RAM budget of this image only.
-  ftskill_board_image(${image}-lockstep SOURCES main.cpp LINK fw_app drv_slcan drv_lockstep
+  # The lockstep image: the whole controller driven by a host over USART2 (ports/lockstep_board,
+  # docs/board.md "The lockstep image"). Its 64 KiB RAM flash counts against the RAM budget of
+  # this image only.
+  ftskill_board_image(${image}-lockstep SOURCES lockstep_main.cpp image.cpp LINK port_lockstep_board drv_stm32_usart2
                       RAM_BUDGET ${FTSKILL_LOCKSTEP_RAM_BUDGET})
-  target_compile_definitions(${image}-lockstep PRIVATE FTSKILL_LOCKSTEP=1)
+else()
+  ftskill_board_image(${image} SOURCES board_main.cpp image.cpp
+                      LINK fw_app drv_bxcan drv_ads131m06 drv_stm32_flash drv_stm32_spi1)
 endif()
 
 # Probes for the build's own rules: built only by the tests in tests/build (via this tree).

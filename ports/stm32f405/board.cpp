@@ -2,13 +2,15 @@
 
 #include "core/contract.hpp"
 #include "core/text_writer.hpp"
-#include "mmio.hpp"
+#include "stm32f405_map/stm32f405_map.hpp"
 
 #ifndef FTSKILL_QEMU
 #define FTSKILL_QEMU 0
 #endif
 
 namespace ftskill::board {
+
+using namespace ftskill::stm32f405;
 
 namespace {
 

@@ -8,7 +8,7 @@
 
 #include "board.hpp"
 #include "core/contract.hpp"
-#include "mmio.hpp"
+#include "stm32f405_map/stm32f405_map.hpp"
 
 extern "C" {
 extern std::uint32_t __data_start, __data_end, __data_load, __bss_start, __bss_end;
@@ -96,10 +96,10 @@ constexpr VectorTable make_table() {
 
 __attribute__((section(".isr_vector"), used)) const VectorTable g_vector_table = make_table();
 
-int board_main();  // main.cpp
+int board_main();  // the image's root: board_main.cpp, qemu_smoke_main.cpp or lockstep_main.cpp
 
 extern "C" [[noreturn]] void reset_handler() {
-  using namespace ftskill::board;
+  using namespace ftskill::stm32f405;
   reg(kScbCpacr) |= 0xFu << 20;  // CP10, CP11 full access
   __asm__ volatile("dsb\n isb" ::: "memory");
 

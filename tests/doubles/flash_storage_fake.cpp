@@ -1,5 +1,7 @@
 #include "flash_storage_fake.hpp"
 
+#include <algorithm>
+
 namespace ftskill::test {
 
 namespace {
@@ -8,7 +10,11 @@ std::uint8_t scramble(std::size_t offset) { return static_cast<std::uint8_t>((of
 }  // namespace
 
 FlashStorageFake::FlashStorageFake(std::size_t blocks, std::size_t block_size, std::size_t program_unit)
-    : bytes_(blocks * block_size, kErasedByte), block_size_(block_size), program_unit_(program_unit) {}
+    : bytes_(blocks * block_size, kErasedByte), flash_(bytes_.data(), blocks, block_size, program_unit) {}
+
+void FlashStorageFake::set_bytes(const std::vector<std::uint8_t>& b) {
+  if (b.size() == bytes_.size()) std::copy(b.begin(), b.end(), bytes_.begin());
+}
 
 bool FlashStorageFake::cut_now() {
   const bool cut = steps_ == cut_at_;
@@ -19,30 +25,28 @@ bool FlashStorageFake::cut_now() {
 
 Status FlashStorageFake::read(std::size_t offset, std::uint8_t* out, std::size_t len) const {
   if (!powered_) return Status::kIoError;
-  if (offset > bytes_.size() || len > bytes_.size() - offset) return Status::kOutOfRange;
-  for (std::size_t i = 0; i < len; ++i) out[i] = bytes_[offset + i];
-  return Status::kOk;
+  return flash_.read(offset, out, len);
 }
 
 Status FlashStorageFake::erase(std::size_t block) {
   if (!powered_) return Status::kIoError;
-  if (block >= bytes_.size() / block_size_) return Status::kOutOfRange;
+  const Status valid = flash_.check_erase(block);
+  if (!ok(valid)) return valid;
   ++erases_;
-  const std::size_t base = block * block_size_;
   if (cut_now()) {
-    for (std::size_t i = 0; i < block_size_; ++i) {
-      bytes_[base + i] = i < block_size_ / 2 ? kErasedByte : static_cast<std::uint8_t>(bytes_[base + i] | scramble(base + i));
+    const std::size_t size = flash_.block_size(), base = block * size;
+    for (std::size_t i = 0; i < size; ++i) {
+      bytes_[base + i] = i < size / 2 ? kErasedByte : static_cast<std::uint8_t>(bytes_[base + i] | scramble(base + i));
     }
     return Status::kIoError;
   }
-  for (std::size_t i = 0; i < block_size_; ++i) bytes_[base + i] = kErasedByte;
-  return Status::kOk;
+  return flash_.erase(block);
 }
 
 Status FlashStorageFake::program(std::size_t offset, const std::uint8_t* data, std::size_t len) {
   if (!powered_) return Status::kIoError;
-  if (offset % program_unit_ != 0 || len % program_unit_ != 0) return Status::kInvalidArgument;
-  if (offset > bytes_.size() || len > bytes_.size() - offset) return Status::kOutOfRange;
+  const Status valid = flash_.check_program(offset, len);
+  if (!ok(valid)) return valid;
   ++programs_;
   if (cut_now()) {
     for (std::size_t i = 0; i < len; ++i) {
@@ -51,11 +55,9 @@ Status FlashStorageFake::program(std::size_t offset, const std::uint8_t* data, s
     }
     return Status::kIoError;
   }
-  for (std::size_t i = 0; i < len; ++i) {
-    const bool stuck = offset + i == stuck_offset_;
-    bytes_[offset + i] = static_cast<std::uint8_t>((bytes_[offset + i] & data[i]) | (stuck ? stuck_mask_ : 0u));
-  }
-  return Status::kOk;
+  const Status s = flash_.program(offset, data, len);
+  if (ok(s) && stuck_offset_ >= offset && stuck_offset_ - offset < len) bytes_[stuck_offset_] |= stuck_mask_;
+  return s;
 }
 
 }  // namespace ftskill::test

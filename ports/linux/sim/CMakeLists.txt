@@ -16,7 +16,7 @@ target_include_directories(ftskill_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_ft fw_proto PRIVATE ftskill_warnings)
 
 # The cell with the firmware core (firmware/app Application) in the loop, built in or as a lockstep
-# board (drivers/lockstep: the host build in process, or the QEMU image), and its session recorder.
+# board (ports/lockstep_board: the host build in process, or the QEMU image), and its session recorder.
 add_library(ftskill_sim_experiment STATIC experiment.cpp lockstep_host.cpp session.cpp)
-target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim fw_app drv_can_sim drv_lockstep drv_slcan ftskill_host
+target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim fw_app port_lockstep_board drv_can_sim drv_lockstep drv_slcan ftskill_host
                       PRIVATE ftskill_warnings)

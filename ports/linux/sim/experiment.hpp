@@ -4,7 +4,7 @@
 //   SimulatedClock ─┬─ Application (firmware/app: the same core as the board image)
 //                   │     ├─ FtFrontEnd  = SimFtFrontEnd (raw gauge counts from the cell)
 //                   │     ├─ CanBus      = in-process bus endpoint 0 (drivers/can_sim)
-//                   │     └─ Storage     = RamStorage (blank flash at every run, or flashed
+//                   │     └─ Storage     = RamFlash (blank flash at every run, or flashed
 //                   │                      with a provisioning KB image: ExperimentSettings::kb_image)
 //                   ├─ SimRobotController on endpoint 1 (robot side of docs/can-protocol.md)
 //                   │     └─ Cell (MuJoCo): the robot, the peg and the hole
@@ -40,13 +40,13 @@
 
 #include "app/application.hpp"
 #include "app/cell_config.hpp"
+#include "platform/ram_flash.hpp"
 #include "can_sim/can_sim.hpp"
 #include "host/host_clock.hpp"
 #include "sim/capture_writer.hpp"
 #include "sim/lockstep_host.hpp"
 #include "sim/session.hpp"
 #include "sim/cell.hpp"
-#include "sim/ram_storage.hpp"
 #include "sim/robot_controller.hpp"
 #include "sim/sim_ft_front_end.hpp"
 
@@ -177,7 +177,8 @@ class Experiment {
   can_sim::SimCanNetwork network_{clock_};
   Cell cell_;
   std::unique_ptr<SimFtFrontEnd> front_end_;
-  RamStorage storage_{4, 16384, 4};  // the geometry `ftskill run` uses
+  std::vector<std::uint8_t> flash_bytes_ = std::vector<std::uint8_t>(4 * 16384);  // before storage_
+  RamFlash storage_{flash_bytes_.data(), 4, 16384, 4};  // the geometry `ftskill run` uses
   NullConsole console_;
   std::unique_ptr<SessionRecorder> recorder_;
   std::unique_ptr<RecordingFrontEnd> recording_front_end_;

@@ -25,7 +25,8 @@
 #include "app/application.hpp"
 #include "core/crc.hpp"
 #include "lockstep/lockstep.hpp"
-#include "lockstep/ram_flash.hpp"
+#include "lockstep_board/lockstep_board.hpp"
+#include "platform/ram_flash.hpp"
 #include "slcan/slcan.hpp"
 #include "slcan/slcan_codec.hpp"
 
@@ -139,12 +140,13 @@ std::vector<FlashRun> flash_runs(const std::vector<std::uint8_t>& image) {
 }
 
 std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base) {
-  auto flash = std::make_unique<lockstep::BoardRamFlash>();
-  if (!ok(write_kb_provisioning_image(*flash, base))) {
+  // The lockstep board's geometry (ports/lockstep_board): the image is laid out as that board's
+  // flash would hold it.
+  std::vector<std::uint8_t> bytes(lockstep::kFlashSize);
+  RamFlash flash(bytes.data(), lockstep::kFlashBlocks, lockstep::kFlashBlockSize, lockstep::kFlashProgramUnit);
+  if (!ok(write_kb_provisioning_image(flash, base))) {
     throw std::runtime_error("the knowledge base does not fit the lockstep board's flash");
   }
-  std::vector<std::uint8_t> bytes(flash->size());
-  if (!ok(flash->read(0, bytes.data(), bytes.size()))) throw std::runtime_error("cannot read the provisioning image back");
   return bytes;
 }
 
@@ -334,12 +336,10 @@ class StringConsole final : public SerialPort {
   std::string text;
 };
 
-// The lockstep composition of the QEMU image, run in this process.
+// The lockstep board (ports/lockstep_board: the loop the QEMU image runs), in this process.
 class InProcessBoard final : public BoardStream {
-  static constexpr int kMaxPassesPerTick = 256;
-
  public:
-  InProcessBoard() : link_(pipe_, &flash_), can_(link_.can_port(), link_.clock()) { (void)can_.open(500000); }
+  InProcessBoard() : board_(std::make_unique<lockstep::LockstepBoard>(pipe_, console_)) { board_->start(); }
 
   void write(const std::string& bytes) override { pipe_.to_board += bytes; }
 
@@ -357,47 +357,15 @@ class InProcessBoard final : public BoardStream {
   // The board's main loop, until it has used up its input.
   void run() {
     for (int guard = 0; guard < 1000000; ++guard) {
-      const lockstep::LockstepLink::Event e = link_.poll();
-      switch (e) {
-        case lockstep::LockstepLink::Event::kCell: {
-          CellParameters cell;
-          if (app_ != nullptr || !ok(decode_cell_parameters(link_.cell_text(), link_.cell_length(), cell))) {
-            link_.refuse(lockstep::LockstepError::kCellTooLate);
-          } else {
-            build(cell);
-          }
-          break;
-        }
-        case lockstep::LockstepLink::Event::kTick:
-          if (app_ == nullptr) build(CellParameters{});
-          // The image's bound on scheduler passes per tick (ports/stm32f405/main.cpp).
-          for (int i = 0; i < kMaxPassesPerTick && app_->step(); ++i) {
-          }
-          can_.service();
-          (void)link_.answer_tick();
-          break;
-        case lockstep::LockstepLink::Event::kEnd:
-          if (app_ != nullptr) app_->write_report();
-          (void)link_.answer_end();
-          break;
-        case lockstep::LockstepLink::Event::kNone:
-          if (!pipe_.input_left()) return;
-          break;
-      }
+      const lockstep::LockstepLink::Event e = board_->serve();
+      if (e == lockstep::LockstepLink::Event::kEnd) (void)board_->answer_end();
+      if (e == lockstep::LockstepLink::Event::kNone && !pipe_.input_left()) return;
     }
   }
 
-  void build(const CellParameters& cell) {
-    const ApplicationConfig config = cell_application_config(cell);
-    app_ = std::make_unique<Application>(link_.clock(), console_, nullptr, can_, link_.front_end(), flash_, config);
-  }
-
   BytePipe pipe_;
-  lockstep::BoardRamFlash flash_;  // before link_, which programs it (F/f) until K
-  lockstep::LockstepLink link_;
-  slcan::SlcanBus can_;
   StringConsole console_;
-  std::unique_ptr<Application> app_;
+  std::unique_ptr<lockstep::LockstepBoard> board_;  // after the pipe and console it writes to
 };
 
 // ---- the board as the QEMU image ----------------------------------------------------------------

@@ -12,10 +12,9 @@
 //                     when it is 1000 us after the previous one), the long G and @ otherwise.
 //                     flash_image() flashes the board's storage before K (F/f records): a KB
 //                     provisioning image from kb_provisioning_flash(), as a production tool would.
-//   InProcessBoard    the board as the host build: LockstepLink + SlcanBus on its CAN port +
-//                     LockstepFrontEnd + BoardRamFlash + Application(cell_application_config(K)),
-//                     over an in-memory byte pipe; runs when the host reads. The same composition
-//                     as the QEMU lockstep image (ports/stm32f405/main.cpp, FTSKILL_LOCKSTEP).
+//   InProcessBoard    the board as the host build: lockstep::LockstepBoard (ports/lockstep_board,
+//                     the loop the QEMU lockstep image runs) over an in-memory byte pipe; runs
+//                     when the host reads.
 //   QemuBoard         qemu-system-arm -M netduinoplus2 running the lockstep image: USART1 (the
 //                     console) to a file, USART2 (the link) on a unix socket this class connects to,
 //                     -icount shift=0. Destroying it ends QEMU (X first when the session is open).
@@ -135,7 +134,7 @@ struct FlashRun {
 // file records (sim/session.hpp). O(image size).
 std::vector<FlashRun> flash_runs(const std::vector<std::uint8_t>& image);
 
-// The board's flash (lockstep::BoardRamFlash, 64 KiB) with base written as a provisioning image
+// The lockstep board's flash (lockstep::kFlashSize, 64 KiB) with base written as a provisioning image
 // (write_kb_provisioning_image, firmware/app): what flash_image() sends so that the board boots
 // from base (BootReport::provisioned). Throws std::runtime_error when it does not fit.
 std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base);

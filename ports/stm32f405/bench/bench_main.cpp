@@ -2,36 +2,37 @@
 #include <cstdint>
 
 #include "../board.hpp"
-#include "../mmio.hpp"
 #include "bench.hpp"
 #include "core/text_writer.hpp"
+#include "stm32f405_map/stm32f405_map.hpp"
 
 namespace ftskill::bench {
 
 namespace {
 board::ConsoleUsart g_console;
 std::uint32_t g_overhead = 0;
-constexpr std::uint32_t kTimCr1 = board::kTim2Base + 0x00;
-constexpr std::uint32_t kTimEgr = board::kTim2Base + 0x14;
-constexpr std::uint32_t kTimCnt = board::kTim2Base + 0x24;
-constexpr std::uint32_t kTimPsc = board::kTim2Base + 0x28;
-constexpr std::uint32_t kTimArr = board::kTim2Base + 0x2C;
+using stm32f405::reg;
+constexpr std::uint32_t kTimCr1 = stm32f405::kTim2Base + stm32f405::kTimCr1;
+constexpr std::uint32_t kTimEgr = stm32f405::kTim2Base + stm32f405::kTimEgr;
+constexpr std::uint32_t kTimCnt = stm32f405::kTim2Base + stm32f405::kTimCnt;
+constexpr std::uint32_t kTimPsc = stm32f405::kTim2Base + stm32f405::kTimPsc;
+constexpr std::uint32_t kTimArr = stm32f405::kTim2Base + stm32f405::kTimArr;
 }  // namespace
 
 void counter_start() {
-  board::reg(board::kRccApb1enr) |= 1u << 0;  // TIM2EN
-  board::reg(kTimPsc) = 0;
-  board::reg(kTimArr) = 0xFFFFFFFFu;
-  board::reg(kTimEgr) = 1u;  // update: load PSC
-  board::reg(kTimCnt) = 0;
-  board::reg(kTimCr1) = 1u;  // CEN
+  reg(stm32f405::kRccApb1enr) |= 1u << 0;  // TIM2EN
+  reg(kTimPsc) = 0;
+  reg(kTimArr) = 0xFFFFFFFFu;
+  reg(kTimEgr) = 1u;  // update: load PSC
+  reg(kTimCnt) = 0;
+  reg(kTimCr1) = 1u;  // CEN
   // Overhead of an empty measurement, subtracted from every figure.
   const std::uint32_t a = counter_read();
   const std::uint32_t b = counter_read();
   g_overhead = b - a;
 }
 
-std::uint32_t counter_read() { return board::reg(kTimCnt); }
+std::uint32_t counter_read() { return reg(kTimCnt); }
 std::uint32_t counter_overhead() { return g_overhead; }
 
 void print_line(const char* text) {

@@ -8,7 +8,8 @@
 
 #include "drivers/slcan/fake_serial_port.hpp"
 #include "lockstep/lockstep.hpp"
-#include "lockstep/ram_flash.hpp"
+#include "lockstep_board/lockstep_board.hpp"
+#include "platform/ram_flash.hpp"
 #include "sim/lockstep_host.hpp"
 
 #include "CppUTest/TestHarness.h"
@@ -33,16 +34,17 @@ class FlashOnlyBoard final : public sim::BoardStream {
   }
   std::string name() const override { return "flash-only board"; }
 
-  const lockstep::BoardRamFlash& flash() const { return flash_; }
+  const RamFlash& flash() const { return flash_; }
   const lockstep::LinkCounters& counters() const { return link_.counters(); }
 
  private:
   test::FakeSerialPort port_;
-  lockstep::BoardRamFlash flash_;
+  std::uint8_t bytes_[lockstep::kFlashSize];
+  RamFlash flash_{bytes_, lockstep::kFlashBlocks, lockstep::kFlashBlockSize, lockstep::kFlashProgramUnit};
   lockstep::LockstepLink link_{port_, &flash_};
 };
 
-std::vector<std::uint8_t> erased_image() { return std::vector<std::uint8_t>(lockstep::BoardRamFlash::kSize, 0xFF); }
+std::vector<std::uint8_t> erased_image() { return std::vector<std::uint8_t>(lockstep::kFlashSize, 0xFF); }
 
 bool throws_naming(const std::function<void()>& f, const std::string& text) {
   try {
@@ -79,14 +81,14 @@ TEST(LockstepHostFlash, AKbProvisioningImageIsTheStoresHeaderAndTheKb) {
   const kb::Pattern pattern = {kUnormHalf, kUnormHalf, kUnormOne, kUnormHalf, kUnormHalf, kUnormHalf};
   CHECK(Status::kOk == base.add(pattern, MotionPrimitive::kZPlus));
   const std::vector<std::uint8_t> image = sim::kb_provisioning_flash(base);
-  CHECK_EQUAL(lockstep::BoardRamFlash::kSize, image.size());
+  CHECK_EQUAL(lockstep::kFlashSize, image.size());
   host.flash_image(image);
   CHECK_EQUAL(1u, host.counters().flash_transfers);
   CHECK(host.counters().flash_bytes < 200u);  // a 32-byte slot header and a one-entry KB
 }
 
 TEST(LockstepHostFlash, ARefusedTransferThrowsNamingTheErrorAndATickBeforeItToo) {
-  std::vector<std::uint8_t> too_big(lockstep::BoardRamFlash::kSize + 8, 0x00);
+  std::vector<std::uint8_t> too_big(lockstep::kFlashSize + 8, 0x00);
   CHECK_TRUE(throws_naming([&] { host.flash_image(too_big); }, "E08 (flash range)"));
 
   FlashOnlyBoard ticked_board;

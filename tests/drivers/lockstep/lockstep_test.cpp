@@ -4,7 +4,7 @@
 
 #include "core/crc.hpp"
 #include "lockstep/lockstep.hpp"
-#include "lockstep/ram_flash.hpp"
+#include "platform/ram_flash.hpp"
 #include "slcan/slcan.hpp"
 #include "drivers/slcan/fake_serial_port.hpp"
 
@@ -661,7 +661,8 @@ TEST(LockstepCodec, FlashRecordsRoundTripAndTheirDecodersRefuseBadHexAndLengths)
 
 TEST_GROUP(LockstepFlash) {
   test::FakeSerialPort port;
-  RamFlash<4, 64, 4> flash;  // 256 bytes
+  std::uint8_t bytes[256];
+  RamFlash flash{bytes, 4, 64, 4};  // 256 bytes
   LockstepLink link{port, &flash};
 };
 
@@ -762,7 +763,8 @@ TEST(LockstepFlash, TransfersAfterTheCellOrTheFirstTickAreRefusedWithE07) {
   CHECK_TRUE(flash_is_blank(flash));
 
   test::FakeSerialPort port2;
-  RamFlash<4, 64, 4> flash2;
+  std::uint8_t bytes2[256];
+  RamFlash flash2{bytes2, 4, 64, 4};
   LockstepLink ticked{port2, &flash2};
   port2.incoming = tick_line(1) + flash_lines(0, data);
   CHECK(LockstepLink::Event::kTick == ticked.poll());
@@ -796,54 +798,4 @@ TEST(LockstepFlash, ProgrammingOverProgrammedBitsFailsItsCheckNorSemantics) {
   poll_until_empty(link, port);
   STRCMP_EQUAL(error_line(LockstepError::kFlashCheck).c_str(), port.written.c_str());
   CHECK_TRUE(flash_is_blank(flash));  // the refused transfer's block is erased
-}
-
-// ---- RAM flash ----------------------------------------------------------------------------------
-
-TEST_GROUP(RamFlash) {
-  RamFlash<4, 64, 4> flash;
-};
-
-TEST(RamFlash, StartsErasedWithTheGeometryItWasGiven) {
-  CHECK_EQUAL(256u, flash.size());
-  CHECK_EQUAL(64u, flash.block_size());
-  CHECK_EQUAL(4u, flash.program_unit());
-  std::uint8_t buf[256];
-  CHECK(Status::kOk == flash.read(0, buf, sizeof buf));
-  for (std::uint8_t b : buf) CHECK_EQUAL(0xFF, b);
-  CHECK_EQUAL(65536u, BoardRamFlash::kSize);
-}
-
-TEST(RamFlash, ProgramOnlyClearsBitsAndEraseSetsTheWholeBlock) {
-  const std::uint8_t a[4] = {0xF0, 0x0F, 0xAA, 0xFF};
-  const std::uint8_t b[4] = {0x3C, 0xFF, 0x55, 0x00};
-  CHECK(Status::kOk == flash.program(64, a, 4));
-  CHECK(Status::kOk == flash.program(64, b, 4));
-  std::uint8_t out[4];
-  CHECK(Status::kOk == flash.read(64, out, 4));
-  CHECK_EQUAL(0x30, out[0]);
-  CHECK_EQUAL(0x0F, out[1]);
-  CHECK_EQUAL(0x00, out[2]);
-  CHECK_EQUAL(0x00, out[3]);
-  CHECK(Status::kOk == flash.program(0, a, 4));
-  CHECK(Status::kOk == flash.erase(1));
-  CHECK(Status::kOk == flash.read(64, out, 4));
-  for (std::uint8_t v : out) CHECK_EQUAL(0xFF, v);
-  CHECK(Status::kOk == flash.read(0, out, 4));
-  CHECK_EQUAL(0xF0, out[0]);  // block 0 untouched
-  CHECK_EQUAL(1u, flash.erases());
-}
-
-TEST(RamFlash, RefusesMisalignedAndOutOfRangeAccessChangingNothing) {
-  const std::uint8_t z[8] = {};
-  CHECK(Status::kInvalidArgument == flash.program(2, z, 4));
-  CHECK(Status::kInvalidArgument == flash.program(0, z, 3));
-  CHECK(Status::kOutOfRange == flash.program(252, z, 8));
-  CHECK(Status::kOutOfRange == flash.erase(4));
-  std::uint8_t out[8];
-  CHECK(Status::kOutOfRange == flash.read(250, out, 8));
-  CHECK(Status::kOutOfRange == flash.read(257, out, 0));
-  CHECK(Status::kOk == flash.read(256, out, 0));
-  CHECK(Status::kOk == flash.read(248, out, 8));
-  for (std::uint8_t v : out) CHECK_EQUAL(0xFF, v);
 }
