@@ -127,6 +127,11 @@ constexpr std::size_t kFlashChunkBytes = 32;  // data bytes of one f line (64 he
 constexpr std::size_t kFlashHeaderLine = 1 + 3 * 8 + 1;  // "F" + offset, length, crc + '\r'
 
 constexpr std::uint64_t kTickStepUs = 1000;        // the time step of a '+' tick
+// The release grid: the lockstep board releases its tasks only at multiples of this many
+// microseconds of its clock (ports/lockstep_board checks every task period against it at compile
+// time). A tick between two grid points runs nothing, so a host may leave such ticks out and send
+// their frames and samples with the next grid tick: the board's frames do not change.
+constexpr std::uint64_t kReleaseGridUs = kTickStepUs;
 constexpr std::size_t kShortSampleChannels = 6;      // the channel count of a 'g' sample
 constexpr std::int32_t kShortCountMin = -(1 << 23);  // the range of a 'g' sample's counts
 constexpr std::int32_t kShortCountMax = (1 << 23) - 1;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "kb/kb.hpp"
+#include "lockstep/lockstep.hpp"
 
 namespace ftskill::sim {
 namespace {
@@ -174,35 +175,14 @@ void Experiment::tick() {
   }
 }
 
-namespace {
-
-// The grid every task release of the board falls on after its first tick: the gcd of the task
-// periods (the scheduler releases each task at k x period from its start, firmware/sched).
-std::uint64_t task_release_grid_us() {
-  std::uint64_t g = 0;
-  for (const TaskSpec& t : Application::kTaskSpecs) {
-    std::uint64_t a = t.period_us, b = g;
-    while (b != 0) {
-      const std::uint64_t r = a % b;
-      a = b;
-      b = r;
-    }
-    g = a;
-  }
-  return g == 0 ? 1 : g;
-}
-
-}  // namespace
-
 // The lockstep board's tick: what the robot sent since the last tick and the sensor's due sample
 // go over the link; the board's answer goes onto the bus from its endpoint. After the first tick
-// only ticks on the task grid are sent: the board runs nothing in the others (no task is released
-// there), so what arrives in them waits for the next one, as the built-in board reads it then too;
-// and QEMU's one-byte USART makes every line count (see session.hpp). Returns false for a tick
-// not sent.
+// only ticks on the protocol's release grid (lockstep::kReleaseGridUs) are sent: the board runs
+// nothing in the others, so what arrives in them waits for the next one, as the built-in board
+// reads it then too; and QEMU's one-byte USART makes every line count (see session.hpp). Returns
+// false for a tick not sent.
 bool Experiment::remote_tick(std::uint64_t now) {
-  static const std::uint64_t grid = task_release_grid_us();
-  if (remote_->counters().ticks > 0 && now % grid != 0) return false;
+  if (remote_->counters().ticks > 0 && now % lockstep::kReleaseGridUs != 0) return false;
   auto& bridge = network_.endpoint(0);
   CanRxFrame rx;
   while (bridge.receive(rx)) {
