@@ -1,1 +1,1 @@
-ftskill_driver(bxcan SOURCES bxcan.cpp DEPENDS fw_core)
+ftskill_driver(bxcan SOURCES bxcan.cpp DEPENDS fw_core drv_stm32f405_map)
