@@ -57,7 +57,6 @@
 #include "host/exit_code.hpp"
 #include "kb_json/kb_json.hpp"
 #include "kb/kb.hpp"
-#include "sim/capture_writer.hpp"
 #include "sim/experiment.hpp"
 
 namespace {
@@ -360,12 +359,19 @@ int run_sim(const SimOptions& o) {
     offsets.assign(std::begin(kTableOne), std::end(kTableOne));
   }
 
-  std::unique_ptr<CaptureWriter> capture;
+  // canio's writers, as `ftskill can` and `ftskill run` use them: FILE.pcap a pcap, any other name
+  // a candump log (the simulation has always written a log for any other name).
+  std::unique_ptr<ftskill::canio::CaptureWriter> capture;
   if (!o.capture_path.empty()) {
     try {
-      capture = std::make_unique<CaptureWriter>(o.capture_path);
-    } catch (const std::runtime_error& e) {
-      throw CommandError(kExitIoError, std::string("--capture: ") + e.what());
+      const bool pcap = o.capture_path.size() >= 5 && o.capture_path.compare(o.capture_path.size() - 5, 5, ".pcap") == 0;
+      if (pcap) {
+        capture = std::make_unique<ftskill::canio::PcapWriter>(o.capture_path);
+      } else {
+        capture = std::make_unique<ftskill::canio::CandumpLogWriter>(o.capture_path, "can0");
+      }
+    } catch (const std::exception& e) {
+      throw CommandError(kExitIoError, e.what());  // "--capture: cannot write PATH"
     }
   }
   if (!o.json_path.empty()) {  // fail early, before minutes of simulation

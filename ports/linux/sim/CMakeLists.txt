@@ -9,8 +9,7 @@ endif()
 
 # The cell, the sensor and the robot: no firmware core inside.
 add_library(ftskill_sim STATIC
-  scene.cpp box_collision.cpp cylinder_collision.cpp hole_collision.cpp cell.cpp rule_controller.cpp sim_ft_front_end.cpp robot_controller.cpp
-  capture_writer.cpp)
+  scene.cpp box_collision.cpp cylinder_collision.cpp hole_collision.cpp cell.cpp rule_controller.cpp sim_ft_front_end.cpp robot_controller.cpp)
 target_include_directories(ftskill_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(ftskill_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_ft fw_proto PRIVATE ftskill_warnings)
@@ -18,5 +17,5 @@ target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_f
 # The cell with the firmware core (firmware/app Application) in the loop, built in or as a lockstep
 # board (ports/lockstep_board: the host build in process, or the QEMU image), and its session recorder.
 add_library(ftskill_sim_experiment STATIC experiment.cpp lockstep_host.cpp session.cpp)
-target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim fw_app port_lockstep_board drv_can_sim drv_lockstep drv_slcan ftskill_host
+target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim ftskill_canio fw_app port_lockstep_board drv_can_sim drv_lockstep drv_slcan ftskill_host
                       PRIVATE ftskill_warnings)

@@ -51,7 +51,7 @@ ApplicationConfig simulation_board_config(const ExperimentSettings& s) {
   return cell_application_config(simulation_cell_parameters(s));
 }
 
-Experiment::Experiment(const ExperimentSettings& s, CaptureWriter* capture)
+Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* capture)
     : settings_(s),
       capture_(capture),
       cell_(s.scene),
@@ -171,7 +171,7 @@ void Experiment::tick() {
   CanRxFrame rx;
   auto& listener = network_.endpoint(2);
   while (listener.receive(rx)) {
-    if (capture_ != nullptr) capture_->write(rx.frame, rx.timestamp_us);
+    if (capture_ != nullptr) capture_->write(rx.frame, kCaptureEpochUs + rx.timestamp_us);
   }
 }
 

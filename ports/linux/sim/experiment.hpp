@@ -8,7 +8,7 @@
 //                   │                      with a provisioning KB image: ExperimentSettings::kb_image)
 //                   ├─ SimRobotController on endpoint 1 (robot side of docs/can-protocol.md)
 //                   │     └─ Cell (MuJoCo): the robot, the peg and the hole
-//                   └─ capture listener on endpoint 2 (CaptureWriter, optional)
+//                   └─ capture listener on endpoint 2 (canio::CaptureWriter, optional)
 //
 // Board targets (ExperimentSettings::board_target): "builtin" is the Application above; "host" and
 // "qemu[:IMAGE]" put a lockstep board (drivers/lockstep; sim/lockstep_host.hpp) in its place: each
@@ -43,7 +43,7 @@
 #include "platform/ram_flash.hpp"
 #include "can_sim/can_sim.hpp"
 #include "host/host_clock.hpp"
-#include "sim/capture_writer.hpp"
+#include "canio/capture.hpp"
 #include "sim/lockstep_host.hpp"
 #include "sim/session.hpp"
 #include "sim/cell.hpp"
@@ -136,7 +136,10 @@ class Experiment {
   // parser refuses (the message names the reason), std::runtime_error when the board does not boot
   // (F/T configuration refused, not booted from the flashed KB, QEMU or its image missing, a link
   // error).
-  Experiment(const ExperimentSettings& settings, CaptureWriter* capture);
+  // Captures are stamped with the simulated clock plus this fixed epoch, so the same run writes the
+  // same bytes.
+  static constexpr std::uint64_t kCaptureEpochUs = 1700000000ull * 1000000ull;
+  Experiment(const ExperimentSettings& settings, canio::CaptureWriter* capture);
   ~Experiment();
 
   // ACQ-PKB from scratch (seed 000 §4.2.2): the peg at the insertion centre, ROBOT_COMMAND acquire;
@@ -172,7 +175,7 @@ class Experiment {
   void observe(const CanFrame& f);
 
   ExperimentSettings settings_;
-  CaptureWriter* capture_;
+  canio::CaptureWriter* capture_;
   host::SimulatedClock clock_;
   can_sim::SimCanNetwork network_{clock_};
   Cell cell_;
