@@ -127,11 +127,6 @@ constexpr std::size_t kFlashChunkBytes = 32;  // data bytes of one f line (64 he
 constexpr std::size_t kFlashHeaderLine = 1 + 3 * 8 + 1;  // "F" + offset, length, crc + '\r'
 
 constexpr std::uint64_t kTickStepUs = 1000;        // the time step of a '+' tick
-// The release grid: the lockstep board releases its tasks only at multiples of this many
-// microseconds of its clock (ports/lockstep_board checks every task period against it at compile
-// time). A tick between two grid points runs nothing, so a host may leave such ticks out and send
-// their frames and samples with the next grid tick: the board's frames do not change.
-constexpr std::uint64_t kReleaseGridUs = kTickStepUs;
 constexpr std::size_t kShortSampleChannels = 6;      // the channel count of a 'g' sample
 constexpr std::int32_t kShortCountMin = -(1 << 23);  // the range of a 'g' sample's counts
 constexpr std::int32_t kShortCountMax = (1 << 23) - 1;
@@ -174,7 +169,7 @@ bool decode_flash_header(const char* line, std::size_t len, std::uint32_t& offse
                          std::uint32_t& crc);
 bool decode_flash_chunk(const char* line, std::size_t len, std::uint8_t* out, std::size_t& len_out);
 
-struct LinkCounters {
+struct LockstepCounters {
   std::uint32_t ticks = 0;
   std::uint32_t samples = 0;            // samples accepted
   std::uint32_t frame_lines = 0;        // SLCAN lines forwarded to the SlcanBus
@@ -256,7 +251,7 @@ class LockstepLink {
   const Clock& clock() const { return clock_; }
   FtFrontEnd& front_end() { return front_end_; }
   SerialPort& can_port() { return can_port_; }
-  const LinkCounters& counters() const { return counters_; }
+  const LockstepCounters& counters() const { return counters_; }
 
  private:
   friend class LockstepCanPort;
@@ -289,7 +284,7 @@ class LockstepLink {
   LockstepClock clock_;
   LockstepFrontEnd front_end_;
   LockstepCanPort can_port_;
-  LinkCounters counters_;
+  LockstepCounters counters_;
   char line_[kMaxLine] = {};
   std::size_t line_len_ = 0;
   bool discarding_ = false;               // inside an overlong line

@@ -12,7 +12,7 @@ namespace ftskill::lockstep {
 // host's board ends with the process or its owner): nothing of it needs a destructor.
 static_assert(std::is_trivially_destructible<Application>::value, "the lockstep board never destroys its Application");
 
-// The release grid of the protocol (lockstep.hpp): every task is released on it.
+// The release grid (lockstep_board.hpp): every task is released on it.
 constexpr bool tasks_on_release_grid() {
   for (const TaskSpec& t : Application::kTaskSpecs) {
     if (t.period_us % kReleaseGridUs != 0) return false;

@@ -42,6 +42,15 @@
 
 namespace ftskill::lockstep {
 
+// The release grid: the lockstep board releases its tasks only at multiples of this many
+// microseconds of its clock: the protocol's tick step (1 ms), or the F/T period of a build that
+// samples faster (FTSKILL_FT_RATE_HZ 2000-8000, a build setting; every other task runs on whole
+// milliseconds). Checked against every task period at compile time (lockstep_board.cpp). A tick
+// between two grid points runs nothing, so a host may leave such ticks out and send their frames
+// and samples with the next grid tick: the board's frames do not change.
+constexpr std::uint64_t kReleaseGridUs =
+    Application::kFtPeriodUs < kTickStepUs ? Application::kFtPeriodUs : kTickStepUs;
+
 // The lockstep board's flash: 4 blocks of 16 KiB, programmed in 4-byte units (64 KiB).
 constexpr std::size_t kFlashBlocks = 4;
 constexpr std::size_t kFlashBlockSize = 16384;

@@ -51,7 +51,7 @@ void wait_for_link() {
 
 [[noreturn]] void lockstep_end() {
   board::print_stack_use(g_console);
-  const lockstep::LinkCounters& c = g_board.link().counters();
+  const lockstep::LockstepCounters& c = g_board.link().counters();
   char buffer[160];
   TextWriter w(buffer, sizeof buffer);
   w.str("lockstep complete ticks=").u64(c.ticks).str(" samples=").u64(c.samples).str(" frame_lines=")

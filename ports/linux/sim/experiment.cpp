@@ -6,6 +6,7 @@
 
 #include "kb/kb.hpp"
 #include "lockstep/lockstep.hpp"
+#include "lockstep_board/lockstep_board.hpp"
 
 namespace ftskill::sim {
 namespace {
@@ -177,7 +178,7 @@ void Experiment::tick() {
 
 // The lockstep board's tick: what the robot sent since the last tick and the sensor's due sample
 // go over the link; the board's answer goes onto the bus from its endpoint. After the first tick
-// only ticks on the protocol's release grid (lockstep::kReleaseGridUs) are sent: the board runs
+// only ticks on the lockstep board's release grid (lockstep::kReleaseGridUs) are sent: the board runs
 // nothing in the others, so what arrives in them waits for the next one, as the built-in board
 // reads it then too; and QEMU's one-byte USART makes every line count (see session.hpp). Returns
 // false for a tick not sent.

@@ -35,7 +35,7 @@ class FlashOnlyBoard final : public sim::BoardStream {
   std::string name() const override { return "flash-only board"; }
 
   const RamFlash& flash() const { return flash_; }
-  const lockstep::LinkCounters& counters() const { return link_.counters(); }
+  const lockstep::LockstepCounters& counters() const { return link_.counters(); }
 
  private:
   test::FakeSerialPort port_;

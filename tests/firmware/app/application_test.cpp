@@ -9,6 +9,7 @@
 #include "doubles/can_bus_spy.hpp"
 #include "doubles/fake_clock.hpp"
 #include "firmware/skill/fake_cell.hpp"
+#include "platform/ram_flash.hpp"
 #include "proto/messages.hpp"
 
 #include "CppUTest/TestHarness.h"
@@ -24,30 +25,6 @@ struct ConsoleCapture final : SerialPort {
   }
   std::size_t read(std::uint8_t*, std::size_t) override { return 0; }
   std::string text;
-};
-
-// A NOR-flash partition in RAM (Storage semantics: erase to 0xFF, program clears bits).
-struct RamStorage final : Storage {
-  std::vector<std::uint8_t> bytes = std::vector<std::uint8_t>(64 * 1024, 0xFF);
-  std::size_t size() const override { return bytes.size(); }
-  std::size_t block_size() const override { return 16 * 1024; }
-  std::size_t program_unit() const override { return 4; }
-  Status read(std::size_t offset, std::uint8_t* out, std::size_t len) const override {
-    if (offset + len > bytes.size()) return Status::kOutOfRange;
-    for (std::size_t i = 0; i < len; ++i) out[i] = bytes[offset + i];
-    return Status::kOk;
-  }
-  Status erase(std::size_t block) override {
-    if ((block + 1) * block_size() > bytes.size()) return Status::kOutOfRange;
-    for (std::size_t i = 0; i < block_size(); ++i) bytes[block * block_size() + i] = 0xFF;
-    return Status::kOk;
-  }
-  Status program(std::size_t offset, const std::uint8_t* data, std::size_t len) override {
-    if (offset % 4 != 0 || len % 4 != 0) return Status::kInvalidArgument;
-    if (offset + len > bytes.size()) return Status::kOutOfRange;
-    for (std::size_t i = 0; i < len; ++i) bytes[offset + i] &= data[i];
-    return Status::kOk;
-  }
 };
 
 // Gauge counts of the cell's wrench on the development calibration (1 mN, 0.1 mN·m per count).
@@ -159,7 +136,10 @@ struct Cell {
   test::FakeClock clock;
   ConsoleCapture console;
   test::CanBusSpy bus;
-  RamStorage storage;
+  // A NOR-flash partition in RAM (platform RamFlash: erase to 0xFF, program clears bits) over
+  // bytes a test may corrupt directly.
+  std::vector<std::uint8_t> storage_bytes = std::vector<std::uint8_t>(64 * 1024, 0xFF);
+  RamFlash storage{storage_bytes.data(), 4, 16 * 1024, 4};
   test::CellModel model;
   CellFrontEnd front_end{clock, model};
   ScriptedRobot robot{bus, model};
@@ -424,8 +404,8 @@ TEST(Application, CorruptImageFallsBackToTheGivenPkb) {
     CHECK_EQUAL(1u, app.counters().saves);
   }
   // Damage every byte of both slots' payload area a little: no valid image remains.
-  for (std::size_t i = 40; i < cell.storage.bytes.size(); i += 4096) cell.storage.bytes[i] ^= 0x01;
-  for (std::size_t s = 0; s < 2; ++s) cell.storage.bytes[s * cell.storage.bytes.size() / 2 + 33] ^= 0x10;
+  for (std::size_t i = 40; i < cell.storage_bytes.size(); i += 4096) cell.storage_bytes[i] ^= 0x01;
+  for (std::size_t s = 0; s < 2; ++s) cell.storage_bytes[s * cell.storage_bytes.size() / 2 + 33] ^= 0x10;
   Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_FALSE(again.boot().loaded_image);
   CHECK_TRUE(again.boot().given_pkb);
