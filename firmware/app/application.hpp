@@ -2,7 +2,7 @@
 // link, the neural network controller with its Fuzzy ARTMAP, fuzzy rules and knowledge base, and
 // their persistence, as tasks of one cooperative scheduler.
 //
-// Integration. The composition root (ports/stm32f405/main.cpp, ports/linux/commands/run.cpp, the
+// Integration. The composition root (ports/stm32f405/board_main.cpp, ports/linux/commands/run.cpp, the
 // simulation) owns the concrete platform objects and builds ONE Application from them:
 //
 //   static ftskill::Application app(clock, console, &watchdog, can_bus, ft_front_end, storage, config);
@@ -86,7 +86,7 @@ struct TaskSpec {
   std::uint8_t priority;
 };
 
-constexpr int kArtaCapacity = 256;  // issue 9: the budget is stated with 256 ARTa categories
+constexpr int kArtaCapacity = 256;  // the memory budgets hold with 256 ARTa categories (docs/performance.md, "Memory budgets of the board image")
 constexpr int kArtbCapacity = 16;   // 12 primitives fit with room
 // Layout id of the persisted payload: u32 KB image length, the KB image (firmware/kb format), then
 // the ARTMAP weights (FuzzyArtmap::export_weights). A new payload layout gets a new id.
@@ -101,8 +101,10 @@ constexpr std::uint16_t kPersistLayoutKbOnly = 0x0602;
 using ControllerNetwork = artmap::FuzzyArtmap<6, kArtaCapacity, kArtbCapacity, 6>;
 
 // A development calibration: channel i is axis i, 1 count = 1 mN (forces) or 0.1 mN·m (moments),
-// zero offsets. Real boards load their sensor's matrix; the host sources (replay, simulation)
-// produce counts on this scale. Stuck-signal check off (a simulated sensor may be noise-free).
+// zero offsets. The board image boots with it too (its composition root passes a default
+// ApplicationConfig): nothing loads a sensor's own matrix yet, so a real transducer reads wrong
+// until something does. The host sources (replay, simulation) produce counts on this scale.
+// Stuck-signal check off (a simulated sensor may be noise-free).
 ft::FtConfig development_ft_config();
 
 struct ApplicationConfig {
@@ -153,9 +155,10 @@ struct ApplicationCounters {
 
 class Application {
  public:
-  // F/T acquisition rate (issue 3: 1 kHz default, up to 8 kHz). A build setting, because the task
+  // F/T acquisition rate (1 kHz default, up to 8 kHz). A build setting, because the task
   // table is constant: -DFTSKILL_FT_RATE_HZ=1000|2000|4000|8000. development_ft_config() sets the
-  // low-pass sample rate to match; the board's ADS131M06 runs at the same rate (main.cpp).
+  // low-pass sample rate to match; the board's ADS131M06 runs at the same rate
+  // (ports/stm32f405/board_main.cpp).
   static constexpr std::uint32_t kFtRateHz = FTSKILL_FT_RATE_HZ;
   static constexpr std::uint32_t kFtPeriodUs = 1000000u / kFtRateHz;
   static_assert(kFtRateHz == 1000 || kFtRateHz == 2000 || kFtRateHz == 4000 || kFtRateHz == 8000,

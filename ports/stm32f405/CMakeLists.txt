@@ -1,5 +1,5 @@
 # The board image (FTSKILL_TARGET=stm32f405) or its QEMU variant (netduinoplus2).
-# Budgets of the board image (issue 9's goals: flash under 128 KiB, static RAM under 64 KiB with
+# Budgets of the board image (docs/performance.md, "Memory budgets of the board image": flash under 128 KiB, static RAM under 64 KiB with
 # 256 ARTa categories); the link fails beyond them (linker/stm32f4-sections.ld, check_image.cmake).
 set(FTSKILL_FLASH_BUDGET 131072 CACHE STRING "Flash budget of the board image in bytes")
 set(FTSKILL_RAM_BUDGET 65536 CACHE STRING "Static RAM budget (data + bss + stack in SRAM) in bytes")

@@ -20,7 +20,7 @@ constexpr std::uint32_t kApb2Hz = 84000000u;
 constexpr std::uint32_t kTickHz = 1000u;
 constexpr std::uint32_t kConsoleBaud = 115200u;
 
-// 168 MHz from the 8 MHz HSE (RM0090 §7; order in ../shared/notes/datasheets.md §3). Skipped on
+// 168 MHz from the 8 MHz HSE (RM0090 §7; order in docs/datasheet-facts.md, "Clock tree: 168 MHz from an 8 MHz HSE"). Skipped on
 // the QEMU variant. Bounded: each ready-poll gives up after a fixed count and the board then
 // runs on the 16 MHz HSI (reported by clock_ok()).
 void clock_init();

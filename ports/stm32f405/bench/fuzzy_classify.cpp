@@ -1,4 +1,4 @@
-// Instruction counts of the fuzzy classifier (firmware/fuzzy) on the QEMU board image (issue 5:
+// Instruction counts of the fuzzy classifier (firmware/fuzzy) on the QEMU board image (docs/performance.md, "Fuzzy classifier":
 // goal under 1,000 instructions a classification). Inputs are generated before counting starts:
 // a mix near every rule's prototype (rules fire and compete), free space, and a chamfer contact.
 #include <cstdint>
