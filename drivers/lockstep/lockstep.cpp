@@ -1,5 +1,7 @@
 #include "lockstep/lockstep.hpp"
 
+#include "core/hex.hpp"
+
 #include "core/crc.hpp"
 #include "slcan/slcan_codec.hpp"
 
@@ -13,32 +15,6 @@ constexpr char kBel = '\a';
 // writer gives up. A UART takes a byte every 87 us at 115200 baud; QEMU's USART and a pty take
 // everything at once, so this bound only matters for a stuck link.
 constexpr std::uint32_t kWriteAttempts = 100000;
-
-constexpr char kHex[] = "0123456789ABCDEF";
-
-void put_hex(std::uint64_t value, std::size_t digits, char* out) {
-  for (std::size_t i = 0; i < digits; ++i) {
-    out[digits - 1 - i] = kHex[value & 0xFu];
-    value >>= 4;
-  }
-}
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
-bool parse_hex(const char* text, std::size_t digits, std::uint64_t& value) {
-  value = 0;
-  for (std::size_t i = 0; i < digits; ++i) {
-    const int v = hex_value(text[i]);
-    if (v < 0) return false;
-    value = (value << 4) | static_cast<std::uint64_t>(v);
-  }
-  return true;
-}
 
 // "G" + seq 8 + status 4 + n 1, then n counts of 8.
 constexpr std::size_t kSampleHeader = 1 + 8 + 4 + 1;
@@ -60,7 +36,7 @@ std::size_t encode_tick(std::uint64_t time_us, char* out, std::size_t cap) {
   constexpr std::size_t n = 1 + 16 + 1;
   if (out == nullptr || cap < n) return 0;
   out[0] = '@';
-  put_hex(time_us, 16, out + 1);
+  write_hex(std::uint64_t{time_us}, 16, out + 1);
   out[17] = kCr;
   return n;
 }
@@ -70,11 +46,11 @@ std::size_t encode_sample(const RawGaugeSample& sample, char* out, std::size_t c
   const std::size_t n = kSampleHeader + 8u * sample.channels + 1;
   if (out == nullptr || cap < n) return 0;
   out[0] = 'G';
-  put_hex(sample.sequence, 8, out + 1);
-  put_hex(sample.device_status, 4, out + 9);
-  out[13] = kHex[sample.channels];
+  write_hex(std::uint32_t{sample.sequence}, 8, out + 1);
+  write_hex(std::uint32_t{sample.device_status}, 4, out + 9);
+  out[13] = hex_digit(sample.channels);
   for (std::uint8_t c = 0; c < sample.channels; ++c) {
-    put_hex(static_cast<std::uint32_t>(sample.counts[c]), 8, out + kSampleHeader + 8u * c);
+    write_hex(static_cast<std::uint32_t>(sample.counts[c]), 8, out + kSampleHeader + 8u * c);
   }
   out[n - 1] = kCr;
   return n;
@@ -98,7 +74,7 @@ std::size_t encode_end(char* out, std::size_t cap) {
 std::size_t encode_error(LockstepError e, char* out, std::size_t cap) {
   if (out == nullptr || cap < 4) return 0;
   out[0] = 'E';
-  put_hex(static_cast<std::uint8_t>(e), 2, out + 1);
+  write_hex(std::uint32_t{static_cast<std::uint8_t>(e)}, 2, out + 1);
   out[3] = kCr;
   return 4;
 }
@@ -158,9 +134,9 @@ std::size_t encode_flash_header(std::uint32_t offset, std::uint32_t length, std:
                                 std::size_t cap) {
   if (out == nullptr || cap < kFlashHeaderLine) return 0;
   out[0] = 'F';
-  put_hex(offset, 8, out + 1);
-  put_hex(length, 8, out + 9);
-  put_hex(crc, 8, out + 17);
+  write_hex(std::uint32_t{offset}, 8, out + 1);
+  write_hex(std::uint32_t{length}, 8, out + 9);
+  write_hex(std::uint32_t{crc}, 8, out + 17);
   out[kFlashHeaderLine - 1] = kCr;
   return kFlashHeaderLine;
 }
@@ -169,7 +145,7 @@ std::size_t encode_flash_chunk(const std::uint8_t* data, std::size_t len, char* 
   const std::size_t n = 1 + 2 * len + 1;
   if (data == nullptr || len == 0 || len > kFlashChunkBytes || out == nullptr || cap < n) return 0;
   out[0] = 'f';
-  for (std::size_t i = 0; i < len; ++i) put_hex(data[i], 2, out + 1 + 2 * i);
+  for (std::size_t i = 0; i < len; ++i) write_hex(std::uint32_t{data[i]}, 2, out + 1 + 2 * i);
   out[n - 1] = kCr;
   return n;
 }
@@ -178,7 +154,7 @@ bool decode_flash_header(const char* line, std::size_t len, std::uint32_t& offse
                          std::uint32_t& crc) {
   if (line == nullptr || len != kFlashHeaderLine - 1 || line[0] != 'F') return false;
   std::uint64_t o = 0, l = 0, c = 0;
-  if (!parse_hex(line + 1, 8, o) || !parse_hex(line + 9, 8, l) || !parse_hex(line + 17, 8, c)) return false;
+  if (!read_hex(line + 1, 8, o) || !read_hex(line + 9, 8, l) || !read_hex(line + 17, 8, c)) return false;
   offset = static_cast<std::uint32_t>(o);
   length = static_cast<std::uint32_t>(l);
   crc = static_cast<std::uint32_t>(c);
@@ -192,7 +168,7 @@ bool decode_flash_chunk(const char* line, std::size_t len, std::uint8_t* out, st
   std::uint8_t bytes[kFlashChunkBytes];
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t v = 0;
-    if (!parse_hex(line + 1 + 2 * i, 2, v)) return false;
+    if (!read_hex(line + 1 + 2 * i, 2, v)) return false;
     bytes[i] = static_cast<std::uint8_t>(v);
   }
   for (std::size_t i = 0; i < n; ++i) out[i] = bytes[i];
@@ -203,7 +179,7 @@ bool decode_flash_chunk(const char* line, std::size_t len, std::uint8_t* out, st
 bool decode_tick(const char* line, std::size_t len, std::uint64_t& time_us) {
   if (line == nullptr || len != 17 || line[0] != '@') return false;
   std::uint64_t t = 0;
-  if (!parse_hex(line + 1, 16, t)) return false;
+  if (!read_hex(line + 1, 16, t)) return false;
   time_us = t;
   return true;
 }
@@ -214,11 +190,11 @@ bool decode_sample(const char* line, std::size_t len, RawGaugeSample& sample) {
   if (n < 1 || n > RawGaugeSample::kMaxChannels) return false;
   if (len != kSampleHeader + 8u * static_cast<std::size_t>(n)) return false;
   std::uint64_t seq = 0, status = 0;
-  if (!parse_hex(line + 1, 8, seq) || !parse_hex(line + 9, 4, status)) return false;
+  if (!read_hex(line + 1, 8, seq) || !read_hex(line + 9, 4, status)) return false;
   RawGaugeSample s;
   for (int c = 0; c < n; ++c) {
     std::uint64_t v = 0;
-    if (!parse_hex(line + kSampleHeader + 8u * static_cast<std::size_t>(c), 8, v)) return false;
+    if (!read_hex(line + kSampleHeader + 8u * static_cast<std::size_t>(c), 8, v)) return false;
     s.counts[c] = static_cast<std::int32_t>(static_cast<std::uint32_t>(v));  // two's complement
   }
   s.channels = static_cast<std::uint8_t>(n);

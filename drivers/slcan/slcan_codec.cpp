@@ -23,7 +23,7 @@ std::size_t format_frame(const CanFrame& frame, char* out, std::size_t cap, std:
   n += id_digits;
   out[n++] = static_cast<char>('0' + frame.dlc);
   for (std::size_t i = 0; i < data_digits / 2; ++i) {
-    write_hex(frame.data[i], 2, out + n);
+    write_hex(std::uint32_t{frame.data[i]}, 2, out + n);
     n += 2;
   }
   if (timestamp_ms >= 0) {

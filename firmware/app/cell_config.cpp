@@ -89,7 +89,7 @@ std::size_t encode_cell_parameters(const CellParameters& cell, char* out, std::s
   std::uint32_t w[kCellFieldCount];
   to_words(cell, w);
   std::size_t n = 0;
-  write_hex(static_cast<std::uint8_t>(kCellFieldCount), 2, out + n);
+  write_hex(static_cast<std::uint32_t>(kCellFieldCount), 2, out + n);
   n += 2;
   for (std::uint32_t v : w) {
     write_hex(v, 8, out + n);

@@ -4,12 +4,13 @@
 // finished, or a learned and a motion); the application drains them after every call. A push into
 // a full outbox is a contract violation (FTSKILL_EXPECT), never a silent loss: with a drain after
 // every call the outbox never holds more than three.
-// Cost: push and take are O(1); the object is kCapacity Actions and two indices (136 bytes on the board).
+// Cost: push and take are O(1); the object is kCapacity Actions and two indices (a core Ring).
 #pragma once
 
 #include <cstddef>
 
 #include "core/contract.hpp"
+#include "core/ring.hpp"
 #include "skill/action.hpp"
 
 namespace ftskill::skill {
@@ -20,27 +21,18 @@ class Outbox {
 
   // Appends a. Contract: size() < kCapacity.
   void push(const Action& a) {
-    FTSKILL_EXPECT(count_ < kCapacity);
-    slots_[(head_ + count_) % kCapacity] = a;
-    ++count_;
+    const bool queued = actions_.push(a);
+    FTSKILL_EXPECT(queued);
   }
 
   // The oldest action into out and true; false (out untouched) when empty.
-  [[nodiscard]] bool take(Action& out) {
-    if (count_ == 0) return false;
-    out = slots_[head_];
-    head_ = (head_ + 1) % kCapacity;
-    --count_;
-    return true;
-  }
+  [[nodiscard]] bool take(Action& out) { return actions_.pop(out); }
 
-  std::size_t size() const { return count_; }
-  bool empty() const { return count_ == 0; }
+  std::size_t size() const { return actions_.size(); }
+  bool empty() const { return actions_.empty(); }
 
  private:
-  Action slots_[kCapacity];
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
+  Ring<Action, kCapacity> actions_;  // core/ring.hpp, the one bounded FIFO
 };
 
 }  // namespace ftskill::skill

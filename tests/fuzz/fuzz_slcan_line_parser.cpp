@@ -17,7 +17,7 @@ class BytesPort final : public ftskill::SerialPort {
   std::size_t write(const std::uint8_t*, std::size_t len) override { return len; }
   std::size_t read(std::uint8_t* out, std::size_t max) override {
     const std::size_t n = size_ - pos_ < max ? size_ - pos_ : max;
-    std::memcpy(out, data_ + pos_, n);
+    if (n > 0) std::memcpy(out, data_ + pos_, n);
     pos_ += n;
     return n;
   }

@@ -101,7 +101,9 @@ bool collect(const std::string& path, std::vector<std::string>& files) {
 void run_one(const Bytes& input) {
   g_input = input.data();
   g_input_size = input.size();
-  LLVMFuzzerTestOneInput(input.data(), input.size());
+  // libFuzzer never passes a null pointer, not even for an empty input (a vector's data() may be).
+  static const std::uint8_t kEmpty = 0;
+  LLVMFuzzerTestOneInput(input.empty() ? &kEmpty : input.data(), input.size());
 }
 
 Bytes random_bytes(SplitMix64& rng, std::size_t max_len) {

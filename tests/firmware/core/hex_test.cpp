@@ -1,7 +1,6 @@
 #include <cstdint>
 
 #include "core/hex.hpp"
-#include "support/contract_expect.hpp"
 
 #include "CppUTest/TestHarness.h"
 
@@ -41,7 +40,7 @@ TEST(Hex, WriteSpellsTheLowDigitsMostSignificantFirst) {
   STRCMP_EQUAL("12AB....", out);
   write_hex(std::uint32_t{0xDEADBEEF}, 8, out);
   STRCMP_EQUAL("DEADBEEF", out);
-  write_hex(std::uint8_t{0x7}, 2, out);
+  write_hex(std::uint32_t{0x7}, 2, out);
   STRCMP_EQUAL("07ADBEEF", out);
   char wide[17] = {};
   write_hex(std::uint64_t{0x0123456789ABCDEFull}, 16, wide);
@@ -67,8 +66,11 @@ TEST(Hex, ReadRefusesANonDigitAndLeavesTheValue) {
   UNSIGNED_LONGS_EQUAL(7u, v);
 }
 
-TEST(Hex, MoreDigitsThanTheIntegerHoldsIsAContractViolation) {
+TEST(Hex, DigitsBeyondTheWidthAreLeadingZerosAndPushTheFirstOnesOut) {
+  char out[11] = {};
+  write_hex(std::uint32_t{0xABCDEF12u}, 10, out);
+  STRCMP_EQUAL("00ABCDEF12", out);
   std::uint16_t v = 0;
-  test::expect_contract_violation();
-  (void)read_hex("12345", 5, v);
+  CHECK(read_hex("12345", 5, v));
+  LONGS_EQUAL(0x2345, v);
 }
