@@ -426,12 +426,9 @@ int run_sim(const SimOptions& o) {
     acquisition_trace = a.trace;
     // The acquired base itself, for whoever tunes the skill: normalised pattern and motion.
     // (Only the built-in board's: a lockstep board tells its KB's size, not its entries.)
-    const std::size_t kb_size = ex.builtin_board() != nullptr ? ex.builtin_board()->knowledge_base().size() : 0;
-    for (std::size_t i = 0; i < kb_size; ++i) {
-      const auto& kb = ex.builtin_board()->knowledge_base();
-      nlohmann::json e = nlohmann::json::array();
-      for (int k = 0; k < 6; ++k) e.push_back(kb.entry(i).pattern[static_cast<std::size_t>(k)] / 32768.0);
-      j["acquisition"]["entries"].push_back({{"pattern", e}, {"motion", ftskill::to_string(kb.entry(i).motion)}});
+    // The same entries as `ftskill kb export --format json` writes (kb_json), none when it is empty.
+    if (ex.builtin_board() != nullptr && ex.builtin_board()->knowledge_base().size() > 0) {
+      j["acquisition"]["entries"] = ftskill::host::kb_entries_json(ex.builtin_board()->knowledge_base());
     }
     if (!a.ok) {
       std::fprintf(stderr, "ftskill sim: ACQ-PKB acquisition failed: %s\n", a.message.c_str());
