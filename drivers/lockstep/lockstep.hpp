@@ -40,7 +40,7 @@
 //                      opens a flash transfer: length bytes to program into the board's flash
 //                      (the link's Storage, e.g. the lockstep board's RamFlash) from offset on, whose
 //                      CRC-32 (core/crc.hpp, ISO-HDLC) is crc. This is how a host flashes a
-//                      knowledge base (a provisioning image, write_kb_provisioning_image) before
+//                      knowledge base (a provisioning image, nnc::write_kb_provisioning_image) before
 //                      the board boots. Only before K and the first tick (E07 after them, and on
 //                      a link without flash); one transfer at a time; length > 0, offset and
 //                      length multiples of the flash's program unit, offset + length within the

@@ -1,7 +1,6 @@
 #include "app/application.hpp"
 
 #include "core/text_writer.hpp"
-#include "kb/given_pkb.hpp"
 #include "proto/fault_wire.hpp"
 
 namespace ftskill {
@@ -40,28 +39,31 @@ std::uint32_t to_milli_unsigned(float v) {
   return static_cast<std::uint32_t>(m + 0.5f);
 }
 
-proto::MotionPhase phase_of(skill::MotionPurpose p) {
-  switch (p) {
-    case skill::MotionPurpose::kInsertion: return proto::MotionPhase::kInsertion;
-    case skill::MotionPurpose::kAlignment: return proto::MotionPhase::kAlignment;
-    case skill::MotionPurpose::kAcquisitionOffset:
-    case skill::MotionPurpose::kAcquisitionDescent:
-    case skill::MotionPurpose::kAcquisitionRetreat:
-    case skill::MotionPurpose::kAcquisitionReturn: return proto::MotionPhase::kExploration;
-  }
-  return proto::MotionPhase::kRecovery;
-}
-
-proto::BoardMode board_mode(skill::Mode m) {
-  switch (m) {
-    case skill::Mode::kIdle:
-    case skill::Mode::kDone: return proto::BoardMode::kIdle;
-    case skill::Mode::kInsertion: return proto::BoardMode::kInserting;
-    case skill::Mode::kAcquisition: return proto::BoardMode::kAcquiringKnowledgeBase;
-    case skill::Mode::kErrorRecovery: return proto::BoardMode::kStopped;
-    case skill::Mode::kFault: return proto::BoardMode::kFault;
+proto::BoardMode board_mode(Activity a) {
+  switch (a) {
+    case Activity::kIdle: return proto::BoardMode::kIdle;
+    case Activity::kInserting: return proto::BoardMode::kInserting;
+    case Activity::kAcquiring: return proto::BoardMode::kAcquiringKnowledgeBase;
+    case Activity::kStopped: return proto::BoardMode::kStopped;
+    case Activity::kFault: return proto::BoardMode::kFault;
   }
   return proto::BoardMode::kFault;
+}
+
+// The strategy's command for a ROBOT_COMMAND; false for the board's own (tare, monitor).
+bool strategy_command(const proto::RobotCommand& c, Command& out) {
+  out.option = c.option;
+  out.argument = c.argument;
+  switch (c.command) {
+    case proto::RobotCommandCode::kAcquireKnowledgeBase: out.kind = CommandKind::kAcquire; return true;
+    case proto::RobotCommandCode::kInsert: out.kind = CommandKind::kStart; return true;
+    case proto::RobotCommandCode::kStop: out.kind = CommandKind::kStop; return true;
+    case proto::RobotCommandCode::kClearKnowledgeBase: out.kind = CommandKind::kForget; return true;
+    case proto::RobotCommandCode::kRepositionDone: out.kind = CommandKind::kResume; return true;
+    case proto::RobotCommandCode::kMonitor:
+    case proto::RobotCommandCode::kTare: break;
+  }
+  return false;
 }
 
 bool is_limit(ft::FtFault f) { return f == ft::FtFault::kForceLimit || f == ft::FtFault::kTorqueLimit; }
@@ -98,17 +100,19 @@ ft::FtConfig development_ft_config() {
   return c;
 }
 
+ApplicationConfig::ApplicationConfig() = default;
+
 Application::Application(const Clock& clock, SerialPort& console, Watchdog* watchdog, CanBus& can,
                          FtFrontEnd& front_end, Storage& storage, const ApplicationConfig& config)
     : clock_(clock),
       console_(console),
       watchdog_(watchdog),
       store_(storage),
-      config_(config),
+      report_to_console_(config.report_to_console),
+      persist_(config.persist),
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
-      network_(config.artmap),
-      controller_(config.controller, network_seam_, rules_seam_, kb_seam_),
+      nnc_(config.nnc),
       tasks_{bind(kTaskSpecs[0], &Application::safety_entry, this),
              bind(kTaskSpecs[1], &Application::ft_entry, this),
              bind(kTaskSpecs[2], &Application::control_entry, this),
@@ -119,69 +123,22 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
              bind(kTaskSpecs[7], &Application::report_entry, this)},
       scheduler_(clock, tasks_, watchdog) {
   boot_.ft_config = pipeline_.configure(config.ft);
-  (void)classifier_.configure(config.fuzzy);  // invalid thresholds keep the defaults
   boot_.load = load();
   boot_.loaded_image = ok(boot_.load);
-  if (boot_.loaded_image && boot_.provisioned) {
-    network_.clear();
-    pretrain_from_kb();
-  }
-  if (!boot_.loaded_image && config.pretrain_given_pkb && ok(kb::load_given_pkb(kb_))) {
-    network_.clear();
-    pretrain_from_kb();
-    boot_.given_pkb = true;
-  }
+  knowledge_->boot(boot_.loaded_image);
 }
 
-// ---- controller seams ---------------------------------------------------------------------------
-
-// ARTb holds one class per primitive (class index = MotionPrimitive code). The seed's ARTb input is
-// the 6-component motion vector with rho_b = 0.9, but on that vector a diagonal and its axis motion
-// match at 11/12 = 0.917 >= 0.9 and would share one ARTb category (X+Y+ read as X+); one class per
-// primitive is what "as selective as possible to cluster all different patterns" asks for.
-MotionPrimitive Application::ArtmapNetwork::predict(const NormalisedWrench& p) {
-  const artmap::Prediction r = network_.predict(p.v);
-  if (!r.found() || !r.familiar || !is_valid_primitive(static_cast<std::uint8_t>(r.category_b))) {
-    return MotionPrimitive::kNone;
-  }
-  return static_cast<MotionPrimitive>(r.category_b);
+Status Application::attach(Monitor& m) {
+  if (monitor_count_ >= kMaxMonitors) return Status::kFull;
+  monitors_[monitor_count_++] = &m;
+  return Status::kOk;
 }
 
-Status Application::ArtmapNetwork::learn(const NormalisedWrench& p, MotionPrimitive m) {
-  if (!is_valid_primitive(static_cast<std::uint8_t>(m))) return Status::kInvalidArgument;
-  return network_.learn_class(p.v, static_cast<std::uint16_t>(m));
-}
-
-MotionPrimitive Application::FuzzyRuleBook::classify(const NormalisedWrench& p, bool chamfered) {
-  return classifier_.classify(p, chamfered ? fuzzy::RuleSet::kChamfered : fuzzy::RuleSet::kChamferless)
-      .motion;
-}
-
-bool Application::FuzzyRuleBook::chamfered(const NormalisedWrench& p) {
-  const fuzzy::ChamferDecision d = fuzzy::decide_chamfer(p, chamfer_);
-  return !d.conclusive || d.rules == fuzzy::RuleSet::kChamfered;
-}
-
-Status Application::KnowledgeBaseSeam::store(const NormalisedWrench& p, MotionPrimitive m,
-                                             skill::KnowledgeOrigin origin) {
-  const Status s = kb_.add(p, m);
-  if (ok(s) && origin == skill::KnowledgeOrigin::kEnhanced) kb_.set_origin(kb::Kind::kEnhanced, kb_.source());
-  return s;
-}
-
-bool Application::KnowledgeBaseSeam::pair(std::size_t i, NormalisedWrench& p, MotionPrimitive& m) {
-  if (i >= kb_.size()) return false;
-  const kb::Entry& e = kb_.entry(i);
-  p = e.pattern;
-  m = e.motion;
-  return true;
-}
-
-void Application::pretrain_from_kb() {
-  skill::PretrainReport r;
-  const auto epochs = static_cast<std::uint8_t>(config_.artmap.epochs > 255 ? 255 : config_.artmap.epochs);
-  (void)skill::pretrain(network_seam_, kb_seam_, epochs, r);
-  boot_.pretrained_pairs = r.learned;
+Status Application::select(Strategy& s) {
+  if (moving(strategy_->status().activity)) return Status::kRefused;
+  strategy_ = &s;
+  motion_pending_ack_ = false;
+  return Status::kOk;
 }
 
 // ---- tasks --------------------------------------------------------------------------------------
@@ -194,8 +151,8 @@ void Application::safety() {
   const std::uint64_t now = clock_.now_us();
   if (!ok(boot_.ft_config) && !sensor_fault_latched_) {
     sensor_fault_latched_ = true;
-    controller_.on_fault(Fault::kSensorFault, now);
-    drain_actions(now);
+    strategy_->on_fault(Fault::kSensorFault, now);
+    drain_requests(now);
   }
   link_.poll(now);
   proto::LinkEvent e;
@@ -205,9 +162,8 @@ void Application::safety() {
   if (f != ft::FtFault::kNone) {
     acquisition_.clear_latched_fault();
     ++counters_.sensor_faults;
-    controller_.on_fault(fault_of(f),
-                         now);
-    drain_actions(now);
+    strategy_->on_fault(fault_of(f), now);
+    drain_requests(now);
   }
 }
 
@@ -219,20 +175,23 @@ void Application::handle(const proto::LinkEvent& e) {
       break;
     case proto::LinkEventKind::kMotionAcked:
       // The link has matched the acknowledgement to its motion in flight (one sequence number a
-      // motion, the one on the wire); it is the controller's when the controller has one out.
+      // motion, the one on the wire); it is the strategy's when the strategy has one out.
       if (motion_pending_ack_) {
         motion_pending_ack_ = false;
-        controller_.on_motion_ack(true, now);
+        strategy_->on_motion_done(now);
+        motion_in_flight_.time_us = now;
+        for (std::size_t i = 0; i < monitor_count_; ++i) monitors_[i]->on_step(motion_in_flight_);
+        drain_monitor_reports();
       }
       break;
     case proto::LinkEventKind::kMotionFailed:
     case proto::LinkEventKind::kMotionTimedOut:
     case proto::LinkEventKind::kHeartbeatLost:
     case proto::LinkEventKind::kBusOff: {
-      // The link already sent FT_STOP and FT_FAULT (or cannot, bus-off): the controller only latches.
+      // The link already sent FT_STOP and FT_FAULT (or cannot, bus-off): the strategy only latches.
       motion_pending_ack_ = false;
       link_reported_ = true;
-      controller_.on_fault(fault_of(e.kind), now);
+      strategy_->on_fault(fault_of(e.kind), now);
       break;
     }
     case proto::LinkEventKind::kToolOrientation:
@@ -240,137 +199,120 @@ void Application::handle(const proto::LinkEvent& e) {
                                             static_cast<float>(e.orientation.gy) / proto::kGravityQ14,
                                             static_cast<float>(e.orientation.gz) / proto::kGravityQ14);
       break;
+    case proto::LinkEventKind::kRobotState:
+      strategy_->on_robot_state(static_cast<RobotState>(e.robot_state), now);
+      break;
     case proto::LinkEventKind::kHeartbeatRestored:
     case proto::LinkEventKind::kBusOffRecovered:
       break;
   }
-  drain_actions(now);
+  drain_requests(now);
   link_reported_ = false;
 }
 
 void Application::command(const proto::RobotCommand& c, std::uint64_t now) {
   ++counters_.commands;
   Status s = Status::kOk;
-  switch (c.command) {
-    case proto::RobotCommandCode::kAcquireKnowledgeBase:
-      if (controller_.status().mode != skill::Mode::kIdle && controller_.status().mode != skill::Mode::kDone) {
-        s = Status::kRefused;
-        break;
+  Command sc;
+  if (strategy_command(c, sc)) {
+    const bool was_fault = strategy_->status().activity == Activity::kFault;
+    s = strategy_->on_command(sc, now);
+    if (sc.kind == CommandKind::kResume && was_fault) {
+      sensor_fault_latched_ = false;
+      if (ok(s) && !ok(boot_.ft_config)) {
+        sensor_fault_latched_ = true;  // a pipeline that never configured stays a fault
+        strategy_->on_fault(Fault::kSensorFault, now);
       }
-      kb_.clear();
-      kb_.set_origin(kb::Kind::kAcquired, kb::Source::kChamferedRules);
-      s = controller_.start_acquisition(now, config_.exploration);
-      break;
-    case proto::RobotCommandCode::kInsert: {
-      skill::InsertionRequest r;
-      r.rules = c.option == 1 ? skill::RuleChoice::kChamfered
-                              : (c.option == 2 ? skill::RuleChoice::kChamferless : skill::RuleChoice::kDetect);
-      if (c.argument != 0) {
-        const auto step = static_cast<std::uint32_t>(config_.controller.insertion_step_um);
-        const std::uint32_t steps = (c.argument + step - 1) / step;
-        r.end_z_minus_motions = static_cast<std::uint16_t>(steps > 65535u ? 65535u : steps);
-      }
-      s = controller_.start_insertion(now, r);
-      break;
     }
-    case proto::RobotCommandCode::kMonitor:
-      s = Status::kNotSupported;  // the contact-state monitor (seed 003) is not part of this core yet
-      break;
-    case proto::RobotCommandCode::kStop:
-      controller_.stop(now);
-      break;
-    case proto::RobotCommandCode::kTare:
-      s = pipeline_.request_tare();
-      break;
-    case proto::RobotCommandCode::kClearKnowledgeBase:
-      if (controller_.status().mode != skill::Mode::kIdle && controller_.status().mode != skill::Mode::kDone) {
-        s = Status::kRefused;
-        break;
-      }
-      kb_.clear();
-      network_.clear();
-      dirty_ = true;
-      break;
-    case proto::RobotCommandCode::kRepositionDone:
-      if (controller_.status().mode == skill::Mode::kErrorRecovery) {
-        s = controller_.reposition_done(now);
-      } else if (controller_.status().mode == skill::Mode::kFault) {
-        s = controller_.clear_fault(now);
-        sensor_fault_latched_ = false;
-        if (ok(s) && !ok(boot_.ft_config)) {
-          sensor_fault_latched_ = true;  // a pipeline that never configured stays a fault
-          controller_.on_fault(Fault::kSensorFault, now);
-        }
-      }
-      break;
+  } else if (c.command == proto::RobotCommandCode::kTare) {
+    s = pipeline_.request_tare();
+  } else {
+    s = Status::kNotSupported;  // monitor: no attached monitor takes commands yet
   }
   if (!ok(s)) ++counters_.commands_refused;
 }
 
-void Application::drain_actions(std::uint64_t now) {
-  skill::Action a;
-  while (controller_.take_action(a)) {
-    switch (a.kind) {
-      case skill::ActionKind::kMotion: {
-        const std::int32_t amount = a.amount < 0 ? 0 : (a.amount > 65535 ? 65535 : a.amount);
-        const Result<std::uint16_t> r =
-            link_.queue_motion(a.primitive, phase_of(a.purpose), static_cast<std::uint16_t>(amount));
-        if (r.ok()) {
+void Application::drain_requests(std::uint64_t now) {
+  Request r;
+  while (strategy_->take_request(r)) {
+    switch (r.kind) {
+      case RequestKind::kMotion: {
+        const std::int32_t amount = r.amount < 0 ? 0 : (r.amount > 65535 ? 65535 : r.amount);
+        const Result<std::uint16_t> q = link_.queue_motion(r.primitive, r.phase, static_cast<std::uint16_t>(amount));
+        if (q.ok()) {
           ++counters_.motions_queued;
           motion_pending_ack_ = true;
+          motion_in_flight_ = CompletedStep{now, r.primitive, r.phase, amount};
         } else {
-          // The controller believes the motion left: it did not. Stop and latch (the outbox is
-          // empty again by now, so this cannot overflow it). The stop and fault it queues are
-          // drained by this same loop, under the same link_reported_ as the rest of the event.
+          // The strategy believes the motion left: it did not. Stop and latch; the stop and fault it
+          // asks for are drained by this same loop, under the same link_reported_ as the rest of
+          // the event.
           ++counters_.motions_refused;
-          controller_.on_fault(Fault::kLinkFault, now);
+          strategy_->on_fault(Fault::kLinkFault, now);
         }
         break;
       }
-      case skill::ActionKind::kStop:
+      case RequestKind::kVelocity:
+      case RequestKind::kStiffness:
+        // No frame of this protocol carries them yet: refused like a motion the link refuses.
+        ++counters_.requests_refused;
+        strategy_->on_fault(Fault::kLinkFault, now);
+        break;
+      case RequestKind::kStop:
         motion_pending_ack_ = false;
         if (!link_reported_) {
           ++counters_.stops_queued;
-          const proto::FaultOnTheWire& wire = proto::on_the_wire(a.fault);
+          const proto::FaultOnTheWire& wire = proto::on_the_wire(r.fault);
           if (!ok(link_.queue_stop(wire.stop, wire.code))) ++counters_.frames_refused;
         }
         queue_status_now();  // the final counts of the run it ended, right behind the stop
         break;
-      case skill::ActionKind::kFault:
+      case RequestKind::kFault:
         if (!link_reported_) {
           ++counters_.faults_queued;
-          if (!ok(link_.queue_fault(proto::on_the_wire(a.fault).code, static_cast<std::uint32_t>(a.fault)))) {
+          if (!ok(link_.queue_fault(proto::on_the_wire(r.fault).code, static_cast<std::uint32_t>(r.fault)))) {
             ++counters_.frames_refused;
           }
         }
         break;
-      case skill::ActionKind::kLearned:
-        ++counters_.learned_since_save;
+      case RequestKind::kSave:
+        if (r.learned) ++counters_.learned_since_save;
         dirty_ = true;
         break;
-      case skill::ActionKind::kFinished:
-        if (a.mode == skill::Mode::kAcquisition) {
-          after_acquisition();
-        } else {
-          ++counters_.stops_queued;
-          if (!ok(link_.queue_stop(proto::StopReason::kInsertionComplete, proto::FaultCode::kNone))) {
-            ++counters_.frames_refused;
-          }
-          queue_status_now();  // the final counts of the insertion, right behind the stop
+      case RequestKind::kFinished:
+        ++counters_.stops_queued;
+        if (!ok(link_.queue_stop(proto::StopReason::kInsertionComplete, proto::FaultCode::kNone))) {
+          ++counters_.frames_refused;
         }
-        dirty_ = true;
+        queue_status_now();  // the final counts of the insertion, right behind the stop
         break;
     }
   }
 }
 
-void Application::after_acquisition() {
-  // The acquired base replaces what the network knew (seed 000 §4.2.2 -> §3: the NNC starts
-  // from the ACQ-PKB), pre-trained for the configured epochs.
-  kb_.set_origin(kb::Kind::kAcquired,
-                 controller_.status().chamfered ? kb::Source::kChamferedRules : kb::Source::kChamferlessRules);
-  network_.clear();
-  pretrain_from_kb();
+void Application::drain_monitor_reports() {
+  MonitorReport r;
+  for (std::size_t i = 0; i < monitor_count_; ++i) {
+    while (monitors_[i]->take_report(r)) ++counters_.monitor_reports;
+  }
+}
+
+void Application::perceive(Percept& p) {
+  Fault stop = Fault::kNone;
+  for (std::size_t i = 0; i < monitor_count_; ++i) {
+    const MonitorVerdict v = monitors_[i]->on_percept(p);
+    if (v.veto_learning) {
+      p.learning_vetoed = true;
+      ++counters_.monitor_vetoes;
+    }
+    if (v.stop != Fault::kNone && stop == Fault::kNone) stop = v.stop;
+  }
+  drain_monitor_reports();
+  if (stop != Fault::kNone) {
+    ++counters_.monitor_stops;
+    strategy_->on_fault(stop, p.time_us);  // the stop before the sample: nothing moves on it
+  }
+  strategy_->on_percept(p);
 }
 
 void Application::control() {
@@ -382,7 +324,7 @@ void Application::control() {
     // Before the first tare nothing is valid and nothing is wrong: wait. Force and torque over
     // their limits reach the controller as values (error recovery); any other fault as a fault.
     if (o.tared || o.fault != ft::FtFault::kNone) {
-      skill::Percept p;
+      Percept p;
       p.time_us = o.wrench.timestamp_us;
       p.pattern = o.normalised;
       p.merit_milli = to_milli_unsigned(o.merit);
@@ -394,15 +336,16 @@ void Application::control() {
       p.moment_mNm[2] = to_milli(o.wrench.mz);
       p.sensor_ok = o.valid || (o.tared && is_limit(o.fault));
       ++counters_.percepts;
-      controller_.on_percept(p);
+      perceive(p);
     } else {
-      controller_.on_tick(now);
+      strategy_->on_tick(now);
     }
   } else {
-    controller_.on_tick(now);
+    strategy_->on_tick(now);
   }
-  drain_actions(now);
-  pipeline_.set_robot_state(controller_.status().motion_in_flight, controller_.status().in_contact);
+  drain_requests(now);
+  const StrategyStatus s = strategy_->status();
+  pipeline_.set_robot_state(s.motion_in_flight, s.in_contact);
 }
 
 void Application::telemetry_entry(void* self) {
@@ -413,31 +356,23 @@ void Application::telemetry_entry(void* self) {
 }
 
 proto::FtStatus Application::status_frame() const {
-  const skill::ControllerStatus& s = controller_.status();
+  const StrategyStatus s = strategy_->status();
   proto::FtStatus f{};
-  f.mode = board_mode(s.mode);
-  f.zone = static_cast<proto::Zone>(static_cast<std::uint8_t>(s.last_zone));
-  std::uint32_t progress = 0;
-  if (s.mode == skill::Mode::kAcquisition) {
-    progress = static_cast<std::uint32_t>(s.acquisition_index) * 200u / kMotionPrimitiveCount;
-  } else if (s.end_z_minus_motions != 0) {
-    progress = static_cast<std::uint32_t>(s.z_minus_progress) * 200u / s.end_z_minus_motions;
-  }
-  f.progress_half_percent = static_cast<std::uint8_t>(progress > 200 ? 200 : progress);
-  f.pkb_count = static_cast<std::uint8_t>(kb_.size() > 255 ? 255 : kb_.size());
-  f.ekb_count = network_.categories_a();
+  f.mode = board_mode(s.activity);
+  f.zone = s.zone;
+  f.progress_half_percent = s.progress_half_percent;
+  f.pkb_count = s.knowledge_entries;
+  f.ekb_count = s.learned_categories;
   std::uint16_t bits = 0;
-  if (s.learn_refused > 0 || network_.diagnostics().refused > 0) bits |= proto::kFaultBitArtmapFull;
+  if (s.learning_refused) bits |= proto::kFaultBitArtmapFull;
   bits |= proto::on_the_wire(s.fault).status_bit;
-  if (!boot_.loaded_image && ok(boot_.load) == false && boot_.load == Status::kCorrupt) {
-    bits |= proto::kFaultBitKnowledgeBaseCorrupt;
-  }
+  if (!boot_.loaded_image && boot_.load == Status::kCorrupt) bits |= proto::kFaultBitKnowledgeBaseCorrupt;
   f.fault_bits = bits;
   return f;
 }
 
 proto::FtProgress Application::progress_frame() const {
-  const skill::ControllerStatus& s = controller_.status();
+  const StrategyStatus s = strategy_->status();
   proto::FtProgress f{};
   f.motions = s.motions;
   f.alignment_motions = s.alignment_motions;
@@ -447,7 +382,7 @@ proto::FtProgress Application::progress_frame() const {
 }
 
 void Application::queue_status_now() {
-  link_.set_mode(board_mode(controller_.status().mode));
+  link_.set_mode(board_mode(strategy_->status().activity));
   if (!ok(link_.queue_status(status_frame(), progress_frame()))) ++counters_.frames_refused;
 }
 
@@ -457,9 +392,8 @@ void Application::heartbeat_entry(void* self) { ++static_cast<Application*>(self
 
 void Application::persist_entry(void* self) {
   auto* app = static_cast<Application*>(self);
-  const skill::Mode m = app->controller_.status().mode;
   // Never while the robot moves under our control: a flash erase stalls the CPU.
-  if (!app->dirty_ || !app->config_.persist || m == skill::Mode::kInsertion || m == skill::Mode::kAcquisition) return;
+  if (!app->dirty_ || !app->persist_ || moving(app->strategy_->status().activity)) return;
   app->dirty_ = false;
   if (app->watchdog_ != nullptr) app->watchdog_->kick();
   if (ok(app->save())) {
@@ -472,7 +406,7 @@ void Application::persist_entry(void* self) {
 
 void Application::report_entry(void* self) {
   auto* app = static_cast<Application*>(self);
-  if (app->config_.report_to_console) app->write_report();
+  if (app->report_to_console_) app->write_report();
 }
 
 void Application::write_line(const char* text, std::size_t len) {
@@ -499,21 +433,21 @@ void Application::write_report() {
         .str(" budget_us=").u64(c.budget_us).str(" period_us=").u64(c.period_us).ch('\n');
     write_line(w.c_str(), w.length());
   }
-  const skill::ControllerStatus& s = controller_.status();
+  for (std::size_t line = 0;; ++line) {
+    w.clear();
+    if (!strategy_->write_report_line(line, w)) break;
+    write_line(w.c_str(), w.length());
+  }
+  for (std::size_t i = 0; i < monitor_count_; ++i) {
+    for (std::size_t line = 0;; ++line) {
+      w.clear();
+      if (!monitors_[i]->write_report_line(line, w)) break;
+      write_line(w.c_str(), w.length());
+    }
+  }
   w.clear();
-  w.str("skill mode=").str(skill::to_string(s.mode)).str(" zone=").token(proto::to_string(s.last_zone))
-      .str(" fault=").str(to_string(s.fault)).str(" z_minus=").u64(s.z_minus_motions)
-      .str(" alignment=").u64(s.alignment_motions).str(" motions=").u64(s.motions)
-      .str(" learned=").u64(s.patterns_learned).str(" learned_total=").u64(s.patterns_learned_total)
-      .str(" refused=").u64(s.learn_refused).str(" insertions=").u64(s.insertions_completed)
-      .str(" acquired=").u64(s.acquired_pairs).str(" chamfered=").u64(s.chamfered ? 1 : 0).ch('\n');
-  write_line(w.c_str(), w.length());
-  const artmap::Diagnostics d = network_.diagnostics();
-  w.clear();
-  w.str("kb entries=").u64(kb_.size()).str(" kind=").str(kb::to_string(kb_.kind())).str(" artmap categories_a=")
-      .u64(d.used_a).str(" categories_b=").u64(d.used_b).str(" refused=").u64(d.refused)
-      .str(" saves=").u64(counters_.saves).str(" save_failures=").u64(counters_.save_failures)
-      .str(" loaded=").u64(boot_.loaded_image ? 1 : 0).str(" given=").u64(boot_.given_pkb ? 1 : 0).ch('\n');
+  w.str("store saves=").u64(counters_.saves).str(" save_failures=").u64(counters_.save_failures)
+      .str(" loaded=").u64(boot_.loaded_image ? 1 : 0).ch('\n');
   write_line(w.c_str(), w.length());
   const proto::LinkCounters& l = link_.counters();
   w.clear();
@@ -532,61 +466,14 @@ void Application::write_report() {
 // ---- persistence --------------------------------------------------------------------------------
 
 Status Application::save() {
-  const Result<std::size_t> n = kb_.serialise(kb_image_, sizeof kb_image_);
-  if (!n.ok()) return n.status();
-  return store_.save(kPersistLayout, [&](persist::ImageWriter& w) {
-    std::uint8_t length[4];
-    put_le32(length, static_cast<std::uint32_t>(n.value()));
-    Status s = w.write(length, sizeof length);
-    if (ok(s)) s = w.write(kb_image_, n.value());
-    if (ok(s)) s = network_.export_weights(w);
-    return s;
-  });
+  return store_.save(knowledge_->layout(), [&](persist::ImageWriter& w) { return knowledge_->save(w); });
 }
 
 Status Application::load() {
   const Status m = store_.mount();
   if (!ok(m)) return m;
-  return store_.load([&](persist::ImageReader& r, const persist::ImageInfo& info) {
-    if (info.layout != kPersistLayout && info.layout != kPersistLayoutKbOnly) return Status::kCorrupt;
-    std::uint8_t length[4];
-    Status s = r.read(length, sizeof length);
-    if (!ok(s)) return s;
-    const std::uint32_t n = get_le32(length);
-    if (n > sizeof kb_image_) return Status::kCorrupt;
-    s = r.read(kb_image_, n);
-    if (!ok(s)) return s;
-    if (kb_.parse(kb_image_, n) != kb::ImageError::kOk) return Status::kCorrupt;
-    if (info.layout == kPersistLayoutKbOnly) {  // no weights: the constructor pre-trains on the KB
-      if (info.length != sizeof length + n) {
-        kb_.clear();
-        return Status::kCorrupt;
-      }
-      boot_.provisioned = true;
-      return Status::kOk;
-    }
-    s = network_.import_weights(r);
-    if (!ok(s)) {
-      kb_.clear();
-      network_.clear();
-    }
-    return s;
-  });
-}
-
-Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& base) {
-  std::uint8_t image[kb::kMaxImageSize];
-  const Result<std::size_t> n = base.serialise(image, sizeof image);
-  if (!n.ok()) return n.status();
-  persist::FlashImageStore store(storage);
-  const Status m = store.mount();
-  if (!ok(m) && m != Status::kEmpty) return m;
-  return store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
-    std::uint8_t length[4];
-    put_le32(length, static_cast<std::uint32_t>(n.value()));
-    const Status s = w.write(length, sizeof length);
-    return ok(s) ? w.write(image, n.value()) : s;
-  });
+  return store_.load(
+      [&](persist::ImageReader& r, const persist::ImageInfo& info) { return knowledge_->load(r, info); });
 }
 
 }  // namespace ftskill

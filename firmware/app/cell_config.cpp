@@ -70,17 +70,17 @@ ApplicationConfig cell_application_config(const CellParameters& cell) {
   c.ft.tool_load.com_m[2] = -0.5f * l;
   c.ft.tool_load.gravity_from_robot = true;  // gravity direction from ROBOT_TOOL_ORIENTATION
   c.ft.tool_frame.origin_m[2] = -l;          // moments about the peg tip (the fuzzy rules' TCP)
-  c.controller.insertion_step_um = cell.insertion_step_um;
-  c.exploration.descent_step_um = cell.descent_step_um;
-  c.exploration.max_descent_steps = cell.max_descent_steps;
+  c.nnc.controller.insertion_step_um = cell.insertion_step_um;
+  c.nnc.knowledge_acquisition.descent_step_um = cell.descent_step_um;
+  c.nnc.knowledge_acquisition.max_descent_steps = cell.max_descent_steps;
   for (int i = 0; i < 3; ++i) {
     if (cell.full_scale_n > 0.0f) c.ft.normalisation.full_scale[i] = cell.full_scale_n;
     if (cell.full_scale_nm > 0.0f) c.ft.normalisation.full_scale[3 + i] = cell.full_scale_nm;
   }
   if (cell.full_scale_mz_nm > 0.0f) c.ft.normalisation.full_scale[5] = cell.full_scale_mz_nm;
-  c.controller.online_learning = cell.online_learning;
+  c.nnc.controller.online_learning = cell.online_learning;
   // Seed §3.2.1 "minimum force value" of on-line learning: the firmness the PKB is recorded at.
-  c.controller.learn_min_merit_milli = c.exploration.record_merit_milli;
+  c.nnc.controller.learn_min_merit_milli = c.nnc.knowledge_acquisition.record_merit_milli;
   return c;
 }
 

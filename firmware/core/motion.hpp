@@ -33,6 +33,22 @@ enum class MotionPrimitive : std::uint8_t {
 
 constexpr int kMotionPrimitiveCount = 12;
 
+// What a motion is for, as FT_MOTION.Phase carries it (the wire code is the enum's value; the
+// names are the DBC's, to_string below). A strategy says it with every motion it asks for.
+enum class MotionPhase : std::uint8_t { kAlignment = 0, kInsertion = 1, kExploration = 2, kRecovery = 3 };
+constexpr std::uint8_t kMotionPhaseCount = 4;
+
+// The DBC's names ("exploration"); "invalid" outside the enum. O(1).
+constexpr const char* to_string(MotionPhase p) {
+  switch (p) {
+    case MotionPhase::kAlignment: return "alignment";
+    case MotionPhase::kInsertion: return "insertion";
+    case MotionPhase::kExploration: return "exploration";
+    case MotionPhase::kRecovery: return "recovery";
+  }
+  return "invalid";
+}
+
 // Direction of each primitive per axis (x, y, z, rx, ry, rz): -1, 0 or +1.
 struct MotionDirection {
   std::int8_t axis[6];

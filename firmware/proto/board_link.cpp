@@ -118,6 +118,12 @@ void BoardLink::handle(const CanFrame& f, std::uint64_t now_us) {
         if (heartbeat_armed_ && !heartbeat_alive_) emit(event(LinkEventKind::kHeartbeatRestored, now_us));
         heartbeat_armed_ = true;
         heartbeat_alive_ = true;
+        if (h.robot_state != robot_state_) {
+          robot_state_ = h.robot_state;
+          LinkEvent e = event(LinkEventKind::kRobotState, now_us);
+          e.robot_state = h.robot_state;
+          emit(e);
+        }
         break;
       }
       default: break;  // board->robot kinds were excluded above

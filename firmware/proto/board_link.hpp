@@ -24,6 +24,7 @@
 //      config.heartbeat_timeout_us: FT_STOP (kHeartbeatLost), FT_FAULT (kHeartbeatLost, data = ms
 //      since the last one), motion inhibited, event kHeartbeatLost, command counter check reset.
 //      A heartbeat after that raises kHeartbeatRestored (motion stays inhibited until a command).
+//      A heartbeat whose RobotState differs from the last one raises kRobotState (the first does).
 //   4. motion acknowledgement: one FT_MOTION is outstanding at a time. Not acknowledged within
 //      config.ack_timeout_us of leaving the queue: sent again (same sequence, next counter), at
 //      most config.max_motion_retries times; then FT_STOP (kAckTimeout), FT_FAULT (kAckTimeout,
@@ -75,6 +76,7 @@ enum class LinkEventKind : std::uint8_t {
   kHeartbeatRestored,
   kBusOff,
   kBusOffRecovered,
+  kRobotState,         // `robot_state`: ROBOT_HEARTBEAT's state changed (0 idle, 1 ready, 2 moving, 3 fault)
 };
 
 struct LinkEvent {
@@ -84,6 +86,7 @@ struct LinkEvent {
   RobotMotionAck ack;
   RobotToolOrientation orientation;
   std::uint16_t sequence;
+  std::uint8_t robot_state;
 };
 
 struct LinkCounters {
@@ -195,6 +198,7 @@ class BoardLink {
 
   bool heartbeat_armed_ = false;
   bool heartbeat_alive_ = false;
+  std::uint8_t robot_state_ = 0xFF;  // none heard yet
   std::uint64_t last_heartbeat_us_ = 0;
   bool inhibited_ = true;
   bool bus_off_ = false;

@@ -86,8 +86,6 @@ constexpr const char* kCommandNames[] = {"acquire knowledge base", "insert", "mo
                                          "clear knowledge base", "reposition done"};  // codes 1..7
 constexpr const char* kBoardModeNames[kBoardModeCount] = {
     "idle", "acquiring knowledge base", "inserting", "monitoring", "stopped", "fault", "taring"};
-constexpr const char* kZoneNames[kZoneCount] = {"none", "learning", "recall", "error recovery"};
-constexpr const char* kMotionPhaseNames[kMotionPhaseCount] = {"alignment", "insertion", "exploration", "recovery"};
 constexpr const char* kAckResultNames[] = {"done", "failed"};
 
 template <std::size_t N>
@@ -104,8 +102,6 @@ const char* to_string(RobotCommandCode c) {
   return is_valid_command(code) ? kCommandNames[code - 1] : "invalid";
 }
 const char* to_string(BoardMode m) { return name_of(kBoardModeNames, static_cast<std::size_t>(m)); }
-const char* to_string(Zone z) { return name_of(kZoneNames, static_cast<std::size_t>(z)); }
-const char* to_string(MotionPhase p) { return name_of(kMotionPhaseNames, static_cast<std::size_t>(p)); }
 const char* to_string(AckResult r) { return name_of(kAckResultNames, static_cast<std::size_t>(r)); }
 
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample) {

@@ -102,8 +102,10 @@ bool identify(std::uint32_t id, std::uint8_t node_id, MessageKind& out);
 
 // ---- Enumerated fields --------------------------------------------------------------------------
 
-enum class MotionPhase : std::uint8_t { kAlignment = 0, kInsertion = 1, kExploration = 2, kRecovery = 3 };
-constexpr std::uint8_t kMotionPhaseCount = 4;
+// FT_MOTION.Phase is the strategy's motion phase itself (core/motion.hpp): one type, its value on
+// the wire.
+using ::ftskill::MotionPhase;
+using ::ftskill::kMotionPhaseCount;
 
 enum class StopReason : std::uint8_t {
   kRobotCommand = 0,       // the robot sent ROBOT_COMMAND stop
@@ -216,8 +218,8 @@ const char* to_string(FaultCode c);
 const char* to_string(StopReason r);
 const char* to_string(RobotCommandCode c);
 const char* to_string(BoardMode m);
-const char* to_string(Zone z);
-const char* to_string(MotionPhase p);
+// Zone and MotionPhase are core types; their names (the DBC's) are core's to_string.
+using ::ftskill::to_string;
 const char* to_string(AckResult r);
 
 // CANopen NMT states carried in FT_HEARTBEAT.NmtState.

@@ -137,7 +137,7 @@ Status NeuralNetworkController::start_insertion(std::uint64_t, const InsertionRe
   return Status::kOk;
 }
 
-Status NeuralNetworkController::start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a) {
+Status NeuralNetworkController::start_acquisition(std::uint64_t now_us, const KnowledgeAcquisitionSettings& a) {
   if (status_.mode != Mode::kIdle && status_.mode != Mode::kDone) return Status::kRefused;
   if (!ok(acquisition_.start(a, now_us))) return Status::kInvalidArgument;
   status_.mode = Mode::kAcquisition;
@@ -268,7 +268,13 @@ void NeuralNetworkController::evaluate_correction(const Measurement& m) {
   const SelectionDecision d =
       select_pattern_motion({correction_.merit_before_milli, m.merit_milli, correction_.motion}, settings_);
   status_.last_zone = d.zone;
-  if (d.learn && !correction_.searched) learn_correction();
+  if (d.learn && !correction_.searched) {
+    if (correction_.vetoed || window_.vetoed()) {
+      ++status_.learn_vetoed;  // a monitor said a sample of F_before or F_after is not to be learned from
+    } else {
+      learn_correction();
+    }
+  }
   correction_.pending = false;
 }
 
@@ -386,6 +392,7 @@ void NeuralNetworkController::issue_correction(MotionPrimitive m, const Measurem
   correction_.motion = m;
   correction_.merit_before_milli = measured.merit_milli;
   correction_.searched = rim_.active();
+  correction_.vetoed = window_.vetoed();
   issue_motion(m, amount, purpose, now_us);
 }
 

@@ -45,13 +45,13 @@
 // clears) and raises a kFault action with the code. A measurement window that saw such a sample is
 // discarded: nothing is learned from it. Faults are latched; one fault action per cause.
 //
-// Units (percept.hpp): forces in mN, moments in mN·m, merit figure F (Eq. 2, S = 100 in N and N·m)
+// Units (core/percept.hpp): forces in mN, moments in mN·m, merit figure F (Eq. 2, S = 100 in N and N·m)
 // in milli-units (F x 1000), translations in micrometres, rotations in millidegrees. Integers only,
 // so the host and the board decide identically on identical inputs.
 //
 // Cost: on_percept() is O(1) integer work plus at most one Network::predict, one Network::learn,
 // one RuleBook call, one KnowledgeSink::store and one recurrence check (at most 11 candidate
-// motions x kRecurrenceWindow remembered poses). No allocation; the object is ~0.8 KiB (792 bytes on
+// motions x kRecurrenceWindow remembered poses). No allocation; the object is ~0.8 KiB (760 bytes on
 // the board).
 #pragma once
 
@@ -67,7 +67,7 @@
 #include "skill/measurement_window.hpp"
 #include "skill/outbox.hpp"
 #include "skill/pattern_motion_selection.hpp"
-#include "skill/percept.hpp"
+#include "core/percept.hpp"
 #include "skill/pretrain.hpp"
 #include "skill/primitives.hpp"
 #include "skill/recurrence_guard.hpp"
@@ -104,6 +104,7 @@ struct ControllerStatus {
   std::uint16_t patterns_learned = 0;   // of the current insertion
   std::uint32_t patterns_learned_total = 0;  // since boot
   std::uint32_t learn_refused = 0;      // network or EKB full
+  std::uint32_t learn_vetoed = 0;       // pairs not learned: a monitor vetoed a sample of a measurement
   std::uint32_t recalls = 0;            // network predictions in contact
   std::uint32_t fuzzy_fallbacks = 0;
   std::uint32_t insertions_completed = 0;
@@ -131,7 +132,7 @@ class NeuralNetworkController {
   // fault); nothing changes then.
   [[nodiscard]] Status start_insertion(std::uint64_t now_us, const InsertionRequest& request = {});  // idle/done -> insertion
   // idle/done -> acquisition; kInvalidArgument (nothing changes) for settings outside their ranges.
-  [[nodiscard]] Status start_acquisition(std::uint64_t now_us, const AcquisitionSettings& a);
+  [[nodiscard]] Status start_acquisition(std::uint64_t now_us, const KnowledgeAcquisitionSettings& a);
   [[nodiscard]] Status reposition_done(std::uint64_t now_us);          // error recovery -> insertion
   [[nodiscard]] Status clear_fault(std::uint64_t now_us);              // fault -> idle
   // Operator stop: any mode but fault -> idle, with a kStop action if a motion was commanded.
@@ -166,6 +167,7 @@ class NeuralNetworkController {
   struct Correction {
     bool pending = false;
     bool searched = false;  // decided during a rim search: not learned
+    bool vetoed = false;    // a monitor vetoed a sample of the measurement it was decided on
     NormalisedWrench pattern;
     MotionPrimitive motion = MotionPrimitive::kNone;
     std::uint32_t merit_before_milli = 0;

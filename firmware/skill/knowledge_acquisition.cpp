@@ -4,7 +4,7 @@
 
 namespace ftskill::skill {
 
-Status KnowledgeAcquisition::start(const AcquisitionSettings& a, std::uint64_t now_us) {
+Status KnowledgeAcquisition::start(const KnowledgeAcquisitionSettings& a, std::uint64_t now_us) {
   if (a.offset_um <= 0 || a.offset_mdeg <= 0 || a.descent_step_um <= 0 || a.max_descent_steps == 0 ||
       a.record_merit_milli == 0 || a.guard_merit_milli < a.record_merit_milli) {
     return Status::kInvalidArgument;

@@ -55,7 +55,7 @@ class KnowledgeAcquisition {
  public:
   // kInvalidArgument (nothing changes) for settings outside their ranges (settings.hpp); else the
   // routine starts at X+ at now_us and kOk.
-  [[nodiscard]] Status start(const AcquisitionSettings& a, std::uint64_t now_us);
+  [[nodiscard]] Status start(const KnowledgeAcquisitionSettings& a, std::uint64_t now_us);
   // The first command of the current primitive (kFinished past the twelfth).
   AcquisitionCommand begin();
   // One settled measurement with F = merit_milli; guard_hit: a percept since the last motion
@@ -76,7 +76,7 @@ class KnowledgeAcquisition {
   AcquisitionCommand next_primitive(AcquisitionDecision& d);
   AcquisitionCommand motion(MotionPrimitive p, std::int32_t amount, MotionPurpose purpose) const;
 
-  AcquisitionSettings settings_;
+  KnowledgeAcquisitionSettings settings_;
   Step step_ = Step::kOffset;
   std::uint8_t index_ = 0;
   std::uint16_t descent_steps_ = 0;

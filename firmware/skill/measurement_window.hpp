@@ -12,6 +12,9 @@
 // percepts that arrive while the motion is still in flight. The controller clears it when it issues
 // a motion.
 //
+// vetoed() says whether a monitor vetoed learning from any percept averaged into the window
+// (Percept::learning_vetoed): the controller learns nothing from such a measurement.
+//
 // A window that saw an unsafe percept is not used: the controller's safety check stops before
 // accumulate() and every path back to motion starts a new window with begin().
 //
@@ -21,7 +24,7 @@
 #include <cstdint>
 
 #include "core/contract.hpp"
-#include "skill/percept.hpp"
+#include "core/percept.hpp"
 
 namespace ftskill::skill {
 
@@ -45,6 +48,7 @@ class MeasurementWindow {
     for (std::uint32_t& s : sum_) s = 0;
     merit_sum_ = 0;
     mz_sum_ = 0;
+    vetoed_ = false;
   }
 
   // Adds p to the window; true when p completed it (result() is then the new measurement).
@@ -53,6 +57,7 @@ class MeasurementWindow {
       --skip_left_;
       return false;
     }
+    if (p.learning_vetoed) vetoed_ = true;
     for (int i = 0; i < 6; ++i) sum_[i] += p.pattern.v[i];
     merit_sum_ += p.merit_milli;
     mz_sum_ += p.moment_mNm[2];
@@ -68,6 +73,9 @@ class MeasurementWindow {
   // The last completed measurement (all zero wrench before the first).
   const Measurement& result() const { return measured_; }
 
+  // A monitor vetoed learning from a percept averaged since begin().
+  bool vetoed() const { return vetoed_; }
+
   void clear_guard() { guard_hit_ = false; }
   // Sets the guard flag when p's merit is at or above guard_merit_milli.
   void note_guard(const Percept& p, std::uint32_t guard_merit_milli) {
@@ -80,6 +88,7 @@ class MeasurementWindow {
   std::uint16_t average_ = 1;
   std::uint16_t averaged_ = 0;
   bool guard_hit_ = false;
+  bool vetoed_ = false;
   std::uint32_t sum_[6] = {};
   std::uint64_t merit_sum_ = 0;
   std::int64_t mz_sum_ = 0;

@@ -30,7 +30,7 @@
 #include <cstdint>
 
 #include "core/motion.hpp"
-#include "skill/percept.hpp"
+#include "core/percept.hpp"
 #include "skill/settings.hpp"
 
 namespace ftskill::skill {

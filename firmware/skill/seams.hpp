@@ -14,7 +14,7 @@
 
 #include "core/motion.hpp"
 #include "platform/status.hpp"
-#include "skill/percept.hpp"
+#include "core/percept.hpp"
 
 namespace ftskill::skill {
 

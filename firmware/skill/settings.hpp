@@ -1,9 +1,9 @@
 // firmware/skill/settings.hpp — the settings of the neural network controller and of the ACQ-PKB
 // knowledge-base acquisition routine: per field its meaning, unit, valid range, default and effect.
 //
-// Units as in percept.hpp (mN, mN·m, merit x 1000, um, mdeg). The constructor of
+// Units as in core/percept.hpp (mN, mN·m, merit x 1000, um, mdeg). The constructor of
 // NeuralNetworkController checks the ranges marked "contract" (a violation goes to FTSKILL_EXPECT);
-// start_acquisition() refuses AcquisitionSettings outside theirs with kInvalidArgument. Why each
+// start_acquisition() refuses KnowledgeAcquisitionSettings outside theirs with kInvalidArgument. Why each
 // default is what it is, and what was measured with other values, is in docs/controller.md
 // ("Why the settings are what they are").
 #pragma once
@@ -36,7 +36,7 @@ struct ControllerSettings {
   std::uint32_t contact_merit_milli = 1000;
   // Pattern-Motion Selection learns a pair only when F_before is at least this (the seed's
   // "minimum force value" of on-line learning, for which it gives no number). Default 1,000 (the
-  // contact threshold); a cell sets it to AcquisitionSettings::record_merit_milli, the firmness its
+  // contact threshold); a cell sets it to KnowledgeAcquisitionSettings::record_merit_milli, the firmness its
   // knowledge base was recorded at.
   std::uint32_t learn_min_merit_milli = 1000;
 
@@ -116,7 +116,7 @@ struct ControllerSettings {
 // The ACQ-PKB acquisition routine (knowledge_acquisition.hpp). start_acquisition() refuses, with
 // kInvalidArgument, offset_um, offset_mdeg or descent_step_um <= 0, max_descent_steps 0,
 // record_merit_milli 0, or guard_merit_milli < record_merit_milli.
-struct AcquisitionSettings {
+struct KnowledgeAcquisitionSettings {
   std::int32_t offset_um = 1000;        // lateral offset from the centre, um (default 1 mm)
   std::int32_t offset_mdeg = 2000;      // Rz offset, mdeg (default 2 deg)
   std::int32_t descent_step_um = 100;   // Z- step of the guarded descent, um

@@ -121,7 +121,7 @@ void write_json(const RunOptions& o, const ftskill::Application& app, std::uint6
     j["tasks"].push_back({{"name", c.name}, {"runs", s.runs}, {"overruns", s.overruns}, {"skipped", s.skipped},
                           {"worst_us", s.worst_run_us}, {"budget_us", c.budget_us}, {"period_us", c.period_us}});
   }
-  const auto& s = app.controller().status();
+  const auto& s = app.nnc().controller().status();
   j["controller"] = {{"mode", ftskill::skill::to_string(s.mode)},
                      {"zone", ftskill::host::token(ftskill::proto::to_string(s.last_zone))},
                      {"fault", ftskill::to_string(s.fault)},
@@ -130,11 +130,11 @@ void write_json(const RunOptions& o, const ftskill::Application& app, std::uint6
                      {"motions", s.motions},
                      {"patterns_learned", s.patterns_learned_total},
                      {"learn_refused", s.learn_refused}};
-  j["boot"] = {{"given_pkb", app.boot().given_pkb},
+  j["boot"] = {{"given_pkb", app.nnc().boot_report().given_pkb},
                {"loaded_image", app.boot().loaded_image},
-               {"pretrained_pairs", app.boot().pretrained_pairs}};
-  j["kb_entries"] = app.knowledge_base().size();
-  j["artmap_categories"] = app.network().categories_a();
+               {"pretrained_pairs", app.nnc().boot_report().pretrained_pairs}};
+  j["kb_entries"] = app.nnc().knowledge_base().size();
+  j["artmap_categories"] = app.nnc().network().categories_a();
   j["can_frames_sent"] = frames_sent;
   std::ofstream out(o.json_path);
   if (!out) throw ftskill::host::CommandError(ftskill::host::kExitIoError, "--json: cannot write " + o.json_path);

@@ -187,7 +187,7 @@ std::vector<Offset> monte_carlo_offsets(int n, std::uint64_t seed, const std::ve
   return out;
 }
 
-// --kb FILE: the knowledge base to flash into the board (a provisioning image, firmware/app), as
+// --kb FILE: the knowledge base to flash into the board (a provisioning image, firmware/nnc), as
 // the binary image of firmware/kb (`ftskill kb import` writes it; magic FTKB), the JSON of
 // `ftskill kb export --format json` ("entries", "kind", "source") or the JSON this command writes
 // with `--kb acq --json` ("acquisition.entries", kind acquired, source from "acquisition.chamfered").
@@ -403,10 +403,10 @@ int run_sim(const SimOptions& o) {
                      {"mz_nm", s.full_scale_mz_nm > 0 ? s.full_scale_mz_nm : s.full_scale_nm}};
   j["kb"] = o.kb;
   if (const ftskill::Application* board = ex.builtin_board()) {  // a lockstep board reports over CAN only
-    j["boot"] = {{"given_pkb", board->boot().given_pkb},
-                 {"provisioned", board->boot().provisioned},
-                 {"kb_entries", board->knowledge_base().size()},
-                 {"pretrained_pairs", board->boot().pretrained_pairs}};
+    j["boot"] = {{"given_pkb", board->nnc().boot_report().given_pkb},
+                 {"provisioned", board->nnc().boot_report().provisioned},
+                 {"kb_entries", board->nnc().knowledge_base().size()},
+                 {"pretrained_pairs", board->nnc().boot_report().pretrained_pairs}};
   }
   j["learning"] = s.learning;
   j["seed"] = o.seed;
@@ -427,8 +427,8 @@ int run_sim(const SimOptions& o) {
     // The acquired base itself, for whoever tunes the skill: normalised pattern and motion.
     // (Only the built-in board's: a lockstep board tells its KB's size, not its entries.)
     // The same entries as `ftskill kb export --format json` writes (kb_json), none when it is empty.
-    if (ex.builtin_board() != nullptr && ex.builtin_board()->knowledge_base().size() > 0) {
-      j["acquisition"]["entries"] = ftskill::host::kb_entries_json(ex.builtin_board()->knowledge_base());
+    if (ex.builtin_board() != nullptr && ex.builtin_board()->nnc().knowledge_base().size() > 0) {
+      j["acquisition"]["entries"] = ftskill::host::kb_entries_json(ex.builtin_board()->nnc().knowledge_base());
     }
     if (!a.ok) {
       std::fprintf(stderr, "ftskill sim: ACQ-PKB acquisition failed: %s\n", a.message.c_str());

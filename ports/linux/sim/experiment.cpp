@@ -101,7 +101,7 @@ Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* captur
     }
     app_ = std::make_unique<Application>(clock_, console_, nullptr, *bus, *front_end, storage_, board);
     if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
-    if (!s.kb_image.empty() && !app_->boot().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
+    if (!s.kb_image.empty() && !app_->nnc().boot_report().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   } else {
     remote_stream_ = make_board(s.board_target);
     remote_ = std::make_unique<LockstepHost>(*remote_stream_);
@@ -230,10 +230,10 @@ void Experiment::observe(const CanFrame& f) {
 
 BoardState Experiment::board_state() const {
   if (app_ == nullptr) return remote_state_;
-  const skill::ControllerStatus& st = app_->controller().status();
+  const skill::ControllerStatus& st = app_->nnc().controller().status();
   BoardState b;
   b.mode = st.mode;
-  b.pkb_entries = static_cast<int>(app_->knowledge_base().size());
+  b.pkb_entries = static_cast<int>(app_->nnc().knowledge_base().size());
   b.patterns_learned = st.patterns_learned;
   b.alignment_motions = st.alignment_motions;
   b.motions = st.motions;
@@ -305,7 +305,7 @@ AcquisitionOutcome Experiment::acquire_pkb() {
     out.message = "acquisition did not finish within the time limit";
   } else if (st.mode != skill::Mode::kDone && !(app_ == nullptr && st.mode == skill::Mode::kIdle)) {
     out.message = std::string("acquisition ended in mode ") + skill::to_string(st.mode);
-    if (app_ != nullptr) out.message += std::string(" (fault ") + to_string(app_->controller().status().fault) + ")";
+    if (app_ != nullptr) out.message += std::string(" (fault ") + to_string(app_->nnc().controller().status().fault) + ")";
   } else {
     out.message = "ok";
   }

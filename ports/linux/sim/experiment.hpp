@@ -64,7 +64,7 @@ struct ExperimentSettings {
   double full_scale_nm = 0.0;
   double full_scale_mz_nm = 0.0;  // Mz's own full scale; 0: full_scale_nm
   // A knowledge-base image (firmware/kb format) flashed into the board's storage before it boots,
-  // as a provisioning image (write_kb_provisioning_image, firmware/app): the board boots from it
+  // as a provisioning image (nnc::write_kb_provisioning_image, firmware/nnc): the board boots from it
   // and pre-trains on it instead of the GVN-PKB. Empty: blank flash.
   std::vector<std::uint8_t> kb_image;
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take

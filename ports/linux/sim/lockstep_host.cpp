@@ -144,7 +144,7 @@ std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base) {
   // flash would hold it.
   std::vector<std::uint8_t> bytes(lockstep::kFlashSize);
   RamFlash flash(bytes.data(), lockstep::kFlashBlocks, lockstep::kFlashBlockSize, lockstep::kFlashProgramUnit);
-  if (!ok(write_kb_provisioning_image(flash, base))) {
+  if (!ok(nnc::write_kb_provisioning_image(flash, base))) {
     throw std::runtime_error("the knowledge base does not fit the lockstep board's flash");
   }
   return bytes;

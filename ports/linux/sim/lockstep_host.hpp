@@ -135,8 +135,8 @@ struct FlashRun {
 std::vector<FlashRun> flash_runs(const std::vector<std::uint8_t>& image);
 
 // The lockstep board's flash (lockstep::kFlashSize, 64 KiB) with base written as a provisioning image
-// (write_kb_provisioning_image, firmware/app): what flash_image() sends so that the board boots
-// from base (BootReport::provisioned). Throws std::runtime_error when it does not fit.
+// (nnc::write_kb_provisioning_image, firmware/nnc): what flash_image() sends so that the board boots
+// from base (nnc::NncBoot::provisioned). Throws std::runtime_error when it does not fit.
 std::vector<std::uint8_t> kb_provisioning_flash(const kb::KnowledgeBase& base);
 
 std::string default_qemu_image();

@@ -42,7 +42,7 @@ class BenchBus final : public CanBus {
   int count_ = 0;
 };
 
-ControllerNetwork g_network;
+nnc::ControllerNetwork g_network;
 fuzzy::Classifier g_rules;
 BenchBus g_bus;
 proto::BoardLink g_link(g_bus, proto::BoardLinkConfig{});
@@ -125,8 +125,8 @@ void acknowledge(skill::NeuralNetworkController& c) {
   c.on_motion_ack(true, g_now);
 }
 
-skill::Percept percept(std::uint32_t merit_milli, Unorm fx) {
-  skill::Percept p;
+Percept percept(std::uint32_t merit_milli, Unorm fx) {
+  Percept p;
   p.time_us = g_now;
   p.pattern.v[0] = fx;
   p.pattern.v[2] = 18000;
@@ -179,7 +179,7 @@ void bench_free_space() {
   skill::NeuralNetworkController w(windowed, g_network_seam, g_rules_seam, g_sink_seam);
   (void)w.start_insertion(g_now);
   for (std::uint32_t i = 0; i < kIterations; ++i) {
-    const skill::Percept p = percept(100, kUnormHalf);  // 0.1 N: free space
+    const Percept p = percept(100, kUnormHalf);  // 0.1 N: free space
     {
       bench::Measure m;
       w.on_percept(p);  // the first sample of an 8-sample window: accumulate only
@@ -212,7 +212,7 @@ void bench_contact(int categories, bool learning) {
   for (std::uint32_t i = 0; i < kIterations; ++i) {
     // learning: the correction cleared the contact (F_after < 0.1 F_before) -> learn, then
     // recall on the same (small but in-contact) pattern; recall: F_after = F_before -> recall only.
-    const skill::Percept after = learning ? percept(1500, 20000) : percept(10000, 20000);
+    const Percept after = learning ? percept(1500, 20000) : percept(10000, 20000);
     if (learning) {
       // Make the pending F_before large again (not measured): one recall decision at 20 N.
       c.on_percept(percept(20000, 20000));

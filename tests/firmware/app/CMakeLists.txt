@@ -4,7 +4,7 @@ ftskill_add_cpputest(test_app SOURCES application_test.cpp acquisition_rate_test
 # build setting, and only the rate test run against it.
 add_library(fw_app_8k STATIC ${PROJECT_SOURCE_DIR}/firmware/app/application.cpp)
 target_include_directories(fw_app_8k PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(fw_app_8k PUBLIC fw_core fw_sched fw_skill fw_ft fw_fuzzy fw_kb fw_artmap fw_proto fw_persist
+target_link_libraries(fw_app_8k PUBLIC fw_core fw_sched fw_nnc fw_ft fw_proto fw_persist
                       PRIVATE ftskill_firmware_rules)
 target_compile_definitions(fw_app_8k PUBLIC FTSKILL_FT_RATE_HZ=8000)
 ftskill_add_cpputest(test_app_8k SOURCES acquisition_rate_test.cpp LINK fw_app_8k)

@@ -11,6 +11,7 @@
 #include "firmware/skill/fake_cell.hpp"
 #include "platform/ram_flash.hpp"
 #include "proto/messages.hpp"
+#include "proto/fault_wire.hpp"
 
 #include "CppUTest/TestHarness.h"
 
@@ -201,11 +202,11 @@ TEST(Application, SafetyTaskIsTheMostUrgent) {
 
 TEST(Application, BootsWithTheGivenPkbPretrainedWhenStorageIsBlank) {
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
-  CHECK_TRUE(app.boot().given_pkb);
+  CHECK_TRUE(app.nnc().boot_report().given_pkb);
   CHECK_FALSE(app.boot().loaded_image);
-  CHECK_EQUAL(16u, app.knowledge_base().size());
-  CHECK_EQUAL(32u, app.boot().pretrained_pairs);  // 16 pairs x 2 epochs (seed 000)
-  CHECK_TRUE(app.network().categories_a() >= 12);
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());
+  CHECK_EQUAL(32u, app.nnc().boot_report().pretrained_pairs);  // 16 pairs x 2 epochs (seed 000)
+  CHECK_TRUE(app.nnc().network().categories_a() >= 12);
   CHECK_TRUE(ok(app.boot().ft_config));
 }
 
@@ -214,8 +215,8 @@ TEST(Application, RefusedFtConfigurationIsASensorFault) {
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_FALSE(ok(app.boot().ft_config));
   cell.run(app, 20000);
-  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
-  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.nnc().controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.nnc().controller().status().fault));
   CHECK_FALSE(cell.robot.faults.empty());
 }
 
@@ -229,9 +230,9 @@ TEST(Application, InsertsOverCanAndEndsWithInsertionComplete) {
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   cell.run(app, 400000);  // tare (256 samples) and heartbeat supervision armed
   cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
-  cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
+  cell.run(app, 60000000, [&] { return app.nnc().controller().status().mode == skill::Mode::kDone; });
   cell.run(app, cell.clock.now_us() + 200000);
-  const skill::ControllerStatus& s = app.controller().status();
+  const skill::ControllerStatus& s = app.nnc().controller().status();
   CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
   // 141 Z- went out: the one that met the chamfer pressed and moved nothing, so the end condition
   // counted the other 140. The three X+ are the cell's 0.3 mm offset.
@@ -268,8 +269,8 @@ TEST(Application, InsertArgumentSetsTheDepth) {
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   cell.run(app, 400000);
   cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us(), 0, 1050);  // 1.05 mm
-  cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
-  CHECK_EQUAL(11u, app.controller().status().z_minus_motions);
+  cell.run(app, 60000000, [&] { return app.nnc().controller().status().mode == skill::Mode::kDone; });
+  CHECK_EQUAL(11u, app.nnc().controller().status().z_minus_motions);
 }
 
 TEST(Application, LostRobotHeartbeatStopsMotionOutput) {
@@ -281,8 +282,8 @@ TEST(Application, LostRobotHeartbeatStopsMotionOutput) {
   CHECK_TRUE(motions > 0);
   cell.robot.heartbeat = false;
   cell.run(app, cell.clock.now_us() + 1000000);
-  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.controller().status().mode));
-  CHECK_EQUAL(static_cast<int>(Fault::kHeartbeatLost), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.nnc().controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(Fault::kHeartbeatLost), static_cast<int>(app.nnc().controller().status().fault));
   CHECK_EQUAL(1u, cell.robot.stops.size());
   CHECK_EQUAL(static_cast<int>(proto::StopReason::kHeartbeatLost), static_cast<int>(cell.robot.stops[0].reason));
   CHECK_EQUAL(0u, cell.robot.motions_after_stop);
@@ -298,7 +299,7 @@ TEST(Application, OverLimitForceSendsStopAndFaultThenSilence) {
   cell.run(app, cell.clock.now_us() + 200000);
   cell.model.extra_fz_N = 45;
   cell.run(app, cell.clock.now_us() + 50000);
-  CHECK_EQUAL(static_cast<int>(skill::Mode::kErrorRecovery), static_cast<int>(app.controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kErrorRecovery), static_cast<int>(app.nnc().controller().status().mode));
   CHECK_EQUAL(1u, cell.robot.stops.size());
   CHECK_EQUAL(static_cast<int>(proto::StopReason::kOverload), static_cast<int>(cell.robot.stops[0].reason));
   CHECK_EQUAL(1u, cell.robot.faults.size());
@@ -313,7 +314,7 @@ TEST(Application, OverLimitForceSendsStopAndFaultThenSilence) {
   cell.run(app, cell.clock.now_us() + 100000);  // the filtered wrench settles first
   cell.robot.send_command(proto::RobotCommandCode::kRepositionDone, cell.clock.now_us());
   cell.run(app, cell.clock.now_us() + 300000);
-  CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
   CHECK_TRUE(cell.robot.motions.size() > motions);
 }
 
@@ -324,7 +325,7 @@ TEST(Application, StalledSensorIsASensorFault) {
   cell.run(app, cell.clock.now_us() + 100000);
   cell.front_end.stalled = true;
   cell.run(app, cell.clock.now_us() + 100000);
-  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.controller().status().fault));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.nnc().controller().status().fault));
   CHECK_EQUAL(1u, cell.robot.stops.size());
   CHECK_EQUAL(static_cast<int>(proto::StopReason::kSensorFault), static_cast<int>(cell.robot.stops[0].reason));
 }
@@ -335,17 +336,17 @@ TEST(Application, AcquiresTheKnowledgeBaseOverCanAndRetrainsTheNetwork) {
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   cell.run(app, 400000);
   cell.robot.send_command(proto::RobotCommandCode::kAcquireKnowledgeBase, cell.clock.now_us());
-  cell.run(app, 300000000, [&] { return app.controller().status().mode != skill::Mode::kAcquisition &&
+  cell.run(app, 300000000, [&] { return app.nnc().controller().status().mode != skill::Mode::kAcquisition &&
                                         cell.clock.now_us() > 500000; });
-  const skill::ControllerStatus& s = app.controller().status();
+  const skill::ControllerStatus& s = app.nnc().controller().status();
   CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
-  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.knowledge_base().kind()));
-  CHECK_EQUAL(static_cast<std::size_t>(s.acquired_pairs), app.knowledge_base().size());
-  CHECK_TRUE(app.knowledge_base().size() >= 6);
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.nnc().knowledge_base().kind()));
+  CHECK_EQUAL(static_cast<std::size_t>(s.acquired_pairs), app.nnc().knowledge_base().size());
+  CHECK_TRUE(app.nnc().knowledge_base().size() >= 6);
   for (const auto& m : cell.robot.motions) CHECK_EQUAL(static_cast<int>(proto::MotionPhase::kExploration), static_cast<int>(m.phase));
   DOUBLES_EQUAL(0.0, cell.model.x_um, 1e-9);
   DOUBLES_EQUAL(500.0, cell.model.z_um, 1e-9);
-  CHECK_TRUE(app.network().categories_a() >= 1);
+  CHECK_TRUE(app.nnc().network().categories_a() >= 1);
   CHECK_TRUE(cell.robot.faults.empty());
 }
 
@@ -376,23 +377,23 @@ TEST(Application, SavesWhatItLearnedAndTheNextBootLoadsIt) {
     Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
     cell.run(app, 400000);
     cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
-    cell.run(app, 60000000, [&] { return app.controller().status().mode == skill::Mode::kDone; });
+    cell.run(app, 60000000, [&] { return app.nnc().controller().status().mode == skill::Mode::kDone; });
     CHECK_EQUAL(0u, app.counters().saves);  // never while moving
     cell.run(app, cell.clock.now_us() + 300000);
-    CHECK_TRUE(app.controller().status().patterns_learned_total >= 1);
+    CHECK_TRUE(app.nnc().controller().status().patterns_learned_total >= 1);
     CHECK_EQUAL(1u, app.counters().saves);
     CHECK_EQUAL(0u, app.counters().save_failures);
-    CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(app.knowledge_base().kind()));
-    kb_entries = app.knowledge_base().size();
-    categories = app.network().categories_a();
+    CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(app.nnc().knowledge_base().kind()));
+    kb_entries = app.nnc().knowledge_base().size();
+    categories = app.nnc().network().categories_a();
     CHECK_EQUAL(17u, kb_entries);  // the GVN-PKB plus the learned pair: the EKB
   }
   Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_TRUE(again.boot().loaded_image);
-  CHECK_FALSE(again.boot().given_pkb);
-  CHECK_EQUAL(kb_entries, again.knowledge_base().size());
-  CHECK_EQUAL(categories, again.network().categories_a());
-  CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(again.knowledge_base().kind()));
+  CHECK_FALSE(again.nnc().boot_report().given_pkb);
+  CHECK_EQUAL(kb_entries, again.nnc().knowledge_base().size());
+  CHECK_EQUAL(categories, again.nnc().network().categories_a());
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kEnhanced), static_cast<int>(again.nnc().knowledge_base().kind()));
 }
 
 TEST(Application, CorruptImageFallsBackToTheGivenPkb) {
@@ -408,8 +409,8 @@ TEST(Application, CorruptImageFallsBackToTheGivenPkb) {
   for (std::size_t s = 0; s < 2; ++s) cell.storage_bytes[s * cell.storage_bytes.size() / 2 + 33] ^= 0x10;
   Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_FALSE(again.boot().loaded_image);
-  CHECK_TRUE(again.boot().given_pkb);
-  CHECK_EQUAL(16u, again.knowledge_base().size());
+  CHECK_TRUE(again.nnc().boot_report().given_pkb);
+  CHECK_EQUAL(16u, again.nnc().knowledge_base().size());
 }
 
 namespace {
@@ -426,21 +427,21 @@ kb::KnowledgeBase three_entry_base() {
 
 TEST(Application, BootsFromAProvisionedKbAndPretrainsOnIt) {
   const kb::KnowledgeBase base = three_entry_base();
-  CHECK_TRUE(ok(write_kb_provisioning_image(cell.storage, base)));
+  CHECK_TRUE(ok(nnc::write_kb_provisioning_image(cell.storage, base)));
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_TRUE(app.boot().loaded_image);
-  CHECK_TRUE(app.boot().provisioned);
-  CHECK_FALSE(app.boot().given_pkb);
-  CHECK_EQUAL(6u, app.boot().pretrained_pairs);  // 3 pairs x 2 epochs
-  CHECK_EQUAL(3u, app.knowledge_base().size());
-  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.knowledge_base().kind()));
-  CHECK_EQUAL(static_cast<int>(kb::Source::kChamferlessRules), static_cast<int>(app.knowledge_base().source()));
-  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kRzPlus), static_cast<int>(app.knowledge_base().entry(1).motion));
-  CHECK_EQUAL(3u, app.network().categories_a());  // one category a distinct pattern
+  CHECK_TRUE(app.nnc().boot_report().provisioned);
+  CHECK_FALSE(app.nnc().boot_report().given_pkb);
+  CHECK_EQUAL(6u, app.nnc().boot_report().pretrained_pairs);  // 3 pairs x 2 epochs
+  CHECK_EQUAL(3u, app.nnc().knowledge_base().size());
+  CHECK_EQUAL(static_cast<int>(kb::Kind::kAcquired), static_cast<int>(app.nnc().knowledge_base().kind()));
+  CHECK_EQUAL(static_cast<int>(kb::Source::kChamferlessRules), static_cast<int>(app.nnc().knowledge_base().source()));
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kRzPlus), static_cast<int>(app.nnc().knowledge_base().entry(1).motion));
+  CHECK_EQUAL(3u, app.nnc().network().categories_a());  // one category a distinct pattern
 }
 
 TEST(Application, AProvisionedBoardSavesTheFullLayoutAndBootsFromItNext) {
-  CHECK_TRUE(ok(write_kb_provisioning_image(cell.storage, three_entry_base())));
+  CHECK_TRUE(ok(nnc::write_kb_provisioning_image(cell.storage, three_entry_base())));
   {
     Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
     cell.run(app, 400000);
@@ -450,23 +451,23 @@ TEST(Application, AProvisionedBoardSavesTheFullLayoutAndBootsFromItNext) {
   }
   Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_TRUE(again.boot().loaded_image);
-  CHECK_FALSE(again.boot().provisioned);  // the saved image (KB + weights) is the newer one
-  CHECK_EQUAL(0u, again.knowledge_base().size());
+  CHECK_FALSE(again.nnc().boot_report().provisioned);  // the saved image (KB + weights) is the newer one
+  CHECK_EQUAL(0u, again.nnc().knowledge_base().size());
 }
 
 TEST(Application, AProvisioningImageWithABadKbFallsBackToTheGivenPkb) {
   // A valid store image (CRC right) of the provisioning layout whose KB image is not one.
   persist::FlashImageStore store(cell.storage);
   (void)store.mount();
-  CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [](persist::ImageWriter& w) {
+  CHECK_TRUE(ok(store.save(nnc::kPersistLayoutKbOnly, [](persist::ImageWriter& w) {
     std::uint8_t payload[8] = {4, 0, 0, 0, 'F', 'T', 'K', 'X'};
     return w.write(payload, sizeof payload);
   })));
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_FALSE(app.boot().loaded_image);
-  CHECK_FALSE(app.boot().provisioned);
-  CHECK_TRUE(app.boot().given_pkb);
-  CHECK_EQUAL(16u, app.knowledge_base().size());
+  CHECK_FALSE(app.nnc().boot_report().provisioned);
+  CHECK_TRUE(app.nnc().boot_report().given_pkb);
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());
 }
 
 TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
@@ -476,7 +477,7 @@ TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
   CHECK_TRUE(n.ok());
   persist::FlashImageStore store(cell.storage);
   (void)store.mount();
-  CHECK_TRUE(ok(store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
+  CHECK_TRUE(ok(store.save(nnc::kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
     std::uint8_t length[4];
     put_le32(length, static_cast<std::uint32_t>(n.value()));
     Status s = w.write(length, sizeof length);
@@ -486,5 +487,220 @@ TEST(Application, AProvisioningImageWithTrailingBytesIsRefused) {
   })));
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
   CHECK_FALSE(app.boot().loaded_image);
-  CHECK_TRUE(app.boot().given_pkb);
+  CHECK_TRUE(app.nnc().boot_report().given_pkb);
+}
+
+// ---- the composition: monitors beside the strategy, and another strategy selected ---------------
+
+namespace {
+
+// A monitor that records what it sees; it vetoes learning from every sample when told to, and asks
+// for a stop for `stop` from the `stop_after`-th sample on.
+struct RecordingMonitor final : Monitor {
+  std::uint32_t percepts = 0;
+  std::uint32_t vetoed_seen = 0;  // samples that already carried a veto when they reached it
+  std::vector<CompletedStep> steps;
+  bool veto = false;
+  Fault stop = Fault::kNone;
+  std::uint32_t stop_after = 0;
+  std::uint32_t reports_queued = 0;
+  bool report_pending = false;
+
+  MonitorVerdict on_percept(const Percept& p) override {
+    ++percepts;
+    if (p.learning_vetoed) ++vetoed_seen;
+    if (percepts % 100 == 0) report_pending = true;
+    MonitorVerdict v;
+    v.veto_learning = veto;
+    if (stop != Fault::kNone && percepts >= stop_after) v.stop = stop;
+    return v;
+  }
+  void on_step(const CompletedStep& s) override { steps.push_back(s); }
+  bool take_report(MonitorReport& out) override {
+    if (!report_pending) return false;
+    report_pending = false;
+    ++reports_queued;
+    out = MonitorReport{};
+    out.unit = static_cast<std::uint16_t>(percepts);
+    return true;
+  }
+  bool write_report_line(std::size_t line, TextWriter& w) const override {
+    if (line != 0) return false;
+    w.str("monitor recording percepts=").u64(percepts).ch('\n');
+    return true;
+  }
+};
+
+// A strategy that, once started, asks for one X+ of 100 um, then a velocity reference; it records
+// what the board told it.
+struct ScriptedStrategy final : Strategy {
+  Activity activity = Activity::kIdle;
+  std::vector<Request> queued;
+  std::vector<Fault> faults;
+  std::vector<RobotState> robot_states;
+  std::uint32_t percepts = 0;
+  std::uint32_t motions_done = 0;
+
+  Status on_command(const Command& c, std::uint64_t) override {
+    if (c.kind != CommandKind::kStart || activity != Activity::kIdle) return Status::kRefused;
+    activity = Activity::kInserting;
+    Request r;
+    r.kind = RequestKind::kMotion;
+    r.primitive = MotionPrimitive::kXPlus;
+    r.amount = 100;
+    r.phase = MotionPhase::kAlignment;
+    queued.push_back(r);
+    return Status::kOk;
+  }
+  void on_motion_done(std::uint64_t) override {
+    ++motions_done;
+    Request r;
+    r.kind = RequestKind::kVelocity;
+    r.velocity.linear_um_s[2] = -500;
+    queued.push_back(r);
+  }
+  void on_robot_state(RobotState s, std::uint64_t) override { robot_states.push_back(s); }
+  void on_fault(Fault cause, std::uint64_t) override {
+    faults.push_back(cause);
+    activity = Activity::kFault;
+    Request stop;
+    stop.kind = RequestKind::kStop;
+    stop.fault = cause;
+    queued.push_back(stop);
+  }
+  void on_percept(const Percept&) override { ++percepts; }
+  void on_tick(std::uint64_t) override {}
+  bool take_request(Request& out) override {
+    if (queued.empty()) return false;
+    out = queued.front();
+    queued.erase(queued.begin());
+    return true;
+  }
+  StrategyStatus status() const override {
+    StrategyStatus s;
+    s.activity = activity;
+    s.fault = faults.empty() ? Fault::kNone : faults.back();
+    return s;
+  }
+  bool write_report_line(std::size_t line, TextWriter& w) const override {
+    if (line != 0) return false;
+    w.str("scripted percepts=").u64(percepts).ch('\n');
+    return true;
+  }
+};
+
+}  // namespace
+
+TEST(Application, MonitorsSeeEverySampleAndEveryAcknowledgedStepAndReport) {
+  RecordingMonitor a;
+  RecordingMonitor b;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(ok(app.attach(a)));
+  CHECK_TRUE(ok(app.attach(b)));
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_TRUE(a.percepts > 0);
+  CHECK_EQUAL(app.counters().percepts, a.percepts);
+  CHECK_EQUAL(app.counters().percepts, b.percepts);
+  // Every motion the robot acknowledged reached the monitors as a step, in order, as requested.
+  CHECK_TRUE(a.steps.size() >= 2);
+  CHECK_TRUE(cell.robot.motions.size() - a.steps.size() <= 1);  // the last may still be in flight
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    CHECK_EQUAL(static_cast<int>(cell.robot.motions[i].primitive), static_cast<int>(a.steps[i].primitive));
+    CHECK_EQUAL(static_cast<int>(cell.robot.motions[i].phase), static_cast<int>(a.steps[i].phase));
+    CHECK_EQUAL(static_cast<std::int32_t>(cell.robot.motions[i].step), a.steps[i].amount);
+  }
+  CHECK_EQUAL(a.reports_queued + b.reports_queued, app.counters().monitor_reports);
+  CHECK_TRUE(a.reports_queued > 0);
+  app.write_report();
+  CHECK_TRUE(cell.console.text.find("skill mode=insertion ") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("monitor recording percepts=") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("store saves=0 save_failures=0 loaded=0\n") != std::string::npos);
+}
+
+TEST(Application, AttachIsBoundedByTheMonitorCapacity) {
+  RecordingMonitor m[Application::kMaxMonitors + 1];
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  for (std::size_t i = 0; i < Application::kMaxMonitors; ++i) CHECK_TRUE(ok(app.attach(m[i])));
+  CHECK_TRUE(app.attach(m[Application::kMaxMonitors]) == Status::kFull);
+  cell.run(app, 100000);
+  CHECK_EQUAL(0u, m[Application::kMaxMonitors].percepts);
+}
+
+TEST(Application, AMonitorsVetoKeepsTheNncFromLearningAndMovesNothingElse) {
+  cell.model.x_um = -300;
+  RecordingMonitor veto;
+  veto.veto = true;
+  RecordingMonitor after;  // attached second: sees the first one's veto on the sample
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(ok(app.attach(veto)));
+  CHECK_TRUE(ok(app.attach(after)));
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, 60000000, [&] { return app.nnc().controller().status().mode == skill::Mode::kDone; });
+  const skill::ControllerStatus& s = app.nnc().controller().status();
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(s.mode));
+  // Without the monitor this insertion learns (SavesWhatItLearnedAndTheNextBootLoadsIt).
+  CHECK_EQUAL(0u, s.patterns_learned_total);
+  CHECK_TRUE(s.learn_vetoed >= 1);
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());
+  CHECK_EQUAL(app.counters().percepts, app.counters().monitor_vetoes);
+  CHECK_EQUAL(after.percepts, after.vetoed_seen);
+}
+
+TEST(Application, AMonitorsStopStopsMotionBeforeTheSampleReachesTheStrategy) {
+  RecordingMonitor m;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(ok(app.attach(m)));
+  cell.run(app, 400000);
+  m.stop = Fault::kSensorFault;
+  m.stop_after = m.percepts + 150;  // 150 ms into the insertion
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 600000);
+  CHECK_FALSE(cell.robot.motions.empty());
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::on_the_wire(Fault::kSensorFault).stop), static_cast<int>(cell.robot.stops[0].reason));
+  CHECK_EQUAL(0u, cell.robot.motions_after_stop);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kFault), static_cast<int>(app.nnc().controller().status().mode));
+  CHECK_EQUAL(static_cast<int>(Fault::kSensorFault), static_cast<int>(app.nnc().controller().status().fault));
+  CHECK_TRUE(app.counters().monitor_stops >= 1);
+}
+
+TEST(Application, ASelectedStrategyRunsItsMotionsGoOutAndUnsupportedRequestsAreRefused) {
+  ScriptedStrategy scripted;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(ok(app.select(scripted)));
+  cell.run(app, 400000);
+  CHECK_TRUE(scripted.percepts > 0);
+  CHECK_EQUAL(app.counters().percepts, scripted.percepts);
+  CHECK_EQUAL(1u, scripted.robot_states.size());  // the scripted robot's heartbeat: ready
+  CHECK_EQUAL(static_cast<int>(RobotState::kReady), static_cast<int>(scripted.robot_states[0]));
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 100000);
+  CHECK_EQUAL(1u, cell.robot.motions.size());
+  CHECK_EQUAL(static_cast<int>(MotionPrimitive::kXPlus), static_cast<int>(cell.robot.motions[0].primitive));
+  CHECK_EQUAL(100, cell.robot.motions[0].step);
+  CHECK_EQUAL(1u, scripted.motions_done);
+  // The velocity reference has no frame yet: refused, and the strategy told as for a refused motion.
+  CHECK_EQUAL(1u, app.counters().requests_refused);
+  CHECK_EQUAL(1u, scripted.faults.size());
+  CHECK_EQUAL(static_cast<int>(Fault::kLinkFault), static_cast<int>(scripted.faults[0]));
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_EQUAL(static_cast<int>(proto::BoardMode::kFault), static_cast<int>(cell.robot.statuses.back().mode));
+  app.write_report();
+  CHECK_TRUE(cell.console.text.find("scripted percepts=") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("skill mode=") == std::string::npos);  // the NNC does not run
+}
+
+TEST(Application, AnotherStrategyIsNotSelectedWhileTheCurrentOneMoves) {
+  ScriptedStrategy scripted;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 50000);
+  CHECK_TRUE(app.select(scripted) == Status::kRefused);
+  cell.run(app, cell.clock.now_us() + 50000);
+  CHECK_EQUAL(0u, scripted.percepts);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
 }

@@ -27,15 +27,15 @@ TEST(CellConfig, SetsToolLoadTcpStepsFullScaleAndLearning) {
   CHECK_EQUAL(-0.025f, c.ft.tool_load.com_m[2]);
   CHECK_TRUE(c.ft.tool_load.gravity_from_robot);
   CHECK_EQUAL(-0.05f, c.ft.tool_frame.origin_m[2]);
-  CHECK_EQUAL(250, c.controller.insertion_step_um);
-  CHECK_EQUAL(200, c.exploration.descent_step_um);
-  CHECK_EQUAL(333, c.exploration.max_descent_steps);
+  CHECK_EQUAL(250, c.nnc.controller.insertion_step_um);
+  CHECK_EQUAL(200, c.nnc.knowledge_acquisition.descent_step_um);
+  CHECK_EQUAL(333, c.nnc.knowledge_acquisition.max_descent_steps);
   for (int i = 0; i < 3; ++i) {
     CHECK_EQUAL(2.0f, c.ft.normalisation.full_scale[i]);
     CHECK_EQUAL(0.04f, c.ft.normalisation.full_scale[3 + i]);
   }
-  CHECK_FALSE(c.controller.online_learning);
-  CHECK_EQUAL(c.exploration.record_merit_milli, c.controller.learn_min_merit_milli);
+  CHECK_FALSE(c.nnc.controller.online_learning);
+  CHECK_EQUAL(c.nnc.knowledge_acquisition.record_merit_milli, c.nnc.controller.learn_min_merit_milli);
 }
 
 TEST(CellConfig, ZeroFullScaleKeepsTheFirmwareDefault) {

@@ -144,6 +144,26 @@ TEST(BoardLink, HeartbeatBackRestoresButMotionNeedsANewCommand) {
   CHECK_TRUE(link->queue_motion(MotionPrimitive::kZMinus, MotionPhase::kInsertion, 100).ok());
 }
 
+TEST(BoardLink, TheRobotsStateIsAnEventWhenItChanges) {
+  const auto heartbeat = [&](std::uint8_t state, std::uint8_t alive) {
+    CanFrame f;
+    CHECK_TRUE(ok(encode(RobotHeartbeat{state, alive}, kNode, f)));
+    feed(f);
+    poll_at(now + 1000);
+  };
+  heartbeat(1, 0);
+  heartbeat(1, 1);  // the same state: no event
+  heartbeat(2, 2);
+  std::vector<std::uint8_t> states;
+  LinkEvent e;
+  while (link->next_event(e)) {
+    if (e.kind == LinkEventKind::kRobotState) states.push_back(e.robot_state);
+  }
+  CHECK_EQUAL(2u, states.size());
+  CHECK_EQUAL(1, states[0]);
+  CHECK_EQUAL(2, states[1]);
+}
+
 TEST(BoardLink, AckedMotionAllowsTheNextOneWithTheNextSequence) {
   start_insertion();
   const std::uint16_t first = motion();

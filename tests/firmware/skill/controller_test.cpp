@@ -142,6 +142,25 @@ TEST(Insertion, RecallsCorrectionAtContactAndLearnsThePairThatClearedIt) {
   CHECK_TRUE(rig.robot.max_actions_per_call <= 3);
 }
 
+TEST(Insertion, AMonitorsVetoKeepsThePairThatClearedTheContactFromBeingLearned) {
+  rig.robot.cell.x_um = -300;
+  rig.teach(-300, -100, MotionPrimitive::kXPlus);
+  rig.teach(0, 500, MotionPrimitive::kZMinus);
+  rig.robot.veto_learning = true;
+  auto c = rig.make();
+  CHECK_TRUE(ok(c.start_insertion(0)));
+  rig.robot.run(c, 0, 60000000, [&] { return c.status().mode == Mode::kDone; });
+  // The same insertion as above: the correction that cleared the contact is judged a learning one,
+  // and nothing is learned from it.
+  CHECK_EQUAL(static_cast<int>(Mode::kDone), static_cast<int>(c.status().mode));
+  CHECK_EQUAL(144u, c.status().motions);
+  CHECK_EQUAL(0u, c.status().patterns_learned);
+  CHECK_EQUAL(1u, c.status().learn_vetoed);
+  CHECK_EQUAL(2u, rig.network.pairs.size());
+  CHECK_EQUAL(0u, rig.sink.entries.size());
+  CHECK_EQUAL(0u, rig.robot.count(ActionKind::kLearned));
+}
+
 TEST(Insertion, DoesNotLearnTheZPlusRecoveryAtContact) {
   // Centred over a shallow hole: at the bottom the network says Z+, which clears the contact and
   // meets Eq. (1), but the seed forbids learning it (§3.2.1).
@@ -309,7 +328,7 @@ TEST(Insertion, CommandsAreRefusedInTheWrongMode) {
   CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.clear_fault(0)));
   CHECK_TRUE(ok(c.start_insertion(0)));
   CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_insertion(0)));
-  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_acquisition(0, AcquisitionSettings{})));
+  CHECK_EQUAL(static_cast<int>(Status::kRefused), static_cast<int>(c.start_acquisition(0, KnowledgeAcquisitionSettings{})));
   c.stop(0);
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));
   Action a;
@@ -773,7 +792,7 @@ TEST(Insertion, BadSettingsAreAContractViolation) {
 
 TEST_GROUP(Acquisition) {
   Rig rig;
-  AcquisitionSettings acq;
+  KnowledgeAcquisitionSettings acq;
   void setup() override {
     rig.robot.cell.x_um = 0;
     rig.robot.cell.hole_depth_um = 2000;  // Z+ is acquired at the hole bottom
@@ -914,7 +933,7 @@ TEST(Acquisition, InvalidSettingsAreRefused) {
   auto c = rig.make();
   acq.guard_merit_milli = acq.record_merit_milli - 1;
   CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
-  acq = AcquisitionSettings{};
+  acq = KnowledgeAcquisitionSettings{};
   acq.offset_um = 0;
   CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(c.start_acquisition(0, acq)));
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(c.status().mode));

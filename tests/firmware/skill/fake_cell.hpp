@@ -63,10 +63,10 @@ inline ftskill::Unorm normalise(double v, double full_scale) {
   return ftskill::unorm_from_float(static_cast<float>(0.5 + 0.5 * v / full_scale));
 }
 
-inline skill::Percept percept_of(const CellModel& cell, std::uint64_t t_us) {
+inline Percept percept_of(const CellModel& cell, std::uint64_t t_us) {
   double f[3], m[3];
   cell.wrench(f, m);
-  skill::Percept p;
+  Percept p;
   p.time_us = t_us;
   for (int i = 0; i < 3; ++i) {
     p.pattern.v[i] = normalise(f[i], 40.0);
@@ -175,6 +175,7 @@ struct FakeRobot {
   skill::Action in_flight;
   std::uint64_t due_us = 0;
   std::size_t max_actions_per_call = 0;
+  bool veto_learning = false;  // every percept arrives with a monitor's learning veto
 
   void take(skill::NeuralNetworkController& c, std::uint64_t now_us) {
     skill::Action a;
@@ -204,7 +205,9 @@ struct FakeRobot {
         c.on_motion_ack(!refuse, t);
         take(c, t);
       }
-      c.on_percept(percept_of(cell, t));
+      Percept p = percept_of(cell, t);
+      p.learning_vetoed = veto_learning;
+      c.on_percept(p);
       take(c, t);
       if (stop_when && stop_when()) return t + 1000;
     }

@@ -20,7 +20,7 @@ int as_int(MotionPurpose p) { return static_cast<int>(p); }
 
 TEST_GROUP(KnowledgeAcquisition) {
   KnowledgeAcquisition a;
-  AcquisitionSettings s;
+  KnowledgeAcquisitionSettings s;
   void setup() override { CHECK_TRUE(ok(a.start(s, 1000))); }
 };
 
@@ -115,7 +115,7 @@ TEST(KnowledgeAcquisition, InvalidSettingsAreRefusedAndChangeNothing) {
   (void)a.on_measurement(0, false);
   (void)a.on_measurement(0, false);
   CHECK_EQUAL(1, a.index());
-  AcquisitionSettings bad = s;
+  KnowledgeAcquisitionSettings bad = s;
   bad.guard_merit_milli = bad.record_merit_milli - 1;
   CHECK_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(a.start(bad, 0)));
   bad = s;

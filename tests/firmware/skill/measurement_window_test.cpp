@@ -1,4 +1,4 @@
-// firmware/skill/measurement_window: settle, average (rounded), Mz, and the guard flag.
+// firmware/skill/measurement_window: settle, average (rounded), Mz, the guard flag and the veto.
 #include "skill/measurement_window.hpp"
 
 #include "support/contract_expect.hpp"
@@ -49,6 +49,21 @@ TEST(MeasurementWindow, BeginStartsAFreshWindow) {
   CHECK_TRUE(w.accumulate(sample(100, 100, 0)));
   CHECK_EQUAL(100, w.result().pattern.v[0]);
   CHECK_EQUAL(100u, w.result().merit_milli);
+}
+
+TEST(MeasurementWindow, AVetoedAveragedSampleMarksTheWindowUntilTheNextBegin) {
+  Percept vetoed = sample(1000, 1000, 0);
+  vetoed.learning_vetoed = true;
+  w.begin(1, 2);
+  CHECK_FALSE(w.accumulate(vetoed));  // settling: not part of the measurement
+  CHECK_FALSE(w.vetoed());
+  CHECK_FALSE(w.accumulate(sample(1000, 1000, 0)));
+  CHECK_TRUE(w.accumulate(vetoed));
+  CHECK_TRUE(w.vetoed());
+  w.begin(0, 1);
+  CHECK_FALSE(w.vetoed());
+  CHECK_TRUE(w.accumulate(sample(1000, 1000, 0)));
+  CHECK_FALSE(w.vetoed());
 }
 
 TEST(MeasurementWindow, SixtyFourFullScaleSamplesDoNotOverflow) {
