@@ -1,0 +1,684 @@
+// firmware/som/som.hpp — a bounded self-organizing map (Kohonen) in integer arithmetic: the
+// contact-state monitor of seed 003 (Cervera, del Pobil, Marta, Serna 1996).
+//
+// WHAT IT IS
+//   A two-dimensional lattice of units, each with a weight vector w_i of the map's input
+//   dimension n and a label (a contact state or error class, or kUnlabelled). Trained without
+//   labels, labelled afterwards, it names the state of a sample by its best-matching unit
+//   (seed 003 §3.1, §3.2):
+//     best match        c = argmin_i ||x - w_i||², the FIRST unit (lowest index) wins a tie
+//     unknown state     ||x - w_c|| > mu, mu stored with the map (§6.2)
+//     activation        o_i = exp(-k ||x - w_i||), for the map view (§3.2), from a table
+//     training          w_i := w_i + h_ci(t) [x - w_i]  (§3.1), on line, off by default
+//   The training schedule is SOM_PAK's (som_training in som_rout.c, the package the seed used):
+//     alpha(t)  = alpha(0) (L - t) / L                       linear decay to 0
+//     radius(t) = 1 + (radius(0) - 1) (L - t) / L            linear decay to 1
+//     bubble    h_ci = alpha(t)                      if ||r_c - r_i|| <= radius(t), else 0
+//     gaussian  h_ci = alpha(t) exp(-||r_c - r_i||² / (2 radius(t)²))
+//   for t = 0 .. L-1. docs/som.md gives the reasons for every choice made here.
+//
+// LATTICE (SOM_PAK's convention)
+//   Unit i sits at column x = i % width, row y = i / width. Rect: position (x, y). Hexa: odd rows
+//   are shifted half a unit to the right and rows are sqrt(3)/2 apart, position
+//   (x + (y odd ? 1/2 : 0), y sqrt(3)/2), so every inner unit has six neighbours at distance 1
+//   (SOM_PAK's hexa_dist). lattice_distance4() is 4 ||r_b - r_t||², an exact integer for both.
+//
+// NUMBER FORMAT, AND WHY NOTHING CAN OVERFLOW OR SATURATE
+//   A component (input or weight) is a Component: a Unorm re-centred at 0.5, c = u - 16384, so
+//   1 LSB = 1/32768 as everywhere in ftskill (core/unorm.hpp) and 16384 LSB = one full scale
+//   (docs/conventions.md, "Normalised wrench": u = 0.5 + 0.5 v / s). Valid components lie in
+//   [kComponentMin, kComponentMax] = [-16384, +16383], the range of a 15-bit two's-complement
+//   number held in an int16_t (+1.0 full scale is one LSB short: centred(1.0) = 16383).
+//   1. Inputs are checked on entry (an out-of-range component refuses the sample, counted in
+//      diagnostics().invalid_inputs); set_weights() checks its values. A training update moves a
+//      weight to w + round(f (x - w) / 2^15) with 0 <= f <= 2^15, which lies between w and x
+//      (|round(f d / 2^15)| <= |d|, same sign as d), so weights never leave the range either.
+//   2. Hence every difference x_k - w_k lies in [-32767, +32767]: it fits an int16 lane exactly,
+//      and the packed SSUB16 of the board (two differences an instruction) can neither wrap nor
+//      need saturation.
+//   3. Each square is at most 32767² = 1,073,676,289 < 2^30, so a squared distance over at most
+//      8 components is below 8 x 2^30 = 2^33: exact in the 64-bit SquaredDistance (SMLALD
+//      accumulates two squares an instruction into 64 bits), and exact in a double (< 2^53), so a
+//      double-precision reference finds the same winners and ties.
+//   4. The update product |f (x - w)| <= 2^15 x 32767 < 2^30 fits an int32 with its rounding
+//      constant. Lattice products are below 2^48 (see the training section).
+//   Weights are rounded to the component grid after each update (round half up). An update
+//   smaller than half an LSB (alpha(t) |x - w| < 1/65536 of a full scale) is lost; this stalls
+//   the very end of a linear decay only, three orders below a sensor's noise. docs/som.md.
+//
+// TABLES
+//   One table, exp(-u) for u in [0, 16] in steps of 1/64 (1,025 Unorms, 2,050 bytes of flash,
+//   computed at compile time), read with linear interpolation by exp_neg(); |error| <= 2 LSB
+//   (table rounding 0.5 + interpolation of a convex function (1/64)²/8 = 1 LSB + final rounding
+//   0.5). It serves both the activation (u = k d) and the gaussian neighbourhood
+//   (u = dist² / (2 radius²)); both are 0 from u = 16 on (exp(-16) < 0.13 LSB).
+//
+// CAPACITY
+//   kMaxWidth x kMaxHeight units of up to kMaxInputs inputs, fixed at compile time; the shape in
+//   use (reshape()) may be smaller. Memory: kMaxUnits x (2 x kStride + 1) bytes plus about 64
+//   bytes; the board's 32 x 32 x 8 map: 17,456 bytes, a 22 x 15 x 6 one: 4,336 bytes
+//   (sizeof, measured on arm-none-eabi, docs/som.md). No heap, no exceptions, no recursion, no
+//   floating point at run time (the table is a compile-time constant).
+//
+// COST (n = inputs, P = ceil(n / 2) pairs, U = units in use; Cortex-M4 instruction estimates,
+//   the QEMU-counted figures are in docs/som.md)
+//   best_match()        O(U x P): per unit P x (load, SSUB16, SMLALD) + compare, about 3P + 6
+//                       instructions; plus one division for the winner's column and row.
+//   activation()        one integer square root (at most 19 iterations) + a table read, <= 300.
+//   start_update()      best_match() + three 64-bit divisions (the schedule), O(1) otherwise.
+//   continue_update()   at most TrainingConfig::units_per_call units visited, each about 12
+//                       instructions for the lattice test + (gaussian) 15 for the table +
+//                       5n for the weight update: the per-call bound of on-line training.
+//   Thread model: not thread-safe; call every function of one map from one task.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+#include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __ssub16, __smlald
+#endif
+
+#include "core/unorm.hpp"
+#include "platform/status.hpp"
+
+namespace ftskill::som {
+
+// ----- components -----
+
+using Component = std::int16_t;
+constexpr std::int32_t kFullScale = 16384;  // one full scale in LSB (0.5 as a Unorm)
+constexpr Component kComponentMin = -16384;
+constexpr Component kComponentMax = 16383;
+
+constexpr bool component_valid(std::int32_t c) { return c >= kComponentMin && c <= kComponentMax; }
+
+// A normalised component (Unorm, 0.5 = zero) as a Component: u - 16384, exact except that 1.0
+// and above become kComponentMax. O(1).
+constexpr Component centred(Unorm u) {
+  const std::int32_t c = static_cast<std::int32_t>(u) - kFullScale;
+  return static_cast<Component>(c > kComponentMax ? kComponentMax : c);
+}
+// Back to a Unorm (c + 16384; kComponentMax gives 32767, one LSB below 1.0). Contract: c valid.
+constexpr Unorm uncentred(Component c) { return static_cast<Unorm>(static_cast<std::int32_t>(c) + kFullScale); }
+
+// ----- lattice -----
+
+enum class Topology : std::uint8_t { kRect = 0, kHexa = 1 };
+enum class Neighbourhood : std::uint8_t { kBubble = 0, kGaussian = 1 };
+
+// 4 x the squared lattice distance between units (bx, by) and (tx, ty), exact. Rect:
+// 4 (dx² + dy²). Hexa (odd rows shifted +1/2, rows sqrt(3)/2 apart): (2 dx')² + 3 dy² with
+// 2 dx' = (2 bx + by mod 2) - (2 tx + ty mod 2); equals 4 hexa_dist² of SOM_PAK. Coordinates
+// >= 0. O(1), about 8 instructions.
+constexpr std::uint32_t lattice_distance4(Topology t, int bx, int by, int tx, int ty) {
+  const int dy = by - ty;
+  if (t == Topology::kRect) {
+    const int dx = bx - tx;
+    return static_cast<std::uint32_t>(4 * (dx * dx + dy * dy));
+  }
+  const int dx2 = (2 * bx + (by & 1)) - (2 * tx + (ty & 1));
+  return static_cast<std::uint32_t>(dx2 * dx2 + 3 * dy * dy);
+}
+
+// ----- exp(-u) and square roots -----
+
+namespace detail {
+constexpr int kExpStepsPerUnit = 64;                    // table step 1/64
+constexpr int kExpEnd = 16;                             // exp(-u) = 0 from u = 16 on
+constexpr int kExpEntries = kExpEnd * kExpStepsPerUnit + 1;
+constexpr int kExpIndexShift = 10;                      // u in 1/65536: index = u >> 10
+
+// e^x for 0 <= x <= 16, in double, at compile time only: a Taylor series on x / 32, squared
+// five times (relative error < 1e-14).
+constexpr double exp_at_compile_time(double x) {
+  const double y = x / 32.0;
+  double term = 1.0;
+  double sum = 1.0;
+  for (int k = 1; k < 24; ++k) {
+    term *= y / k;
+    sum += term;
+  }
+  for (int k = 0; k < 5; ++k) sum *= sum;
+  return sum;
+}
+struct ExpTable {
+  std::uint16_t v[kExpEntries];
+};
+constexpr ExpTable make_exp_table() {
+  ExpTable t{};
+  for (int i = 0; i < kExpEntries; ++i) {
+    const double e = 1.0 / exp_at_compile_time(static_cast<double>(i) / kExpStepsPerUnit);
+    t.v[i] = static_cast<std::uint16_t>(e * 32768.0 + 0.5);
+  }
+  return t;
+}
+inline constexpr ExpTable kExpTable = make_exp_table();  // flash: 2,050 bytes
+}  // namespace detail
+
+// exp(-u) as a Unorm, u = u_q16 / 65536 >= 0; 0 for u >= 16. |exp_neg(u_q16) - 32768 exp(-u)|
+// <= 2 (TABLES above; the tests sweep every u_q16 below 16 x 65536). O(1), about 10
+// instructions, no division.
+constexpr Unorm exp_neg(std::uint32_t u_q16) {
+  const std::uint32_t i = u_q16 >> detail::kExpIndexShift;
+  if (i >= static_cast<std::uint32_t>(detail::kExpEntries - 1)) return 0;
+  const std::uint32_t f = u_q16 & ((1u << detail::kExpIndexShift) - 1u);
+  const std::uint32_t a = detail::kExpTable.v[i];
+  const std::uint32_t b = detail::kExpTable.v[i + 1];
+  return static_cast<Unorm>(a - (((a - b) * f + (1u << (detail::kExpIndexShift - 1))) >> detail::kExpIndexShift));
+}
+
+// floor(sqrt(v)), exact, for any v. O(log v): at most 32 iterations of shifts, compares and
+// subtractions (19 for a squared distance of this map, < 2^38).
+constexpr std::uint32_t isqrt_floor(std::uint64_t v) {
+  std::uint64_t rem = v;
+  std::uint64_t root = 0;
+  std::uint64_t bit = std::uint64_t{1} << 62;
+  while (bit > rem) bit >>= 2;
+  while (bit != 0) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  return static_cast<std::uint32_t>(root);
+}
+// sqrt(v) rounded to nearest (ties cannot occur: sqrt(v) = r + 1/2 has no integer solution).
+constexpr std::uint32_t isqrt_rounded(std::uint64_t v) {
+  const std::uint32_t r = isqrt_floor(v);
+  return v - static_cast<std::uint64_t>(r) * r > r ? r + 1 : r;
+}
+
+// ----- the packed distance kernel -----
+
+using SquaredDistance = std::uint64_t;  // in LSB² (one full scale squared = 2^28)
+
+namespace detail {
+// Two ways to sum (x_k - w_k)² over 2P components, with the same result:
+// squared_distance_packed: two components a step, SSUB16 then SMLALD on a Cortex-M4 (the lane
+// differences cannot wrap, NUMBER FORMAT 2.; the squares accumulate in 64 bits); plain C++
+// emulations of both instructions elsewhere. squared_distance_scalar: one component a step. The
+// map uses packed where the core has the DSP instructions (__ARM_FEATURE_SIMD32), scalar
+// elsewhere; the tests check that the two agree, at the range edges too.
+inline std::uint32_t ssub16(std::uint32_t a, std::uint32_t b) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return static_cast<std::uint32_t>(__ssub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
+#else
+  const std::uint32_t lo = (a - b) & 0xFFFFu;
+  const std::uint32_t hi = ((a >> 16) - (b >> 16)) & 0xFFFFu;
+  return lo | (hi << 16);
+#endif
+}
+inline std::int64_t smlald(std::uint32_t a, std::uint32_t b, std::int64_t acc) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return __smlald(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b), acc);
+#else
+  const std::int32_t a_lo = static_cast<std::int16_t>(a & 0xFFFFu), a_hi = static_cast<std::int16_t>(a >> 16);
+  const std::int32_t b_lo = static_cast<std::int16_t>(b & 0xFFFFu), b_hi = static_cast<std::int16_t>(b >> 16);
+  return acc + static_cast<std::int64_t>(a_lo * b_lo) + static_cast<std::int64_t>(a_hi * b_hi);
+#endif
+}
+template <int P>
+inline SquaredDistance squared_distance_packed(const Component* x, const Component* w) {
+  std::int64_t acc = 0;
+#pragma GCC unroll 8
+  for (int p = 0; p < P; ++p) {
+    std::uint32_t a, b;
+    std::memcpy(&a, x + 2 * p, sizeof a);
+    std::memcpy(&b, w + 2 * p, sizeof b);
+    const std::uint32_t d = ssub16(a, b);
+    acc = smlald(d, d, acc);
+  }
+  return static_cast<SquaredDistance>(acc);
+}
+template <int P>
+inline SquaredDistance squared_distance_scalar(const Component* x, const Component* w) {
+  SquaredDistance acc = 0;
+  for (int k = 0; k < 2 * P; ++k) {
+    const std::int32_t d = static_cast<std::int32_t>(x[k]) - w[k];
+    acc += static_cast<std::uint32_t>(d * d);
+  }
+  return acc;
+}
+template <int P>
+inline SquaredDistance squared_distance(const Component* x, const Component* w) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return squared_distance_packed<P>(x, w);
+#else
+  return squared_distance_scalar<P>(x, w);
+#endif
+}
+}  // namespace detail
+
+// ----- values the map hands out and takes -----
+
+using Label = std::uint8_t;              // a state or error class, 0..254
+constexpr Label kUnlabelled = 0xFF;
+using UnitIndex = std::uint16_t;         // y x width + x
+constexpr UnitIndex kNoUnit = 0xFFFF;
+constexpr std::uint32_t kNoThreshold = 0xFFFFFFFFu;  // mu: never unknown
+constexpr std::uint32_t kRadiusOne = 65536;          // radius in 1/65536 lattice units
+constexpr std::uint32_t kRadiusMax = 64u * kRadiusOne;
+constexpr std::uint16_t kDefaultSteepness = 10u * 256u;  // k = 10 per full scale (docs/som.md)
+
+// The lattice in use. width 1..kMaxWidth, height 1..kMaxHeight, inputs 1..kMaxInputs.
+struct Shape {
+  std::uint8_t width = 0;
+  std::uint8_t height = 0;
+  std::uint8_t inputs = 0;
+  Topology topology = Topology::kRect;
+};
+
+// What best_match() found. Not found (unit == kNoUnit, unknown = true) only when the map has no
+// shape or the sample had a component out of range.
+struct Match {
+  UnitIndex unit = kNoUnit;
+  std::uint8_t x = 0;  // column of the unit
+  std::uint8_t y = 0;  // row of the unit
+  Label label = kUnlabelled;
+  bool unknown = true;                    // squared_distance > mu²
+  SquaredDistance squared_distance = 0;   // ||x - w_c||² in LSB²
+  constexpr bool found() const { return unit != kNoUnit; }
+};
+
+// On-line training (off by default). One schedule of `steps` updates, SOM_PAK's (see WHAT IT IS);
+// two phases (ordering, tuning) are two schedules, one configure_training() each.
+struct TrainingConfig {
+  bool enabled = false;
+  Neighbourhood neighbourhood = Neighbourhood::kBubble;
+  std::uint32_t steps = 0;                 // L >= 1 when enabled
+  Unorm alpha = 0;                         // alpha(0) in (0, 1] when enabled
+  std::uint32_t radius_q16 = kRadiusOne;   // radius(0) x 65536, in [1, 64] lattice units
+  std::uint16_t units_per_call = 64;       // units continue_update() visits at most, >= 1
+};
+
+struct TrainingState {
+  std::uint32_t step = 0;         // updates started under the current schedule (t of the last + 1)
+  bool pending = false;           // an update is under way: continue_update() finishes it
+  bool finished = false;          // all `steps` updates done
+  UnitIndex winner = kNoUnit;     // of the update under way, or of the last one
+  Unorm alpha = 0;                // alpha(t) of that update
+  std::uint32_t radius_q16 = 0;   // radius(t) of that update
+};
+
+struct UpdateProgress {
+  std::uint16_t visited = 0;  // units examined by this call (<= units_per_call)
+  bool done = true;           // no update is pending after this call
+};
+
+struct Diagnostics {
+  std::uint32_t invalid_inputs = 0;     // samples refused for a component out of range
+  std::uint32_t invalid_weights = 0;    // set_weights() calls refused for a value out of range
+  std::uint32_t updates_completed = 0;  // training updates finished, over all schedules
+};
+
+// ----- the map -----
+
+template <int kMaxWidth, int kMaxHeight, int kMaxInputs>
+class SelfOrganizingMap {
+  static_assert(kMaxWidth >= 1 && kMaxWidth <= 255, "width 1..255 (a column fits a byte)");
+  static_assert(kMaxHeight >= 1 && kMaxHeight <= 255, "height 1..255 (a row fits a byte)");
+  static_assert(kMaxWidth * kMaxHeight < kNoUnit, "units must be indexable by a UnitIndex");
+  static_assert(kMaxInputs >= 1 && kMaxInputs <= 8, "1..8 inputs: the distance bound is proved for 8");
+
+ public:
+  static constexpr int kMaxUnits = kMaxWidth * kMaxHeight;
+  static constexpr int kStride = (kMaxInputs + 1) / 2 * 2;  // components a row, even (packed pairs)
+  using Input = Component[kMaxInputs];  // components past inputs() are ignored
+
+  // An empty map: no shape (best_match() finds nothing), training off. O(kMaxUnits x kStride).
+  SelfOrganizingMap() { reset(Shape{}); }
+
+  // ----- shape, weights, labels, settings -----
+
+  // Take a new shape: weights 0 (the centre of every range), every unit unlabelled, mu =
+  // kNoThreshold, k = kDefaultSteepness, training off (config default, schedule reset, any update
+  // under way dropped). kInvalidArgument, nothing changed, when a dimension is 0 or above its
+  // capacity. O(kMaxUnits x kStride).
+  Status reshape(const Shape& s) {
+    if (s.width == 0 || s.width > kMaxWidth || s.height == 0 || s.height > kMaxHeight || s.inputs == 0 ||
+        s.inputs > kMaxInputs || (s.topology != Topology::kRect && s.topology != Topology::kHexa)) {
+      return Status::kInvalidArgument;
+    }
+    reset(s);
+    return Status::kOk;
+  }
+  const Shape& shape() const { return shape_; }
+  int units() const { return units_; }
+  int inputs() const { return shape_.inputs; }
+
+  // Index of the unit at column x, row y; kNoUnit outside the lattice. O(1).
+  UnitIndex unit_at(int x, int y) const {
+    if (x < 0 || y < 0 || x >= shape_.width || y >= shape_.height) return kNoUnit;
+    return static_cast<UnitIndex>(y * shape_.width + x);
+  }
+
+  // Replace the weights of unit i with x[0..inputs()). kOutOfRange for i >= units(),
+  // kInvalidArgument (counted) for a component out of range; nothing changed then. O(n).
+  Status set_weights(UnitIndex i, const Input& x) {
+    if (i >= units_) return Status::kOutOfRange;
+    Component in[kStride];
+    if (!load(x, in)) {
+      ++diag_.invalid_weights;
+      return Status::kInvalidArgument;
+    }
+    std::memcpy(&w_[i][0], in, sizeof in);
+    return Status::kOk;
+  }
+  // The weights of unit i (inputs() components), or nullptr for i >= units(). O(1).
+  const Component* weights(UnitIndex i) const { return i < units_ ? &w_[i][0] : nullptr; }
+
+  // Label unit i (kUnlabelled clears it). kOutOfRange for i >= units(). O(1).
+  Status set_label(UnitIndex i, Label l) {
+    if (i >= units_) return Status::kOutOfRange;
+    label_[i] = l;
+    return Status::kOk;
+  }
+  // The label of unit i; kUnlabelled for an unlabelled unit and for i >= units(). O(1).
+  Label label(UnitIndex i) const { return i < units_ ? label_[i] : kUnlabelled; }
+  // Forget every label. O(units).
+  void clear_labels() {
+    for (int i = 0; i < kMaxUnits; ++i) label_[i] = kUnlabelled;
+  }
+
+  // The unknown threshold mu in LSB (a distance, not its square): a sample is unknown when its
+  // best-match distance exceeds mu (seed 003 §6.2). kNoThreshold: never unknown. O(1).
+  void set_unknown_threshold(std::uint32_t mu) {
+    mu_ = mu;
+    mu_squared_ = mu == kNoThreshold ? ~SquaredDistance{0} : static_cast<SquaredDistance>(mu) * mu;
+  }
+  std::uint32_t unknown_threshold() const { return mu_; }
+
+  // The activation steepness k, per full scale, x 256 (k_q8 = 2560: o = exp(-10 d / full scale)).
+  // 0 makes every activation 1. O(1).
+  void set_activation_steepness(std::uint16_t k_q8) { k_q8_ = k_q8; }
+  std::uint16_t activation_steepness() const { return k_q8_; }
+
+  // ----- monitoring -----
+
+  // The best-matching unit of x (squared Euclidean distance over inputs(), first unit wins a
+  // tie), its label and the unknown flag (distance > mu). Not found when the map has no shape
+  // or a component of x is out of range (counted). Never changes the weights; during an update
+  // under way it sees the units updated so far. O(U x P), see COST; one division.
+  Match best_match(const Input& x) const {
+    Match m;
+    Component in[kStride];
+    if (units_ == 0) return m;
+    if (!load(x, in)) {
+      ++diag_.invalid_inputs;
+      return m;
+    }
+    SquaredDistance d = 0;
+    m.unit = search(in, d);
+    m.x = static_cast<std::uint8_t>(m.unit % shape_.width);
+    m.y = static_cast<std::uint8_t>(m.unit / shape_.width);
+    m.label = label_[m.unit];
+    m.squared_distance = d;
+    m.unknown = d > mu_squared_;
+    return m;
+  }
+
+  // ||x - w_i||² for unit i; kOutOfRange for i >= units(), kInvalidArgument (counted) for a
+  // component out of range. O(P).
+  Status squared_distance(const Input& x, UnitIndex i, SquaredDistance& out) const {
+    if (i >= units_) return Status::kOutOfRange;
+    Component in[kStride];
+    if (!load(x, in)) {
+      ++diag_.invalid_inputs;
+      return Status::kInvalidArgument;
+    }
+    out = distance_to(in, i);
+    return Status::kOk;
+  }
+
+  // o = exp(-k d) for a squared distance d² (seed 003 §3.2), d = sqrt(d²) / 16384 in full
+  // scales, as a Unorm (1.0 = 32768). |o - exp(-k d)| <= 2.5 + k/4 LSB (table 2, the 1/65536
+  // floor of u 0.5, d rounded to 1/4 LSB k/4). O(1), one square root + a table read, <= 300
+  // instructions.
+  Unorm activation(SquaredDistance squared) const {
+    // 4 d in LSB, rounded: d² < 2^34, so 16 d² < 2^38 and 4 d < 2^19.
+    const std::uint64_t d4 = isqrt_rounded(squared << 4);
+    // u = k d = (k_q8 / 2^8) (d4 / 2^16); in 1/65536: k_q8 x d4 / 2^8 (the product < 2^35).
+    const std::uint64_t u = (static_cast<std::uint64_t>(k_q8_) * d4) >> 8;
+    return u >= (static_cast<std::uint64_t>(detail::kExpEnd) << 16) ? Unorm{0} : exp_neg(static_cast<std::uint32_t>(u));
+  }
+
+  // The activations of units [first, first + count) for x, into out[0..count): the map view, a
+  // slice at a time. kOutOfRange when the slice passes units(), kInvalidArgument (counted) for a
+  // component out of range; out untouched then. O(count x (P + 300 instructions)).
+  Status activations(const Input& x, UnitIndex first, UnitIndex count, Unorm* out) const {
+    if (static_cast<int>(first) + count > units_) return Status::kOutOfRange;
+    Component in[kStride];
+    if (!load(x, in)) {
+      ++diag_.invalid_inputs;
+      return Status::kInvalidArgument;
+    }
+    for (int i = 0; i < count; ++i) out[i] = activation(distance_to(in, static_cast<UnitIndex>(first + i)));
+    return Status::kOk;
+  }
+
+  // ----- on-line training -----
+
+  // Replace the training settings and restart the schedule (step 0; an update under way is
+  // dropped, the units it already moved stay moved). kInvalidArgument, nothing changed, when
+  // radius_q16 is outside [kRadiusOne, kRadiusMax], units_per_call is 0, alpha > 1, the
+  // neighbourhood is unknown, or (enabled) steps or alpha is 0. O(1).
+  Status configure_training(const TrainingConfig& c) {
+    if (c.radius_q16 < kRadiusOne || c.radius_q16 > kRadiusMax || c.units_per_call == 0 || c.alpha > kUnormOne ||
+        (c.neighbourhood != Neighbourhood::kBubble && c.neighbourhood != Neighbourhood::kGaussian) ||
+        (c.enabled && (c.steps == 0 || c.alpha == 0))) {
+      return Status::kInvalidArgument;
+    }
+    training_ = c;
+    state_ = TrainingState{};
+    return Status::kOk;
+  }
+  const TrainingConfig& training_config() const { return training_; }
+  TrainingState training_state() const {
+    TrainingState s = state_;
+    s.finished = training_.enabled && !state_.pending && state_.step >= training_.steps;
+    return s;
+  }
+
+  // Begin update t = training_state().step of the schedule with sample x: find its winner c,
+  // fix alpha(t) and radius(t), and mark the units to visit (the box around c that can hold a
+  // non-zero h_ci). No weight changes yet: continue_update() makes them.
+  //   kOk                the update is pending
+  //   kRefused           training is off, the map has no shape, or the schedule is finished
+  //   kBusy              the previous update is still pending; nothing changed
+  //   kInvalidArgument   a component of x is out of range (counted); nothing changed
+  // Cost: best_match() + three 64-bit divisions (about 300 instructions on the M4, libgcc).
+  Status start_update(const Input& x) {
+    if (!training_.enabled || units_ == 0 || state_.step >= training_.steps) return Status::kRefused;
+    if (state_.pending) return Status::kBusy;
+    if (!load(x, sample_)) {
+      ++diag_.invalid_inputs;
+      return Status::kInvalidArgument;
+    }
+    SquaredDistance unused = 0;
+    const UnitIndex c = search(sample_, unused);
+    plan_update(c);
+    return Status::kOk;
+  }
+
+  // Continue the pending update: visit at most units_per_call units of its box, in row order,
+  // and move each by h_ci(t) (x - w_i). An update split over any number of calls leaves the same
+  // weights as one done in a single call (each unit's change depends on x, c, alpha(t) and
+  // radius(t) only). Nothing pending: visited 0, done. Cost: visited x (about 12 + 15 (gaussian)
+  // + 5n instructions); never more than units_per_call units.
+  UpdateProgress continue_update() {
+    UpdateProgress p;
+    while (state_.pending && p.visited < training_.units_per_call) {
+      update_unit(cursor_x_, cursor_y_);
+      ++p.visited;
+      if (++cursor_x_ > box_x1_) {
+        cursor_x_ = box_x0_;
+        if (++cursor_y_ > box_y1_) {
+          state_.pending = false;
+          ++diag_.updates_completed;
+        }
+      }
+    }
+    p.done = !state_.pending;
+    return p;
+  }
+
+  // One whole training update (start_update(), then continue_update() until done), for the host
+  // trainer and the tests. Statuses as start_update(). Cost: best_match() + O(box) (at most
+  // every unit): not bounded per control period; the board uses the two calls above.
+  Status train(const Input& x) {
+    const Status s = start_update(x);
+    if (!ok(s)) return s;
+    while (!continue_update().done) {
+    }
+    return Status::kOk;
+  }
+
+  Diagnostics diagnostics() const { return diag_; }
+
+ private:
+  void reset(const Shape& s) {
+    shape_ = s;
+    units_ = s.width * s.height;
+    std::memset(w_, 0, sizeof w_);
+    clear_labels();
+    set_unknown_threshold(kNoThreshold);
+    k_q8_ = kDefaultSteepness;
+    training_ = TrainingConfig{};
+    state_ = TrainingState{};
+  }
+
+  // Copy x[0..inputs) into a padded row (the pad lanes 0, as in every weight row); false when a
+  // component is out of range. O(n).
+  bool load(const Input& x, Component (&out)[kStride]) const {
+    for (int k = 0; k < kStride; ++k) out[k] = 0;
+    for (int k = 0; k < shape_.inputs; ++k) {
+      if (!component_valid(x[k])) return false;
+      out[k] = x[k];
+    }
+    return true;
+  }
+
+  SquaredDistance distance_to(const Component* in, UnitIndex i) const {
+    return with_pairs([&](auto pairs) { return detail::squared_distance<decltype(pairs)::value>(in, &w_[i][0]); });
+  }
+  // The first unit of least squared distance.
+  UnitIndex search(const Component* in, SquaredDistance& best) const {
+    return with_pairs([&](auto pairs) { return search_with<decltype(pairs)::value>(in, best); });
+  }
+  // Calls f(std::integral_constant<int, P>) for the shape's P = ceil(inputs / 2), so each kernel
+  // is unrolled and keeps the components of x in registers. A P the shape rules out is still
+  // compiled; it is capped at the pairs of a row so that it cannot read past one.
+  template <typename F>
+  auto with_pairs(F&& f) const {
+    constexpr int kPairs = kStride / 2;
+    switch ((shape_.inputs + 1) / 2) {
+      case 1: return f(std::integral_constant<int, 1>{});
+      case 2: return f(std::integral_constant<int, (2 < kPairs ? 2 : kPairs)>{});
+      case 3: return f(std::integral_constant<int, (3 < kPairs ? 3 : kPairs)>{});
+      default: return f(std::integral_constant<int, kPairs>{});
+    }
+  }
+  template <int P>
+  UnitIndex search_with(const Component* in, SquaredDistance& best) const {
+    UnitIndex c = 0;
+    best = detail::squared_distance<P>(in, &w_[0][0]);
+    for (int i = 1; i < units_; ++i) {
+      const SquaredDistance d = detail::squared_distance<P>(in, &w_[i][0]);
+      if (d < best) {  // strict: the first unit keeps a tie
+        best = d;
+        c = static_cast<UnitIndex>(i);
+      }
+    }
+    return c;
+  }
+
+  // The schedule of update t (SOM_PAK som_training) and the box of units it can move.
+  void plan_update(UnitIndex c) {
+    const std::uint64_t steps = training_.steps;
+    const std::uint64_t left = steps - state_.step;  // L - t, in [1, L]
+    const Unorm alpha = static_cast<Unorm>((static_cast<std::uint64_t>(training_.alpha) * left) / steps);
+    const std::uint64_t radius =
+        kRadiusOne + ((static_cast<std::uint64_t>(training_.radius_q16) - kRadiusOne) * left) / steps;
+    const std::uint64_t radius_squared = radius * radius;  // < 2^44: radius(t) <= 64 x 2^16
+    std::uint64_t reach = 0;  // the largest lattice_distance4 a unit may have to be moved
+    if (training_.neighbourhood == Neighbourhood::kBubble) {
+      // dist <= radius  <=>  4 dist² <= 4 radius², and 4 dist² is an integer: <= floor(4 r²).
+      reach = radius_squared >> 30;  // 4 radius_q16² / 2^32
+    } else {
+      // u = dist² / (2 r²) = q / (8 r²) for q = 4 dist²; in 1/65536: q x 2^45 / radius_q16².
+      // gauss_ = floor(2^61 / radius_q16²) <= 2^29 (radius >= 1), so u_q16 = (q gauss_) >> 16
+      // (q < 2^19, the product < 2^48). Units with u >= 16 get h = 0 and are left out.
+      gauss_ = (std::uint64_t{1} << 61) / radius_squared;
+      reach = ((std::uint64_t{1} << 36) - 1u) / gauss_;
+    }
+    reach_ = reach;
+    alpha_ = alpha;
+    // The box: rect |dy| <= sqrt(reach / 4), hexa |dy| <= sqrt(reach / 3); |2 dx| - 1 <= sqrt(reach).
+    const int cx = c % shape_.width;
+    const int cy = c / shape_.width;
+    const int half_h = static_cast<int>(isqrt_floor(reach / 3u));
+    const int half_w = (static_cast<int>(isqrt_floor(reach)) + 1) / 2;
+    box_x0_ = clamp_to(cx - half_w, shape_.width);
+    box_x1_ = clamp_to(cx + half_w, shape_.width);
+    box_y0_ = clamp_to(cy - half_h, shape_.height);
+    box_y1_ = clamp_to(cy + half_h, shape_.height);
+    cursor_x_ = box_x0_;
+    cursor_y_ = box_y0_;
+    winner_x_ = static_cast<std::uint8_t>(cx);
+    winner_y_ = static_cast<std::uint8_t>(cy);
+    state_.winner = c;
+    state_.alpha = alpha;
+    state_.radius_q16 = static_cast<std::uint32_t>(radius);
+    state_.pending = true;
+    ++state_.step;
+  }
+  static std::uint8_t clamp_to(int v, int size) {
+    return static_cast<std::uint8_t>(v < 0 ? 0 : (v >= size ? size - 1 : v));
+  }
+
+  // h_ci(t) for one unit, then w_i := w_i + round(f (x - w_i) / 2^15). f <= 2^15 keeps w_i between
+  // w_i and x (NUMBER FORMAT 1.). '>>' of a negative int32 is an arithmetic shift in GCC (and in
+  // C++20), so the rounding is floor(f d / 2^15 + 1/2).
+  void update_unit(int x, int y) {
+    const std::uint32_t q = lattice_distance4(shape_.topology, winner_x_, winner_y_, x, y);
+    if (q > reach_) return;
+    std::int32_t f = alpha_;
+    if (training_.neighbourhood == Neighbourhood::kGaussian) {
+      const Unorm h = exp_neg(static_cast<std::uint32_t>((static_cast<std::uint64_t>(q) * gauss_) >> 16));
+      f = static_cast<std::int32_t>((static_cast<std::uint32_t>(alpha_) * h + (1u << 14)) >> 15);
+    }
+    if (f == 0) return;
+    Component* w = &w_[y * shape_.width + x][0];
+    for (int k = 0; k < shape_.inputs; ++k) {
+      const std::int32_t d = static_cast<std::int32_t>(sample_[k]) - w[k];
+      w[k] = static_cast<Component>(w[k] + ((f * d + (1 << 14)) >> 15));
+    }
+  }
+
+  Shape shape_{};
+  int units_ = 0;
+  std::uint32_t mu_ = kNoThreshold;
+  SquaredDistance mu_squared_ = ~SquaredDistance{0};
+  std::uint16_t k_q8_ = kDefaultSteepness;
+  TrainingConfig training_{};
+  TrainingState state_{};
+  // The update under way (plan_update()).
+  Component sample_[kStride] = {};
+  std::uint64_t gauss_ = 0;
+  std::uint64_t reach_ = 0;
+  Unorm alpha_ = 0;
+  std::uint8_t winner_x_ = 0, winner_y_ = 0;
+  std::uint8_t box_x0_ = 0, box_x1_ = 0, box_y0_ = 0, box_y1_ = 0;
+  std::uint8_t cursor_x_ = 0, cursor_y_ = 0;
+  mutable Diagnostics diag_{};
+  alignas(4) Component w_[kMaxUnits][kStride];
+  Label label_[kMaxUnits];
+};
+
+}  // namespace ftskill::som

@@ -1,0 +1,3 @@
+# The self-organizing map: lattice, tables, monitoring, bounded training, range edges, and
+# agreement with a double-precision SOM written from the SOM_PAK manual (som_reference.hpp).
+ftskill_add_cpputest(test_som SOURCES som_test.cpp som_reference_test.cpp LINK fw_som)
