@@ -223,18 +223,33 @@ inline std::int64_t smlald(std::uint32_t a, std::uint32_t b, std::int64_t acc) {
   return acc + static_cast<std::int64_t>(a_lo * b_lo) + static_cast<std::int64_t>(a_hi * b_hi);
 #endif
 }
+// x as P words of two components each, loaded once for a whole search.
 template <int P>
-inline SquaredDistance squared_distance_packed(const Component* x, const Component* w) {
+struct PackedInput {
+  std::uint32_t pair[P];
+};
+template <int P>
+inline PackedInput<P> pack(const Component* x) {
+  PackedInput<P> in;
+  for (int p = 0; p < P; ++p) std::memcpy(&in.pair[p], x + 2 * p, sizeof in.pair[p]);
+  return in;
+}
+// Always inlined: it is the body of the search loop, where a call would cost more than the work.
+template <int P>
+[[gnu::always_inline]] inline SquaredDistance packed_distance(const PackedInput<P>& x, const Component* w) {
   std::int64_t acc = 0;
 #pragma GCC unroll 8
   for (int p = 0; p < P; ++p) {
-    std::uint32_t a, b;
-    std::memcpy(&a, x + 2 * p, sizeof a);
+    std::uint32_t b;
     std::memcpy(&b, w + 2 * p, sizeof b);
-    const std::uint32_t d = ssub16(a, b);
+    const std::uint32_t d = ssub16(x.pair[p], b);
     acc = smlald(d, d, acc);
   }
   return static_cast<SquaredDistance>(acc);
+}
+template <int P>
+inline SquaredDistance squared_distance_packed(const Component* x, const Component* w) {
+  return packed_distance<P>(pack<P>(x), w);
 }
 template <int P>
 inline SquaredDistance squared_distance_scalar(const Component* x, const Component* w) {
@@ -585,16 +600,25 @@ class SelfOrganizingMap {
     }
   }
   template <int P>
-  UnitIndex search_with(const Component* in, SquaredDistance& best) const {
+  UnitIndex search_with(const Component* in, SquaredDistance& best_out) const {
+    SquaredDistance best = ~SquaredDistance{0};  // above any distance (< 2^33)
     UnitIndex c = 0;
-    best = detail::squared_distance<P>(in, &w_[0][0]);
-    for (int i = 1; i < units_; ++i) {
-      const SquaredDistance d = detail::squared_distance<P>(in, &w_[i][0]);
+    const Component* w = &w_[0][0];
+    const int n = units_;
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+    const detail::PackedInput<P> x = detail::pack<P>(in);
+    for (int i = 0; i < n; ++i, w += kStride) {
+      const SquaredDistance d = detail::packed_distance<P>(x, w);
+#else
+    for (int i = 0; i < n; ++i, w += kStride) {
+      const SquaredDistance d = detail::squared_distance_scalar<P>(in, w);
+#endif
       if (d < best) {  // strict: the first unit keeps a tie
         best = d;
         c = static_cast<UnitIndex>(i);
       }
     }
+    best_out = best;
     return c;
   }
 
