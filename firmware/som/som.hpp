@@ -41,10 +41,12 @@
 //      accumulates two squares an instruction into 64 bits), and exact in a double (< 2^53), so a
 //      double-precision reference finds the same winners and ties.
 //   4. The update product |f (x - w)| <= 2^15 x 32767 < 2^30 fits an int32 with its rounding
-//      constant. Lattice products are below 2^48 (see the training section).
-//   Weights are rounded to the component grid after each update (round half up). An update
-//   smaller than half an LSB (alpha(t) |x - w| < 1/65536 of a full scale) is lost; this stalls
-//   the very end of a linear decay only, three orders below a sensor's noise. docs/som.md.
+//      constant. The schedule's products stay below 2^48 in 64 bits (plan_update()).
+//   Weights are rounded to the component grid after each update (round half up). A change
+//   smaller than half an LSB (h_ci |x - w| < 1/2 LSB) is lost: at the very end of a linear decay,
+//   and in the far tail of a gaussian all along. The tests measure what that costs against a
+//   double-precision SOM (weights within 0.002 full scale for bubble, 0.016 for gaussian, the
+//   same labels); docs/som.md, "Agreement with the reference".
 //
 // TABLES
 //   One table, exp(-u) for u in [0, 16] in steps of 1/64 (1,025 Unorms, 2,050 bytes of flash,
@@ -55,20 +57,22 @@
 //
 // CAPACITY
 //   kMaxWidth x kMaxHeight units of up to kMaxInputs inputs, fixed at compile time; the shape in
-//   use (reshape()) may be smaller. Memory: kMaxUnits x (2 x kStride + 1) bytes plus about 64
-//   bytes; the board's 32 x 32 x 8 map: 17,456 bytes, a 22 x 15 x 6 one: 4,336 bytes
-//   (sizeof, measured on arm-none-eabi, docs/som.md). No heap, no exceptions, no recursion, no
-//   floating point at run time (the table is a compile-time constant).
+//   use (reshape()) may be smaller. Memory: kMaxUnits x (2 kStride + 1) bytes plus 120 bytes of
+//   state; sizeof on the board (arm-none-eabi): 32 x 32 x 8, the board's capacity, 17,528 bytes;
+//   22 x 15 x 6, the seed's map, 4,416 bytes. Flash: the exp table, 2,050 bytes. No heap, no
+//   exceptions, no recursion, no floating point at run time (the table is computed at compile
+//   time); libgcc's 64-bit division in start_update() only.
 //
-// COST (n = inputs, P = ceil(n / 2) pairs, U = units in use; Cortex-M4 instruction estimates,
-//   the QEMU-counted figures are in docs/som.md)
-//   best_match()        O(U x P): per unit P x (load, SSUB16, SMLALD) + compare, about 3P + 6
-//                       instructions; plus one division for the winner's column and row.
-//   activation()        one integer square root (at most 19 iterations) + a table read, <= 300.
-//   start_update()      best_match() + three 64-bit divisions (the schedule), O(1) otherwise.
-//   continue_update()   at most TrainingConfig::units_per_call units visited, each about 12
-//                       instructions for the lattice test + (gaussian) 15 for the table +
-//                       5n for the weight update: the per-call bound of on-line training.
+// COST (n = inputs, P = ceil(n / 2), U = units in use). Instructions counted under QEMU
+//   (-icount, netduinoplus2, -Os as the board image; docs/som.md, "Cost"):
+//   best_match()        O(U x P), no division but one for the winner's column: 19.5 a unit at
+//                       n = 6 (P = 3), 25 at n = 8: 22 x 15 x 6 in 6,450, 32 x 32 x 8 in 25,800.
+//   activation()        one 64-bit integer square root + a table read: about 440.
+//   start_update()      best_match() + about 800 (three 64-bit divisions for the schedule).
+//   continue_update()   at most TrainingConfig::units_per_call units, each about 42 + 9n
+//                       (bubble) or 73 + 9n (gaussian): the per-call bound of on-line training
+//                       (16 units of 8 inputs, gaussian: 2,350).
+//   Everything else O(1) but reshape() and clear_labels() (O(kMaxUnits)).
 //   Thread model: not thread-safe; call every function of one map from one task.
 #pragma once
 
@@ -453,7 +457,7 @@ class SelfOrganizingMap {
 
   // o = exp(-k d) for a squared distance d² (seed 003 §3.2), d = sqrt(d²) / 16384 in full
   // scales, as a Unorm (1.0 = 32768). |o - exp(-k d)| <= 2.5 + k/4 LSB (table 2, the 1/65536
-  // floor of u 0.5, d rounded to 1/4 LSB k/4). O(1), one square root + a table read, <= 300
+  // floor of u 0.5, d rounded to 1/4 LSB k/4). O(1): one square root + a table read, about 440
   // instructions.
   Unorm activation(SquaredDistance squared) const {
     // 4 d in LSB, rounded: d² < 2^34, so 16 d² < 2^38 and 4 d < 2^19.
@@ -465,7 +469,7 @@ class SelfOrganizingMap {
 
   // The activations of units [first, first + count) for x, into out[0..count): the map view, a
   // slice at a time. kOutOfRange when the slice passes units(), kInvalidArgument (counted) for a
-  // component out of range; out untouched then. O(count x (P + 300 instructions)).
+  // component out of range; out untouched then. O(count x P), about 460 instructions a unit.
   Status activations(const Input& x, UnitIndex first, UnitIndex count, Unorm* out) const {
     if (static_cast<int>(first) + count > units_) return Status::kOutOfRange;
     Component in[kStride];
@@ -507,7 +511,7 @@ class SelfOrganizingMap {
   //   kRefused           training is off, the map has no shape, or the schedule is finished
   //   kBusy              the previous update is still pending; nothing changed
   //   kInvalidArgument   a component of x is out of range (counted); nothing changed
-  // Cost: best_match() + three 64-bit divisions (about 300 instructions on the M4, libgcc).
+  // Cost: best_match() + about 800 instructions (three 64-bit divisions, libgcc).
   Status start_update(const Input& x) {
     if (!training_.enabled || units_ == 0 || state_.step >= training_.steps) return Status::kRefused;
     if (state_.pending) return Status::kBusy;
@@ -524,22 +528,28 @@ class SelfOrganizingMap {
   // Continue the pending update: visit at most units_per_call units of its box, in row order,
   // and move each by h_ci(t) (x - w_i). An update split over any number of calls leaves the same
   // weights as one done in a single call (each unit's change depends on x, c, alpha(t) and
-  // radius(t) only). Nothing pending: visited 0, done. Cost: visited x (about 12 + 15 (gaussian)
-  // + 5n instructions); never more than units_per_call units.
+  // radius(t) only). Nothing pending: visited 0, done. Cost: visited x (42 + 9n) instructions
+  // (bubble) or x (73 + 9n) (gaussian), never more than units_per_call units.
   UpdateProgress continue_update() {
     UpdateProgress p;
-    while (state_.pending && p.visited < training_.units_per_call) {
-      update_unit(cursor_x_, cursor_y_);
-      ++p.visited;
-      if (++cursor_x_ > box_x1_) {
-        cursor_x_ = box_x0_;
-        if (++cursor_y_ > box_y1_) {
-          state_.pending = false;
-          ++diag_.updates_completed;
-        }
+    if (!state_.pending) return p;
+    int x = cursor_x_, y = cursor_y_, visited = 0;
+    bool pending = true;
+    const int budget = training_.units_per_call;
+    while (pending && visited < budget) {
+      update_unit(x, y);
+      ++visited;
+      if (++x > box_x1_) {
+        x = box_x0_;
+        pending = ++y <= box_y1_;
       }
     }
-    p.done = !state_.pending;
+    cursor_x_ = static_cast<std::uint8_t>(x);
+    cursor_y_ = static_cast<std::uint8_t>(y);
+    state_.pending = pending;
+    if (!pending) ++diag_.updates_completed;
+    p.visited = static_cast<std::uint16_t>(visited);
+    p.done = !pending;
     return p;
   }
 
@@ -679,7 +689,8 @@ class SelfOrganizingMap {
     }
     if (f == 0) return;
     Component* w = &w_[y * shape_.width + x][0];
-    for (int k = 0; k < shape_.inputs; ++k) {
+    const int n = shape_.inputs;
+    for (int k = 0; k < n; ++k) {
       const std::int32_t d = static_cast<std::int32_t>(sample_[k]) - w[k];
       w[k] = static_cast<Component>(w[k] + ((f * d + (1 << 14)) >> 15));
     }
