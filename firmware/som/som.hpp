@@ -209,6 +209,11 @@ namespace detail {
 // emulations of both instructions elsewhere. squared_distance_scalar: one component a step. The
 // map uses packed where the core has the DSP instructions (__ARM_FEATURE_SIMD32), scalar
 // elsewhere; the tests check that the two agree, at the range edges too.
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+constexpr bool kPackedArithmetic = true;
+#else
+constexpr bool kPackedArithmetic = false;
+#endif
 inline std::uint32_t ssub16(std::uint32_t a, std::uint32_t b) {
 #if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
   return static_cast<std::uint32_t>(__ssub16(static_cast<int16x2_t>(a), static_cast<int16x2_t>(b)));
@@ -266,11 +271,7 @@ inline SquaredDistance squared_distance_scalar(const Component* x, const Compone
 }
 template <int P>
 inline SquaredDistance squared_distance(const Component* x, const Component* w) {
-#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
-  return squared_distance_packed<P>(x, w);
-#else
-  return squared_distance_scalar<P>(x, w);
-#endif
+  return kPackedArithmetic ? squared_distance_packed<P>(x, w) : squared_distance_scalar<P>(x, w);
 }
 }  // namespace detail
 
@@ -615,14 +616,10 @@ class SelfOrganizingMap {
     UnitIndex c = 0;
     const Component* w = &w_[0][0];
     const int n = units_;
-#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
-    const detail::PackedInput<P> x = detail::pack<P>(in);
+    const detail::PackedInput<P> x = detail::pack<P>(in);  // unused without the DSP instructions
     for (int i = 0; i < n; ++i, w += kStride) {
-      const SquaredDistance d = detail::packed_distance<P>(x, w);
-#else
-    for (int i = 0; i < n; ++i, w += kStride) {
-      const SquaredDistance d = detail::squared_distance_scalar<P>(in, w);
-#endif
+      const SquaredDistance d = detail::kPackedArithmetic ? detail::packed_distance<P>(x, w)
+                                                          : detail::squared_distance_scalar<P>(in, w);
       if (d < best) {  // strict: the first unit keeps a tie
         best = d;
         c = static_cast<UnitIndex>(i);

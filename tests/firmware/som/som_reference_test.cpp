@@ -68,11 +68,7 @@ test::SomReference reference_of(const M& map, bool gaussian) {
 // Random weights, then copies of some units into later ones so that exact ties occur.
 template <typename M>
 void random_weights_with_ties(M& map, test::SomRng& rng) {
-  for (int i = 0; i < map.units(); ++i) {
-    typename M::Input w = {};
-    for (int k = 0; k < map.inputs(); ++k) w[k] = rng.component();
-    CHECK_EQUAL(status(Status::kOk), status(map.set_weights(static_cast<UnitIndex>(i), w)));
-  }
+  CHECK_TRUE(test::random_weights(map, rng));
   for (int n = 0; n < map.units() / 8; ++n) {
     const int from = rng.between(0, map.units() - 2);
     const int to = rng.between(from + 1, map.units() - 1);
@@ -282,29 +278,32 @@ const char* name_of(Topology t, Neighbourhood n) {
   return n == Neighbourhood::kGaussian ? "rect gaussian" : "rect bubble";
 }
 
+// One comparison of the two maps for one seed: make, train (lockstep or alone), compare.
+Agreement run_pair(Topology topology, Neighbourhood neighbourhood, std::uint32_t seed, bool follow) {
+  Pair p = make_pair(topology, neighbourhood, seed);
+  Agreement a;
+  train_pair(p, neighbourhood, follow, a);
+  compare_on_held_out(p, a);
+  return a;
+}
+
 void check_lockstep(Topology topology, Neighbourhood neighbourhood) {
+  const int g = neighbourhood == Neighbourhood::kGaussian ? 1 : 0;
   for (std::uint32_t seed : {1u, 2u, 3u}) {
-    Pair p = make_pair(topology, neighbourhood, seed);
-    Agreement a;
-    train_pair(p, neighbourhood, true, a);
-    compare_on_held_out(p, a);
+    const Agreement a = run_pair(topology, neighbourhood, seed, true);
     std::printf("\n  lockstep %s seed %u: own winner %.4f, max weight difference %.1f LSB, held-out winners %.4f, labels %.4f",
                 name_of(topology, neighbourhood), seed, a.own_winner, a.max_weight_lsb, a.test_winners, a.test_labels);
     CHECK_EQUAL(0, a.not_near_tie);
     CHECK(a.own_winner >= kLockstepOwnWinner);
-    const int g = neighbourhood == Neighbourhood::kGaussian ? 1 : 0;
     CHECK(a.max_weight_lsb <= kLockstepMaxWeightLsb[g]);
     CHECK(a.test_winners >= kLockstepHeldOutWinners[g]);
     CHECK(a.test_labels >= kLockstepHeldOutLabels);
   }
 }
 
-void check_independent(Topology topology, Neighbourhood neighbourhood) {
+void check_alone(Topology topology, Neighbourhood neighbourhood) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
-    Pair p = make_pair(topology, neighbourhood, seed);
-    Agreement a;
-    train_pair(p, neighbourhood, false, a);
-    compare_on_held_out(p, a);
+    const Agreement a = run_pair(topology, neighbourhood, seed, false);
     std::printf("\n  independent %s seed %u: same winner in training %.4f, held-out winners %.4f, labels %.4f, "
                 "accuracy %.4f / %.4f, quantization error %.1f / %.1f LSB",
                 name_of(topology, neighbourhood), seed, a.own_winner, a.test_winners, a.test_labels, a.map_accuracy,
@@ -335,7 +334,7 @@ TEST(SomAgainstReference, RectGaussianTrainingFollowsTheReference) { check_locks
 TEST(SomAgainstReference, HexaBubbleTrainingFollowsTheReference) { check_lockstep(Topology::kHexa, Neighbourhood::kBubble); }
 TEST(SomAgainstReference, HexaGaussianTrainingFollowsTheReference) { check_lockstep(Topology::kHexa, Neighbourhood::kGaussian); }
 
-TEST(SomAgainstReference, RectBubbleTrainedAloneLabelsAsWell) { check_independent(Topology::kRect, Neighbourhood::kBubble); }
-TEST(SomAgainstReference, RectGaussianTrainedAloneLabelsAsWell) { check_independent(Topology::kRect, Neighbourhood::kGaussian); }
-TEST(SomAgainstReference, HexaBubbleTrainedAloneLabelsAsWell) { check_independent(Topology::kHexa, Neighbourhood::kBubble); }
-TEST(SomAgainstReference, HexaGaussianTrainedAloneLabelsAsWell) { check_independent(Topology::kHexa, Neighbourhood::kGaussian); }
+TEST(SomAgainstReference, RectBubbleTrainedAloneLabelsAsWell) { check_alone(Topology::kRect, Neighbourhood::kBubble); }
+TEST(SomAgainstReference, RectGaussianTrainedAloneLabelsAsWell) { check_alone(Topology::kRect, Neighbourhood::kGaussian); }
+TEST(SomAgainstReference, HexaBubbleTrainedAloneLabelsAsWell) { check_alone(Topology::kHexa, Neighbourhood::kBubble); }
+TEST(SomAgainstReference, HexaGaussianTrainedAloneLabelsAsWell) { check_alone(Topology::kHexa, Neighbourhood::kGaussian); }

@@ -27,11 +27,14 @@ int status(Status s) { return static_cast<int>(s); }
 
 template <typename M>
 void fill_random(M& map, test::SomRng& rng) {
-  for (int i = 0; i < map.units(); ++i) {
-    typename M::Input w = {};
-    for (int k = 0; k < map.inputs(); ++k) w[k] = rng.component();
-    CHECK_EQUAL(status(Status::kOk), status(map.set_weights(static_cast<UnitIndex>(i), w)));
-  }
+  CHECK_TRUE(test::random_weights(map, rng));
+}
+
+// Gives the map a shape, failing the test when it refuses.
+template <typename M>
+void reshape(M& map, int w, int h, int n, Topology t = Topology::kRect) {
+  const Shape s{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), t};
+  CHECK_EQUAL(status(Status::kOk), status(map.reshape(s)));
 }
 
 template <typename M>
@@ -80,30 +83,24 @@ TEST(SomComponents, CentredUnormKeepsTheUnormGrid) {
 
 TEST_GROUP(SomLattice){};
 
-TEST(SomLattice, RectDistanceIsTheEuclideanGridDistance) {
-  const test::SomReference ref(7, 5, 1, false, false);
-  for (int b = 0; b < 35; ++b) {
-    for (int t = 0; t < 35; ++t) {
-      const double d = ref.map_distance(b % 7, b / 7, t % 7, t / 7);
-      const std::uint32_t q = lattice_distance4(Topology::kRect, b % 7, b / 7, t % 7, t / 7);
+// lattice_distance4 against 4 d² of the reference's geometry, for every pair of a w x h lattice;
+// symmetric. The reference's hexa places odd rows half a unit to the right, rows sqrt(3)/2 apart
+// (SOM_PAK's hexa_dist), where 4 d² is an integer that must come out exactly.
+void check_lattice_against_reference(Topology topology, int w, int h) {
+  const test::SomReference ref(w, h, 1, topology == Topology::kHexa, false);
+  for (int b = 0; b < w * h; ++b) {
+    for (int t = 0; t < w * h; ++t) {
+      const double d = ref.map_distance(b % w, b / w, t % w, t / w);
+      const std::uint32_t q = lattice_distance4(topology, b % w, b / w, t % w, t / w);
       DOUBLES_EQUAL(4.0 * d * d, static_cast<double>(q), 1e-9);
+      CHECK_EQUAL(q, lattice_distance4(topology, t % w, t / w, b % w, b / w));
     }
   }
 }
 
-TEST(SomLattice, HexaDistanceIsSomPaksOffsetRowDistance) {
-  // The reference places odd rows half a unit to the right, rows sqrt(3)/2 apart (SOM_PAK's
-  // hexa_dist); 4 d² is then an integer, which lattice_distance4 must give exactly.
-  const test::SomReference ref(7, 6, 1, true, false);
-  for (int b = 0; b < 42; ++b) {
-    for (int t = 0; t < 42; ++t) {
-      const double d = ref.map_distance(b % 7, b / 7, t % 7, t / 7);
-      const std::uint32_t q = lattice_distance4(Topology::kHexa, b % 7, b / 7, t % 7, t / 7);
-      DOUBLES_EQUAL(4.0 * d * d, static_cast<double>(q), 1e-9);
-      CHECK_EQUAL(q, lattice_distance4(Topology::kHexa, t % 7, t / 7, b % 7, b / 7));  // symmetric
-    }
-  }
-}
+TEST(SomLattice, RectDistanceIsTheEuclideanGridDistance) { check_lattice_against_reference(Topology::kRect, 7, 5); }
+
+TEST(SomLattice, HexaDistanceIsSomPaksOffsetRowDistance) { check_lattice_against_reference(Topology::kHexa, 7, 6); }
 
 TEST(SomLattice, HexaOddRowsAreShiftedRight) {
   // Even row: (2,2) touches (1,1), (2,1) above and (1,3), (2,3) below.
@@ -193,10 +190,7 @@ TEST(SomTables, ActivationIsExpOfMinusKTimesDistance) {
 
 TEST_GROUP(SomMap) {
   std::unique_ptr<Map8> map{new Map8()};
-  void shape(int w, int h, int n, Topology t = Topology::kRect) {
-    CHECK_EQUAL(status(Status::kOk), status(map->reshape(Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h),
-                                                                 static_cast<std::uint8_t>(n), t})));
-  }
+  void shape(int w, int h, int n, Topology t = Topology::kRect) { reshape(*map, w, h, n, t); }
 };
 
 TEST(SomMap, EmptyMapFindsNothing) {
@@ -347,10 +341,7 @@ TEST(SomMap, ActivationsOfASliceAreThoseOfEachDistance) {
 
 TEST_GROUP(SomTraining) {
   std::unique_ptr<Map8> map{new Map8()};
-  void shape(int w, int h, int n, Topology t = Topology::kRect) {
-    CHECK_EQUAL(status(Status::kOk), status(map->reshape(Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h),
-                                                                 static_cast<std::uint8_t>(n), t})));
-  }
+  void shape(int w, int h, int n, Topology t = Topology::kRect) { reshape(*map, w, h, n, t); }
 };
 
 TEST(SomTraining, IsOffByDefault) {

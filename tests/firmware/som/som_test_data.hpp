@@ -59,6 +59,19 @@ inline std::vector<SomSample> clustered(int count, int clusters, int dim, int sp
   return out;
 }
 
+// Every unit of `map` gets weights uniform over the whole component range. False when the map
+// refused one (it must not: every value is in range).
+template <typename M>
+bool random_weights(M& map, SomRng& rng) {
+  bool all = true;
+  for (int i = 0; i < map.units(); ++i) {
+    typename M::Input w = {};
+    for (int k = 0; k < map.inputs(); ++k) w[k] = rng.component();
+    all = all && ok(map.set_weights(static_cast<som::UnitIndex>(i), w));
+  }
+  return all;
+}
+
 template <int N>
 void to_input(const std::vector<som::Component>& v, som::Component (&out)[N]) {
   for (int k = 0; k < N; ++k) out[k] = k < static_cast<int>(v.size()) ? v[static_cast<std::size_t>(k)] : som::Component{0};
