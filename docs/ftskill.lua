@@ -18,14 +18,14 @@ local messages = {
   {name = "FT_FAULT", base = 0x080, dlc = 8, sender = "FTSKILL", signals = {
     {name = "EmcyCode", start = 0, length = 16, signed = false, factor = 1.0, unit = ""},
     {name = "ErrorRegister", start = 16, length = 8, signed = false, factor = 1.0, unit = ""},
-    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state"}},
+    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state", [13] = "merit limit", [14] = "motion refused", [15] = "no contact", [16] = "acquisition timeout", [17] = "motion budget", [18] = "monitor unknown state", [19] = "monitor timing alarm"}},
     {name = "FaultData", start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
   }},
   {name = "FT_STOP", base = 0x090, dlc = 8, sender = "FTSKILL", signals = {
     {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
     {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
-    {name = "Reason", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "robot command", [1] = "insertion complete", [2] = "fault", [3] = "heartbeat lost", [4] = "ack timeout", [5] = "overload", [6] = "sensor fault", [7] = "unknown contact state"}},
-    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state"}},
+    {name = "Reason", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "robot command", [1] = "insertion complete", [2] = "fault", [3] = "heartbeat lost", [4] = "ack timeout", [5] = "overload", [6] = "sensor fault", [7] = "unknown contact state", [8] = "acquisition complete", [9] = "monitor"}},
+    {name = "FaultCode", start = 24, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "none", [1] = "heartbeat lost", [2] = "ack timeout", [3] = "motion failed", [4] = "bus off", [5] = "force overload", [6] = "torque overload", [7] = "sensor fault", [8] = "artmap full", [9] = "knowledge base corrupt", [10] = "contract violation", [11] = "tx overflow", [12] = "unknown contact state", [13] = "merit limit", [14] = "motion refused", [15] = "no contact", [16] = "acquisition timeout", [17] = "motion budget", [18] = "monitor unknown state", [19] = "monitor timing alarm"}},
     {name = "LastSequence", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
   }},
   {name = "ROBOT_COMMAND", base = 0x0A0, dlc = 8, sender = "ROBOT", signals = {

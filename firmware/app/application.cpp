@@ -279,13 +279,14 @@ void Application::drain_requests(std::uint64_t now) {
         if (r.learned) ++counters_.learned_since_save;
         dirty_ = true;
         break;
-      case RequestKind::kFinished:
+      case RequestKind::kFinished: {
         ++counters_.stops_queued;
-        if (!ok(link_.queue_stop(proto::StopReason::kInsertionComplete, proto::FaultCode::kNone))) {
-          ++counters_.frames_refused;
-        }
-        queue_status_now();  // the final counts of the insertion, right behind the stop
+        const proto::StopReason reason = r.phase == MotionPhase::kExploration ? proto::StopReason::kAcquisitionComplete
+                                                                               : proto::StopReason::kInsertionComplete;
+        if (!ok(link_.queue_stop(reason, proto::FaultCode::kNone))) ++counters_.frames_refused;
+        queue_status_now();  // the final counts of the run, right behind the stop
         break;
+      }
     }
   }
 }

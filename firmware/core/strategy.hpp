@@ -76,7 +76,8 @@ enum class RequestKind : std::uint8_t {
   kStop = 3,       // stop motion now, for `fault` (kNone: an operator stop)
   kFault = 4,      // report `fault` (FT_FAULT)
   kSave = 5,       // the knowledge changed (`learned`: by one pair learned on line): save when still
-  kFinished = 6,   // the task ended as asked (FT_STOP "insertion complete")
+  kFinished = 6,   // the task ended as asked: `phase` kExploration an acquisition (FT_STOP
+                   // "acquisition complete"), any other an insertion ("insertion complete")
 };
 
 // A velocity reference in the tool frame: translations in um/s, rotations in mdeg/s.
@@ -96,7 +97,7 @@ struct Request {
   RequestKind kind = RequestKind::kMotion;
   MotionPrimitive primitive = MotionPrimitive::kNone;  // kMotion
   std::int32_t amount = 0;                             // kMotion: um (translations), mdeg (Rz)
-  MotionPhase phase = MotionPhase::kAlignment;         // kMotion, kVelocity, kStiffness
+  MotionPhase phase = MotionPhase::kAlignment;         // kMotion, kVelocity, kStiffness, kFinished
   Fault fault = Fault::kNone;                          // kStop, kFault: the cause
   bool learned = false;                                // kSave
   VelocityReference velocity;                          // kVelocity

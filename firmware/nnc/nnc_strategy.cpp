@@ -169,13 +169,10 @@ bool NncStrategy::take_request(Request& out) {
       out.learned = true;
       break;
     case skill::ActionKind::kFinished:
-      if (a.mode == skill::Mode::kAcquisition) {
-        after_acquisition();
-        out.kind = RequestKind::kSave;
-      } else {
-        out.kind = RequestKind::kFinished;
-        save_pending_ = true;
-      }
+      if (a.mode == skill::Mode::kAcquisition) after_acquisition();
+      out.kind = RequestKind::kFinished;
+      out.phase = a.mode == skill::Mode::kAcquisition ? MotionPhase::kExploration : MotionPhase::kInsertion;
+      save_pending_ = true;
       break;
   }
   return true;

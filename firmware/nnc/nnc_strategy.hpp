@@ -16,8 +16,8 @@
 // boot() loads the GVN-PKB and pre-trains on it (seed 000: 2 epochs) when pretrain_given_pkb.
 //
 // Requests: each controller action becomes one request (kMotion with its phase, kStop, kFault,
-// kSave for a learned pair, kFinished for a completed insertion followed by a kSave); a finished
-// acquisition becomes the re-training and a kSave.
+// kSave for a learned pair, kFinished followed by a kSave for a completed insertion or, after the
+// re-training, a completed acquisition: phase kExploration).
 //
 // Cost: on_percept() is the controller's (one ARTMAP prediction and at most one learning step,
 // docs/performance.md); boot() and the end of an acquisition pre-train (epochs x KB pairs ARTMAP

@@ -12,16 +12,16 @@ constexpr FaultOnTheWire kTable[kFaultCount] = {
     {R::kRobotCommand, C::kNone, 0},                                            // none
     {R::kOverload, C::kForceOverload, kFaultBitOverload},                      // force-limit
     {R::kOverload, C::kTorqueOverload, kFaultBitOverload},                     // torque-limit
-    {R::kOverload, C::kForceOverload, kFaultBitOverload},                      // merit-limit
+    {R::kOverload, C::kMeritLimit, kFaultBitOverload},                         // merit-limit
     {R::kSensorFault, C::kSensorFault, kFaultBitSensorFault},                  // sensor-fault
     {R::kHeartbeatLost, C::kHeartbeatLost, 0},                                 // heartbeat-lost
     {R::kAckTimeout, C::kAckTimeout, 0},                                       // motion-timeout
     {R::kFault, C::kMotionFailed, kFaultBitMotionFailed},                      // motion-rejected
-    {R::kUnknownContactState, C::kUnknownContactState, kFaultBitUnknownContactState},  // no-contact
-    {R::kFault, C::kUnknownContactState, 0},                                   // acquisition-timeout
+    {R::kUnknownContactState, C::kNoContact, kFaultBitUnknownContactState},    // no-contact
+    {R::kFault, C::kAcquisitionTimeout, 0},                                    // acquisition-timeout
     {R::kUnknownContactState, C::kUnknownContactState, kFaultBitUnknownContactState},  // no-prediction
-    {R::kFault, C::kUnknownContactState, 0},                                   // motion-budget
-    {R::kFault, C::kTxOverflow, 0},                                            // link-fault
+    {R::kFault, C::kMotionBudget, 0},                                          // motion-budget
+    {R::kFault, C::kMotionRefused, 0},                                         // link-fault
     {R::kFault, C::kContractViolation, 0},                                     // contract
 };
 

@@ -5,19 +5,19 @@
 //   none                  robot command           none                     -
 //   force-limit           overload                force overload           overload
 //   torque-limit          overload                torque overload          overload
-//   merit-limit           overload                force overload (*)       overload
+//   merit-limit           overload                merit limit              overload
 //   sensor-fault          sensor fault            sensor fault             sensor fault
 //   heartbeat-lost        heartbeat lost          heartbeat lost           - (the link's own bit)
 //   motion-timeout        ack timeout             ack timeout              - (the link's own bit)
 //   motion-rejected       fault                   motion failed            motion failed
-//   no-contact            unknown contact state   unknown contact state (*) unknown contact state
-//   acquisition-timeout   fault                   unknown contact state (*) -
+//   no-contact            unknown contact state   no contact               unknown contact state
+//   acquisition-timeout   fault                   acquisition timeout      -
 //   no-prediction         unknown contact state   unknown contact state    unknown contact state
-//   motion-budget         fault                   unknown contact state (*) -
-//   link-fault            fault                   tx overflow (*)          -
+//   motion-budget         fault                   motion budget            -
+//   link-fault            fault                   motion refused           -
 //   contract              fault                   contract violation       -
-// (*) the wire has no code of its own for the cause: the mapping loses it (docs/can-protocol.md,
-// "Fault codes"). The board's own name of the cause is in its console report.
+// Every cause has a fault code of its own (protocol version 2; version 1 shared five of them,
+// docs/can-protocol.md, "Fault codes"). The board's own name of the cause is in its console report.
 //
 // Every stop reason and fault code here is a value of the DBC (proto::to_string), and every bit's
 // DBC name is the name of its row's stop reason or fault code: the DBC test checks both. O(1).

@@ -78,10 +78,13 @@ namespace {
 constexpr const char* kFaultCodeNames[kFaultCodeCount] = {
     "none",           "heartbeat lost",  "ack timeout",  "motion failed", "bus off",
     "force overload", "torque overload", "sensor fault", "artmap full",   "knowledge base corrupt",
-    "contract violation", "tx overflow", "unknown contact state"};
+    "contract violation", "tx overflow", "unknown contact state",
+    // version 2
+    "merit limit", "motion refused", "no contact", "acquisition timeout", "motion budget", "monitor unknown state",
+    "monitor timing alarm"};
 constexpr const char* kStopReasonNames[kStopReasonCount] = {
     "robot command", "insertion complete", "fault", "heartbeat lost", "ack timeout", "overload", "sensor fault",
-    "unknown contact state"};
+    "unknown contact state", "acquisition complete", "monitor"};
 constexpr const char* kCommandNames[] = {"acquire knowledge base", "insert", "monitor", "stop", "tare",
                                          "clear knowledge base", "reposition done"};  // codes 1..7
 constexpr const char* kBoardModeNames[kBoardModeCount] = {

@@ -115,9 +115,12 @@ enum class StopReason : std::uint8_t {
   kAckTimeout = 4,         // a motion was not acknowledged after the retries
   kOverload = 5,           // force or torque over its limit
   kSensorFault = 6,
-  kUnknownContactState = 7,
+  kUnknownContactState = 7,  // the controller found no prediction
+  // Version 2:
+  kAcquisitionComplete = 8,  // the knowledge-base acquisition ended as asked
+  kMonitor = 9,              // a monitor asked for the stop (FT_FAULT says why)
 };
-constexpr std::uint8_t kStopReasonCount = 8;
+constexpr std::uint8_t kStopReasonCount = 10;
 
 enum class RobotCommandCode : std::uint8_t {
   kAcquireKnowledgeBase = 1,
@@ -161,6 +164,11 @@ enum FaultBit : std::uint16_t {
   kFaultBitContractViolation = 1u << 9,
   kFaultBitUnknownContactState = 1u << 10,
   kFaultBitMotionFailed = 1u << 11,
+  // Version 2:
+  kFaultBitMonitorUnknownState = 1u << 12,
+  kFaultBitConfigurationDefault = 1u << 13,  // no stored configuration: the development defaults
+  kFaultBitImageRefused = 1u << 14,
+  kFaultBitFlashWear = 1u << 15,             // an erase counter past its warning level
 };
 
 // FT_FAULT.FaultCode: ftskill's own code; emcy_code() maps it to the CANopen EMCY class.
@@ -177,9 +185,17 @@ enum class FaultCode : std::uint8_t {
   kKnowledgeBaseCorrupt = 9,
   kContractViolation = 10,
   kTxOverflow = 11,
-  kUnknownContactState = 12,
+  kUnknownContactState = 12,  // the controller found no prediction
+  // Version 2: the causes version 1 had to share a code with another.
+  kMeritLimit = 13,           // the merit figure (seed 000 Eq. 2) at or over F_limit
+  kMotionRefused = 14,        // the link refused a motion the strategy asked for
+  kNoContact = 15,            // an acquisition descent met nothing
+  kAcquisitionTimeout = 16,
+  kMotionBudget = 17,         // an insertion used up its motions
+  kMonitorUnknownState = 18,  // a monitor does not know the contact state
+  kMonitorTimingAlarm = 19,   // a monitor saw the process out of its time window
 };
-constexpr std::uint8_t kFaultCodeCount = 13;
+constexpr std::uint8_t kFaultCodeCount = 20;
 
 // CANopen error register bits (CiA 301 object 0x1001) used by FT_FAULT.
 constexpr std::uint8_t kErrorRegisterGeneric = 1u << 0;
@@ -207,7 +223,14 @@ constexpr EmcyClass emcy_class(FaultCode c) {
     case FaultCode::kKnowledgeBaseCorrupt: return {0x6300, kErrorRegisterGeneric};
     case FaultCode::kContractViolation: return {0x6100, kErrorRegisterGeneric};
     case FaultCode::kTxOverflow: return {0x8110, kErrorRegisterGeneric | kErrorRegisterCommunication};
-    case FaultCode::kUnknownContactState: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kUnknownContactState:
+    case FaultCode::kMeritLimit:
+    case FaultCode::kNoContact:
+    case FaultCode::kAcquisitionTimeout:
+    case FaultCode::kMotionBudget:
+    case FaultCode::kMonitorUnknownState:
+    case FaultCode::kMonitorTimingAlarm: return {0xFF00, kErrorRegisterGeneric | kErrorRegisterManufacturer};
+    case FaultCode::kMotionRefused: return {0x8110, kErrorRegisterGeneric | kErrorRegisterCommunication};
   }
   return {0xFF00, kErrorRegisterGeneric};
 }

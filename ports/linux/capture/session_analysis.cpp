@@ -16,7 +16,8 @@ const double kLogStep = std::log(1.02);
 // FT_STATUS Mode, ROBOT_COMMAND Command, FT_STOP Reason codes (docs/can-protocol.md).
 constexpr int kModeIdle = 0, kModeAcquiring = 1, kModeInserting = 2, kModeStopped = 4, kModeFault = 5;
 constexpr int kCommandAcquire = 1, kCommandInsert = 2, kCommandMonitor = 3, kCommandStop = 4;
-constexpr int kReasonComplete = 1;
+constexpr int kReasonComplete = 1;             // insertion complete
+constexpr int kReasonAcquisitionComplete = 8;  // protocol version 2
 constexpr std::int64_t kFaultAfterStopNs = 1000000000;  // 1 s
 
 std::string fmt_ms(double s) {
@@ -417,9 +418,12 @@ void SessionAnalysis::on_stop(const CaptureFrame& f) {
   if (cur_ < 0) return;
   Insertion& ins = r_.insertions[static_cast<std::size_t>(cur_)];
   ins.stop_reason = reason;
-  std::string outcome = reason == kReasonComplete ? "complete" : value_name(stop_, 0, reason);
+  // A run that ended as asked is "complete", whichever frame said so (version 1 boards end an
+  // acquisition with FT_STATUS only; version 2 with FT_STOP "acquisition complete").
+  const bool complete = reason == kReasonComplete || reason == kReasonAcquisitionComplete;
+  std::string outcome = complete ? "complete" : value_name(stop_, 0, reason);
   const int code = static_cast<int>(value(stop_, 1, f));
-  if (reason != kReasonComplete && code != 0 && value_name(stop_, 1, code) != outcome) {
+  if (!complete && code != 0 && value_name(stop_, 1, code) != outcome) {
     outcome += " (" + value_name(stop_, 1, code) + ")";
   }
   close(f.time_ns, outcome);

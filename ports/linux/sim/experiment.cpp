@@ -13,20 +13,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-const char* stop_name(proto::StopReason r) {
-  switch (r) {
-    case proto::StopReason::kRobotCommand: return "robot command";
-    case proto::StopReason::kInsertionComplete: return "insertion complete";
-    case proto::StopReason::kFault: return "fault";
-    case proto::StopReason::kHeartbeatLost: return "heartbeat lost";
-    case proto::StopReason::kAckTimeout: return "ack timeout";
-    case proto::StopReason::kOverload: return "overload";
-    case proto::StopReason::kSensorFault: return "sensor fault";
-    case proto::StopReason::kUnknownContactState: return "unknown contact state";
-  }
-  return "invalid";
-}
-
 double norm3(double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }
 
 }  // namespace
@@ -350,7 +336,7 @@ InsertionOutcome Experiment::run_insertion(const Offset& offset, double press_mm
   trace_ = nullptr;
   const BoardState st = board_state();
   out.completed = robot_.has_stop() && robot_.last_stop().reason == proto::StopReason::kInsertionComplete;
-  out.stop = robot_.has_stop() ? stop_name(robot_.last_stop().reason) : "none (time limit)";
+  out.stop = robot_.has_stop() ? proto::to_string(robot_.last_stop().reason) : "none (time limit)";
   out.inserted = cell_.inserted();
   out.success = out.completed && out.inserted;
   out.new_patterns = st.patterns_learned;

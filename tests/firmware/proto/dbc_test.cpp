@@ -271,7 +271,7 @@ std::string lower(std::string s) {
 // a row's status bit is the bit the DBC names after the row's stop reason or fault code.
 TEST(Dbc, EveryFaultCauseGoesOnTheWireAsTheDbcNamesIt) {
   const std::map<int, std::string> bits = fault_bit_names();
-  CHECK_EQUAL(12u, bits.size());
+  CHECK_EQUAL(16u, bits.size());
   const auto& reasons = dbc_message("FT_STOP").values.at("Reason");
   const auto& codes = dbc_message("FT_FAULT").values.at("FaultCode");
   int with_a_bit = 0;
@@ -294,19 +294,19 @@ TEST(Dbc, EveryFaultCauseGoesOnTheWireAsTheDbcNamesIt) {
   CHECK_TRUE(proto::on_the_wire(static_cast<Fault>(kFaultCount)).code == proto::FaultCode::kContractViolation);
 }
 
-// The causes the wire cannot tell apart (docs/can-protocol.md, "Fault codes"): listed so that a
-// change of the table is a change of this test and of the document.
-TEST(Dbc, TheLossyFaultMappingsAreTheDocumentedOnes) {
-  CHECK_TRUE(proto::on_the_wire(Fault::kMeritLimit).code == proto::FaultCode::kForceOverload);
-  CHECK_TRUE(proto::on_the_wire(Fault::kLinkFault).code == proto::FaultCode::kTxOverflow);
-  CHECK_TRUE(proto::on_the_wire(Fault::kNoContact).code == proto::FaultCode::kUnknownContactState);
-  CHECK_TRUE(proto::on_the_wire(Fault::kAcquisitionTimeout).code == proto::FaultCode::kUnknownContactState);
-  CHECK_TRUE(proto::on_the_wire(Fault::kMotionBudget).code == proto::FaultCode::kUnknownContactState);
+// Protocol version 2: every cause has a fault code of its own, so a robot (and a capture) tells
+// each apart (docs/can-protocol.md, "Fault codes"). Version 1 shared five of them.
+TEST(Dbc, EveryFaultCauseHasAFaultCodeOfItsOwn) {
   int shared = 0;
   for (std::uint8_t a = 0; a < kFaultCount; ++a) {
     for (std::uint8_t b = static_cast<std::uint8_t>(a + 1); b < kFaultCount; ++b) {
       if (proto::on_the_wire(static_cast<Fault>(a)).code == proto::on_the_wire(static_cast<Fault>(b)).code) ++shared;
     }
   }
-  CHECK_EQUAL(7, shared);  // force/merit, and the six pairs among the four unknown-contact causes
+  CHECK_EQUAL(0, shared);
+  CHECK_TRUE(proto::on_the_wire(Fault::kMeritLimit).code == proto::FaultCode::kMeritLimit);
+  CHECK_TRUE(proto::on_the_wire(Fault::kLinkFault).code == proto::FaultCode::kMotionRefused);
+  CHECK_TRUE(proto::on_the_wire(Fault::kNoContact).code == proto::FaultCode::kNoContact);
+  CHECK_TRUE(proto::on_the_wire(Fault::kAcquisitionTimeout).code == proto::FaultCode::kAcquisitionTimeout);
+  CHECK_TRUE(proto::on_the_wire(Fault::kMotionBudget).code == proto::FaultCode::kMotionBudget);
 }

@@ -379,6 +379,20 @@ TEST(SessionAnalysisInsertion, BoardCountsFromFtProgressReplaceTheEkbGrowthAndTh
   CHECK_FALSE(acq.have_progress);
 }
 
+TEST(SessionAnalysisInsertion, AnAcquisitionEndedByItsVersionTwoStopIsComplete) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  a.add(encoded(proto::RobotCommand{0, proto::RobotCommandCode::kAcquireKnowledgeBase, 0, 0}, 0));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kAcquiringKnowledgeBase, proto::Zone::kNone, 0, 0, 0, 0}, 10 * kMs));
+  a.add(encoded(motion(0, MotionPrimitive::kXPlus, proto::MotionPhase::kExploration, 1), 20 * kMs));
+  a.add(encoded(proto::FtStop{0, proto::StopReason::kAcquisitionComplete, proto::FaultCode::kNone, 1}, 150 * kMs));
+  a.add(encoded(proto::FtStatus{proto::BoardMode::kIdle, proto::Zone::kNone, 0, 12, 12, 0}, 150 * kMs));
+  a.finish();
+  CHECK_EQUAL(1u, a.result().insertions.size());
+  const Insertion& in = a.result().insertions.at(0);
+  STRCMP_EQUAL("acquire", in.kind.c_str());
+  STRCMP_EQUAL("complete", in.outcome.c_str());
+}
+
 TEST(SessionAnalysisInsertion, WithoutFtProgressCountsComeFromEkbAndMotionFrames) {
   SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
   a.add(encoded(proto::RobotCommand{0, proto::RobotCommandCode::kInsert, 1, 0}, 0));

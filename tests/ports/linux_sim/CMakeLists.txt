@@ -107,11 +107,12 @@ function(sim_golden name rc digest)
 endfunction()
 set(golden_offsets ${CMAKE_CURRENT_SOURCE_DIR}/golden_offsets.csv)
 # seed 000 Tables I and II as docs/experiments.md runs them (16 insertions each, about 5 s each).
-sim_golden(table_one_acq 0 4c25c524c5d944d891b649c0e4b54f9322da6327d81b901e415cd7d214e483a5 ARGS --kb acq --seed 1)
+# table_one_acq and chamferless last changed with protocol version 2's FT_STOP "acquisition complete".
+sim_golden(table_one_acq 0 c0e8122c7cf4928f3f30f2fbc3efac23978ba27ac8b2a17ce6557dfb145d538c ARGS --kb acq --seed 1)
 sim_golden(table_one_gvn 0 5698cd1f1a85c3a4b07bed3bbcf5a3967f0a5e892529d34fb3e23e80b9d814d5 ARGS --kb gvn --seed 1)
 # Short runs: the rim search and the press take-back, random offsets with learning, the pcap
 # writer, and the lockstep link in process with its --record session (the same frames as built in).
-sim_golden(chamferless 0 7ad28228898e8e38497097ab8d09da1660315a663206b52a4e780d71b85cf1a7
+sim_golden(chamferless 0 f2bac6cd98d8476f7cdda309deef742df20010a6d9737f871f8324abae48b8ef
   ARGS --chamfer none --kb acq --seed 1 --offsets ${golden_offsets})
 sim_golden(monte_carlo_learning 0 db39fde300e733ddf2ad9ec298d6c9ebb1937aefb46c854c2b40cca09f5a3883
   ARGS --kb gvn --monte-carlo 3 --seed 7 --max-offset 1.5,1.5,1.5 --learning on)
