@@ -100,6 +100,19 @@ std::size_t RecordStore::live_bytes() const {
   return total;
 }
 
+std::size_t RecordStore::capacity_for(std::uint8_t kind) const {
+  if (kind >= kMaxKinds || !ok(check_geometry())) return 0;
+  const std::size_t others = live_bytes() - (entries_[kind].present ? record_size(entries_[kind].info.length) : 0);
+  const std::size_t room = slot_size() - kSlotHeaderSize - others;
+  return room < kRecordHeaderSize ? 0 : (room - kRecordHeaderSize) / kRecordAlign * kRecordAlign;
+}
+
+std::size_t RecordStore::kind_count() const {
+  std::size_t n = 0;
+  for (const Entry& e : entries_) n += e.present ? 1 : 0;
+  return n;
+}
+
 std::uint32_t RecordStore::sector_erases(std::size_t block) const {
   if (!ok(check_geometry()) || block >= 2 * blocks_per_slot()) return 0;
   return slot_erases_[block / blocks_per_slot()];

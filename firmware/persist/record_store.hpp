@@ -100,10 +100,16 @@ constexpr std::size_t kRecordHeaderSize = 32;
 constexpr std::size_t kRecordCommitOffset = 24;  // same offset in the slot header
 constexpr std::size_t kRecordAlign = 8;
 
-// Kinds the first users take; the next issues add theirs below kMaxKinds (one id a kind of image,
-// the same the image transfer names).
-constexpr std::uint8_t kKindKnowledge = 0;      // KB + ARTMAP weights (nnc::kPersistLayout)
-constexpr std::uint8_t kKindConfiguration = 1;  // the board's configuration record
+// Kinds: the codes of docs/can-protocol.md, "Images over CAN (v2)", so a kind is one number on the
+// wire and in flash. The store itself takes any kind below kMaxKinds (0 included).
+constexpr std::uint8_t kKindKnowledgeBase = 1;      // the KB alone (the provisioning form, nnc::kPersistLayoutKbOnly)
+constexpr std::uint8_t kKindKnowledge = 2;          // KB + ARTMAP weights (nnc::kPersistLayout)
+constexpr std::uint8_t kKindConfiguration = 3;      // the board's configuration record
+constexpr std::uint8_t kKindContactStateMap = 4;    // a SOM map
+constexpr std::uint8_t kKindSkillGraph = 5;
+constexpr std::uint8_t kKindQualityRules = 6;
+constexpr std::uint8_t kKindStiffnessPolicy = 7;
+constexpr std::uint8_t kKindKey = 8;                // write only over CAN; stored like any other
 
 // Bytes a record of `length` payload bytes takes in a slot.
 constexpr std::size_t record_size(std::size_t length) {
@@ -236,6 +242,11 @@ class RecordStore {
   std::size_t free_bytes() const { return active_ == kNoSlot ? 0 : slot_size() - cursor_; }
   // Bytes the newest records of every kind take (what a compaction copies, plus the one saved).
   std::size_t live_bytes() const;
+  // Largest payload a save of `kind` can take now, beside the other kinds' records (what an image
+  // transfer announces before it starts); 0 for a kind >= kMaxKinds.
+  std::size_t capacity_for(std::uint8_t kind) const;
+  // Kinds with a record (the identity's image count).
+  std::size_t kind_count() const;
 
   // Completed erases of each erase block (blocks of one slot are erased together), kept in the
   // slot headers; the largest is what a status frame carries.

@@ -311,14 +311,20 @@ TEST(RecordStore, ARecordThatDoesNotFitIsRefusedAndNothingChanges) {
   CHECK_EQUAL(st(Status::kFull), st(save_bytes(store, 0, payload_of(store.max_payload() + 1, 3))));
   // Fits an empty slot, but not beside kind 1's record even after compaction.
   CHECK_EQUAL(st(Status::kFull), st(save_bytes(store, 0, payload_of(store.max_payload() - 1000, 4))));
+  // What an image transfer would announce as the largest image of kind 0, and one byte more.
+  CHECK_EQUAL(store.slot_size() - kSlotHeaderSize - record_size(1500) - kRecordHeaderSize, store.capacity_for(0));
+  CHECK_EQUAL(st(Status::kFull), st(save_bytes(store, 0, payload_of(store.capacity_for(0) + 1, 4))));
   CHECK_EQUAL(0u, flash.steps());  // decided before any flash was touched
   CHECK_TRUE(start == flash.bytes());
-  CHECK_EQUAL(2u, store.counters().full_refusals);
-  CHECK_EQUAL(2u, store.counters().save_failures);
+  CHECK_EQUAL(3u, store.counters().full_refusals);
+  CHECK_EQUAL(3u, store.counters().save_failures);
+  CHECK_EQUAL(2u, store.kind_count());
+  CHECK_EQUAL(0u, store.capacity_for(RecordStore::kMaxKinds));
   CHECK_TRUE(payload_of(1000, 2) == load_bytes(store, 0));
   // Replacing kind 1 itself with the largest record that fits beside kind 0 works (compaction
   // does not copy the record being replaced).
   const std::size_t beside = store.slot_size() - kSlotHeaderSize - record_size(1000) - kRecordHeaderSize;
+  CHECK_EQUAL(beside, store.capacity_for(1));
   CHECK_TRUE(ok(save_bytes(store, 1, payload_of(beside, 5))));
   CHECK_TRUE(payload_of(beside, 5) == load_bytes(store, 1));
   CHECK_EQUAL(0u, store.free_bytes());
