@@ -237,7 +237,9 @@ class RecordStore {
   std::uint32_t generation() const { return generation_; }
   std::size_t slot_size() const { return storage_.size() / 2; }
   // Largest payload a save can take (a record alone in a slot).
-  std::size_t max_payload() const { return slot_size() - kSlotHeaderSize - kRecordHeaderSize; }
+  std::size_t max_payload() const {
+    return slot_size() < kSlotHeaderSize + kRecordHeaderSize ? 0 : slot_size() - kSlotHeaderSize - kRecordHeaderSize;
+  }
   // Bytes the next append may use before a save compacts (0 before the first save).
   std::size_t free_bytes() const { return active_ == kNoSlot ? 0 : slot_size() - cursor_; }
   // Bytes the newest records of every kind take (what a compaction copies, plus the one saved).

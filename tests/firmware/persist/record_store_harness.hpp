@@ -50,8 +50,10 @@ inline std::vector<std::uint8_t> payload_of(std::size_t n, std::uint8_t seed) {
   return v;
 }
 
-// Several writes of odd sizes, as a real serialiser makes them.
-inline Status write_in_pieces(persist::RecordWriter& w, const std::vector<std::uint8_t>& bytes) {
+// Several writes of odd sizes, as a real serialiser makes them, into any sink with write(p, n)
+// (persist::RecordWriter, persist::ImageWriter).
+template <typename Sink>
+Status write_in_pieces(Sink& w, const std::vector<std::uint8_t>& bytes) {
   std::size_t done = 0;
   std::size_t piece = 1;
   while (done < bytes.size()) {

@@ -58,6 +58,21 @@ std::size_t steps_of_save(std::size_t blocks, std::size_t block, std::size_t uni
   return probe.steps();
 }
 
+// Lay `start` into f, boot a store on it, save `bytes` into `kind` with the power cut at `step`
+// (which must fail the save), and power on again: the flash as a reboot after the cut finds it.
+void save_cut_at_step(FlashStorageFake& f, const std::vector<std::uint8_t>& start, std::size_t step,
+                      std::uint8_t kind, const std::vector<std::uint8_t>& bytes) {
+  f.set_bytes(start);
+  {
+    RecordStore s(f);
+    (void)s.mount();
+    f.reset_counts();
+    f.cut_power_at_step(step);
+    CHECK_FALSE(ok(save_bytes(s, kind, bytes)));
+  }
+  f.power_on();
+}
+
 // After a cut save of `kind` (old contents `before`, new payload `fresh`): every other kind reads
 // exactly what it had, `kind` reads its old or (if may_be_new) its new payload.
 void check_old_or_new(const Contents& after, const Contents& before, std::uint8_t kind,
@@ -85,15 +100,7 @@ void cut_at_every_step(std::size_t blocks, std::size_t block, std::size_t unit,
   CHECK_TRUE(steps >= 3);
   for (std::size_t k = 0; k < steps; ++k) {
     FlashStorageFake f(blocks, block, unit);
-    f.set_bytes(start);
-    {
-      RecordStore s(f);
-      (void)s.mount();
-      f.reset_counts();
-      f.cut_power_at_step(k);
-      CHECK_FALSE(ok(save_bytes(s, kind, fresh)));
-    }
-    f.power_on();
+    save_cut_at_step(f, start, k, kind, fresh);
     check_old_or_new(boot_and_load_all(f), before, kind, fresh, k + 1 == steps);
     RecordStore rebooted(f);
     (void)rebooted.mount();
@@ -532,28 +539,12 @@ TEST(RecordStore, PowerCutsInTwoSavesInARowLeaveEachKindOldOrNew) {
   const std::size_t steps = steps_of_save(2, kBlock, 4, base.bytes(), 0, first);
   for (std::size_t k = 0; k + 1 < steps; ++k) {
     FlashStorageFake f(2, kBlock, 4);
-    f.set_bytes(base.bytes());
-    {
-      RecordStore s(f);
-      (void)s.mount();
-      f.reset_counts();
-      f.cut_power_at_step(k);
-      CHECK_FALSE(ok(save_bytes(s, 0, first)));
-    }
-    f.power_on();
+    save_cut_at_step(f, base.bytes(), k, 0, first);
     const std::vector<std::uint8_t> cut_once = f.bytes();
     check_old_or_new(boot_and_load_all(f), before, 0, first, false);
     const std::size_t steps2 = steps_of_save(2, kBlock, 4, cut_once, 0, second);
     for (std::size_t j = 0; j < steps2; ++j) {
-      f.set_bytes(cut_once);
-      {
-        RecordStore s(f);
-        (void)s.mount();
-        f.reset_counts();
-        f.cut_power_at_step(j);
-        CHECK_FALSE(ok(save_bytes(s, 0, second)));
-      }
-      f.power_on();
+      save_cut_at_step(f, cut_once, j, 0, second);
       check_old_or_new(boot_and_load_all(f), before, 0, second, j + 1 == steps2);
     }
   }
