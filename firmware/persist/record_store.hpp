@@ -75,7 +75,7 @@
 //   load:             CRC of the record (L bytes) again, then the deserialiser's reads.
 //   Stack: about 0.6 KiB at the deepest (save -> compaction copy -> read-back -> CRC; the M4 at
 //   -Os, -fstack-usage), plus the Storage's and the serialiser's own. Object: sizeof(RecordStore)
-//   452 B on the M4 (16 kinds x 20 B + counters). Code: 3.6 KiB (-Os). No heap, no recursion, no
+//   452 B on the M4 (16 kinds x 20 B + counters). Code: 3.7 KiB (-Os). No heap, no recursion, no
 //   exceptions.
 //   Program units of 1, 2, 4 or 8 bytes (kNotSupported otherwise). Not re-entrant: one caller
 //   (the application's persist task).

@@ -467,6 +467,47 @@ TEST(RecordStore, UnsupportedGeometryIsRefused) {
   CHECK_EQUAL(0u, single.steps() + odd.steps() + wide.steps() + tiny.steps());
 }
 
+TEST(RecordStore, AReadErrorAtMountLeavesTheStoreUnmounted) {
+  RecordStore store(flash);
+  flash.cut_power_at_step(0);
+  CHECK_FALSE(ok(flash.erase(0)));  // the power goes: every later call fails
+  CHECK_EQUAL(st(Status::kIoError), st(store.mount()));
+  CHECK_FALSE(store.mounted());
+  CHECK_EQUAL(st(Status::kRefused), st(save_bytes(store, 0, payload_of(10, 1))));
+}
+
+TEST(RecordStore, GenerationsCompareAcrossTheWrap) {
+  RecordStore store(flash);
+  (void)store.mount();
+  CHECK_TRUE(ok(save_bytes(store, 1, payload_of(100, 1))));
+  fill_until_next_save_compacts(store, 0, 900, 2);
+  const std::uint8_t active = store.active_slot();
+  const Contents expected = boot_and_load_all(flash);
+  // Give the active slot generation 0 and the stale one 0xFFFFFFFF (older, before the wrap).
+  std::vector<std::uint8_t> raw = flash.bytes();
+  auto rewrite = [&](std::size_t base, std::uint32_t generation) {
+    for (int i = 0; i < 4; ++i) raw[base + 8 + i] = static_cast<std::uint8_t>(generation >> (8 * i));
+    const std::uint32_t crc = crc32(raw.data() + base, 20);
+    for (int i = 0; i < 4; ++i) raw[base + 20 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  };
+  rewrite(active * kBlock, 0u);
+  rewrite((1 - active) * kBlock, 0xFFFFFFFFu);
+  flash.set_bytes(raw);
+  RecordStore after(flash);
+  (void)after.mount();
+  CHECK_EQUAL(active, after.active_slot());
+  CHECK_EQUAL(0u, after.generation());
+  CHECK_TRUE(boot_and_load_all(flash) == expected);
+  // The next compaction writes generation 1 into the other slot, and it wins.
+  fill_until_next_save_compacts(after, 0, 900, after.counters().compactions);
+  CHECK_TRUE(ok(save_bytes(after, 0, payload_of(900, 7))));
+  CHECK_EQUAL(1u, after.generation());
+  RecordStore again(flash);
+  (void)again.mount();
+  CHECK_EQUAL(1 - active, again.active_slot());
+  CHECK_TRUE(payload_of(900, 7) == load_bytes(again, 0));
+}
+
 TEST(RecordStore, ForeignBytesAreErasedBeforeTheFirstSave) {
   std::vector<std::uint8_t> junk(2 * kBlock);
   for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<std::uint8_t>(i * 7 + 3);
