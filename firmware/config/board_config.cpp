@@ -239,10 +239,11 @@ FieldProblem check_word(const FieldRow& r, std::uint32_t word) {
     const float v = bits_float(word);
     return std::isfinite(v) && v >= r.min && v <= r.max ? FieldProblem::kNone : FieldProblem::kOutOfRange;
   }
-  // Integers: the word's value as the kind reads it; the row's limits are exact integers.
+  // Integers: the word's value as the kind reads it; the row's limits are exact integers below
+  // 2^24 (float -> i32 is one instruction on the board; -> i64 would pull in soft double).
   const std::int64_t v = r.kind == FieldKind::kI32 ? static_cast<std::int64_t>(static_cast<std::int32_t>(word))
                                                     : static_cast<std::int64_t>(word);
-  if (v < static_cast<std::int64_t>(r.min) || v > static_cast<std::int64_t>(r.max)) return FieldProblem::kOutOfRange;
+  if (v < static_cast<std::int32_t>(r.min) || v > static_cast<std::int32_t>(r.max)) return FieldProblem::kOutOfRange;
   if (r.choices == nullptr) return FieldProblem::kNone;
   for (std::size_t k = 0; k < r.choice_count; ++k) {
     if (static_cast<std::int64_t>(r.choices[k]) == v) return FieldProblem::kNone;

@@ -150,18 +150,19 @@ constexpr std::size_t kNameCapacity = 32;  // longest name + NUL
 constexpr std::size_t kFieldCount = 85;
 constexpr std::uint16_t kNoField = 0xFFFF;
 
+// 60 bytes on the board (members ordered for no padding); the table is 85 of them in flash.
 struct FieldRow {
   char name[kNameCapacity] = {};  // NUL-terminated
   const char* unit = "";
-  FieldKind kind = FieldKind::kF32;
-  std::uint16_t member = 0;        // offset of the member in BoardConfig
-  std::uint16_t image_offset = 0;  // offset of its word in the image: 8 + 4 x index
+  // Non-null: the value must be one of choices[0 .. choice_count) (min and max are the ends).
+  const std::uint32_t* choices = nullptr;
   // Integer fields hold integers here, exactly (all are below 2^24).
   float min = 0.0f;
   float max = 0.0f;
   float default_value = 0.0f;
-  // Non-null: the value must be one of choices[0 .. choice_count) (min and max are the ends).
-  const std::uint32_t* choices = nullptr;
+  std::uint16_t member = 0;        // offset of the member in BoardConfig
+  std::uint16_t image_offset = 0;  // offset of its word in the image: 8 + 4 x index
+  FieldKind kind = FieldKind::kF32;
   std::uint8_t choice_count = 0;
 };
 

@@ -182,7 +182,7 @@ void write_value(TextWriter& w, FieldKind kind, float v) {
     (void)write_float(v, text);
     w.str(text);
   } else {
-    w.i64(static_cast<std::int64_t>(v));
+    w.i64(static_cast<std::int32_t>(v));
   }
 }
 
@@ -245,7 +245,8 @@ std::size_t describe(const FieldError& e, char* out, std::size_t cap, const char
       const FieldRow& r = field(e.field);
       char range[64];
       (void)format_range(r, range, sizeof range);
-      w.str(r.name).str(" must be ").str(range).ch(' ').str(r.unit);
+      w.str(r.name).str(" must be ").str(range);
+      if (r.kind != FieldKind::kBool) w.ch(' ').str(r.unit);
       break;
     }
     case FieldProblem::kMustBeZero: w.str(field(e.field).name).str(" must be 0 past calibration.channels"); break;
