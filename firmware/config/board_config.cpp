@@ -68,6 +68,17 @@ constexpr void add(FieldTable& t, const char* name, const char* suffix, const ch
   ++t.count;
 }
 
+// Fields of one array member, element k named prefix + suffixes[k]; each defaults to
+// default_value except element `special` (if any), which defaults to special_value.
+constexpr void add_array(FieldTable& t, const char* prefix, const char* const* suffixes, int count, const char* unit,
+                         std::size_t first_member, float min, float max, float default_value, int special = -1,
+                         float special_value = 0.0f) {
+  for (int k = 0; k < count; ++k) {
+    add(t, prefix, suffixes[k], unit, FieldKind::kF32, first_member + sizeof(float) * static_cast<std::size_t>(k), min,
+        max, k == special ? special_value : default_value);
+  }
+}
+
 constexpr std::uint32_t kBitrates[] = {500000, 1000000};
 // Divisors of the telemetry task's 100 Hz, so that the task can send every (100 / rate)th release.
 constexpr std::uint32_t kTelemetryRates[] = {1, 2, 4, 5, 10, 20, 25, 50, 100};
@@ -90,29 +101,17 @@ constexpr FieldTable make_table() {
   // The development calibration (development_ft_config()): channel i is axis i, 1 count = 1 mN
   // (forces) or 0.1 mN·m (moments).
   for (int r = 0; r < kCalibrationAxes; ++r) {
-    const float diagonal = r < 3 ? 0.001f : 0.0001f;
-    for (int ch = 0; ch < kCalibrationChannels; ++ch) {
-      add(t, kMatrixRow[r], kChannel[ch], r < 3 ? "N/count" : "N·m/count", FieldKind::kF32,
-          offsetof(BoardConfig, calibration.matrix) + sizeof(float) * static_cast<std::size_t>(r * kCalibrationChannels + ch),
-          -1000, 1000, ch == r ? diagonal : 0.0f);
-    }
+    add_array(t, kMatrixRow[r], kChannel, kCalibrationChannels, r < 3 ? "N/count" : "N·m/count",
+              offsetof(BoardConfig, calibration.matrix[r]), -1000, 1000, 0.0f, r, r < 3 ? 0.001f : 0.0001f);
   }
-  for (int ch = 0; ch < kCalibrationChannels; ++ch) {
-    add(t, "calibration.offset.", kChannel[ch], "count", FieldKind::kF32,
-        offsetof(BoardConfig, calibration.offset) + sizeof(float) * static_cast<std::size_t>(ch), -16777216, 16777216, 0);
-  }
+  add_array(t, "calibration.offset.", kChannel, kCalibrationChannels, "count", offsetof(BoardConfig, calibration.offset),
+            -16777216, 16777216, 0);
   add(t, "full_scale.force_n", "", "N", FTSKILL_CONFIG_MEMBER(full_scale.force_n), 0.01f, 5000, 40);
   add(t, "full_scale.moment_nm", "", "N·m", FTSKILL_CONFIG_MEMBER(full_scale.moment_nm), 0.001f, 500, 2);
   add(t, "full_scale.mz_nm", "", "N·m", FTSKILL_CONFIG_MEMBER(full_scale.mz_nm), 0.001f, 500, 2);
   add(t, "tool.mass_kg", "", "kg", FTSKILL_CONFIG_MEMBER(tool.mass_kg), 0, 100, 0);
-  for (int a = 0; a < 3; ++a) {
-    add(t, "tool.com_m.", kXyz[a], "m", FieldKind::kF32,
-        offsetof(BoardConfig, tool.com_m) + sizeof(float) * static_cast<std::size_t>(a), -2, 2, 0);
-  }
-  for (int a = 0; a < 3; ++a) {
-    add(t, "tool.tcp_m.", kXyz[a], "m", FieldKind::kF32,
-        offsetof(BoardConfig, tool.tcp_m) + sizeof(float) * static_cast<std::size_t>(a), -2, 2, 0);
-  }
+  add_array(t, "tool.com_m.", kXyz, 3, "m", offsetof(BoardConfig, tool.com_m), -2, 2, 0);
+  add_array(t, "tool.tcp_m.", kXyz, 3, "m", offsetof(BoardConfig, tool.tcp_m), -2, 2, 0);
   add(t, "tool.gravity_from_robot", "", "flag", FTSKILL_CONFIG_MEMBER(tool.gravity_from_robot), 0, 1, 0);
   add(t, "limits.force_n", "", "N", FTSKILL_CONFIG_MEMBER(limits.force_n), 0.1f, 5000, 40);
   add(t, "limits.torque_nm", "", "N·m", FTSKILL_CONFIG_MEMBER(limits.torque_nm), 0.01f, 500, 2);
@@ -251,14 +250,6 @@ FieldProblem check_word(const FieldRow& r, std::uint32_t word) {
   return FieldProblem::kNotAChoice;
 }
 
-FieldError error_at(std::size_t index, FieldProblem p) {
-  FieldError e;
-  e.field = static_cast<std::uint16_t>(index);
-  e.name = kTable.rows[index].name;
-  e.problem = p;
-  return e;
-}
-
 // Stores a word the row accepts (check_word() passed).
 void store(BoardConfig& c, const FieldRow& r, std::uint32_t word) {
   unsigned char* p = reinterpret_cast<unsigned char*>(&c) + r.member;
@@ -325,13 +316,13 @@ FieldError check_across_fields(const BoardConfig& c) {
   for (int r = 0; r < kCalibrationAxes; ++r) {
     for (int ch = c.calibration.channels; ch < kCalibrationChannels; ++ch) {
       if (c.calibration.matrix[r][ch] != 0.0f) {
-        return error_at(kFirstMatrixField + static_cast<std::size_t>(r * kCalibrationChannels + ch),
+        return field_error(kFirstMatrixField + static_cast<std::size_t>(r * kCalibrationChannels + ch),
                         FieldProblem::kMustBeZero);
       }
     }
   }
   if (ft::check_calibration(calibration_of(c)) != ft::CalibrationCheck::kOk) {
-    return error_at(kFirstMatrixField, FieldProblem::kCalibrationRank);
+    return field_error(kFirstMatrixField, FieldProblem::kCalibrationRank);
   }
   return FieldError{};
 }
@@ -354,6 +345,14 @@ bool operator==(const BoardConfig& a, const BoardConfig& b) {
 const FieldRow& field(std::size_t index) {
   FTSKILL_EXPECT(index < kFieldCount);
   return kTable.rows[index];
+}
+
+FieldError field_error(std::size_t index, FieldProblem p) {
+  FieldError e;
+  e.field = static_cast<std::uint16_t>(index);
+  e.name = field(index).name;
+  e.problem = p;
+  return e;
 }
 
 std::size_t find_field(const char* name, std::size_t len) {
@@ -396,7 +395,7 @@ std::uint32_t field_word(const BoardConfig& c, std::size_t index) { return load(
 FieldError set_field_word(BoardConfig& c, std::size_t index, std::uint32_t word) {
   const FieldRow& r = field(index);
   const FieldProblem p = check_word(r, word);
-  if (p != FieldProblem::kNone) return error_at(index, p);
+  if (p != FieldProblem::kNone) return field_error(index, p);
   store(c, r, word);
   return FieldError{};
 }
@@ -404,7 +403,7 @@ FieldError set_field_word(BoardConfig& c, std::size_t index, std::uint32_t word)
 FieldError validate(const BoardConfig& c) {
   for (std::size_t i = 0; i < kFieldCount; ++i) {
     const FieldProblem p = check_word(kTable.rows[i], load(c, kTable.rows[i]));
-    if (p != FieldProblem::kNone) return error_at(i, p);
+    if (p != FieldProblem::kNone) return field_error(i, p);
   }
   return check_across_fields(c);
 }

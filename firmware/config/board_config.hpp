@@ -57,8 +57,9 @@
 //   task's divider, Application::select).
 //
 // COST AND MEMORY
-//   sizeof(BoardConfig) about 340 B, the image kImageSize (352 B); the table is constant (flash).
-//   parse(): O(fields) plus one CRC over the image and the rank check (a 6 x 8 elimination, about
+//   sizeof(BoardConfig) 336 B, the image kImageSize (352 B); the table is constant (flash, 5.1 KB;
+//   docs/config.md, "Sizes and costs", has the linked code sizes).
+//   parse(): O(fields) plus one CRC over the image and the rank check (a 6 x 6 elimination, about
 //   2,000 flops); it builds the result in a local BoardConfig (stack) before copying it out.
 //   validate() the same without the CRC. Text: O(fields) name look-up, O(1) per number (a float
 //   is formatted by trying 1..9 significant digits, each parsed back). No heap, no exceptions, no
@@ -190,6 +191,10 @@ struct [[nodiscard]] FieldError {
   FieldProblem problem = FieldProblem::kNone;
   bool ok() const { return problem == FieldProblem::kNone; }
 };
+
+// The error naming field `index` (< kFieldCount, contract) with problem p: what validate(), the
+// text form and a transport that sets fields by index report.
+FieldError field_error(std::size_t index, FieldProblem p);
 
 // The first rule the record breaks, in table order, then the rules across fields (see the file
 // comment); ok() when none. O(fields) plus the rank check.

@@ -204,14 +204,6 @@ Reading integer_word(const FieldRow& r, const char* t, std::size_t n, std::uint3
   return Reading::kOk;
 }
 
-FieldError problem_at(std::size_t index, FieldProblem p) {
-  FieldError e;
-  e.field = static_cast<std::uint16_t>(index);
-  e.name = field(index).name;
-  e.problem = p;
-  return e;
-}
-
 }  // namespace
 
 std::size_t format_range(const FieldRow& row, char* out, std::size_t cap) {
@@ -265,7 +257,7 @@ FieldError parse_field(BoardConfig& c, const char* name, std::size_t name_len, c
     return e;
   }
   const FieldRow& r = field(index);
-  if (text == nullptr) return problem_at(index, FieldProblem::kBadText);
+  if (text == nullptr) return field_error(index, FieldProblem::kBadText);
   std::uint32_t word = 0;
   Reading reading = Reading::kOk;
   if (r.kind == FieldKind::kF32) {
@@ -276,8 +268,8 @@ FieldError parse_field(BoardConfig& c, const char* name, std::size_t name_len, c
   } else {
     reading = integer_word(r, text, text_len, word);
   }
-  if (reading == Reading::kBadText) return problem_at(index, FieldProblem::kBadText);
-  if (reading == Reading::kOutOfRange) return problem_at(index, FieldProblem::kOutOfRange);
+  if (reading == Reading::kBadText) return field_error(index, FieldProblem::kBadText);
+  if (reading == Reading::kOutOfRange) return field_error(index, FieldProblem::kOutOfRange);
   return set_field_word(c, index, word);
 }
 

@@ -128,6 +128,21 @@ void check_same(const proto::BoardLinkConfig& a, const proto::BoardLinkConfig& b
 #undef SAME
 #undef SAME_ARRAY
 
+// The pieces of an ApplicationConfig the record configures.
+void check_same(const ApplicationConfig& a, const ApplicationConfig& b) {
+  check_same(a.ft, b.ft);
+  check_same(a.nnc.controller, b.nnc.controller);
+  check_same(a.nnc.knowledge_acquisition, b.nnc.knowledge_acquisition);
+  check_same(a.link, b.link);
+}
+
+void apply_all(const BoardConfig& record, ApplicationConfig& a) {
+  apply(record, a.ft);
+  apply(record, a.nnc.controller);
+  apply(record, a.nnc.knowledge_acquisition);
+  apply(record, a.link);
+}
+
 // The size guard of the comparisons above (x86-64 host).
 static_assert(sizeof(ft::FtConfig) == 464, "FtConfig changed: compare the new member in check_same()");
 static_assert(sizeof(skill::ControllerSettings) == 88, "ControllerSettings changed: compare it in check_same()");
@@ -377,15 +392,8 @@ TEST_GROUP(DefaultRecord){};
 TEST(DefaultRecord, ApplyingItOntoTodaysConfigurationChangesNothing) {
   const ApplicationConfig today;
   ApplicationConfig a;
-  const BoardConfig record;
-  apply(record, a.ft);
-  apply(record, a.nnc.controller);
-  apply(record, a.nnc.knowledge_acquisition);
-  apply(record, a.link);
-  check_same(today.ft, a.ft);
-  check_same(today.nnc.controller, a.nnc.controller);
-  check_same(today.nnc.knowledge_acquisition, a.nnc.knowledge_acquisition);
-  check_same(today.link, a.link);
+  apply_all(BoardConfig{}, a);
+  check_same(today, a);
 }
 
 // Second: every member apply() writes gets today's value from the record itself (not from what
@@ -399,15 +407,8 @@ TEST(DefaultRecord, EveryMemberItWritesGetsTodaysValue) {
   a.nnc.knowledge_acquisition.max_descent_steps = 7;
   a.link.node_id = 9;
   a.link.heartbeat_timeout_us = 7;
-  const BoardConfig record;
-  apply(record, a.ft);
-  apply(record, a.nnc.controller);
-  apply(record, a.nnc.knowledge_acquisition);
-  apply(record, a.link);
-  check_same(today.ft, a.ft);
-  check_same(today.nnc.controller, a.nnc.controller);
-  check_same(today.nnc.knowledge_acquisition, a.nnc.knowledge_acquisition);
-  check_same(today.link, a.link);
+  apply_all(BoardConfig{}, a);
+  check_same(today, a);
 }
 
 TEST(DefaultRecord, TheFieldsNoFirmwareStructHoldsAreTodaysToo) {
@@ -460,14 +461,8 @@ TEST(Apply, ACellsRecordConfiguresWhatTheSimulationsCellRecordDoes) {
   CHECK_TRUE(validate(r).ok());
 
   ApplicationConfig got;
-  apply(r, got.ft);
-  apply(r, got.nnc.controller);
-  apply(r, got.nnc.knowledge_acquisition);
-  apply(r, got.link);
-  check_same(want.ft, got.ft);
-  check_same(want.nnc.controller, got.nnc.controller);
-  check_same(want.nnc.knowledge_acquisition, got.nnc.knowledge_acquisition);
-  check_same(want.link, got.link);
+  apply_all(r, got);
+  check_same(want, got);
 }
 
 TEST(Apply, LimitsBecomeMilliUnitsRoundedAndTheOverloadLimitPerAxis) {
