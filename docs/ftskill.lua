@@ -31,7 +31,7 @@ local messages = {
   {name = "ROBOT_COMMAND", base = 0x0A0, dlc = 8, sender = "ROBOT", signals = {
     {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
     {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
-    {name = "Command", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[1] = "acquire knowledge base", [2] = "insert", [3] = "monitor", [4] = "stop", [5] = "tare", [6] = "clear knowledge base", [7] = "reposition done"}},
+    {name = "Command", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[1] = "acquire knowledge base", [2] = "insert", [3] = "monitor", [4] = "stop", [5] = "tare", [6] = "clear knowledge base", [7] = "reposition done", [8] = "select strategy", [9] = "monitors", [10] = "identify"}},
     {name = "Option", start = 24, length = 8, signed = false, factor = 1.0, unit = ""},
     {name = "Argument", start = 32, length = 32, signed = false, factor = 1.0, unit = "um"},
   }},
@@ -82,10 +82,14 @@ local messages = {
     {name = "Mz", start = 32, length = 16, signed = true, factor = 0.001, unit = "N.m"},
     {name = "Sample", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
   }},
-  {name = "FT_HEARTBEAT", base = 0x700, dlc = 4, sender = "FTSKILL", signals = {
+  {name = "FT_HEARTBEAT", base = 0x700, dlc = 8, v1_dlc = 4, sender = "FTSKILL", signals = {
     {name = "NmtState", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[4] = "stopped", [5] = "operational", [127] = "pre-operational"}},
     {name = "Mode", start = 8, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "acquiring knowledge base", [2] = "inserting", [3] = "monitoring", [4] = "stopped", [5] = "fault", [6] = "taring"}},
     {name = "UptimeS", start = 16, length = 16, signed = false, factor = 1.0, unit = "s"},
+    {name = "ProtocolVersion", start = 32, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Strategy", start = 40, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "neural network", [1] = "contact formation", [2] = "rigid impedance", [3] = "fuzzy stiffness", [4] = "stiffness policy"}},
+    {name = "Monitors", start = 48, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Configuration", start = 56, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "development defaults", [1] = "stored"}},
   }},
 }
 
@@ -155,7 +159,9 @@ function ftskill.dissector(tvb, pinfo, tree)
   local sub = tree:add(ftskill, tvb(), "ftskill " .. m.name .. " (node " .. node .. ")")
   sub:add(f_message, m.name)
   sub:add(f_node, node)
-  if tvb:len() ~= m.dlc then
+  -- A version-1 FT_HEARTBEAT has 4 bytes: its signals past byte 3 are absent, not malformed.
+  local v1 = m.v1_dlc ~= nil and tvb:len() == m.v1_dlc
+  if tvb:len() ~= m.dlc and not v1 then
     sub:add_expert_info(PI_MALFORMED, PI_ERROR, "wrong length " .. tvb:len() .. ", expected " .. m.dlc)
     pinfo.cols.info = m.name .. " [wrong length]"
     return tvb:len()
@@ -163,6 +169,7 @@ function ftskill.dissector(tvb, pinfo, tree)
   local info = m.name
   local e2e = nil
   for _, s in ipairs(m.signals) do
+    if s.start + s.length > tvb:len() * 8 then break end  -- a version-1 frame ends here
     if s.name == "Crc" then
       local bytes = { id % 256, math.floor(id / 256) }
       for i = 1, m.dlc - 1 do table.insert(bytes, tvb(i, 1):uint()) end

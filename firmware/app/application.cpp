@@ -61,7 +61,10 @@ bool strategy_command(const proto::RobotCommand& c, Command& out) {
     case proto::RobotCommandCode::kClearKnowledgeBase: out.kind = CommandKind::kForget; return true;
     case proto::RobotCommandCode::kRepositionDone: out.kind = CommandKind::kResume; return true;
     case proto::RobotCommandCode::kMonitor:
-    case proto::RobotCommandCode::kTare: break;
+    case proto::RobotCommandCode::kTare:
+    case proto::RobotCommandCode::kSelectStrategy:
+    case proto::RobotCommandCode::kMonitors:
+    case proto::RobotCommandCode::kIdentify: break;
   }
   return false;
 }
@@ -126,6 +129,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
   boot_.load = load();
   boot_.loaded_image = ok(boot_.load);
   knowledge_->boot(boot_.loaded_image);
+  link_.set_announced(strategy_id_, 0, proto::ConfigurationState::kDevelopmentDefaults);
 }
 
 Status Application::attach(Monitor& m) {
@@ -134,10 +138,12 @@ Status Application::attach(Monitor& m) {
   return Status::kOk;
 }
 
-Status Application::select(Strategy& s) {
+Status Application::select(Strategy& s, proto::StrategyId id) {
   if (moving(strategy_->status().activity)) return Status::kRefused;
   strategy_ = &s;
+  strategy_id_ = id;
   motion_pending_ack_ = false;
+  link_.set_announced(strategy_id_, 0, proto::ConfigurationState::kDevelopmentDefaults);
   return Status::kOk;
 }
 
@@ -226,8 +232,13 @@ void Application::command(const proto::RobotCommand& c, std::uint64_t now) {
     }
   } else if (c.command == proto::RobotCommandCode::kTare) {
     s = pipeline_.request_tare();
+  } else if (c.command == proto::RobotCommandCode::kSelectStrategy) {
+    s = Status::kNotSupported;  // an id this board does not offer
+    for (const Offered& o : offered_) {
+      if (static_cast<std::uint8_t>(o.id) == c.option) s = select(*o.strategy, o.id);
+    }
   } else {
-    s = Status::kNotSupported;  // monitor: no attached monitor takes commands yet
+    s = Status::kNotSupported;  // monitor, monitors, identify: not on this board yet
   }
   if (!ok(s)) ++counters_.commands_refused;
 }

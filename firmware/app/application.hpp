@@ -51,8 +51,10 @@
 //
 // Robot commands (ROBOT_COMMAND): acquire -> CommandKind::kAcquire; insert -> kStart (option and
 // argument passed on); stop -> kStop; clear KB -> kForget; reposition done -> kResume (a sensor
-// fault of a pipeline that never configured latches again); tare -> the pipeline's tare; monitor
-// -> kNotSupported (no monitor takes commands yet). What each means for the NNC: nnc_strategy.hpp.
+// fault of a pipeline that never configured latches again); tare -> the pipeline's tare; select
+// strategy -> select() among the offered ones (kNotSupported for an id it does not offer);
+// monitor, monitors, identify -> kNotSupported (no monitor takes commands yet, FT_IDENTITY is not
+// sent yet). What each strategy command means for the NNC: nnc_strategy.hpp.
 //
 // Cost: step() is one scheduler pass plus at most one task; the control task is bounded by the
 // monitors' on_percept and the strategy's (the NNC: one ARTMAP prediction and one learning step,
@@ -172,10 +174,11 @@ class Application {
   // Adds m to the monitors that see every filtered sample, after those attached before. kFull when
   // kMaxMonitors are attached (nothing changes). m must outlive the Application. O(1).
   [[nodiscard]] Status attach(Monitor& m);
-  // Runs s as the strategy from now on, instead of the current one; its knowledge is not persisted
-  // (only the NNC's is, today). kRefused while the current strategy moves (nothing changes). s must
-  // outlive the Application. O(1).
-  [[nodiscard]] Status select(Strategy& s);
+  // Runs s as the strategy from now on, instead of the current one, announced as `id` in
+  // FT_HEARTBEAT; its knowledge is not persisted (only the NNC's is, today). kRefused while the
+  // current strategy moves (nothing changes). s must outlive the Application. O(1). The robot
+  // selects among the strategies the board offers (kOffered) with ROBOT_COMMAND select strategy.
+  [[nodiscard]] Status select(Strategy& s, proto::StrategyId id);
 
   // Console report, one line per task and per module:
   //   uptime_ms=N passes=N idle=N
@@ -240,7 +243,15 @@ class Application {
   ft::FtPipeline pipeline_;
   ft::FtAcquisition acquisition_;
   nnc::NncStrategy nnc_;
+  // The strategies this board offers, by their wire id: adding a strategy adds its member above
+  // and a row here.
+  struct Offered {
+    proto::StrategyId id;
+    Strategy* strategy;
+  };
+  Offered offered_[1] = {{proto::StrategyId::kNeuralNetwork, &nnc_}};
   Strategy* strategy_ = &nnc_;                    // the one that runs
+  proto::StrategyId strategy_id_ = proto::StrategyId::kNeuralNetwork;
   persist::KnowledgeImage* knowledge_ = &nnc_;    // the one that is persisted
   Monitor* monitors_[kMaxMonitors] = {};
   std::size_t monitor_count_ = 0;

@@ -199,7 +199,10 @@ void BoardLink::send_board_heartbeat(std::uint64_t now_us) {
   if (config_.board_heartbeat_period_us == 0 || now_us < next_board_heartbeat_us_) return;
   next_board_heartbeat_us_ = now_us + config_.board_heartbeat_period_us;
   const std::uint64_t uptime_s = (now_us - start_us_) / 1000000u;
-  const FtHeartbeat h{kNmtOperational, mode_, static_cast<std::uint16_t>(uptime_s & 0xFFFFu)};
+  FtHeartbeat h = announced_;
+  h.nmt_state = kNmtOperational;
+  h.mode = mode_;
+  h.uptime_s = static_cast<std::uint16_t>(uptime_s & 0xFFFFu);
   CanFrame f;
   if (encode(h, config_.node_id, f) == Status::kOk) (void)push(TxClass::kStatus, f);
 }

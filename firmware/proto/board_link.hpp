@@ -151,6 +151,13 @@ class BoardLink {
   Status queue_wrench(const Wrench& wrench, std::uint16_t sample);
   // The mode FT_HEARTBEAT reports.
   void set_mode(BoardMode mode) { mode_ = mode; }
+  // What else FT_HEARTBEAT (version 2) reports: the active strategy, the monitors that run (bit
+  // mask), whether the configuration is the development default or a stored record.
+  void set_announced(StrategyId strategy, std::uint8_t monitors, ConfigurationState configuration) {
+    announced_.strategy = strategy;
+    announced_.monitors = monitors;
+    announced_.configuration = configuration;
+  }
 
   bool motion_outstanding() const { return outstanding_.active; }
   bool motion_inhibited() const { return inhibited_; }
@@ -206,6 +213,7 @@ class BoardLink {
   std::uint64_t start_us_ = 0;
   bool started_ = false;
   BoardMode mode_ = BoardMode::kIdle;
+  FtHeartbeat announced_{};  // strategy, monitors and configuration of the next FT_HEARTBEAT
   std::uint16_t fault_bits_ = 0;
 
   Ring<LinkEvent, kEventCapacity> events_;

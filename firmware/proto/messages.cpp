@@ -21,7 +21,7 @@ bool start(MessageKind k, std::uint8_t node_id, CanFrame& f) {
 DecodeResult check_frame(const CanFrame& f, MessageKind k, std::uint8_t node_id) {
   if (!valid_node_id(node_id) || f.id != can_id(k, node_id)) return DecodeResult::kUnknownId;
   if (f.extended || f.remote) return DecodeResult::kWrongFormat;
-  if (f.dlc != info(k).dlc) return DecodeResult::kWrongLength;
+  if (f.dlc != info(k).dlc && (info(k).v1_dlc == 0 || f.dlc != info(k).v1_dlc)) return DecodeResult::kWrongLength;
   if (info(k).e2e) {
     if (!e2e_crc_ok(f)) return DecodeResult::kBadCrc;
     if (e2e_counter(f) > kMaxE2eCounter) return DecodeResult::kBadValue;
@@ -86,10 +86,14 @@ constexpr const char* kStopReasonNames[kStopReasonCount] = {
     "robot command", "insertion complete", "fault", "heartbeat lost", "ack timeout", "overload", "sensor fault",
     "unknown contact state", "acquisition complete", "monitor"};
 constexpr const char* kCommandNames[] = {"acquire knowledge base", "insert", "monitor", "stop", "tare",
-                                         "clear knowledge base", "reposition done"};  // codes 1..7
+                                         "clear knowledge base", "reposition done", "select strategy",
+                                         "monitors", "identify"};  // codes 1..10
 constexpr const char* kBoardModeNames[kBoardModeCount] = {
     "idle", "acquiring knowledge base", "inserting", "monitoring", "stopped", "fault", "taring"};
 constexpr const char* kAckResultNames[] = {"done", "failed"};
+constexpr const char* kStrategyNames[kStrategyIdCount] = {"neural network", "contact formation", "rigid impedance",
+                                                          "fuzzy stiffness", "stiffness policy"};
+constexpr const char* kConfigurationNames[] = {"development defaults", "stored"};
 
 template <std::size_t N>
 const char* name_of(const char* const (&names)[N], std::size_t code) {
@@ -106,6 +110,8 @@ const char* to_string(RobotCommandCode c) {
 }
 const char* to_string(BoardMode m) { return name_of(kBoardModeNames, static_cast<std::size_t>(m)); }
 const char* to_string(AckResult r) { return name_of(kAckResultNames, static_cast<std::size_t>(r)); }
+const char* to_string(StrategyId s) { return name_of(kStrategyNames, static_cast<std::size_t>(s)); }
+const char* to_string(ConfigurationState c) { return name_of(kConfigurationNames, static_cast<std::size_t>(c)); }
 
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample) {
   return FtWrenchForce{saturate_s16(w.fx / kForceLsbNewton), saturate_s16(w.fy / kForceLsbNewton),
@@ -256,12 +262,21 @@ Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out) {
 
 Status encode(const FtHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
-  if (static_cast<std::uint8_t>(m.mode) >= kBoardModeCount || !start(m.kKind, node_id, f)) {
+  if (static_cast<std::uint8_t>(m.mode) >= kBoardModeCount || m.protocol_version == 0 ||
+      static_cast<std::uint8_t>(m.configuration) > 1 || !start(m.kKind, node_id, f)) {
     return Status::kInvalidArgument;
   }
   f.data[0] = m.nmt_state;
   f.data[1] = static_cast<std::uint8_t>(m.mode);
   put_le16(&f.data[2], m.uptime_s);
+  if (m.protocol_version == 1) {
+    f.dlc = info(m.kKind).v1_dlc;
+  } else {
+    f.data[4] = m.protocol_version;
+    f.data[5] = static_cast<std::uint8_t>(m.strategy);
+    f.data[6] = m.monitors;
+    f.data[7] = static_cast<std::uint8_t>(m.configuration);
+  }
   out = f;
   return Status::kOk;
 }
@@ -399,9 +414,15 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
   if (f.data[1] >= kBoardModeCount) return DecodeResult::kBadValue;
+  const bool v2 = f.dlc == info(out.kKind).dlc;
+  if (v2 && (f.data[4] < 2 || f.data[7] > 1)) return DecodeResult::kBadValue;
   out.nmt_state = f.data[0];
   out.mode = static_cast<BoardMode>(f.data[1]);
   out.uptime_s = get_le16(&f.data[2]);
+  out.protocol_version = v2 ? f.data[4] : 1;
+  out.strategy = static_cast<StrategyId>(v2 ? f.data[5] : 0);
+  out.monitors = v2 ? f.data[6] : 0;
+  out.configuration = static_cast<ConfigurationState>(v2 ? f.data[7] : 0);
   return DecodeResult::kOk;
 }
 

@@ -20,7 +20,8 @@
 //   FT_PROGRESS             0x1B0   8   no   board->robot  insertion counts: motions, alignment, learned, Z-
 //   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
 //   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
-//   FT_HEARTBEAT            0x700   4   no   board->robot  NMT state, mode, uptime (CANopen style id)
+//   FT_HEARTBEAT            0x700   8   no   board->robot  NMT state, mode, uptime; v2: version, strategy,
+//                                                         monitors, configuration (4 bytes: version 1)
 //
 // E2E (AUTOSAR profile 1 style, see e2e.hpp): byte 0 is the CRC-8 (poly 0x1D, init 0, no final
 // XOR) over the Data ID low byte, the Data ID high byte and bytes 1..7; the counter (0..14) is the
@@ -75,7 +76,11 @@ struct MessageInfo {
   std::uint8_t dlc;
   bool e2e;
   Direction direction;
+  std::uint8_t v1_dlc = 0;  // the version-1 length a reader also takes (FT_HEARTBEAT: 4); 0: none
 };
+
+// The protocol version this build speaks (docs/can-protocol.md, "Version 2"). FT_HEARTBEAT says it.
+constexpr std::uint8_t kProtocolVersion = 2;
 
 // In identifier (= priority) order.
 constexpr MessageInfo kMessages[kMessageCount] = {
@@ -90,7 +95,7 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MessageKind::kFtProgress, "FT_PROGRESS", 0x1B0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
-    {MessageKind::kFtHeartbeat, "FT_HEARTBEAT", 0x700, 4, false, Direction::kBoardToRobot},
+    {MessageKind::kFtHeartbeat, "FT_HEARTBEAT", 0x700, 8, false, Direction::kBoardToRobot, 4},
 };
 
 constexpr const MessageInfo& info(MessageKind k) { return kMessages[static_cast<std::size_t>(k)]; }
@@ -130,8 +135,26 @@ enum class RobotCommandCode : std::uint8_t {
   kTare = 5,
   kClearKnowledgeBase = 6,
   kRepositionDone = 7,
+  // Version 2:
+  kSelectStrategy = 8,  // option: strategy id (StrategyId), argument: the strategy's options
+  kMonitors = 9,        // option: bit mask of the monitors to run, argument: reaction flags
+  kIdentify = 10,       // the board answers with its FT_IDENTITY rows
 };
-constexpr bool is_valid_command(std::uint8_t c) { return c >= 1 && c <= 7; }
+constexpr bool is_valid_command(std::uint8_t c) { return c >= 1 && c <= 10; }
+
+// FT_HEARTBEAT.Strategy, ROBOT_COMMAND select strategy's option: the strategies of the plan
+// (docs/can-protocol.md, "Codes added in version 2"). A board runs those it has.
+enum class StrategyId : std::uint8_t {
+  kNeuralNetwork = 0,     // seed 000
+  kContactFormation = 1,  // seed 002
+  kRigidImpedance = 2,    // seed 004's baselines and policy
+  kFuzzyStiffness = 3,
+  kStiffnessPolicy = 4,
+};
+constexpr std::uint8_t kStrategyIdCount = 5;
+
+// FT_HEARTBEAT.Configuration.
+enum class ConfigurationState : std::uint8_t { kDevelopmentDefaults = 0, kStored = 1 };
 
 enum class AckResult : std::uint8_t { kDone = 0, kFailed = 1 };
 
@@ -244,6 +267,8 @@ const char* to_string(BoardMode m);
 // Zone and MotionPhase are core types; their names (the DBC's) are core's to_string.
 using ::ftskill::to_string;
 const char* to_string(AckResult r);
+const char* to_string(StrategyId s);
+const char* to_string(ConfigurationState c);
 
 // CANopen NMT states carried in FT_HEARTBEAT.NmtState.
 constexpr std::uint8_t kNmtStopped = 0x04;
@@ -349,11 +374,18 @@ constexpr float kTorqueLsbNewtonMetre = 0.001f;
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample);
 FtWrenchTorque make_torque(const Wrench& w, std::uint16_t sample);
 
+// Version 2 sends 8 bytes; a 4-byte frame is version 1 and decodes with protocol_version 1 and the
+// version-2 fields 0. encode() writes the version-1 form when protocol_version is 1 (for tools that
+// write version-1 captures), the version-2 form otherwise.
 struct FtHeartbeat {
   static constexpr MessageKind kKind = MessageKind::kFtHeartbeat;
   std::uint8_t nmt_state;  // kNmtOperational, ...
   BoardMode mode;
   std::uint16_t uptime_s;  // wraps after 18.2 h
+  std::uint8_t protocol_version = kProtocolVersion;
+  StrategyId strategy = StrategyId::kNeuralNetwork;  // the active strategy
+  std::uint8_t monitors = 0;                         // bit mask of the monitors that run
+  ConfigurationState configuration = ConfigurationState::kDevelopmentDefaults;
 };
 
 // ---- Encode / decode ----------------------------------------------------------------------------

@@ -25,6 +25,8 @@ const char* reason_text(std::int64_t v) { return code_text<proto::StopReason>(v)
 const char* phase_text(std::int64_t v) { return code_text<proto::MotionPhase>(v); }
 const char* fault_text(std::int64_t v) { return code_text<proto::FaultCode>(v); }
 const char* result_text(std::int64_t v) { return code_text<proto::AckResult>(v); }
+const char* strategy_text(std::int64_t v) { return code_text<proto::StrategyId>(v); }
+const char* configuration_text(std::int64_t v) { return code_text<proto::ConfigurationState>(v); }
 
 FieldValue field(const char* name, std::int64_t raw, double factor = 1.0, const char* text = nullptr) {
   return FieldValue{name, raw, static_cast<double>(raw) * factor, text};
@@ -81,7 +83,13 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
     case K::kFtHeartbeat:
       return {field("NmtState", m.heartbeat.nmt_state),
               field("Mode", static_cast<std::int64_t>(m.heartbeat.mode), 1.0, mode_text(static_cast<std::int64_t>(m.heartbeat.mode))),
-              field("UptimeS", m.heartbeat.uptime_s)};
+              field("UptimeS", m.heartbeat.uptime_s),
+              field("ProtocolVersion", m.heartbeat.protocol_version),
+              field("Strategy", static_cast<std::int64_t>(m.heartbeat.strategy), 1.0,
+                    strategy_text(static_cast<std::int64_t>(m.heartbeat.strategy))),
+              field("Monitors", m.heartbeat.monitors),
+              field("Configuration", static_cast<std::int64_t>(m.heartbeat.configuration), 1.0,
+                    configuration_text(static_cast<std::int64_t>(m.heartbeat.configuration)))};
   }
   return {};
 }
@@ -173,6 +181,10 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         if (n == "NmtState") m.heartbeat.nmt_state = static_cast<std::uint8_t>(v);
         else if (n == "Mode") m.heartbeat.mode = static_cast<proto::BoardMode>(v);
         else if (n == "UptimeS") m.heartbeat.uptime_s = static_cast<std::uint16_t>(v);
+        else if (n == "ProtocolVersion") m.heartbeat.protocol_version = static_cast<std::uint8_t>(v);
+        else if (n == "Strategy") m.heartbeat.strategy = static_cast<proto::StrategyId>(v);
+        else if (n == "Monitors") m.heartbeat.monitors = static_cast<std::uint8_t>(v);
+        else if (n == "Configuration") m.heartbeat.configuration = static_cast<proto::ConfigurationState>(v);
         else known = false;
         break;
     }

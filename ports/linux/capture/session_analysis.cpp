@@ -186,7 +186,11 @@ void SessionAnalysis::add(const CaptureFrame& f) {
     event(f.time_ns, "remote_frame", "remote frame with the id of " + m.name, f);
     return;
   }
-  if (f.len != m.length) {
+  // A message the DBC gives a version-1 length too (VersionOneLength: FT_HEARTBEAT's 4 bytes)
+  // takes both; the signals past a version-1 frame's end are absent.
+  const auto v1 = m.attributes.find("VersionOneLength");
+  const bool v1_length = v1 != m.attributes.end() && v1->second == std::to_string(f.len) && f.len != 0;
+  if (f.len != m.length && !v1_length) {
     ++tally.wrong_length;
     event(f.time_ns, "wrong_length",
           m.name + " with " + std::to_string(f.len) + " bytes, the DBC says " + std::to_string(m.length), f);

@@ -72,6 +72,7 @@ struct ScriptedRobot {
   std::vector<proto::FtFault> faults;
   std::vector<proto::FtStatus> statuses;
   std::vector<proto::FtProgress> progresses;
+  std::vector<proto::FtHeartbeat> heartbeats;
   std::vector<proto::FtProgress> progresses_after_stop;  // FT_PROGRESS frames after the first FT_STOP
   std::size_t status_not_followed_by_progress = 0;
   std::size_t motions_after_stop = 0;  // FT_MOTION frames sent after the first FT_STOP
@@ -119,6 +120,8 @@ struct ScriptedRobot {
             proto::decode_any(bus.sent[seen + 1], proto::kDefaultNodeId, next) == proto::DecodeResult::kOk &&
             next.kind == proto::MessageKind::kFtProgress;
         if (!followed) ++status_not_followed_by_progress;
+      } else if (m.kind == proto::MessageKind::kFtHeartbeat) {
+        heartbeats.push_back(m.heartbeat);
       } else if (m.kind == proto::MessageKind::kFtProgress) {
         progresses.push_back(m.progress);
         if (!stops.empty()) progresses_after_stop.push_back(m.progress);
@@ -670,7 +673,7 @@ TEST(Application, AMonitorsStopStopsMotionBeforeTheSampleReachesTheStrategy) {
 TEST(Application, ASelectedStrategyRunsItsMotionsGoOutAndUnsupportedRequestsAreRefused) {
   ScriptedStrategy scripted;
   Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
-  CHECK_TRUE(ok(app.select(scripted)));
+  CHECK_TRUE(ok(app.select(scripted, proto::StrategyId::kContactFormation)));
   cell.run(app, 400000);
   CHECK_TRUE(scripted.percepts > 0);
   CHECK_EQUAL(app.counters().percepts, scripted.percepts);
@@ -699,8 +702,39 @@ TEST(Application, AnotherStrategyIsNotSelectedWhileTheCurrentOneMoves) {
   cell.run(app, 400000);
   cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
   cell.run(app, cell.clock.now_us() + 50000);
-  CHECK_TRUE(app.select(scripted) == Status::kRefused);
+  CHECK_TRUE(app.select(scripted, proto::StrategyId::kContactFormation) == Status::kRefused);
   cell.run(app, cell.clock.now_us() + 50000);
   CHECK_EQUAL(0u, scripted.percepts);
   CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
+}
+
+TEST(Application, TheRobotSelectsAnOfferedStrategyAndTheHeartbeatSaysWhichInVersionTwo) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  CHECK_FALSE(cell.robot.heartbeats.empty());
+  const proto::FtHeartbeat& h = cell.robot.heartbeats.back();
+  CHECK_EQUAL(proto::kProtocolVersion, h.protocol_version);
+  CHECK_TRUE(h.strategy == proto::StrategyId::kNeuralNetwork);
+  CHECK_EQUAL(0, h.monitors);
+  CHECK_TRUE(h.configuration == proto::ConfigurationState::kDevelopmentDefaults);
+  // A strategy this board does not offer is refused; the one it offers is selected (idle).
+  cell.robot.send_command(proto::RobotCommandCode::kSelectStrategy, cell.clock.now_us(),
+                          static_cast<std::uint8_t>(proto::StrategyId::kContactFormation));
+  cell.run(app, cell.clock.now_us() + 20000);
+  CHECK_EQUAL(1u, app.counters().commands_refused);
+  cell.robot.send_command(proto::RobotCommandCode::kSelectStrategy, cell.clock.now_us(),
+                          static_cast<std::uint8_t>(proto::StrategyId::kNeuralNetwork));
+  cell.run(app, cell.clock.now_us() + 20000);
+  CHECK_EQUAL(1u, app.counters().commands_refused);
+  // Not while it moves the robot.
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 50000);
+  cell.robot.send_command(proto::RobotCommandCode::kSelectStrategy, cell.clock.now_us(), 0);
+  cell.run(app, cell.clock.now_us() + 20000);
+  CHECK_EQUAL(2u, app.counters().commands_refused);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
+  // Monitors and identify are version-2 commands this board does not take yet.
+  cell.robot.send_command(proto::RobotCommandCode::kIdentify, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 20000);
+  CHECK_EQUAL(3u, app.counters().commands_refused);
 }

@@ -84,7 +84,11 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
       {K::kFtHeartbeat,
        {{"NmtState", FTSKILL_FIELD(heartbeat, nmt_state, std::uint8_t)},
         {"Mode", FTSKILL_FIELD(heartbeat, mode, proto::BoardMode)},
-        {"UptimeS", FTSKILL_FIELD(heartbeat, uptime_s, std::uint16_t)}}},
+        {"UptimeS", FTSKILL_FIELD(heartbeat, uptime_s, std::uint16_t)},
+        {"ProtocolVersion", FTSKILL_FIELD(heartbeat, protocol_version, std::uint8_t)},
+        {"Strategy", FTSKILL_FIELD(heartbeat, strategy, proto::StrategyId)},
+        {"Monitors", FTSKILL_FIELD(heartbeat, monitors, std::uint8_t)},
+        {"Configuration", FTSKILL_FIELD(heartbeat, configuration, proto::ConfigurationState)}}},
   };
   return tables;
 }

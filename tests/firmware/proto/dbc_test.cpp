@@ -223,13 +223,15 @@ void check_value_table(const char* message, const char* signal, std::size_t coun
 TEST(Dbc, EveryWireCodeIsNamedAsTheDbcNamesIt) {
   check_value_table<proto::FaultCode>("FT_STOP", "FaultCode", proto::kFaultCodeCount);
   check_value_table<proto::StopReason>("FT_STOP", "Reason", proto::kStopReasonCount);
-  check_value_table<proto::RobotCommandCode>("ROBOT_COMMAND", "Command", 7, 1);
+  check_value_table<proto::RobotCommandCode>("ROBOT_COMMAND", "Command", 10, 1);
   STRCMP_EQUAL("invalid", proto::to_string(static_cast<proto::RobotCommandCode>(0)));
   check_value_table<proto::BoardMode>("FT_STATUS", "Mode", proto::kBoardModeCount);
   check_value_table<proto::BoardMode>("FT_HEARTBEAT", "Mode", proto::kBoardModeCount);
   check_value_table<proto::Zone>("FT_STATUS", "Zone", proto::kZoneCount);
   check_value_table<proto::MotionPhase>("FT_MOTION", "Phase", proto::kMotionPhaseCount);
   check_value_table<proto::AckResult>("ROBOT_MOTION_ACK", "Result", 2);
+  check_value_table<proto::StrategyId>("FT_HEARTBEAT", "Strategy", proto::kStrategyIdCount);
+  check_value_table<proto::ConfigurationState>("FT_HEARTBEAT", "Configuration", 2);
 }
 
 namespace {

@@ -189,3 +189,56 @@ TEST(Messages, ProgressWhoseMotionsAreNotAlignmentPlusZMinusIsRefused) {
   f.dlc = 7;
   CHECK_TRUE(decode(f, 1, out) == DecodeResult::kWrongLength);
 }
+
+// Protocol version 2 (docs/can-protocol.md, "Which version a frame is").
+TEST(Messages, AVersionTwoHeartbeatCarriesTheVersionTheStrategyTheMonitorsAndTheConfiguration) {
+  FtHeartbeat h{kNmtOperational, BoardMode::kInserting, 77};
+  h.strategy = StrategyId::kContactFormation;
+  h.monitors = 0x03;
+  h.configuration = ConfigurationState::kStored;
+  CanFrame f;
+  CHECK_TRUE(ok(encode(h, 1, f)));
+  CHECK_EQUAL(8, f.dlc);
+  CHECK_EQUAL(kProtocolVersion, f.data[4]);
+  FtHeartbeat back{};
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_EQUAL(2, back.protocol_version);
+  CHECK_EQUAL(77, back.uptime_s);
+  CHECK_TRUE(back.strategy == StrategyId::kContactFormation);
+  CHECK_EQUAL(3, back.monitors);
+  CHECK_TRUE(back.configuration == ConfigurationState::kStored);
+}
+
+TEST(Messages, AFourByteHeartbeatIsVersionOne) {
+  FtHeartbeat h{kNmtOperational, BoardMode::kIdle, 9};
+  h.protocol_version = 1;
+  CanFrame f;
+  CHECK_TRUE(ok(encode(h, 1, f)));
+  CHECK_EQUAL(4, f.dlc);  // what a version-1 board sends
+  FtHeartbeat back{};
+  back.monitors = 0xFF;
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_EQUAL(1, back.protocol_version);
+  CHECK_EQUAL(9, back.uptime_s);
+  CHECK_EQUAL(0, back.monitors);
+  CHECK_TRUE(back.strategy == StrategyId::kNeuralNetwork);
+  // Any other length is still refused, and an 8-byte frame must say version 2 or later.
+  f.dlc = 6;
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kWrongLength);
+  CHECK_TRUE(ok(encode(FtHeartbeat{kNmtOperational, BoardMode::kIdle, 9}, 1, f)));
+  f.data[4] = 1;
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kBadValue);
+  f.data[4] = 2;
+  f.data[7] = 2;  // configuration: 0 or 1
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kBadValue);
+}
+
+TEST(Messages, OnlyTheHeartbeatTakesAVersionOneLength) {
+  for (const MessageInfo& m : kMessages) {
+    if (m.kind == MessageKind::kFtHeartbeat) {
+      CHECK_EQUAL(4, m.v1_dlc);
+    } else {
+      CHECK_EQUAL(0, m.v1_dlc);
+    }
+  }
+}

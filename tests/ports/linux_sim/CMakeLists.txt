@@ -107,16 +107,17 @@ function(sim_golden name rc digest)
 endfunction()
 set(golden_offsets ${CMAKE_CURRENT_SOURCE_DIR}/golden_offsets.csv)
 # seed 000 Tables I and II as docs/experiments.md runs them (16 insertions each, about 5 s each).
-# table_one_acq and chamferless last changed with protocol version 2's FT_STOP "acquisition complete".
-sim_golden(table_one_acq 0 c0e8122c7cf4928f3f30f2fbc3efac23978ba27ac8b2a17ce6557dfb145d538c ARGS --kb acq --seed 1)
-sim_golden(table_one_gvn 0 5698cd1f1a85c3a4b07bed3bbcf5a3967f0a5e892529d34fb3e23e80b9d814d5 ARGS --kb gvn --seed 1)
+# Last changed on purpose by protocol version 2: FT_HEARTBEAT of 8 bytes (every run), and the FT_STOP
+# "acquisition complete" (the --kb acq runs); docs/experiments.md, "Golden digests".
+sim_golden(table_one_acq 0 ebdc669933e47d68835c709780a8a7a5988f1cd6fa26a615dd59a2443e173577 ARGS --kb acq --seed 1)
+sim_golden(table_one_gvn 0 ca8e02d772aa6f3818417ab7901b5aee650f0b133aeb7aafa7c2460b297a651b ARGS --kb gvn --seed 1)
 # Short runs: the rim search and the press take-back, random offsets with learning, the pcap
 # writer, and the lockstep link in process with its --record session (the same frames as built in).
-sim_golden(chamferless 0 f2bac6cd98d8476f7cdda309deef742df20010a6d9737f871f8324abae48b8ef
+sim_golden(chamferless 0 837968b892313954df4ddb522921a02371dfe4f5958f12b5a0cd55ccf168f9dd
   ARGS --chamfer none --kb acq --seed 1 --offsets ${golden_offsets})
-sim_golden(monte_carlo_learning 0 db39fde300e733ddf2ad9ec298d6c9ebb1937aefb46c854c2b40cca09f5a3883
+sim_golden(monte_carlo_learning 0 36efb5969d9fb2be273a0fd02222b474feb9fc281903cbeea0ee7ff58fe7f977
   ARGS --kb gvn --monte-carlo 3 --seed 7 --max-offset 1.5,1.5,1.5 --learning on)
-sim_golden(gvn_pcap 0 0672c936a15b56f5116928fdfebb481e556af6c5e10822b5b0b6bc75f1b7e8f3 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
-sim_golden(target_host 0 277e3c8010d8bb7a5406554be9ad7954a9c5644ccad0528dc20009793daa7816
-  RECORD 0c4ed67fd98fc5390e53c468594b9c99e9b95f800e01906fd977900cc9ef3060
+sim_golden(gvn_pcap 0 143739b825ece28530d23a83a41b55ad3e79b287f2259f44a5c5e915f0526aa8 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
+sim_golden(target_host 0 7254a5e30a63778a9f48fa64bc175d6d3325ed64344ffa12fef6bbf242b829fc
+  RECORD 033dcc53d2ae8a920d4e0613cc4a4abd13618dad0bfc81a298e3f5a33af0d631
   ARGS --kb gvn --seed 1 --offsets ${golden_offsets} --target host)
