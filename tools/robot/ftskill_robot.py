@@ -457,11 +457,13 @@ class Robot:
                 return None
             self._e2e(msg.name, "lost" if verdict == "ok, some lost" else "ok")
         fields = msg.decode(data)
-        for s in msg.signals:
-            if s.name in fields and s.values and s.name not in ("Crc", "Counter") and fields[s.name] not in s.values \
-                    and not (msg.name == "FT_HEARTBEAT"):
-                self._refuse("%s.%s = %d" % (msg.name, s.name, fields[s.name]))
-                return None
+        # A motion the robot cannot name is not executed (docs/can-protocol.md: anything else is
+        # refused). Other frames keep an unknown code as 'code N': a stop is a stop whatever its reason.
+        if msg.name == "FT_MOTION":
+            for s in msg.signals:
+                if s.values and fields[s.name] not in s.values:
+                    self._refuse("%s.%s = %d" % (msg.name, s.name, fields[s.name]))
+                    return None
         self.log["frames_received"][msg.name] = self.log["frames_received"].get(msg.name, 0) + 1
         return msg.name, fields
 

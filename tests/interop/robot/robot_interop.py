@@ -143,6 +143,14 @@ def check_dbc_reader(args):
         again = robot.receive(can.Message(arbitration_id=int(ident, 16), data=bytes.fromhex(data), is_extended_id=False))
         expect(again is None and robot.log["e2e"]["FT_MOTION"]["repeated"] == 1,
                "node %d: a repeated FT_MOTION counter was accepted" % node)
+    # A version-1 board's FT_HEARTBEAT (DLC 4) reads as protocol version 1, no strategy.
+    import can
+    robot = fr.Robot(Capture(), ours, node=1, out=False)
+    got = robot.receive(can.Message(arbitration_id=0x701, data=bytes([5, 0, 9, 0]), is_extended_id=False))
+    expect(got is not None, "a 4-byte FT_HEARTBEAT was refused: %r" % robot.log["refused"])
+    robot._common(got[0], got[1], 4)
+    b = robot.log["board"]
+    expect((b["protocol_version"], b["strategy"], b["uptime_s"]) == (1, None, 9), "version-1 heartbeat read as %r" % b)
     print("DBC reader agrees with canmatrix on %d messages (%d random round trips); %d frames equal to or accepted "
           "from `ftskill can encode`; E2E check vector ok" % (len(theirs.frames), rounds, compared))
 
