@@ -299,12 +299,21 @@ def insertion_asserts(s, log, stop_reason, duplicate_stop=False):
     expect(log["progress"]["frames"] >= 1 and log["progress"]["refused"] == 0, "FT_PROGRESS %r%s" % (log["progress"], why))
 
 
-def check_insertion(args):
-    s = Session(args, "insertion", 7)
-    rc, log = s.robot("--strategy", "0", "--depth-um", "2000", "--duration", "20")
+def bus_run(args, tag, board_s, strategy, *options, want_rc=0):
+    """One run of the script (--strategy and options) against `ftskill run` (board_s seconds of it):
+    (session, log, board JSON, what to print on a failure). Fails unless the script exited want_rc
+    with its JSON log."""
+    s = Session(args, tag, board_s)
+    rc, log = s.robot("--strategy", strategy, *options)
     board = s.finish()
     why = s.show()
-    expect(rc == 0 and log and log["ok"], "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    expect(rc == want_rc and log and log["ok"] == (want_rc == 0),
+           "robot exit %d (want %d), result %r%s" % (rc, want_rc, log and log["result"], why))
+    return s, log, board, why
+
+
+def check_insertion(args):
+    s, log, board, why = bus_run(args, "insertion", 7, "0", "--depth-um", "2000", "--duration", "20")
     insertion_asserts(s, log, "insertion complete")
     n = log["motions_received"]
     expect(log["motions_acknowledged"] == n and all(m["ack"] == "done" for m in log["motions"]),
@@ -324,11 +333,7 @@ def check_insertion(args):
 
 
 def check_stop_command(args):
-    s = Session(args, "stop_command", 6)
-    rc, log = s.robot("--strategy", "0", "--stop-after-motions", "5", "--duration", "20")
-    board = s.finish()
-    why = s.show()
-    expect(rc == 0 and log and log["ok"], "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    s, log, board, why = bus_run(args, "stop_command", 6, "0", "--stop-after-motions", "5", "--duration", "20")
     insertion_asserts(s, log, "robot command", duplicate_stop=True)
     expect([c["command"] for c in log["commands"]] == ["select strategy", "tare", "insert", "stop"],
            "commands %r%s" % (log["commands"], why))
@@ -340,11 +345,7 @@ def check_stop_command(args):
 
 
 def check_motion_failed(args):
-    s = Session(args, "motion_failed", 6)
-    rc, log = s.robot("--strategy", "0", "--fail-motion", "3", "--duration", "20")
-    board = s.finish()
-    why = s.show()
-    expect(rc == 0 and log and log["ok"], "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    s, log, board, why = bus_run(args, "motion_failed", 6, "0", "--fail-motion", "3", "--duration", "20")
     insertion_asserts(s, log, "fault")
     expect([m["ack"] for m in log["motions"]] == ["done", "done", "failed"], "acks %r%s" % (
         [m["ack"] for m in log["motions"]], why))
@@ -355,11 +356,7 @@ def check_motion_failed(args):
 
 
 def check_ack_timeout(args):
-    s = Session(args, "ack_timeout", 7)
-    rc, log = s.robot("--strategy", "0", "--ignore-motion", "2", "--duration", "20")
-    board = s.finish()
-    why = s.show()
-    expect(rc == 0 and log and log["ok"], "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    s, log, board, why = bus_run(args, "ack_timeout", 7, "0", "--ignore-motion", "2", "--duration", "20")
     insertion_asserts(s, log, "ack timeout")
     expect([m["ack"] for m in log["motions"]] == ["done", "none"], "acks %r%s" % ([m["ack"] for m in log["motions"]], why))
     expect(log["retries"] == 3 and log["e2e"]["FT_MOTION"]["ok"] == 5,
@@ -371,11 +368,7 @@ def check_ack_timeout(args):
 
 
 def check_heartbeat_lost(args):
-    s = Session(args, "heartbeat_lost", 6)
-    rc, log = s.robot("--strategy", "0", "--heartbeat-off-after-motions", "2", "--duration", "20")
-    board = s.finish()
-    why = s.show()
-    expect(rc == 0 and log and log["ok"], "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    s, log, board, why = bus_run(args, "heartbeat_lost", 6, "0", "--heartbeat-off-after-motions", "2", "--duration", "20")
     insertion_asserts(s, log, "heartbeat lost")
     expect(log["heartbeat_stopped_at"] is not None, "heartbeat never stopped%s" % why)
     delay = log["stop"]["t"] - log["heartbeat_stopped_at"]
@@ -389,12 +382,8 @@ def check_heartbeat_lost(args):
 
 
 def check_strategy_refused(args):
-    s = Session(args, "strategy_refused", 4)
-    rc, log = s.robot("--strategy", "1", "--duration", "20")
-    board = s.finish()
-    why = s.show()
-    expect(rc == 1 and log and not log["ok"] and "not confirmed" in log["result"],
-           "robot exit %d, result %r%s" % (rc, log and log["result"], why))
+    s, log, board, why = bus_run(args, "strategy_refused", 4, "1", "--duration", "20", want_rc=1)
+    expect("not confirmed" in log["result"], "result %r%s" % (log["result"], why))
     common_asserts(s, log, motions=False)
     expect(log["strategy"]["requested_name"] == "contact formation" and log["strategy"]["reported"] == "neural network"
            and log["strategy"]["selected"] is False, "strategy %r%s" % (log["strategy"], why))
@@ -405,25 +394,13 @@ def check_strategy_refused(args):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("check")
-    ap.add_argument("--ftskill", required=True)
-    ap.add_argument("--source", required=True)
-    ap.add_argument("--work", required=True)
+    checks = {name[len("check_"):]: f for name, f in globals().items() if name.startswith("check_")}
+    ap = argparse.ArgumentParser(description="The robot-side reference against the host build.")
+    ap.add_argument("check", choices=sorted(checks))
+    for option in ("--ftskill", "--source", "--work"):
+        ap.add_argument(option, required=True)
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
-    checks = {
-        "dbc_reader": check_dbc_reader,
-        "cli": check_cli,
-        "insertion": check_insertion,
-        "stop_command": check_stop_command,
-        "motion_failed": check_motion_failed,
-        "ack_timeout": check_ack_timeout,
-        "heartbeat_lost": check_heartbeat_lost,
-        "strategy_refused": check_strategy_refused,
-    }
-    if a.check not in checks:
-        fail("unknown check %s (one of %s)" % (a.check, ", ".join(checks)))
     t = time.monotonic()
     checks[a.check](a)
     print("%s: %.1f s" % (a.check, time.monotonic() - t))
