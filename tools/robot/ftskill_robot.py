@@ -222,11 +222,6 @@ class Dbc:
         raise DbcError("%s.%s has no value named '%s'" % (message, signal, name))
 
 
-def json_key(name):
-    """A name as a JSON key (docs/can-protocol.md, "Names of the codes"): spaces become '_'."""
-    return name.replace(" ", "_")
-
-
 # --------------------------------------------------------------------------------------------
 # E2E, AUTOSAR profile 1 style (docs/can-protocol.md, "E2E protection"; firmware/proto/e2e.hpp).
 
