@@ -89,7 +89,7 @@ local messages = {
     {name = "ProtocolVersion", start = 32, length = 8, signed = false, factor = 1.0, unit = ""},
     {name = "Strategy", start = 40, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "neural network", [1] = "contact formation", [2] = "rigid impedance", [3] = "fuzzy stiffness", [4] = "stiffness policy"}},
     {name = "Monitors", start = 48, length = 8, signed = false, factor = 1.0, unit = ""},
-    {name = "Configuration", start = 56, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "development defaults", [1] = "stored"}},
+    {name = "Configuration", start = 56, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "development defaults", [1] = "configured"}},
   }},
 }
 

@@ -110,12 +110,15 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
     : clock_(clock),
       console_(console),
       watchdog_(watchdog),
+      storage_(storage),
       store_(storage),
       report_to_console_(config.report_to_console),
       persist_(config.persist),
+      configuration_(config.configuration),
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
       nnc_(config.nnc),
+      throttle_(config.min_save_interval_us),
       tasks_{bind(kTaskSpecs[0], &Application::safety_entry, this),
              bind(kTaskSpecs[1], &Application::ft_entry, this),
              bind(kTaskSpecs[2], &Application::control_entry, this),
@@ -129,7 +132,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
   boot_.load = load();
   boot_.loaded_image = ok(boot_.load);
   knowledge_->boot(boot_.loaded_image);
-  link_.set_announced(strategy_id_, 0, proto::ConfigurationState::kDevelopmentDefaults);
+  link_.set_announced(strategy_id_, 0, configuration_);
 }
 
 Status Application::attach(Monitor& m) {
@@ -143,7 +146,7 @@ Status Application::select(Strategy& s, proto::StrategyId id) {
   strategy_ = &s;
   strategy_id_ = id;
   motion_pending_ack_ = false;
-  link_.set_announced(strategy_id_, 0, proto::ConfigurationState::kDevelopmentDefaults);
+  link_.set_announced(strategy_id_, 0, configuration_);
   return Status::kOk;
 }
 
@@ -177,6 +180,9 @@ void Application::handle(const proto::LinkEvent& e) {
   const std::uint64_t now = e.time_us;
   switch (e.kind) {
     case proto::LinkEventKind::kCommand:
+      // A stop command: the link already sent FT_STOP "robot command" when it accepted it; the
+      // strategy's own stop in answer is not sent again (one FT_STOP per cause).
+      if (e.command.command == proto::RobotCommandCode::kStop) link_reported_ = true;
       command(e.command, now);
       break;
     case proto::LinkEventKind::kMotionAcked:
@@ -379,6 +385,7 @@ proto::FtStatus Application::status_frame() const {
   if (s.learning_refused) bits |= proto::kFaultBitArtmapFull;
   bits |= proto::on_the_wire(s.fault).status_bit;
   if (!boot_.loaded_image && boot_.load == Status::kCorrupt) bits |= proto::kFaultBitKnowledgeBaseCorrupt;
+  if (configuration_ == proto::ConfigurationState::kDevelopmentDefaults) bits |= proto::kFaultBitConfigurationDefault;
   f.fault_bits = bits;
   return f;
 }
@@ -404,8 +411,10 @@ void Application::heartbeat_entry(void* self) { ++static_cast<Application*>(self
 
 void Application::persist_entry(void* self) {
   auto* app = static_cast<Application*>(self);
-  // Never while the robot moves under our control: a flash erase stalls the CPU.
-  if (!app->dirty_ || !app->persist_ || moving(app->strategy_->status().activity)) return;
+  // Never while the robot moves under our control (a flash erase stalls the CPU), and throttled.
+  const std::uint64_t now = app->clock_.now_us();
+  if (!app->persist_ || !app->throttle_.due(now, app->dirty_, moving(app->strategy_->status().activity))) return;
+  app->throttle_.saved(now);
   app->dirty_ = false;
   if (app->watchdog_ != nullptr) app->watchdog_->kick();
   if (ok(app->save())) {
@@ -459,7 +468,8 @@ void Application::write_report() {
   }
   w.clear();
   w.str("store saves=").u64(counters_.saves).str(" save_failures=").u64(counters_.save_failures)
-      .str(" loaded=").u64(boot_.loaded_image ? 1 : 0).ch('\n');
+      .str(" loaded=").u64(boot_.loaded_image ? 1 : 0).str(" erases=").u64(store_.max_sector_erases())
+      .str(" records=").u64(store_.kind_count()).ch('\n');
   write_line(w.c_str(), w.length());
   const proto::LinkCounters& l = link_.counters();
   w.clear();
@@ -478,14 +488,46 @@ void Application::write_report() {
 // ---- persistence --------------------------------------------------------------------------------
 
 Status Application::save() {
-  return store_.save(knowledge_->layout(), [&](persist::ImageWriter& w) { return knowledge_->save(w); });
+  return store_.save(knowledge_->kind(), knowledge_->layout(),
+                     [&](persist::RecordWriter& w) { return knowledge_->write_record(w); });
 }
 
 Status Application::load() {
   const Status m = store_.mount();
+  if (m == Status::kEmpty) {
+    // No record: blank flash, the first firmware's image, or records that no longer check.
+    const Status legacy = load_legacy();
+    const persist::RecordStoreCounters& c = store_.counters();
+    if (!ok(legacy) && c.corrupt_records + c.torn_records > 0) return Status::kCorrupt;
+    return legacy;
+  }
   if (!ok(m)) return m;
-  return store_.load(
-      [&](persist::ImageReader& r, const persist::ImageInfo& info) { return knowledge_->load(r, info); });
+  // The newer of the strategy's own record and a provisioning record (a KB flashed or sent later).
+  std::uint8_t kind = knowledge_->kind();
+  const std::uint8_t provisioning = knowledge_->provisioning_kind();
+  if (provisioning != 0 && store_.has(provisioning)) {
+    const Result<persist::RecordInfo> own = store_.info(kind);
+    const Result<persist::RecordInfo> flashed = store_.info(provisioning);
+    // Serial-number order: the store's sequence numbers wrap.
+    if (!own.ok() || static_cast<std::int32_t>(flashed.value().sequence - own.value().sequence) > 0) kind = provisioning;
+  }
+  if (!store_.has(kind)) return Status::kEmpty;
+  return store_.load(kind, [&](persist::RecordReader& r, const persist::RecordInfo& info) {
+    return knowledge_->read_record(r, info);
+  });
+}
+
+Status Application::load_legacy() {
+  persist::FlashImageStore legacy(storage_);
+  const Status m = legacy.mount();
+  if (!ok(m)) return m;
+  const Status s = legacy.load(
+      [&](persist::ImageReader& r, const persist::ImageInfo& info) { return knowledge_->read_legacy_image(r, info); });
+  if (ok(s)) {
+    boot_.legacy_image = true;
+    dirty_ = true;  // becomes a record at the first idle persist period
+  }
+  return s;
 }
 
 }  // namespace ftskill

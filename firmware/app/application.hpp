@@ -36,18 +36,22 @@
 //                            of the task), from StrategyStatus; the pair also follows every FT_STOP.
 //   heartbeat 100 ms prio 4  the board's alive count (FT_HEARTBEAT itself is sent by the link).
 //   persist  100 ms  prio 5  saves the strategy's knowledge (KB + ARTMAP weights) after it asked
-//                            (RequestKind::kSave), only while nothing moves.
+//                            (RequestKind::kSave), only while nothing moves, at most once per
+//                            min_save_interval_us (app/save_throttle.hpp).
 //                            A save blocks for the erase of one slot (STM32F4: 1-2 s for a 128 KiB
 //                            sector); the watchdog is kicked just before it, so the port must start
 //                            the watchdog with a timeout longer than one erase.
 //   report     1 s   prio 6  task and module counters to the console (when enabled).
 //
 // Boot (in the constructor, bounded): configure the F/T pipeline (a refused configuration is a
-// sensor fault at the first safety run), mount the two-slot image store (firmware/persist), load
-// the newest valid image into the strategy's knowledge (persist::KnowledgeImage::load) and let it
-// set up its default when there was none (KnowledgeImage::boot: the NNC loads the GVN-PKB and
-// pre-trains on it; nnc_strategy.hpp). Saves go to the other slot and become current only when
-// verified, so a reset during a save loads the previous image.
+// sensor fault at the first safety run), mount the record store (firmware/persist/record_store:
+// the newest record of every image kind, wear-levelled, docs/flash-store.md), load the newer of the
+// strategy's knowledge record and a provisioning record into its knowledge
+// (persist::KnowledgeImage::read_record) — or, on flash that holds no record, the first firmware's
+// two-slot image (read_legacy_image, re-saved as a record at the first idle persist) — and let it set up
+// its default when there was none (KnowledgeImage::boot: the NNC loads the GVN-PKB and pre-trains
+// on it; nnc_strategy.hpp). A save commits a record only once it is written and verified, so a
+// reset during a save loads the previous one.
 //
 // Robot commands (ROBOT_COMMAND): acquire -> CommandKind::kAcquire; insert -> kStart (option and
 // argument passed on); stop -> kStop; clear KB -> kForget; reposition done -> kResume (a sensor
@@ -72,6 +76,7 @@
 #include "ft/pipeline.hpp"
 #include "nnc/nnc_strategy.hpp"
 #include "persist/persist.hpp"
+#include "persist/record_store.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/clock.hpp"
 #include "platform/ft_front_end.hpp"
@@ -79,6 +84,7 @@
 #include "platform/storage.hpp"
 #include "platform/watchdog.hpp"
 #include "proto/board_link.hpp"
+#include "app/save_throttle.hpp"
 #include "sched/scheduler.hpp"
 
 #ifndef FTSKILL_FT_RATE_HZ
@@ -112,13 +118,24 @@ struct ApplicationConfig {
   ft::AcquisitionConfig acquisition{};  // of F/T samples (firmware/ft); the KB's is the NNC's
   nnc::NncConfig nnc{};                 // the seed 000 strategy
   bool persist = true;                  // save the strategy's knowledge when it asks
+  // At most one save per this interval (app/save_throttle.hpp): 15 min gives the board's flash
+  // sectors more than 10 years at one insertion a minute, 16 h a day (docs/flash-store.md, "Wear");
+  // a power cut loses at most this much learning. 0: save at the first idle period after a change.
+  std::uint64_t min_save_interval_us = 15ull * 60u * 1000000u;
+  // Whether this is a configuration (a stored record, app/stored_configuration.hpp, or the
+  // simulation's cell record) or the development defaults; FT_HEARTBEAT says which, and FT_STATUS
+  // sets kFaultBitConfigurationDefault for the defaults.
+  proto::ConfigurationState configuration = proto::ConfigurationState::kDevelopmentDefaults;
 };
 
 // What the constructor found.
 struct BootReport {
   Status ft_config = Status::kOk;
   bool loaded_image = false;       // the strategy's knowledge came from storage
-  Status load = Status::kEmpty;    // why not (kEmpty: storage blank; kCorrupt: no valid slot)
+  Status load = Status::kEmpty;    // why not (kEmpty: storage blank; kCorrupt: no valid record)
+  // The knowledge came from the first firmware's two-slot image (persist.hpp): the first save
+  // (at the first idle persist period) writes it as a record of the RecordStore.
+  bool legacy_image = false;
 };
 
 struct ApplicationCounters {
@@ -184,7 +201,7 @@ class Application {
   //   uptime_ms=N passes=N idle=N
   //   task NAME runs=N overruns=N skipped=N worst_us=N budget_us=N period_us=N
   //   the strategy's lines (the NNC: "skill mode=M ...", "kb entries=N ..."), each monitor's lines
-  //   store saves=N save_failures=N loaded=0|1
+  //   store saves=N save_failures=N loaded=0|1 erases=N (the most a flash sector was erased) records=N
   //   link tx=N rx=N rx_rejected=N heartbeat_losses=N motion_timeouts=N motions=N motions_refused=N
   //   ft samples=N valid=N faulted=N tares=N
   void write_report();
@@ -231,14 +248,17 @@ class Application {
   void queue_status_now();
   [[nodiscard]] Status save();
   [[nodiscard]] Status load();
+  [[nodiscard]] Status load_legacy();
   void write_line(const char* text, std::size_t len);
 
   const Clock& clock_;
   SerialPort& console_;
   Watchdog* watchdog_;
-  persist::FlashImageStore store_;
+  Storage& storage_;
+  persist::RecordStore store_;  // every kind of image the board keeps (persist/record_store.hpp)
   const bool report_to_console_;  // ApplicationConfig's; the rest of it lives in the parts it configures
   const bool persist_;
+  const proto::ConfigurationState configuration_;
   proto::BoardLink link_;
   ft::FtPipeline pipeline_;
   ft::FtAcquisition acquisition_;
@@ -265,6 +285,7 @@ class Application {
   CompletedStep motion_in_flight_;   // what it was (for the monitors when it is acknowledged)
   bool link_reported_ = false;  // the link already sent FT_STOP + FT_FAULT for the current event
   bool dirty_ = false;          // the strategy's knowledge changed and is not saved yet
+  SaveThrottle throttle_;
   bool sensor_fault_latched_ = false;
 
   TaskConfig tasks_[kTaskCount];

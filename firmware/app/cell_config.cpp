@@ -65,6 +65,7 @@ bool field_in_range(std::size_t i, std::uint32_t v) {
 ApplicationConfig cell_application_config(const CellParameters& cell) {
   ApplicationConfig c;
   c.report_to_console = false;
+  c.configuration = proto::ConfigurationState::kConfigured;  // the cell's record, not the defaults
   const float l = cell.peg_length_m;
   c.ft.tool_load.mass_kg = cell.peg_mass_kg;
   c.ft.tool_load.com_m[2] = -0.5f * l;

@@ -235,7 +235,7 @@ bool NncStrategy::write_report_line(std::size_t line, TextWriter& w) const {
 
 // ---- KnowledgeImage -----------------------------------------------------------------------------
 
-Status NncStrategy::save(persist::ImageWriter& w) {
+Status NncStrategy::write_record(persist::RecordWriter& w) {
   const Result<std::size_t> n = kb_.serialise(kb_image_, sizeof kb_image_);
   if (!n.ok()) return n.status();
   std::uint8_t length[4];
@@ -246,18 +246,19 @@ Status NncStrategy::save(persist::ImageWriter& w) {
   return s;
 }
 
-Status NncStrategy::load(persist::ImageReader& r, const persist::ImageInfo& info) {
-  if (info.layout != kPersistLayout && info.layout != kPersistLayoutKbOnly) return Status::kCorrupt;
-  std::uint8_t length[4];
-  Status s = r.read(length, sizeof length);
+template <typename Reader>
+Status NncStrategy::parse_image(Reader& r, std::uint16_t layout, std::uint32_t length) {
+  if (layout != kPersistLayout && layout != kPersistLayoutKbOnly) return Status::kCorrupt;
+  std::uint8_t prefix[4];
+  Status s = r.read(prefix, sizeof prefix);
   if (!ok(s)) return s;
-  const std::uint32_t n = get_le32(length);
+  const std::uint32_t n = get_le32(prefix);
   if (n > sizeof kb_image_) return Status::kCorrupt;
   s = r.read(kb_image_, n);
   if (!ok(s)) return s;
   if (kb_.parse(kb_image_, n) != kb::ImageError::kOk) return Status::kCorrupt;
-  if (info.layout == kPersistLayoutKbOnly) {  // no weights: boot() pre-trains on the KB
-    if (info.length != sizeof length + n) {
+  if (layout == kPersistLayoutKbOnly) {  // no weights: boot() pre-trains on the KB
+    if (length != sizeof prefix + n) {
       kb_.clear();
       return Status::kCorrupt;
     }
@@ -270,6 +271,16 @@ Status NncStrategy::load(persist::ImageReader& r, const persist::ImageInfo& info
     network_.clear();
   }
   return s;
+}
+
+Status NncStrategy::read_record(persist::RecordReader& r, const persist::RecordInfo& info) {
+  const std::uint16_t expected = info.kind == persist::kKindKnowledgeBase ? kPersistLayoutKbOnly : kPersistLayout;
+  if (info.layout != expected) return Status::kCorrupt;
+  return parse_image(r, info.layout, info.length);
+}
+
+Status NncStrategy::read_legacy_image(persist::ImageReader& r, const persist::ImageInfo& info) {
+  return parse_image(r, info.layout, info.length);
 }
 
 void NncStrategy::boot(bool loaded) {
@@ -288,10 +299,10 @@ Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& ba
   std::uint8_t image[kb::kMaxImageSize];
   const Result<std::size_t> n = base.serialise(image, sizeof image);
   if (!n.ok()) return n.status();
-  persist::FlashImageStore store(storage);
+  persist::RecordStore store(storage);
   const Status m = store.mount();
   if (!ok(m) && m != Status::kEmpty) return m;
-  return store.save(kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
+  return store.save(persist::kKindKnowledgeBase, kPersistLayoutKbOnly, [&](persist::RecordWriter& w) {
     std::uint8_t length[4];
     put_le32(length, static_cast<std::uint32_t>(n.value()));
     const Status s = w.write(length, sizeof length);

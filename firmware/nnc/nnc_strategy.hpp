@@ -10,10 +10,12 @@
 // save (idle only); kResume -> leave error recovery (resume the insertion) or clear a latched fault.
 // A kStart or kAcquire while moving, or kForget while moving, is kRefused.
 //
-// Knowledge image: layout kPersistLayout (u32 KB image length, the KB image in firmware/kb's
-// format, then the ARTMAP weights, FuzzyArtmap::export_weights), or a provisioning image
-// kPersistLayoutKbOnly (the KB alone: boot() pre-trains the ARTMAP on it). Without a loaded image,
-// boot() loads the GVN-PKB and pre-trains on it (seed 000: 2 epochs) when pretrain_given_pkb.
+// Knowledge image: a record of kind persist::kKindKnowledge, layout kPersistLayout (u32 KB image
+// length, the KB image in firmware/kb's format, then the ARTMAP weights,
+// FuzzyArtmap::export_weights), or a provisioning record of kind persist::kKindKnowledgeBase,
+// layout kPersistLayoutKbOnly (the KB alone: boot() pre-trains the ARTMAP on it). The first
+// firmware's two-slot images (the same two layouts) still load (read_legacy_image). Without a loaded
+// image, boot() loads the GVN-PKB and pre-trains on it (seed 000: 2 epochs) when pretrain_given_pkb.
 //
 // Requests: each controller action becomes one request (kMotion with its phase, kStop, kFault,
 // kSave for a learned pair, kFinished followed by a kSave for a completed insertion or, after the
@@ -68,11 +70,11 @@ struct NncBoot {
   bool provisioned = false;        // the image was a kPersistLayoutKbOnly KB: pre-trained on it
 };
 
-// Writes `base` as a provisioning image (kPersistLayoutKbOnly) into `storage`, as the newest image
-// of the two-slot store (firmware/persist): what flashing a KB does. For a production or host tool
-// before the board boots; not while an Application uses the same storage. kOk, or the store's error
-// (kFull when the partition is too small; nothing becomes current then). Cost: one slot erase and
-// O(image) programming; kb::kMaxImageSize bytes of stack for the serialised KB.
+// Writes `base` as a provisioning record (kind persist::kKindKnowledgeBase, layout
+// kPersistLayoutKbOnly) into `storage`'s RecordStore: what flashing a KB does. For a production or
+// host tool before the board boots; not while an Application uses the same storage. kOk, or the
+// store's error (kFull when the partition is too small; nothing changes then). Cost: at most one
+// slot erase and O(image) programming; kb::kMaxImageSize bytes of stack for the serialised KB.
 [[nodiscard]] Status write_kb_provisioning_image(Storage& storage, const kb::KnowledgeBase& base);
 
 class NncStrategy final : public Strategy, public persist::KnowledgeImage {
@@ -96,9 +98,12 @@ class NncStrategy final : public Strategy, public persist::KnowledgeImage {
   bool write_report_line(std::size_t line, TextWriter& w) const override;
 
   // KnowledgeImage (persist/knowledge_image.hpp).
+  std::uint8_t kind() const override { return persist::kKindKnowledge; }
+  std::uint8_t provisioning_kind() const override { return persist::kKindKnowledgeBase; }
   std::uint16_t layout() const override { return kPersistLayout; }
-  [[nodiscard]] Status save(persist::ImageWriter& w) override;
-  [[nodiscard]] Status load(persist::ImageReader& r, const persist::ImageInfo& info) override;
+  [[nodiscard]] Status write_record(persist::RecordWriter& w) override;
+  [[nodiscard]] Status read_record(persist::RecordReader& r, const persist::RecordInfo& info) override;
+  [[nodiscard]] Status read_legacy_image(persist::ImageReader& r, const persist::ImageInfo& info) override;
   void boot(bool loaded) override;
 
   const skill::NeuralNetworkController& controller() const { return controller_; }
@@ -139,6 +144,10 @@ class NncStrategy final : public Strategy, public persist::KnowledgeImage {
   };
 
   bool idle() const;
+  // Reads a payload of `layout` and `length` bytes (either store's reader). kCorrupt for another
+  // layout or a payload that does not parse; the knowledge is empty then.
+  template <typename Reader>
+  Status parse_image(Reader& r, std::uint16_t layout, std::uint32_t length);
   void after_acquisition();
   void pretrain_from_kb();
 

@@ -93,7 +93,7 @@ constexpr const char* kBoardModeNames[kBoardModeCount] = {
 constexpr const char* kAckResultNames[] = {"done", "failed"};
 constexpr const char* kStrategyNames[kStrategyIdCount] = {"neural network", "contact formation", "rigid impedance",
                                                           "fuzzy stiffness", "stiffness policy"};
-constexpr const char* kConfigurationNames[] = {"development defaults", "stored"};
+constexpr const char* kConfigurationNames[] = {"development defaults", "configured"};
 
 template <std::size_t N>
 const char* name_of(const char* const (&names)[N], std::size_t code) {

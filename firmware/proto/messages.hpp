@@ -154,7 +154,9 @@ enum class StrategyId : std::uint8_t {
 constexpr std::uint8_t kStrategyIdCount = 5;
 
 // FT_HEARTBEAT.Configuration.
-enum class ConfigurationState : std::uint8_t { kDevelopmentDefaults = 0, kStored = 1 };
+// kConfigured: a stored configuration record, or one the composition root was given (the
+// simulation's cell record); kDevelopmentDefaults: neither (FT_STATUS then sets its bit 13).
+enum class ConfigurationState : std::uint8_t { kDevelopmentDefaults = 0, kConfigured = 1 };
 
 enum class AckResult : std::uint8_t { kDone = 0, kFailed = 1 };
 

@@ -9,13 +9,15 @@
 //   F/T      TI ADS131M06 (drivers/ads131m06) on SPI1 (drivers/stm32_spi1: PA5 SCK, PA6 MISO,
 //            PA7 MOSI, PA4 chip select), DRDY on PB0 (EXTI0, falling edge, active low);
 //            OSR 4096 -> 1 kSPS at 8.192 MHz CLKIN (the OSR follows Application::kFtRateHz).
-//   storage  flash sectors 10 and 11 (drivers/stm32_flash) for the knowledge base and weights.
+//   storage  flash sectors 10 and 11 (drivers/stm32_flash): the record store (docs/flash-store.md) with
+//            the configuration record the board boots from, and the knowledge base and weights.
 //   watchdog IWDG at 4 s: a persisted save erases one 128 KiB sector with the CPU stalled.
 // Register addresses: drivers/stm32f405_map.
 #include <cstdint>
 
 #include "ads131m06/ads131m06.hpp"
 #include "app/application.hpp"
+#include "app/stored_configuration.hpp"
 #include "board.hpp"
 #include "bxcan/bxcan.hpp"
 #include "image.hpp"
@@ -38,7 +40,7 @@ stm32::MmioBus g_flash_bus;
 stm32::Stm32Flash<stm32::MmioBus> g_storage(g_flash_bus);
 
 // CAN1 on PB8 / PB9 (AF9), then the controller.
-void start_can() {
+void start_can(std::uint32_t bitrate) {
   reg(kRccAhb1enr) |= 1u << 1;   // GPIOB
   reg(kRccApb1enr) |= 1u << 25;  // CAN1
   volatile std::uint32_t& moder = reg(kGpiobBase + kGpioModer);
@@ -47,6 +49,7 @@ void start_can() {
   afrh = (afrh & ~0xFFu) | 0x99u;
   bxcan::BxCanConfig can{};
   can.pclk_hz = board::kApb1Hz;
+  can.bitrate = bitrate;
   (void)g_can.init(can);  // a failure leaves the controller silent; the link then reports bus errors
 }
 
@@ -86,13 +89,17 @@ int board_main() {
   g_console.start();
   g_clock.start();
   board::print_banner(g_console);
-  start_can();
+  // The cell's configuration record from flash (docs/config.md); the development defaults only
+  // when none is stored, which FT_HEARTBEAT and FT_STATUS then say.
+  static ApplicationConfig config;
+  static ConfigurationBoot configuration;
+  configuration = load_stored_configuration(g_storage, config);
+  start_can(configuration.record.can.bitrate);
   start_front_end();
   // A persisted save erases one 128 KiB flash sector (1-2 s typical, 4 s max per the datasheet)
   // with the CPU stalled; the watchdog must outlast it. Saves happen only while nothing moves.
   (void)g_watchdog.start(4000);
 
-  static ApplicationConfig config;
   static Application app(g_clock, g_console, &g_watchdog, g_can, g_front_end, g_storage, config);
   board::set_safe_state_hook(&safe_state_hook, &app);
   for (;;) {

@@ -619,7 +619,7 @@ TEST(Application, MonitorsSeeEverySampleAndEveryAcknowledgedStepAndReport) {
   app.write_report();
   CHECK_TRUE(cell.console.text.find("skill mode=insertion ") != std::string::npos);
   CHECK_TRUE(cell.console.text.find("monitor recording percepts=") != std::string::npos);
-  CHECK_TRUE(cell.console.text.find("store saves=0 save_failures=0 loaded=0\n") != std::string::npos);
+  CHECK_TRUE(cell.console.text.find("store saves=0 save_failures=0 loaded=0 erases=0 records=0\n") != std::string::npos);
 }
 
 TEST(Application, AttachIsBoundedByTheMonitorCapacity) {
@@ -737,4 +737,121 @@ TEST(Application, TheRobotSelectsAnOfferedStrategyAndTheHeartbeatSaysWhichInVers
   cell.robot.send_command(proto::RobotCommandCode::kIdentify, cell.clock.now_us());
   cell.run(app, cell.clock.now_us() + 20000);
   CHECK_EQUAL(3u, app.counters().commands_refused);
+}
+
+// ---- the record store: every image kind, and the first firmware's two-slot image ----------------
+
+namespace {
+
+// A board that boots, clears its KB and saves that: an empty KB as its knowledge record.
+void save_an_empty_knowledge_base(Cell& cell) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_EQUAL(1u, app.counters().saves);
+}
+
+}  // namespace
+
+TEST(Application, TheFirstFirmwaresTwoSlotImageBootsAndBecomesARecordAtTheFirstIdlePersist) {
+  const kb::KnowledgeBase base = three_entry_base();
+  std::uint8_t image[kb::kMaxImageSize];
+  const Result<std::size_t> n = base.serialise(image, sizeof image);
+  CHECK_TRUE(n.ok());
+  {
+    persist::FlashImageStore legacy(cell.storage);  // what the first firmware's flashing wrote
+    (void)legacy.mount();
+    CHECK_TRUE(ok(legacy.save(nnc::kPersistLayoutKbOnly, [&](persist::ImageWriter& w) {
+      std::uint8_t length[4];
+      put_le32(length, static_cast<std::uint32_t>(n.value()));
+      const Status s = w.write(length, sizeof length);
+      return ok(s) ? w.write(image, n.value()) : s;
+    })));
+  }
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    CHECK_TRUE(app.boot().loaded_image);
+    CHECK_TRUE(app.boot().legacy_image);
+    CHECK_TRUE(app.nnc().boot_report().provisioned);
+    CHECK_EQUAL(3u, app.nnc().knowledge_base().size());
+    cell.run(app, 300000);
+    CHECK_EQUAL(1u, app.counters().saves);  // migrated while nothing moves
+  }
+  persist::RecordStore records(cell.storage);
+  CHECK_TRUE(ok(records.mount()));
+  CHECK_TRUE(records.has(persist::kKindKnowledge));
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(again.boot().loaded_image);
+  CHECK_FALSE(again.boot().legacy_image);
+  CHECK_FALSE(again.nnc().boot_report().provisioned);  // the record holds KB and weights
+  CHECK_EQUAL(3u, again.nnc().knowledge_base().size());
+}
+
+TEST(Application, AProvisioningRecordNewerThanTheKnowledgeRecordWins) {
+  save_an_empty_knowledge_base(cell);
+  CHECK_TRUE(ok(nnc::write_kb_provisioning_image(cell.storage, three_entry_base())));  // flashed later
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(again.boot().loaded_image);
+  CHECK_TRUE(again.nnc().boot_report().provisioned);
+  CHECK_EQUAL(3u, again.nnc().knowledge_base().size());
+}
+
+TEST(Application, KnowledgeRecordsThatNoLongerCheckSetTheKnowledgeBaseCorruptBit) {
+  save_an_empty_knowledge_base(cell);
+  persist::RecordStore records(cell.storage);
+  CHECK_TRUE(ok(records.mount()));
+  const std::size_t slot = records.active_slot() * records.slot_size();
+  cell.storage_bytes[slot + persist::kSlotHeaderSize + persist::kRecordHeaderSize + 2] ^= 0x40;  // the payload
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(again.boot().loaded_image);
+  CHECK_TRUE(again.nnc().boot_report().given_pkb);
+  CHECK_TRUE((again.status_frame().fault_bits & proto::kFaultBitKnowledgeBaseCorrupt) != 0);
+}
+
+TEST(Application, ABoardOnTheDevelopmentDefaultsSaysSoInItsStatusAndHeartbeat) {
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 300000);
+    CHECK_FALSE(cell.robot.statuses.empty());
+    CHECK_TRUE((cell.robot.statuses.back().fault_bits & proto::kFaultBitConfigurationDefault) != 0);
+    CHECK_TRUE(cell.robot.heartbeats.back().configuration == proto::ConfigurationState::kDevelopmentDefaults);
+  }
+  cell.robot.statuses.clear();
+  cell.robot.heartbeats.clear();
+  cell.config.configuration = proto::ConfigurationState::kConfigured;  // a stored record, or the cell's
+  Application configured(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(configured, cell.clock.now_us() + 300000);
+  CHECK_FALSE(cell.robot.statuses.empty());
+  CHECK_EQUAL(0, cell.robot.statuses.back().fault_bits & proto::kFaultBitConfigurationDefault);
+  CHECK_TRUE(cell.robot.heartbeats.back().configuration == proto::ConfigurationState::kConfigured);
+}
+
+TEST(Application, AStopCommandDuringAnInsertionGivesOneFtStop) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_FALSE(cell.robot.motions.empty());
+  cell.robot.send_command(proto::RobotCommandCode::kStop, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_EQUAL(1u, cell.robot.stops.size());  // the link's, not a second one from the strategy
+  CHECK_EQUAL(static_cast<int>(proto::StopReason::kRobotCommand), static_cast<int>(cell.robot.stops[0].reason));
+  CHECK_EQUAL(0u, cell.robot.motions_after_stop);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kIdle), static_cast<int>(app.nnc().controller().status().mode));
+  CHECK_FALSE(cell.robot.progresses_after_stop.empty());  // the final counts still follow the stop
+}
+
+TEST(Application, SavesAreThrottledToTheMinimumInterval) {
+  cell.config.min_save_interval_us = 20ull * 1000000u;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_EQUAL(1u, app.counters().saves);  // the first may come at once
+  cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 10000000);
+  CHECK_EQUAL(1u, app.counters().saves);  // changed again, but within the interval
+  cell.run(app, cell.clock.now_us() + 10500000);
+  CHECK_EQUAL(2u, app.counters().saves);  // once the interval has passed
 }

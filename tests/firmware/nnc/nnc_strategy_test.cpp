@@ -199,18 +199,19 @@ TEST(NncStrategy, ItsReportLinesAreTheControllerAndTheKnowledgeBase) {
   CHECK_TRUE(line_of(s, 2).empty());
 }
 
-TEST(NncStrategy, ItsKnowledgeImageLoadsIntoAnotherBoardAsItWasSaved) {
+TEST(NncStrategy, ItsKnowledgeRecordLoadsIntoAnotherBoardAsItWasSaved) {
   nnc::NncStrategy a(config);
   a.boot(false);
-  persist::FlashImageStore store(flash);
+  persist::RecordStore store(flash);
   CHECK_TRUE(store.mount() == Status::kEmpty);
-  CHECK_TRUE(ok(store.save(a.layout(), [&](persist::ImageWriter& w) { return a.save(w); })));
+  CHECK_TRUE(ok(store.save(a.kind(), a.layout(), [&](persist::RecordWriter& w) { return a.write_record(w); })));
+  CHECK_EQUAL(persist::kKindKnowledge, a.kind());
   CHECK_EQUAL(nnc::kPersistLayout, a.layout());
 
   nnc::NncStrategy b(config);
-  persist::FlashImageStore again(flash);
+  persist::RecordStore again(flash);
   CHECK_TRUE(ok(again.mount()));
-  CHECK_TRUE(ok(again.load([&](persist::ImageReader& r, const persist::ImageInfo& i) { return b.load(r, i); })));
+  CHECK_TRUE(ok(again.load(b.kind(), [&](persist::RecordReader& r, const persist::RecordInfo& i) { return b.read_record(r, i); })));
   b.boot(true);
   CHECK_FALSE(b.boot_report().given_pkb);
   CHECK_FALSE(b.boot_report().provisioned);
@@ -225,27 +226,59 @@ TEST(NncStrategy, ItsKnowledgeImageLoadsIntoAnotherBoardAsItWasSaved) {
   }
 }
 
-TEST(NncStrategy, AnImageOfAnotherLayoutIsCorruptAndLeavesTheBootDefault) {
-  persist::FlashImageStore store(flash);
+TEST(NncStrategy, TheFirstFirmwaresTwoSlotImageStillLoads) {
+  nnc::NncStrategy a(config);
+  a.boot(false);
+  // What the first firmware wrote: the same payload as one FlashImageStore image.
+  std::vector<std::uint8_t> payload;
+  {
+    std::vector<std::uint8_t> scratch_bytes(64 * 1024, 0xFF);
+    RamFlash scratch{scratch_bytes.data(), 4, 16 * 1024, 4};
+    persist::RecordStore records(scratch);
+    (void)records.mount();
+    CHECK_TRUE(ok(records.save(a.kind(), a.layout(), [&](persist::RecordWriter& w) { return a.write_record(w); })));
+    CHECK_TRUE(ok(records.load(a.kind(), [&](persist::RecordReader& r, const persist::RecordInfo& i) {
+      payload.resize(i.length);
+      return r.read(payload.data(), payload.size());
+    })));
+  }
+  persist::FlashImageStore legacy(flash);
+  (void)legacy.mount();
+  CHECK_TRUE(ok(legacy.save(nnc::kPersistLayout, [&](persist::ImageWriter& w) { return w.write(payload.data(), payload.size()); })));
+  nnc::NncStrategy b(config);
+  persist::FlashImageStore again(flash);
+  CHECK_TRUE(ok(again.mount()));
+  CHECK_TRUE(ok(again.load([&](persist::ImageReader& r, const persist::ImageInfo& i) { return b.read_legacy_image(r, i); })));
+  b.boot(true);
+  CHECK_EQUAL(a.knowledge_base().size(), b.knowledge_base().size());
+  CHECK_EQUAL(a.network().categories_a(), b.network().categories_a());
+}
+
+TEST(NncStrategy, ARecordOfAnotherLayoutIsCorruptAndLeavesTheBootDefault) {
+  persist::RecordStore store(flash);
   (void)store.mount();
   const std::uint8_t junk[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-  CHECK_TRUE(ok(store.save(0x0101, [&](persist::ImageWriter& w) { return w.write(junk, sizeof junk); })));
+  CHECK_TRUE(ok(store.save(persist::kKindKnowledge, 0x0101, [&](persist::RecordWriter& w) { return w.write(junk, sizeof junk); })));
   nnc::NncStrategy s(config);
-  CHECK_TRUE(store.load([&](persist::ImageReader& r, const persist::ImageInfo& i) { return s.load(r, i); }) ==
-             Status::kCorrupt);
+  CHECK_TRUE(store.load(persist::kKindKnowledge, [&](persist::RecordReader& r, const persist::RecordInfo& i) {
+    return s.read_record(r, i);
+  }) == Status::kCorrupt);
   s.boot(false);
   CHECK_TRUE(s.boot_report().given_pkb);
   CHECK_EQUAL(16u, s.knowledge_base().size());
 }
 
-TEST(NncStrategy, AProvisioningImageIsPretrainedOnAtBoot) {
+TEST(NncStrategy, AProvisioningRecordIsPretrainedOnAtBoot) {
   nnc::NncStrategy given(config);
   given.boot(false);
   CHECK_TRUE(ok(nnc::write_kb_provisioning_image(flash, given.knowledge_base())));
   nnc::NncStrategy s(config);
-  persist::FlashImageStore store(flash);
+  persist::RecordStore store(flash);
   CHECK_TRUE(ok(store.mount()));
-  CHECK_TRUE(ok(store.load([&](persist::ImageReader& r, const persist::ImageInfo& i) { return s.load(r, i); })));
+  CHECK_TRUE(store.has(s.provisioning_kind()));
+  CHECK_TRUE(ok(store.load(s.provisioning_kind(), [&](persist::RecordReader& r, const persist::RecordInfo& i) {
+    return s.read_record(r, i);
+  })));
   s.boot(true);
   CHECK_TRUE(s.boot_report().provisioned);
   CHECK_FALSE(s.boot_report().given_pkb);

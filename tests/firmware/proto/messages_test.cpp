@@ -195,7 +195,7 @@ TEST(Messages, AVersionTwoHeartbeatCarriesTheVersionTheStrategyTheMonitorsAndThe
   FtHeartbeat h{kNmtOperational, BoardMode::kInserting, 77};
   h.strategy = StrategyId::kContactFormation;
   h.monitors = 0x03;
-  h.configuration = ConfigurationState::kStored;
+  h.configuration = ConfigurationState::kConfigured;
   CanFrame f;
   CHECK_TRUE(ok(encode(h, 1, f)));
   CHECK_EQUAL(8, f.dlc);
@@ -206,7 +206,7 @@ TEST(Messages, AVersionTwoHeartbeatCarriesTheVersionTheStrategyTheMonitorsAndThe
   CHECK_EQUAL(77, back.uptime_s);
   CHECK_TRUE(back.strategy == StrategyId::kContactFormation);
   CHECK_EQUAL(3, back.monitors);
-  CHECK_TRUE(back.configuration == ConfigurationState::kStored);
+  CHECK_TRUE(back.configuration == ConfigurationState::kConfigured);
 }
 
 TEST(Messages, AFourByteHeartbeatIsVersionOne) {

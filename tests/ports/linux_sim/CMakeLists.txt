@@ -107,17 +107,18 @@ function(sim_golden name rc digest)
 endfunction()
 set(golden_offsets ${CMAKE_CURRENT_SOURCE_DIR}/golden_offsets.csv)
 # seed 000 Tables I and II as docs/experiments.md runs them (16 insertions each, about 5 s each).
-# Last changed on purpose by protocol version 2: FT_HEARTBEAT of 8 bytes (every run), and the FT_STOP
-# "acquisition complete" (the --kb acq runs); docs/experiments.md, "Golden digests".
-sim_golden(table_one_acq 0 ebdc669933e47d68835c709780a8a7a5988f1cd6fa26a615dd59a2443e173577 ARGS --kb acq --seed 1)
-sim_golden(table_one_gvn 0 ca8e02d772aa6f3818417ab7901b5aee650f0b133aeb7aafa7c2460b297a651b ARGS --kb gvn --seed 1)
+# Last changed on purpose by protocol version 2: FT_HEARTBEAT of 8 bytes with the board configured
+# (every run), and the FT_STOP "acquisition complete" (the --kb acq runs); docs/experiments.md,
+# "Golden digests".
+sim_golden(table_one_acq 0 832941cc481aa717b824f0dba08681140de7d5de9cb39628b2d723764797e090 ARGS --kb acq --seed 1)
+sim_golden(table_one_gvn 0 bd021697f8f9098afbd55bcf38faa019fa3f0993975f44d507be0e8cfdddfdf7 ARGS --kb gvn --seed 1)
 # Short runs: the rim search and the press take-back, random offsets with learning, the pcap
 # writer, and the lockstep link in process with its --record session (the same frames as built in).
-sim_golden(chamferless 0 837968b892313954df4ddb522921a02371dfe4f5958f12b5a0cd55ccf168f9dd
+sim_golden(chamferless 0 bd65cb9451e1982b5a0d5e826bef431348ff7450ab4b750397fbb875be4e8084
   ARGS --chamfer none --kb acq --seed 1 --offsets ${golden_offsets})
-sim_golden(monte_carlo_learning 0 36efb5969d9fb2be273a0fd02222b474feb9fc281903cbeea0ee7ff58fe7f977
+sim_golden(monte_carlo_learning 0 119f549c84b246398ea454e8c0eb83eb92b87420647181d51a09ad642e21c210
   ARGS --kb gvn --monte-carlo 3 --seed 7 --max-offset 1.5,1.5,1.5 --learning on)
-sim_golden(gvn_pcap 0 143739b825ece28530d23a83a41b55ad3e79b287f2259f44a5c5e915f0526aa8 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
-sim_golden(target_host 0 7254a5e30a63778a9f48fa64bc175d6d3325ed64344ffa12fef6bbf242b829fc
-  RECORD 033dcc53d2ae8a920d4e0613cc4a4abd13618dad0bfc81a298e3f5a33af0d631
+sim_golden(gvn_pcap 0 fae335e504fbade94d270448871789091b0acb5c3f5873c05ebd087a24aa10b7 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
+sim_golden(target_host 0 825384edbf768337b6e696733f8904e2f11df06377a8848c7118ea708cab2992
+  RECORD d3fd5917bcb95366e8a5bfb607a0d66af2ef6b914ac9e16d8aa559930ac3586b
   ARGS --kb gvn --seed 1 --offsets ${golden_offsets} --target host)
