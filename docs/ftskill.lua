@@ -10,6 +10,9 @@
 -- physical value for scaled signals. For FT_MOTION, FT_STOP and ROBOT_COMMAND the E2E CRC is
 -- checked (ftskill.e2e = "ok" or "bad crc"): CRC-8 poly 0x1D, init 0, over Data ID (= CAN id)
 -- low, high, bytes 1..7. Registered on the "can.id" dissector table for each identifier.
+-- FT_TRANSFER and ROBOT_TRANSFER are multiplexed by their Command (byte 0, the DBC's `M`): only
+-- the signals of that command (`mN`, here mux = N) are decoded; Command 128..255 is a data segment,
+-- shown as ftskill.<message>.sequence (Command - 128) and ftskill.<message>.data (bytes 1-7).
 -- The message table below mirrors docs/ftskill.dbc (tests/interop/can checks the output).
 
 local ftskill = Proto("ftskill", "ftskill F/T board CAN protocol")
@@ -82,6 +85,36 @@ local messages = {
     {name = "Mz", start = 32, length = 16, signed = true, factor = 0.001, unit = "N.m"},
     {name = "Sample", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
   }},
+  {name = "FT_TRANSFER", base = 0x580, dlc = 8, sender = "FTSKILL", segments = true, signals = {
+    {name = "Command", start = 0, length = 8, signed = false, factor = 1.0, unit = "", multiplexor = true, values = {[65] = "begin accepted", [66] = "acknowledgement", [67] = "committed", [68] = "refused", [69] = "list entry", [70] = "list entry crc"}},
+    {name = "AcceptedKind", mux = 65, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "AcceptedLayout", mux = 65, start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "AcceptedLength", mux = 65, start = 32, length = 32, signed = false, factor = 1.0, unit = "B"},
+    {name = "AckKind", mux = 66, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "AckOffset", mux = 66, start = 32, length = 32, signed = false, factor = 1.0, unit = "B"},
+    {name = "CommittedKind", mux = 67, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "CommittedCrc32", mux = 67, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+    {name = "RefusedKind", mux = 68, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "RefusedReason", mux = 68, start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[1] = "unknown kind", [2] = "layout version", [3] = "size", [4] = "crc", [5] = "configuration mismatch", [6] = "busy", [7] = "store full", [8] = "out of sequence", [9] = "not authenticated"}},
+    {name = "RefusedDetail", mux = 68, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+    {name = "EntryKind", mux = 69, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "EntryLayout", mux = 69, start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "EntryLength", mux = 69, start = 32, length = 32, signed = false, factor = 1.0, unit = "B"},
+    {name = "EntryCrcKind", mux = 70, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "EntryCrc32", mux = 70, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "ROBOT_TRANSFER", base = 0x600, dlc = 8, sender = "ROBOT", segments = true, signals = {
+    {name = "Command", start = 0, length = 8, signed = false, factor = 1.0, unit = "", multiplexor = true, values = {[1] = "begin write", [2] = "end write", [3] = "abort", [4] = "begin read", [5] = "list", [6] = "where am I"}},
+    {name = "WriteKind", mux = 1, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "WriteLayout", mux = 1, start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "WriteLength", mux = 1, start = 32, length = 32, signed = false, factor = 1.0, unit = "B"},
+    {name = "EndKind", mux = 2, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "EndCrc32", mux = 2, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+    {name = "AbortKind", mux = 3, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "ReadKind", mux = 4, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "WhereKind", mux = 6, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "WhereOffset", mux = 6, start = 32, length = 32, signed = false, factor = 1.0, unit = "B"},
+  }},
   {name = "FT_HEARTBEAT", base = 0x700, dlc = 8, v1_dlc = 4, sender = "FTSKILL", signals = {
     {name = "NmtState", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[4] = "stopped", [5] = "operational", [127] = "pre-operational"}},
     {name = "Mode", start = 8, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "idle", [1] = "acquiring knowledge base", [2] = "inserting", [3] = "monitoring", [4] = "stopped", [5] = "fault", [6] = "taring"}},
@@ -108,6 +141,13 @@ for _, m in ipairs(messages) do
       s.field = ProtoField.uint32(abbr, s.name, base.DEC, s.values)
     end
     table.insert(fields, s.field)
+  end
+  if m.segments then
+    local prefix = "ftskill." .. string.lower(m.name)
+    m.f_sequence = ProtoField.uint8(prefix .. ".sequence", "Sequence", base.DEC)
+    m.f_data = ProtoField.bytes(prefix .. ".data", "Data")
+    table.insert(fields, m.f_sequence)
+    table.insert(fields, m.f_data)
   end
 end
 ftskill.fields = fields
@@ -149,6 +189,30 @@ local function find_message(id)
   return nil, nil
 end
 
+-- One signal: adds its tree item (with value table text and physical value); returns its part of
+-- the info column (nil for Crc) and, for a Crc signal, the E2E verdict ("ok" or "bad crc").
+local function dissect_signal(tvb, sub, m, s, id)
+  local e2e = nil
+  if s.name == "Crc" then
+    local bytes = { id % 256, math.floor(id / 256) }
+    for i = 1, m.dlc - 1 do table.insert(bytes, tvb(i, 1):uint()) end
+    e2e = (crc8_j1850_init0(bytes) == tvb(0, 1):uint()) and "ok" or "bad crc"
+  end
+  local raw = extract(tvb, s)
+  local first = math.floor(s.start / 8)
+  local last = math.floor((s.start + s.length - 1) / 8)
+  local item = sub:add(s.field, tvb(first, last - first + 1), raw)
+  local text = tostring(raw)
+  if s.values ~= nil and s.values[raw] ~= nil then text = s.values[raw] end
+  if s.factor ~= 1.0 then
+    local phys = string.format("%.6g %s", raw * s.factor, s.unit)
+    item:append_text(" (" .. phys .. ")")
+    text = string.format("%.6g", raw * s.factor)
+  end
+  if s.name == "Crc" then return nil, e2e end
+  return " " .. s.name .. "=" .. text, nil
+end
+
 function ftskill.dissector(tvb, pinfo, tree)
   local idf = can_id_field()
   if idf == nil then return 0 end
@@ -168,25 +232,28 @@ function ftskill.dissector(tvb, pinfo, tree)
   end
   local info = m.name
   local e2e = nil
+  -- A multiplexed message: its multiplexor's value picks the signals present (mux = nil: always).
+  local muxval = nil
+  for _, s in ipairs(m.signals) do
+    if s.multiplexor then muxval = extract(tvb, s) end
+  end
+  if m.segments and muxval ~= nil and muxval >= 128 then
+    sub:add(m.signals[1].field, tvb(0, 1), muxval):append_text(" (data)")
+    sub:add(m.f_sequence, tvb(0, 1), muxval - 128)
+    sub:add(m.f_data, tvb(1, 7))
+    pinfo.cols.info = m.name .. " Command=data Sequence=" .. (muxval - 128) .. " Data=" .. tostring(tvb(1, 7):bytes())
+    return tvb:len()
+  end
+  if muxval ~= nil and m.signals[1].values[muxval] == nil then
+    sub:add_expert_info(PI_MALFORMED, PI_ERROR, "unknown command " .. muxval)
+  end
   for _, s in ipairs(m.signals) do
     if s.start + s.length > tvb:len() * 8 then break end  -- a version-1 frame ends here
-    if s.name == "Crc" then
-      local bytes = { id % 256, math.floor(id / 256) }
-      for i = 1, m.dlc - 1 do table.insert(bytes, tvb(i, 1):uint()) end
-      e2e = (crc8_j1850_init0(bytes) == tvb(0, 1):uint()) and "ok" or "bad crc"
+    if s.mux == nil or s.mux == muxval then
+      local part, check = dissect_signal(tvb, sub, m, s, id)
+      if part ~= nil then info = info .. part end
+      if check ~= nil then e2e = check end
     end
-    local raw = extract(tvb, s)
-    local first = math.floor(s.start / 8)
-    local last = math.floor((s.start + s.length - 1) / 8)
-    local item = sub:add(s.field, tvb(first, last - first + 1), raw)
-    local text = tostring(raw)
-    if s.values ~= nil and s.values[raw] ~= nil then text = s.values[raw] end
-    if s.factor ~= 1.0 then
-      local phys = string.format("%.6g %s", raw * s.factor, s.unit)
-      item:append_text(" (" .. phys .. ")")
-      text = string.format("%.6g", raw * s.factor)
-    end
-    if s.name ~= "Crc" then info = info .. " " .. s.name .. "=" .. text end
   end
   if e2e ~= nil then
     sub:add(f_e2e, e2e)

@@ -29,6 +29,14 @@ DecodeResult check_frame(const CanFrame& f, MessageKind k, std::uint8_t node_id)
   return DecodeResult::kOk;
 }
 
+bool valid_robot_transfer(RobotTransferCommand c) {
+  return c == RobotTransferCommand::kData ||
+         (c >= RobotTransferCommand::kBeginWrite && c <= RobotTransferCommand::kWhereAmI);
+}
+bool valid_ft_transfer(FtTransferCommand c) {
+  return c == FtTransferCommand::kData || (c >= FtTransferCommand::kBeginAccepted && c <= FtTransferCommand::kListEntryCrc);
+}
+
 std::int16_t saturate_s16(float x) {
   if (!(x == x)) return 0;  // NaN
   if (x >= 32767.0f) return 32767;
@@ -94,6 +102,13 @@ constexpr const char* kAckResultNames[] = {"done", "failed"};
 constexpr const char* kStrategyNames[kStrategyIdCount] = {"neural network", "contact formation", "rigid impedance",
                                                           "fuzzy stiffness", "stiffness policy"};
 constexpr const char* kConfigurationNames[] = {"development defaults", "stored"};
+constexpr const char* kRobotTransferNames[] = {"begin write", "end write", "abort",
+                                               "begin read",  "list",      "where am I"};  // 0x01..0x06
+constexpr const char* kFtTransferNames[] = {"begin accepted", "acknowledgement", "committed",
+                                            "refused",        "list entry",      "list entry crc"};  // 0x41..0x46
+constexpr const char* kRefusalNames[kTransferRefusalCount] = {
+    "unknown kind", "layout version", "size", "crc", "configuration mismatch", "busy", "store full",
+    "out of sequence", "not authenticated"};  // 1..9
 
 template <std::size_t N>
 const char* name_of(const char* const (&names)[N], std::size_t code) {
@@ -112,6 +127,20 @@ const char* to_string(BoardMode m) { return name_of(kBoardModeNames, static_cast
 const char* to_string(AckResult r) { return name_of(kAckResultNames, static_cast<std::size_t>(r)); }
 const char* to_string(StrategyId s) { return name_of(kStrategyNames, static_cast<std::size_t>(s)); }
 const char* to_string(ConfigurationState c) { return name_of(kConfigurationNames, static_cast<std::size_t>(c)); }
+const char* to_string(RobotTransferCommand c) {
+  const auto code = static_cast<std::uint8_t>(c);
+  if (code & kSegmentFlag) return "data";
+  return code == 0 ? "invalid" : name_of(kRobotTransferNames, code - 1u);
+}
+const char* to_string(FtTransferCommand c) {
+  const auto code = static_cast<std::uint8_t>(c);
+  if (code & kSegmentFlag) return "data";
+  return code < 0x41 ? "invalid" : name_of(kFtTransferNames, code - 0x41u);
+}
+const char* to_string(TransferRefusal r) {
+  const auto code = static_cast<std::uint8_t>(r);
+  return is_valid_refusal(code) ? kRefusalNames[code - 1] : "invalid";
+}
 
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample) {
   return FtWrenchForce{saturate_s16(w.fx / kForceLsbNewton), saturate_s16(w.fy / kForceLsbNewton),
@@ -256,6 +285,77 @@ Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out) {
   put_le16(&f.data[2], static_cast<std::uint16_t>(m.my));
   put_le16(&f.data[4], static_cast<std::uint16_t>(m.mz));
   put_le16(&f.data[6], m.sample);
+  out = f;
+  return Status::kOk;
+}
+
+// The transfer messages: byte 0 says which fields follow (messages.hpp, RobotTransfer / FtTransfer).
+Status encode(const FtTransfer& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!valid_ft_transfer(m.command) || m.sequence > kSequenceMask ||
+      (m.command == FtTransferCommand::kRefused && !is_valid_refusal(static_cast<std::uint8_t>(m.reason))) ||
+      !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[0] = static_cast<std::uint8_t>(m.command);
+  switch (m.command) {
+    case FtTransferCommand::kData:
+      f.data[0] = static_cast<std::uint8_t>(kSegmentFlag | m.sequence);
+      for (std::size_t i = 0; i < kSegmentBytes; ++i) f.data[1 + i] = m.data[i];
+      break;
+    case FtTransferCommand::kBeginAccepted:
+    case FtTransferCommand::kListEntry:
+      f.data[1] = m.kind;
+      put_le16(&f.data[2], m.layout);
+      put_le32(&f.data[4], m.length);
+      break;
+    case FtTransferCommand::kAcknowledgement:
+      f.data[1] = m.kind;
+      put_le32(&f.data[4], m.offset);
+      break;
+    case FtTransferCommand::kCommitted:
+    case FtTransferCommand::kListEntryCrc:
+      f.data[1] = m.kind;
+      put_le32(&f.data[4], m.crc);
+      break;
+    case FtTransferCommand::kRefused:
+      f.data[1] = m.kind;
+      f.data[2] = static_cast<std::uint8_t>(m.reason);
+      put_le32(&f.data[4], m.detail);
+      break;
+  }
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotTransfer& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!valid_robot_transfer(m.command) || m.sequence > kSequenceMask || !start(m.kKind, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  f.data[0] = static_cast<std::uint8_t>(m.command);
+  switch (m.command) {
+    case RobotTransferCommand::kData:
+      f.data[0] = static_cast<std::uint8_t>(kSegmentFlag | m.sequence);
+      for (std::size_t i = 0; i < kSegmentBytes; ++i) f.data[1 + i] = m.data[i];
+      break;
+    case RobotTransferCommand::kBeginWrite:
+      f.data[1] = m.kind;
+      put_le16(&f.data[2], m.layout);
+      put_le32(&f.data[4], m.length);
+      break;
+    case RobotTransferCommand::kEndWrite:
+      f.data[1] = m.kind;
+      put_le32(&f.data[4], m.crc);
+      break;
+    case RobotTransferCommand::kWhereAmI:
+      f.data[1] = m.kind;
+      put_le32(&f.data[4], m.offset);
+      break;
+    case RobotTransferCommand::kAbort:
+    case RobotTransferCommand::kBeginRead: f.data[1] = m.kind; break;
+    case RobotTransferCommand::kList: break;
+  }
   out = f;
   return Status::kOk;
 }
@@ -410,6 +510,77 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out
   return DecodeResult::kOk;
 }
 
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtTransfer& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  const auto command = static_cast<FtTransferCommand>(f.data[0] & kSegmentFlag ? kSegmentFlag : f.data[0]);
+  if (!valid_ft_transfer(command)) return DecodeResult::kBadValue;
+  if (command == FtTransferCommand::kRefused && !is_valid_refusal(f.data[2])) return DecodeResult::kBadValue;
+  FtTransfer m{};
+  m.command = command;
+  switch (command) {
+    case FtTransferCommand::kData:
+      m.sequence = static_cast<std::uint8_t>(f.data[0] & kSequenceMask);
+      for (std::size_t i = 0; i < kSegmentBytes; ++i) m.data[i] = f.data[1 + i];
+      break;
+    case FtTransferCommand::kBeginAccepted:
+    case FtTransferCommand::kListEntry:
+      m.kind = f.data[1];
+      m.layout = get_le16(&f.data[2]);
+      m.length = get_le32(&f.data[4]);
+      break;
+    case FtTransferCommand::kAcknowledgement:
+      m.kind = f.data[1];
+      m.offset = get_le32(&f.data[4]);
+      break;
+    case FtTransferCommand::kCommitted:
+    case FtTransferCommand::kListEntryCrc:
+      m.kind = f.data[1];
+      m.crc = get_le32(&f.data[4]);
+      break;
+    case FtTransferCommand::kRefused:
+      m.kind = f.data[1];
+      m.reason = static_cast<TransferRefusal>(f.data[2]);
+      m.detail = get_le32(&f.data[4]);
+      break;
+  }
+  out = m;
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotTransfer& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  const auto command = static_cast<RobotTransferCommand>(f.data[0] & kSegmentFlag ? kSegmentFlag : f.data[0]);
+  if (!valid_robot_transfer(command)) return DecodeResult::kBadValue;
+  RobotTransfer m{};
+  m.command = command;
+  switch (command) {
+    case RobotTransferCommand::kData:
+      m.sequence = static_cast<std::uint8_t>(f.data[0] & kSequenceMask);
+      for (std::size_t i = 0; i < kSegmentBytes; ++i) m.data[i] = f.data[1 + i];
+      break;
+    case RobotTransferCommand::kBeginWrite:
+      m.kind = f.data[1];
+      m.layout = get_le16(&f.data[2]);
+      m.length = get_le32(&f.data[4]);
+      break;
+    case RobotTransferCommand::kEndWrite:
+      m.kind = f.data[1];
+      m.crc = get_le32(&f.data[4]);
+      break;
+    case RobotTransferCommand::kWhereAmI:
+      m.kind = f.data[1];
+      m.offset = get_le32(&f.data[4]);
+      break;
+    case RobotTransferCommand::kAbort:
+    case RobotTransferCommand::kBeginRead: m.kind = f.data[1]; break;
+    case RobotTransferCommand::kList: break;
+  }
+  out = m;
+  return DecodeResult::kOk;
+}
+
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
@@ -439,6 +610,8 @@ Status encode_any(const AnyMessage& m, std::uint8_t node_id, CanFrame& out) {
     case MessageKind::kFtProgress: return encode(m.progress, node_id, out);
     case MessageKind::kFtWrenchForce: return encode(m.force, node_id, out);
     case MessageKind::kFtWrenchTorque: return encode(m.torque, node_id, out);
+    case MessageKind::kFtTransfer: return encode(m.transfer, node_id, out);
+    case MessageKind::kRobotTransfer: return encode(m.robot_transfer, node_id, out);
     case MessageKind::kFtHeartbeat: return encode(m.heartbeat, node_id, out);
   }
   return Status::kInvalidArgument;
@@ -460,6 +633,8 @@ DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out
     case MessageKind::kFtProgress: return decode(f, node_id, out.progress);
     case MessageKind::kFtWrenchForce: return decode(f, node_id, out.force);
     case MessageKind::kFtWrenchTorque: return decode(f, node_id, out.torque);
+    case MessageKind::kFtTransfer: return decode(f, node_id, out.transfer);
+    case MessageKind::kRobotTransfer: return decode(f, node_id, out.robot_transfer);
     case MessageKind::kFtHeartbeat: return decode(f, node_id, out.heartbeat);
   }
   return DecodeResult::kUnknownId;

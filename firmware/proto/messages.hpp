@@ -20,6 +20,8 @@
 //   FT_PROGRESS             0x1B0   8   no   board->robot  insertion counts: motions, alignment, learned, Z-
 //   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
 //   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
+//   FT_TRANSFER             0x580   8   no   board->robot  image transfer, the board's side (multiplexed)
+//   ROBOT_TRANSFER          0x600   8   no   robot->board  image transfer, the robot's side (multiplexed)
 //   FT_HEARTBEAT            0x700   8   no   board->robot  NMT state, mode, uptime; v2: version, strategy,
 //                                                         monitors, configuration (4 bytes: version 1)
 //
@@ -63,9 +65,11 @@ enum class MessageKind : std::uint8_t {
   kFtProgress,
   kFtWrenchForce,
   kFtWrenchTorque,
+  kFtTransfer,
+  kRobotTransfer,
   kFtHeartbeat,
 };
-constexpr std::size_t kMessageCount = 12;
+constexpr std::size_t kMessageCount = 14;
 
 enum class Direction : std::uint8_t { kBoardToRobot, kRobotToBoard };
 
@@ -95,6 +99,8 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MessageKind::kFtProgress, "FT_PROGRESS", 0x1B0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtTransfer, "FT_TRANSFER", 0x580, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kRobotTransfer, "ROBOT_TRANSFER", 0x600, 8, false, Direction::kRobotToBoard},
     {MessageKind::kFtHeartbeat, "FT_HEARTBEAT", 0x700, 8, false, Direction::kBoardToRobot, 4},
 };
 
@@ -270,6 +276,60 @@ const char* to_string(AckResult r);
 const char* to_string(StrategyId s);
 const char* to_string(ConfigurationState c);
 
+// ---- Image transfers (docs/can-protocol.md, "Images over CAN (v2)") ----------------------------
+//
+// FT_TRANSFER and ROBOT_TRANSFER are multiplexed by byte 0: a command, or 0x80 | sequence for a
+// data segment of seven bytes (bytes 1-7; sequence = segment number mod 128). The DBC lists each
+// command as a multiplexed group (Command M, mN); data segments are in its comment, because DBC
+// multiplexing names single values, not the range 0x80..0xFF. The image kind is a plain number
+// (persist's kind ids, firmware/persist/record_store.hpp): the codec carries any value, and the
+// transfer engine (firmware/transfer) refuses a kind the board does not take, with a reason.
+
+constexpr std::size_t kSegmentBytes = 7;        // image bytes a data segment carries
+constexpr std::uint8_t kSegmentFlag = 0x80;     // byte 0 of a data segment: 0x80 | sequence
+constexpr std::uint8_t kSequenceMask = 0x7F;    // sequence = segment number mod 128
+
+enum class RobotTransferCommand : std::uint8_t {
+  kBeginWrite = 0x01,  // kind, layout, length
+  kEndWrite = 0x02,    // kind, CRC-32 of the image
+  kAbort = 0x03,       // kind
+  kBeginRead = 0x04,   // kind
+  kList = 0x05,        // -
+  kWhereAmI = 0x06,    // kind, offset: in a read, the robot's acknowledgement (next offset it expects)
+  kData = 0x80,        // a segment: sequence, 7 bytes
+};
+
+enum class FtTransferCommand : std::uint8_t {
+  kBeginAccepted = 0x41,    // kind, layout (read: the image's), length (write: largest; read: the image's)
+  kAcknowledgement = 0x42,  // kind, the next offset the board expects
+  kCommitted = 0x43,        // kind, CRC-32 (write: committed; read: every byte acknowledged)
+  kRefused = 0x44,          // kind, reason, detail
+  kListEntry = 0x45,        // kind, layout, length (kind 0 ends the list: length = images listed)
+  kListEntryCrc = 0x46,     // kind, CRC-32
+  kData = 0x80,             // a segment of a read: sequence, 7 bytes
+};
+
+// FT_TRANSFER refused: why (1..9), with a detail word (docs/can-protocol.md lists what it holds).
+enum class TransferRefusal : std::uint8_t {
+  kUnknownKind = 1,
+  kLayoutVersion = 2,
+  kSize = 3,
+  kCrc = 4,
+  kConfigurationMismatch = 5,  // the image does not match the board's configuration
+  kBusy = 6,                   // a strategy moves the robot
+  kStoreFull = 7,
+  kOutOfSequence = 8,
+  kNotAuthenticated = 9,
+};
+constexpr std::uint8_t kTransferRefusalCount = 9;  // codes 1..9
+constexpr bool is_valid_refusal(std::uint8_t r) { return r >= 1 && r <= kTransferRefusalCount; }
+// Segment number -> the sequence in byte 0 (mod 128).
+constexpr std::uint8_t segment_sequence(std::uint32_t segment) { return static_cast<std::uint8_t>(segment & kSequenceMask); }
+// The DBC's names (VAL_), as the other codes' to_string; every data segment (0x80..0xFF) is "data".
+const char* to_string(RobotTransferCommand c);
+const char* to_string(FtTransferCommand c);
+const char* to_string(TransferRefusal r);
+
 // CANopen NMT states carried in FT_HEARTBEAT.NmtState.
 constexpr std::uint8_t kNmtStopped = 0x04;
 constexpr std::uint8_t kNmtOperational = 0x05;
@@ -374,6 +434,38 @@ constexpr float kTorqueLsbNewtonMetre = 0.001f;
 FtWrenchForce make_force(const Wrench& w, std::uint16_t sample);
 FtWrenchTorque make_torque(const Wrench& w, std::uint16_t sample);
 
+// The robot's side of a transfer. Only the fields of `command` are carried (encode() writes zeros
+// for the others; decode() leaves them 0): begin write kind, layout, length; end write kind, crc;
+// abort and begin read kind; where am I kind, offset; data sequence, data.
+struct RobotTransfer {
+  static constexpr MessageKind kKind = MessageKind::kRobotTransfer;
+  RobotTransferCommand command;
+  std::uint8_t sequence;   // data: segment number mod 128 (0..127)
+  std::uint8_t kind;       // image kind
+  std::uint16_t layout;    // begin write: the image's layout version
+  std::uint32_t length;    // begin write: the image's length in bytes
+  std::uint32_t crc;       // end write: CRC-32 (ISO-HDLC) of the image
+  std::uint32_t offset;    // where am I: in a read, the next offset the robot expects; 0 in a write
+  std::uint8_t data[kSegmentBytes];  // data: image bytes (past the image's end: 0)
+};
+
+// The board's side of a transfer, likewise: begin accepted kind, layout, length; acknowledgement
+// kind, offset; committed kind, crc; refused kind, reason, detail; list entry kind, layout,
+// length; list entry CRC kind, crc; data sequence, data.
+struct FtTransfer {
+  static constexpr MessageKind kKind = MessageKind::kFtTransfer;
+  FtTransferCommand command;
+  std::uint8_t sequence;
+  std::uint8_t kind;
+  std::uint16_t layout;
+  std::uint32_t length;
+  std::uint32_t offset;
+  std::uint32_t crc;
+  TransferRefusal reason;
+  std::uint32_t detail;
+  std::uint8_t data[kSegmentBytes];
+};
+
 // Version 2 sends 8 bytes; a 4-byte frame is version 1 and decodes with protocol_version 1 and the
 // version-2 fields 0. encode() writes the version-1 form when protocol_version is 1 (for tools that
 // write version-1 captures), the version-2 form otherwise.
@@ -411,6 +503,8 @@ Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtTransfer& m, std::uint8_t node_id, CanFrame& out);     // + a sequence above 127
+Status encode(const RobotTransfer& m, std::uint8_t node_id, CanFrame& out);  // + a sequence above 127
 Status encode(const FtHeartbeat& m, std::uint8_t node_id, CanFrame& out);
 
 // Each checks id, format, length, CRC (E2E messages) and value ranges, in that order.
@@ -425,6 +519,8 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtTransfer& out);     // kBadValue: unknown command, reason
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotTransfer& out);  // kBadValue: unknown command
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtHeartbeat& out);
 
 // Any frame of either direction: identifies it, then decodes into the member of that kind (the
@@ -442,6 +538,8 @@ struct AnyMessage {
   FtProgress progress;
   FtWrenchForce force;
   FtWrenchTorque torque;
+  FtTransfer transfer;
+  RobotTransfer robot_transfer;
   FtHeartbeat heartbeat;
 };
 DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out);

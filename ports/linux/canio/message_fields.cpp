@@ -32,6 +32,88 @@ FieldValue field(const char* name, std::int64_t raw, double factor = 1.0, const 
   return FieldValue{name, raw, static_cast<double>(raw) * factor, text};
 }
 
+// A transfer message's multiplexor (byte 0): the command, or 0x80 | sequence for a data segment.
+template <typename Transfer>
+std::int64_t transfer_command(const Transfer& t) {
+  return t.command == decltype(t.command)::kData ? (proto::kSegmentFlag | t.sequence) : static_cast<std::uint8_t>(t.command);
+}
+template <typename Transfer>
+void set_transfer_command(Transfer& t, std::int64_t v) {
+  const bool data = v >= proto::kSegmentFlag && v <= 0xFF;
+  t.command = data ? decltype(t.command)::kData : static_cast<decltype(t.command)>(v);
+  t.sequence = data ? static_cast<std::uint8_t>(v & proto::kSequenceMask) : 0;
+}
+
+// The multiplexor and the signals of its command, in DBC order; a data segment's bytes are not
+// DBC signals (docs/ftskill.dbc's comment on the message), so it shows only the command.
+std::vector<FieldValue> fields_of(const proto::FtTransfer& t) {
+  using C = proto::FtTransferCommand;
+  const std::int64_t command = transfer_command(t);
+  std::vector<FieldValue> f{field("Command", command, 1.0, code_text<C>(command))};
+  switch (t.command) {
+    case C::kBeginAccepted:
+      f.insert(f.end(), {field("AcceptedKind", t.kind), field("AcceptedLayout", t.layout), field("AcceptedLength", t.length)});
+      break;
+    case C::kAcknowledgement: f.insert(f.end(), {field("AckKind", t.kind), field("AckOffset", t.offset)}); break;
+    case C::kCommitted: f.insert(f.end(), {field("CommittedKind", t.kind), field("CommittedCrc32", t.crc)}); break;
+    case C::kRefused:
+      f.insert(f.end(), {field("RefusedKind", t.kind),
+                         field("RefusedReason", static_cast<std::int64_t>(t.reason), 1.0,
+                               code_text<proto::TransferRefusal>(static_cast<std::int64_t>(t.reason))),
+                         field("RefusedDetail", t.detail)});
+      break;
+    case C::kListEntry:
+      f.insert(f.end(), {field("EntryKind", t.kind), field("EntryLayout", t.layout), field("EntryLength", t.length)});
+      break;
+    case C::kListEntryCrc: f.insert(f.end(), {field("EntryCrcKind", t.kind), field("EntryCrc32", t.crc)}); break;
+    case C::kData: break;
+  }
+  return f;
+}
+
+std::vector<FieldValue> fields_of(const proto::RobotTransfer& t) {
+  using C = proto::RobotTransferCommand;
+  const std::int64_t command = transfer_command(t);
+  std::vector<FieldValue> f{field("Command", command, 1.0, code_text<C>(command))};
+  switch (t.command) {
+    case C::kBeginWrite:
+      f.insert(f.end(), {field("WriteKind", t.kind), field("WriteLayout", t.layout), field("WriteLength", t.length)});
+      break;
+    case C::kEndWrite: f.insert(f.end(), {field("EndKind", t.kind), field("EndCrc32", t.crc)}); break;
+    case C::kAbort: f.push_back(field("AbortKind", t.kind)); break;
+    case C::kBeginRead: f.push_back(field("ReadKind", t.kind)); break;
+    case C::kWhereAmI: f.insert(f.end(), {field("WhereKind", t.kind), field("WhereOffset", t.offset)}); break;
+    case C::kList:
+    case C::kData: break;
+  }
+  return f;
+}
+
+bool set_field(proto::FtTransfer& t, const std::string& n, std::int64_t v) {
+  if (n == "Command") set_transfer_command(t, v);
+  else if (n == "AcceptedKind" || n == "AckKind" || n == "CommittedKind" || n == "RefusedKind" || n == "EntryKind" ||
+           n == "EntryCrcKind") t.kind = static_cast<std::uint8_t>(v);
+  else if (n == "AcceptedLayout" || n == "EntryLayout") t.layout = static_cast<std::uint16_t>(v);
+  else if (n == "AcceptedLength" || n == "EntryLength") t.length = static_cast<std::uint32_t>(v);
+  else if (n == "AckOffset") t.offset = static_cast<std::uint32_t>(v);
+  else if (n == "CommittedCrc32" || n == "EntryCrc32") t.crc = static_cast<std::uint32_t>(v);
+  else if (n == "RefusedReason") t.reason = static_cast<proto::TransferRefusal>(v);
+  else if (n == "RefusedDetail") t.detail = static_cast<std::uint32_t>(v);
+  else return false;
+  return true;
+}
+
+bool set_field(proto::RobotTransfer& t, const std::string& n, std::int64_t v) {
+  if (n == "Command") set_transfer_command(t, v);
+  else if (n == "WriteKind" || n == "EndKind" || n == "AbortKind" || n == "ReadKind" || n == "WhereKind") t.kind = static_cast<std::uint8_t>(v);
+  else if (n == "WriteLayout") t.layout = static_cast<std::uint16_t>(v);
+  else if (n == "WriteLength") t.length = static_cast<std::uint32_t>(v);
+  else if (n == "EndCrc32") t.crc = static_cast<std::uint32_t>(v);
+  else if (n == "WhereOffset") t.offset = static_cast<std::uint32_t>(v);
+  else return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
@@ -80,6 +162,8 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
     case K::kFtWrenchTorque:
       return {field("Mx", m.torque.mx, 0.001), field("My", m.torque.my, 0.001), field("Mz", m.torque.mz, 0.001),
               field("Sample", m.torque.sample)};
+    case K::kFtTransfer: return fields_of(m.transfer);
+    case K::kRobotTransfer: return fields_of(m.robot_transfer);
     case K::kFtHeartbeat:
       return {field("NmtState", m.heartbeat.nmt_state),
               field("Mode", static_cast<std::int64_t>(m.heartbeat.mode), 1.0, mode_text(static_cast<std::int64_t>(m.heartbeat.mode))),
@@ -177,6 +261,8 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         else if (n == "Sample") m.torque.sample = static_cast<std::uint16_t>(v);
         else known = false;
         break;
+      case K::kFtTransfer: known = set_field(m.transfer, n, v); break;
+      case K::kRobotTransfer: known = set_field(m.robot_transfer, n, v); break;
       case K::kFtHeartbeat:
         if (n == "NmtState") m.heartbeat.nmt_state = static_cast<std::uint8_t>(v);
         else if (n == "Mode") m.heartbeat.mode = static_cast<proto::BoardMode>(v);

@@ -24,6 +24,22 @@ using FieldTable = std::map<std::string, FieldAccess>;
         [](proto::AnyMessage& m, std::int64_t v) { m.member.field = static_cast<type>(v); }        \
   }
 
+// The multiplexor of a transfer message: byte 0 is the command, or 0x80 | sequence for a data segment.
+template <typename Message, typename Command>
+FieldAccess transfer_command(Message proto::AnyMessage::*member) {
+  return FieldAccess{[member](const proto::AnyMessage& m) {
+                       const Message& t = m.*member;
+                       return static_cast<std::int64_t>(t.command == Command::kData ? (proto::kSegmentFlag | t.sequence)
+                                                                                    : static_cast<std::uint8_t>(t.command));
+                     },
+                     [member](proto::AnyMessage& m, std::int64_t v) {
+                       Message& t = m.*member;
+                       const bool data = (v & proto::kSegmentFlag) != 0;
+                       t.command = data ? Command::kData : static_cast<Command>(v);
+                       t.sequence = data ? static_cast<std::uint8_t>(v & proto::kSequenceMask) : 0;
+                     }};
+}
+
 // Signal name -> field, per message kind. "Crc" is not a field (computed by the encoder).
 inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
   using K = proto::MessageKind;
@@ -81,6 +97,34 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
         {"My", FTSKILL_FIELD(torque, my, std::int16_t)},
         {"Mz", FTSKILL_FIELD(torque, mz, std::int16_t)},
         {"Sample", FTSKILL_FIELD(torque, sample, std::uint16_t)}}},
+      {K::kFtTransfer,
+       {{"Command", transfer_command<proto::FtTransfer, proto::FtTransferCommand>(&proto::AnyMessage::transfer)},
+        {"AcceptedKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"AcceptedLayout", FTSKILL_FIELD(transfer, layout, std::uint16_t)},
+        {"AcceptedLength", FTSKILL_FIELD(transfer, length, std::uint32_t)},
+        {"AckKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"AckOffset", FTSKILL_FIELD(transfer, offset, std::uint32_t)},
+        {"CommittedKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"CommittedCrc32", FTSKILL_FIELD(transfer, crc, std::uint32_t)},
+        {"RefusedKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"RefusedReason", FTSKILL_FIELD(transfer, reason, proto::TransferRefusal)},
+        {"RefusedDetail", FTSKILL_FIELD(transfer, detail, std::uint32_t)},
+        {"EntryKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"EntryLayout", FTSKILL_FIELD(transfer, layout, std::uint16_t)},
+        {"EntryLength", FTSKILL_FIELD(transfer, length, std::uint32_t)},
+        {"EntryCrcKind", FTSKILL_FIELD(transfer, kind, std::uint8_t)},
+        {"EntryCrc32", FTSKILL_FIELD(transfer, crc, std::uint32_t)}}},
+      {K::kRobotTransfer,
+       {{"Command", transfer_command<proto::RobotTransfer, proto::RobotTransferCommand>(&proto::AnyMessage::robot_transfer)},
+        {"WriteKind", FTSKILL_FIELD(robot_transfer, kind, std::uint8_t)},
+        {"WriteLayout", FTSKILL_FIELD(robot_transfer, layout, std::uint16_t)},
+        {"WriteLength", FTSKILL_FIELD(robot_transfer, length, std::uint32_t)},
+        {"EndKind", FTSKILL_FIELD(robot_transfer, kind, std::uint8_t)},
+        {"EndCrc32", FTSKILL_FIELD(robot_transfer, crc, std::uint32_t)},
+        {"AbortKind", FTSKILL_FIELD(robot_transfer, kind, std::uint8_t)},
+        {"ReadKind", FTSKILL_FIELD(robot_transfer, kind, std::uint8_t)},
+        {"WhereKind", FTSKILL_FIELD(robot_transfer, kind, std::uint8_t)},
+        {"WhereOffset", FTSKILL_FIELD(robot_transfer, offset, std::uint32_t)}}},
       {K::kFtHeartbeat,
        {{"NmtState", FTSKILL_FIELD(heartbeat, nmt_state, std::uint8_t)},
         {"Mode", FTSKILL_FIELD(heartbeat, mode, proto::BoardMode)},

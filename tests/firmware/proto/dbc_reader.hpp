@@ -1,5 +1,8 @@
 // tests/firmware/proto/dbc_reader.hpp — a small, independent reader of the DBC subset ftskill uses
-// (BO_, SG_ with Intel byte order, VAL_), and bit-level signal pack/unpack done from the DBC alone.
+// (BO_, SG_ with Intel byte order and simple multiplexing, VAL_), and bit-level signal pack/unpack
+// done from the DBC alone. Multiplexing as DBC files write it: `SG_ Name M :` is the message's
+// multiplexor, `SG_ Name m7 :` a signal present only when the multiplexor's raw value is 7; other
+// signals are always present. Extended multiplexing (mNM, SG_MUL_VAL_) is refused.
 // Host-only test code: it shares nothing with firmware/proto, so it can catch a drifted layout.
 #pragma once
 
@@ -20,6 +23,8 @@ struct DbcSignal {
   bool intel = true, is_signed = false;
   double factor = 1, offset = 0, min = 0, max = 0;
   std::string unit;
+  bool multiplexor = false;  // `M`
+  int multiplexed_by = -1;   // `mN`: N; -1 for a signal present in every frame
   // Raw (integer) range implied by [min|max] and the factor.
   std::int64_t raw_min() const { return static_cast<std::int64_t>((min - offset) / factor + (min < 0 ? -0.5 : 0.5)); }
   std::int64_t raw_max() const { return static_cast<std::int64_t>((max - offset) / factor + (max < 0 ? -0.5 : 0.5)); }
@@ -35,6 +40,16 @@ struct DbcMessage {
   int dlc = 0;
   std::vector<DbcSignal> signals;
   std::map<std::string, std::map<std::int64_t, std::string>> values;  // VAL_ tables per signal
+
+  const DbcSignal* multiplexor() const {
+    for (const DbcSignal& s : signals) {
+      if (s.multiplexor) return &s;
+    }
+    return nullptr;
+  }
+  // Whether signal s is in a frame whose multiplexor holds `mux` (every signal of a message without
+  // a multiplexor is).
+  static bool present(const DbcSignal& s, std::int64_t mux) { return s.multiplexed_by < 0 || s.multiplexed_by == mux; }
 };
 
 inline std::vector<DbcMessage> read_dbc(const std::string& path) {
@@ -42,7 +57,7 @@ inline std::vector<DbcMessage> read_dbc(const std::string& path) {
   if (!in) throw std::runtime_error("cannot open " + path);
   const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) (\w+)\s*$)");
   const std::regex sg(
-      R"re(^ SG_ (\w+) : (\d+)\|(\d+)@([01])([+-]) \(([^,]+),([^)]+)\) \[([^|]+)\|([^\]]+)\] "([^"]*)" (.*)$)re");
+      R"re(^ SG_ (\w+)(?: (M|m\d+))? : (\d+)\|(\d+)@([01])([+-]) \(([^,]+),([^)]+)\) \[([^|]+)\|([^\]]+)\] "([^"]*)" (.*)$)re");
   const std::regex val(R"(^VAL_ (\d+) (\w+) (.*);\s*$)");
   std::vector<DbcMessage> out;
   std::string line;
@@ -58,21 +73,29 @@ inline std::vector<DbcMessage> read_dbc(const std::string& path) {
       msg.sender = m[4];
       out.push_back(msg);
     } else if (line.rfind(" SG_", 0) == 0) {
-      if (!std::regex_match(line, m, sg) || out.empty()) {
+      if (!std::regex_match(line, m, sg) || out.empty()) {  // mNM (extended multiplexing) lands here
         throw std::runtime_error(path + ":" + std::to_string(line_no) + ": unreadable SG_ line");
       }
       DbcSignal s;
       s.name = m[1];
-      s.start = std::stoi(m[2]);
-      s.length = std::stoi(m[3]);
-      s.intel = m[4] == "1";
-      s.is_signed = m[5] == "-";
-      s.factor = std::stod(m[6]);
-      s.offset = std::stod(m[7]);
-      s.min = std::stod(m[8]);
-      s.max = std::stod(m[9]);
-      s.unit = m[10];
+      const std::string mux = m[2];
+      s.multiplexor = mux == "M";
+      if (!mux.empty() && mux != "M") s.multiplexed_by = std::stoi(mux.substr(1));
+      s.start = std::stoi(m[3]);
+      s.length = std::stoi(m[4]);
+      s.intel = m[5] == "1";
+      s.is_signed = m[6] == "-";
+      s.factor = std::stod(m[7]);
+      s.offset = std::stod(m[8]);
+      s.min = std::stod(m[9]);
+      s.max = std::stod(m[10]);
+      s.unit = m[11];
+      if (s.multiplexor && out.back().multiplexor() != nullptr) {
+        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": a second multiplexor");
+      }
       out.back().signals.push_back(s);
+    } else if (line.rfind("SG_MUL_VAL_", 0) == 0) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": extended multiplexing is not read");
     } else if (std::regex_match(line, m, val)) {
       const auto id = static_cast<std::uint32_t>(std::stoul(m[1]));
       std::istringstream rest(m[3].str());
@@ -86,6 +109,13 @@ inline std::vector<DbcMessage> read_dbc(const std::string& path) {
           std::getline(rest, text, '"');
           msg.values[m[2]][v] = text;
         }
+      }
+    }
+  }
+  for (const DbcMessage& msg : out) {
+    for (const DbcSignal& s : msg.signals) {
+      if (s.multiplexed_by >= 0 && msg.multiplexor() == nullptr) {
+        throw std::runtime_error(path + ": " + msg.name + "." + s.name + " is multiplexed, the message has no multiplexor");
       }
     }
   }

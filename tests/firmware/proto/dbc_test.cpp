@@ -51,13 +51,26 @@ std::uint8_t reference_e2e_crc(std::uint32_t id, const std::uint8_t* data) {
   return reference_crc8(buf, 9);
 }
 
-// Random raw values inside the DBC's range for every signal of a message (a random unit vector for
-// the tool orientation, whose decoder also checks the length).
-std::map<std::string, std::int64_t> random_raw(const DbcMessage& m, std::mt19937& rng) {
+// The multiplexor values a test picks from: the VAL_ table of the message's multiplexor (the
+// commands; a transfer's data segments are not DBC values and have tests of their own); {-1} for
+// a message without a multiplexor.
+std::vector<std::int64_t> mux_values(const DbcMessage& m) {
+  const DbcSignal* mux = m.multiplexor();
+  if (mux == nullptr) return {-1};
+  std::vector<std::int64_t> v;
+  for (const auto& entry : m.values.at(mux->name)) v.push_back(entry.first);
+  return v;
+}
+
+// Random raw values inside the DBC's range for every signal of a message present with multiplexor
+// value `mux` (the multiplexor itself holds mux), a random unit vector for the tool orientation,
+// whose decoder also checks the length.
+std::map<std::string, std::int64_t> random_raw(const DbcMessage& m, std::mt19937& rng, std::int64_t mux = -1) {
   std::map<std::string, std::int64_t> v;
   for (const DbcSignal& s : m.signals) {
+    if (!DbcMessage::present(s, mux)) continue;
     std::uniform_int_distribution<std::int64_t> d(s.raw_min(), s.raw_max());
-    v[s.name] = d(rng);
+    v[s.name] = s.multiplexor ? mux : d(rng);
   }
   if (m.name == "ROBOT_TOOL_ORIENTATION") {
     std::normal_distribution<double> n(0.0, 1.0);
@@ -72,6 +85,26 @@ std::map<std::string, std::int64_t> random_raw(const DbcMessage& m, std::mt19937
     v["Motions"] = v["AlignmentMotions"] + v["ZMinusMotions"];
   }
   return v;
+}
+
+// The frame the DBC describes for these raw values (E2E CRC computed by the reference).
+CanFrame frame_of(const DbcMessage& m, const std::map<std::string, std::int64_t>& raw, std::int64_t mux) {
+  CanFrame frame;
+  frame.id = m.id;
+  frame.dlc = static_cast<std::uint8_t>(m.dlc);
+  for (const DbcSignal& s : m.signals) {
+    if (s.name != "Crc" && DbcMessage::present(s, mux)) insert(s, raw.at(s.name), frame.data);
+  }
+  bool e2e = false;
+  for (const DbcSignal& s : m.signals) e2e = e2e || s.name == "Crc";
+  if (e2e) frame.data[0] = reference_e2e_crc(frame.id, frame.data);
+  return frame;
+}
+
+// A multiplexor value for iteration i: every command in turn.
+std::int64_t mux_for(const DbcMessage& m, int iteration) {
+  const std::vector<std::int64_t> v = mux_values(m);
+  return v[static_cast<std::size_t>(iteration) % v.size()];
 }
 
 proto::MessageKind kind_of(const DbcMessage& m) {
@@ -123,16 +156,20 @@ TEST(Dbc, EncoderPutsEveryFieldWhereTheDbcSaysAndLeavesOtherBitsZero) {
     const proto::MessageKind kind = kind_of(m);
     const FieldTable& fields = field_tables().at(kind);
     for (int iteration = 0; iteration < 300; ++iteration) {
-      const auto raw = random_raw(m, rng);
+      const std::int64_t mux = mux_for(m, iteration);
+      const auto raw = random_raw(m, rng, mux);
       proto::AnyMessage msg{};
       msg.kind = kind;
-      for (const auto& f : fields) f.second.set(msg, raw.at(f.first));
+      for (const auto& r : raw) {
+        if (r.first != "Crc") fields.at(r.first).set(msg, r.second);
+      }
       CanFrame frame;
       CHECK_TEXT(ok(proto::encode_any(msg, kNode, frame)), m.name.c_str());
       CHECK_EQUAL(m.id, frame.id);
       CHECK_EQUAL(m.dlc, frame.dlc);
       std::uint8_t covered[8] = {};
       for (const DbcSignal& s : m.signals) {
+        if (!DbcMessage::present(s, mux)) continue;  // its bits belong to another command
         const std::int64_t got = extract(s, frame.data);
         if (s.name == "Crc") {
           CHECK_EQUAL_TEXT(reference_e2e_crc(frame.id, frame.data), got, m.name.c_str());
@@ -152,19 +189,15 @@ TEST(Dbc, DecoderReadsEveryFieldFromWhereTheDbcSays) {
     const proto::MessageKind kind = kind_of(m);
     const FieldTable& fields = field_tables().at(kind);
     for (int iteration = 0; iteration < 300; ++iteration) {
-      const auto raw = random_raw(m, rng);
-      CanFrame frame;
-      frame.id = m.id;
-      frame.dlc = static_cast<std::uint8_t>(m.dlc);
-      for (const DbcSignal& s : m.signals) {
-        if (s.name != "Crc") insert(s, raw.at(s.name), frame.data);
-      }
-      if (proto::info(kind).e2e) frame.data[0] = reference_e2e_crc(frame.id, frame.data);
+      const std::int64_t mux = mux_for(m, iteration);
+      const auto raw = random_raw(m, rng, mux);
       proto::AnyMessage msg{};
-      const proto::DecodeResult r = proto::decode_any(frame, kNode, msg);
+      const proto::DecodeResult r = proto::decode_any(frame_of(m, raw, mux), kNode, msg);
       STRCMP_EQUAL_TEXT("ok", proto::to_string(r), m.name.c_str());
       CHECK_TRUE(msg.kind == kind);
-      for (const auto& f : fields) CHECK_EQUAL_TEXT(raw.at(f.first), f.second.get(msg), (m.name + "." + f.first).c_str());
+      for (const auto& f : fields) {
+        if (raw.count(f.first) == 1) CHECK_EQUAL_TEXT(raw.at(f.first), f.second.get(msg), (m.name + "." + f.first).c_str());
+      }
     }
   }
 }
@@ -172,29 +205,102 @@ TEST(Dbc, DecoderReadsEveryFieldFromWhereTheDbcSays) {
 TEST(Dbc, DecoderRefusesRawValuesJustOutsideTheDbcRange) {
   int refused_checks = 0;
   for (const DbcMessage& m : dbc()) {
-    const proto::MessageKind kind = kind_of(m);
-    for (const DbcSignal& s : m.signals) {
-      if (s.name == "Crc") continue;
-      for (const std::int64_t bad : {s.raw_max() + 1, s.raw_min() - 1}) {
-        if (bad > s.bit_max() || bad < s.bit_min()) continue;  // the bits cannot carry it
-        std::mt19937 rng(6);
-        auto raw = random_raw(m, rng);
-        raw[s.name] = bad;
-        CanFrame frame;
-        frame.id = m.id;
-        frame.dlc = static_cast<std::uint8_t>(m.dlc);
-        for (const DbcSignal& t : m.signals) {
-          if (t.name != "Crc") insert(t, raw.at(t.name), frame.data);
+    for (const std::int64_t mux : mux_values(m)) {
+      for (const DbcSignal& s : m.signals) {
+        if (s.name == "Crc" || !DbcMessage::present(s, mux)) continue;
+        for (const std::int64_t bad : {s.raw_max() + 1, s.raw_min() - 1}) {
+          if (bad > s.bit_max() || bad < s.bit_min()) continue;  // the bits cannot carry it
+          std::mt19937 rng(6);
+          auto raw = random_raw(m, rng, mux);
+          raw[s.name] = bad;
+          proto::AnyMessage msg{};
+          STRCMP_EQUAL_TEXT("bad value", proto::to_string(proto::decode_any(frame_of(m, raw, mux), kNode, msg)),
+                            (m.name + "." + s.name + " = " + std::to_string(bad)).c_str());
+          ++refused_checks;
         }
-        if (proto::info(kind).e2e) frame.data[0] = reference_e2e_crc(frame.id, frame.data);
-        proto::AnyMessage msg{};
-        STRCMP_EQUAL_TEXT("bad value", proto::to_string(proto::decode_any(frame, kNode, msg)),
-                          (m.name + "." + s.name + " = " + std::to_string(bad)).c_str());
-        ++refused_checks;
       }
     }
   }
   CHECK(refused_checks >= 15);  // counters, primitives, codes, modes, zones, progress ...
+}
+
+// A transfer's byte 0 is a command of the DBC's table or a data segment (128..255, the DBC's
+// comment); every other value is refused, whatever the other bytes hold.
+TEST(Dbc, TransferDecodersRefuseEveryCommandTheDbcDoesNotName) {
+  for (const char* name : {"FT_TRANSFER", "ROBOT_TRANSFER"}) {
+    const DbcMessage& m = dbc_message(name);
+    const auto& commands = m.values.at(m.multiplexor()->name);
+    for (int code = 0; code <= 0xFF; ++code) {
+      CanFrame frame;
+      frame.id = m.id;
+      frame.dlc = 8;
+      frame.data[0] = static_cast<std::uint8_t>(code);
+      frame.data[2] = 1;  // a valid refusal reason, so only the command decides
+      proto::AnyMessage msg{};
+      const bool named = commands.count(code) == 1 || code >= 0x80;
+      STRCMP_EQUAL_TEXT(named ? "ok" : "bad value", proto::to_string(proto::decode_any(frame, kNode, msg)),
+                        (std::string(name) + " command " + std::to_string(code)).c_str());
+    }
+  }
+}
+
+namespace {
+
+// The DBC's comment on a message (CM_ BO_), read here from the file.
+std::string message_comment(std::uint32_t id) {
+  std::ifstream in(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
+  std::string line;
+  const std::string key = "CM_ BO_ " + std::to_string(id) + " \"";
+  while (std::getline(in, line)) {
+    if (line.rfind(key, 0) == 0) return line.substr(key.size());
+  }
+  return "";
+}
+
+}  // namespace
+
+// Data segments are not DBC signals (multiplexing names single values); the DBC's comment says
+// where they are, and the codec puts them there: byte 0 = 128 + sequence, bytes 1-7 the data.
+TEST(Dbc, TransferDataSegmentsAreWhereTheDbcCommentSays) {
+  for (const char* name : {"FT_TRANSFER", "ROBOT_TRANSFER"}) {
+    const std::string comment = message_comment(dbc_message(name).id);
+    CHECK_TEXT(comment.find("128..255 is a data segment") != std::string::npos, name);
+    CHECK_TEXT(comment.find("sequence = Command - 128") != std::string::npos, name);
+    CHECK_TEXT(comment.find("bytes 1-7 the image's bytes") != std::string::npos, name);
+  }
+  std::mt19937 rng(8);
+  for (int sequence = 0; sequence < 128; ++sequence) {
+    proto::AnyMessage board{};
+    board.kind = proto::MessageKind::kFtTransfer;
+    board.transfer.command = proto::FtTransferCommand::kData;
+    board.transfer.sequence = static_cast<std::uint8_t>(sequence);
+    proto::AnyMessage robot{};
+    robot.kind = proto::MessageKind::kRobotTransfer;
+    robot.robot_transfer.command = proto::RobotTransferCommand::kData;
+    robot.robot_transfer.sequence = static_cast<std::uint8_t>(sequence);
+    for (std::size_t i = 0; i < proto::kSegmentBytes; ++i) {
+      board.transfer.data[i] = static_cast<std::uint8_t>(rng());
+      robot.robot_transfer.data[i] = static_cast<std::uint8_t>(rng());
+    }
+    for (const proto::AnyMessage* msg : {&board, &robot}) {
+      CanFrame frame;
+      CHECK_TRUE(ok(proto::encode_any(*msg, kNode, frame)));
+      CHECK_EQUAL(128 + sequence, frame.data[0]);
+      const std::uint8_t* data = msg == &board ? board.transfer.data : robot.robot_transfer.data;
+      for (std::size_t i = 0; i < proto::kSegmentBytes; ++i) CHECK_EQUAL(data[i], frame.data[1 + i]);
+      proto::AnyMessage back{};
+      CHECK_TRUE(proto::decode_any(frame, kNode, back) == proto::DecodeResult::kOk);
+      CanFrame again;
+      CHECK_TRUE(ok(proto::encode_any(back, kNode, again)));
+      MEMCMP_EQUAL(frame.data, again.data, 8);
+    }
+  }
+  proto::AnyMessage bad{};
+  bad.kind = proto::MessageKind::kRobotTransfer;
+  bad.robot_transfer.command = proto::RobotTransferCommand::kData;
+  bad.robot_transfer.sequence = 128;
+  CanFrame frame;
+  CHECK_TRUE(proto::encode_any(bad, kNode, frame) == Status::kInvalidArgument);
 }
 
 TEST(Dbc, ValueTablesSpellPrimitivesAndFaultCodesAsTheCodeDoes) {
@@ -232,6 +338,16 @@ TEST(Dbc, EveryWireCodeIsNamedAsTheDbcNamesIt) {
   check_value_table<proto::AckResult>("ROBOT_MOTION_ACK", "Result", 2);
   check_value_table<proto::StrategyId>("FT_HEARTBEAT", "Strategy", proto::kStrategyIdCount);
   check_value_table<proto::ConfigurationState>("FT_HEARTBEAT", "Configuration", 2);
+  check_value_table<proto::RobotTransferCommand>("ROBOT_TRANSFER", "Command", 6, 1);
+  check_value_table<proto::FtTransferCommand>("FT_TRANSFER", "Command", 6, 0x41);
+  check_value_table<proto::TransferRefusal>("FT_TRANSFER", "RefusedReason", proto::kTransferRefusalCount, 1);
+  STRCMP_EQUAL("invalid", proto::to_string(static_cast<proto::RobotTransferCommand>(0)));
+  STRCMP_EQUAL("invalid", proto::to_string(static_cast<proto::FtTransferCommand>(0x40)));
+  STRCMP_EQUAL("invalid", proto::to_string(static_cast<proto::TransferRefusal>(0)));
+  for (int code = 0x80; code <= 0xFF; ++code) {  // the data segments: the DBC's comment, not a VAL_
+    STRCMP_EQUAL("data", proto::to_string(static_cast<proto::RobotTransferCommand>(code)));
+    STRCMP_EQUAL("data", proto::to_string(static_cast<proto::FtTransferCommand>(code)));
+  }
 }
 
 namespace {

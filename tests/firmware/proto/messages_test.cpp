@@ -242,3 +242,88 @@ TEST(Messages, OnlyTheHeartbeatTakesAVersionOneLength) {
     }
   }
 }
+
+// ---- image transfers ----------------------------------------------------------------------------
+
+TEST(Messages, TransferCommandsCarryOnlyTheirOwnFields) {
+  RobotTransfer begin{};
+  begin.command = RobotTransferCommand::kBeginWrite;
+  begin.kind = 3;
+  begin.layout = 0x0102;
+  begin.length = 0x0A0B0C0D;
+  begin.crc = 0xFFFFFFFF;  // not a begin write field: neither sent nor read back
+  begin.offset = 77;
+  CanFrame f;
+  CHECK_TRUE(ok(encode(begin, 2, f)));
+  CHECK_EQUAL(0x602u, f.id);
+  const std::uint8_t want[8] = {0x01, 3, 0x02, 0x01, 0x0D, 0x0C, 0x0B, 0x0A};
+  MEMCMP_EQUAL(want, f.data, 8);
+  RobotTransfer back{};
+  CHECK_TRUE(decode(f, 2, back) == DecodeResult::kOk);
+  CHECK_TRUE(back.command == RobotTransferCommand::kBeginWrite);
+  CHECK_EQUAL(3, back.kind);
+  CHECK_EQUAL(0x0102, back.layout);
+  CHECK_EQUAL(0x0A0B0C0Du, back.length);
+  CHECK_EQUAL(0u, back.crc);
+  CHECK_EQUAL(0u, back.offset);
+}
+
+TEST(Messages, ARefusalCarriesItsReasonAndDetail) {
+  FtTransfer r{};
+  r.command = FtTransferCommand::kRefused;
+  r.kind = 2;
+  r.reason = TransferRefusal::kCrc;
+  r.detail = 0xCBF43926;
+  CanFrame f;
+  CHECK_TRUE(ok(encode(r, 1, f)));
+  CHECK_EQUAL(0x581u, f.id);
+  const std::uint8_t want[8] = {0x44, 2, 4, 0, 0x26, 0x39, 0xF4, 0xCB};
+  MEMCMP_EQUAL(want, f.data, 8);
+  FtTransfer back{};
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_TRUE(back.reason == TransferRefusal::kCrc);
+  CHECK_EQUAL(0xCBF43926u, back.detail);
+  STRCMP_EQUAL("crc", to_string(back.reason));
+  // Reasons run 1..9: 0 and 10 are refused both ways.
+  for (const std::uint8_t bad : {std::uint8_t{0}, std::uint8_t{10}}) {
+    r.reason = static_cast<TransferRefusal>(bad);
+    CHECK_TRUE(encode(r, 1, f) == Status::kInvalidArgument);
+    f.data[2] = bad;
+    CHECK_TRUE(decode(f, 1, back) == DecodeResult::kBadValue);
+  }
+}
+
+TEST(Messages, TransferEncodersRefuseUnknownCommandsAndLongSequences) {
+  CanFrame f;
+  f.id = 0x55;
+  RobotTransfer robot{};
+  robot.command = static_cast<RobotTransferCommand>(7);
+  CHECK_TRUE(encode(robot, 1, f) == Status::kInvalidArgument);
+  robot.command = static_cast<RobotTransferCommand>(0x85);  // a segment is kData plus its sequence
+  CHECK_TRUE(encode(robot, 1, f) == Status::kInvalidArgument);
+  robot.command = RobotTransferCommand::kData;
+  robot.sequence = 0x80;
+  CHECK_TRUE(encode(robot, 1, f) == Status::kInvalidArgument);
+  FtTransfer board{};
+  board.command = static_cast<FtTransferCommand>(0x47);
+  CHECK_TRUE(encode(board, 1, f) == Status::kInvalidArgument);
+  CHECK_EQUAL(0x55u, f.id);  // unchanged
+}
+
+TEST(Messages, ADataSegmentCarriesItsSequenceInByteZero) {
+  RobotTransfer seg{};
+  seg.command = RobotTransferCommand::kData;
+  seg.sequence = 0x7F;
+  for (std::uint8_t i = 0; i < kSegmentBytes; ++i) seg.data[i] = static_cast<std::uint8_t>(0xA0 + i);
+  CanFrame f;
+  CHECK_TRUE(ok(encode(seg, 1, f)));
+  CHECK_EQUAL(0xFF, f.data[0]);
+  CHECK_EQUAL(0xA6, f.data[7]);
+  RobotTransfer back{};
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_TRUE(back.command == RobotTransferCommand::kData);
+  CHECK_EQUAL(0x7F, back.sequence);
+  MEMCMP_EQUAL(seg.data, back.data, kSegmentBytes);
+  STRCMP_EQUAL("data", to_string(static_cast<RobotTransferCommand>(f.data[0])));
+  CHECK_EQUAL(5, segment_sequence(128 + 5));
+}
