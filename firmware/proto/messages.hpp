@@ -457,13 +457,13 @@ struct FtTransfer {
   FtTransferCommand command;
   std::uint8_t sequence;
   std::uint8_t kind;
+  TransferRefusal reason;
   std::uint16_t layout;
   std::uint32_t length;
   std::uint32_t offset;
   std::uint32_t crc;
-  TransferRefusal reason;
   std::uint32_t detail;
-  std::uint8_t data[kSegmentBytes];
+  std::uint8_t data[kSegmentBytes];  // 32 bytes in all (an answer queued by firmware/transfer)
 };
 
 // Version 2 sends 8 bytes; a 4-byte frame is version 1 and decodes with protocol_version 1 and the
