@@ -102,7 +102,10 @@ void ImageTransfer::segment(const RobotTransfer& m, std::uint64_t now_us) {
     return;
   }
   heard_us_ = now_us;
-  if (m.sequence != proto::segment_sequence(offset_ / kSegmentBytes)) {
+  // The next segment's number: offset_ is a multiple of 7 but after a short last segment, whose
+  // resend (its acknowledgement lost) must count as a repeat, not as a segment past the end.
+  const std::uint32_t next = (offset_ + kSegmentBytes - 1) / kSegmentBytes;
+  if (m.sequence != proto::segment_sequence(next)) {
     // A gap (or a repeat): not stored. Say where to resume, once, then every window's worth.
     ++counters_.segments_dropped;
     if (!in_gap_ || ++since_ack_ >= kWindowSegments) acknowledge();

@@ -344,6 +344,17 @@ TEST(Transfer, ASegmentPastTheAnnouncedLengthIsRefusedSizeAndDropsTheWrite) {
   CHECK_EQUAL(0, sink.commits);
 }
 
+TEST(Transfer, AResentShortLastSegmentIsARepeatAndTheWriteStillCommits) {
+  const Bytes image = random_image(13, 17);  // segments of 7 and 6 bytes
+  begin(image);
+  check_ack(send_segments(image, 0, 2).back(), 13);
+  send(segment(image, 1));  // the robot did not hear that acknowledgement and resends
+  check_ack(only_answer(), 13);
+  send(end_write(kKb, oracle_crc32(image)));
+  CHECK_TRUE(only_answer().command == FtTransferCommand::kCommitted);
+  CHECK_TRUE(sink.committed == image);
+}
+
 TEST(Transfer, BeginWriteWhileAStrategyMovesTheRobotIsRefusedBusyAndNothingBegins) {
   busy.moving = true;
   send(begin_write(kKb, 7, 100));
