@@ -37,6 +37,17 @@ bool valid_ft_transfer(FtTransferCommand c) {
   return c == FtTransferCommand::kData || (c >= FtTransferCommand::kBeginAccepted && c <= FtTransferCommand::kListEntryCrc);
 }
 
+// A transfer frame's byte 0: the command, or kSegmentFlag for every data segment.
+std::uint8_t transfer_command(const CanFrame& f) { return (f.data[0] & kSegmentFlag) ? kSegmentFlag : f.data[0]; }
+void put_segment(CanFrame& f, std::uint8_t sequence, const std::uint8_t* data) {
+  f.data[0] = static_cast<std::uint8_t>(kSegmentFlag | sequence);
+  for (std::size_t i = 0; i < kSegmentBytes; ++i) f.data[1 + i] = data[i];
+}
+void get_segment(const CanFrame& f, std::uint8_t& sequence, std::uint8_t* data) {
+  sequence = static_cast<std::uint8_t>(f.data[0] & kSequenceMask);
+  for (std::size_t i = 0; i < kSegmentBytes; ++i) data[i] = f.data[1 + i];
+}
+
 std::int16_t saturate_s16(float x) {
   if (!(x == x)) return 0;  // NaN
   if (x >= 32767.0f) return 32767;
@@ -299,10 +310,7 @@ Status encode(const FtTransfer& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[0] = static_cast<std::uint8_t>(m.command);
   switch (m.command) {
-    case FtTransferCommand::kData:
-      f.data[0] = static_cast<std::uint8_t>(kSegmentFlag | m.sequence);
-      for (std::size_t i = 0; i < kSegmentBytes; ++i) f.data[1 + i] = m.data[i];
-      break;
+    case FtTransferCommand::kData: put_segment(f, m.sequence, m.data); break;
     case FtTransferCommand::kBeginAccepted:
     case FtTransferCommand::kListEntry:
       f.data[1] = m.kind;
@@ -335,10 +343,7 @@ Status encode(const RobotTransfer& m, std::uint8_t node_id, CanFrame& out) {
   }
   f.data[0] = static_cast<std::uint8_t>(m.command);
   switch (m.command) {
-    case RobotTransferCommand::kData:
-      f.data[0] = static_cast<std::uint8_t>(kSegmentFlag | m.sequence);
-      for (std::size_t i = 0; i < kSegmentBytes; ++i) f.data[1 + i] = m.data[i];
-      break;
+    case RobotTransferCommand::kData: put_segment(f, m.sequence, m.data); break;
     case RobotTransferCommand::kBeginWrite:
       f.data[1] = m.kind;
       put_le16(&f.data[2], m.layout);
@@ -513,16 +518,13 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtTransfer& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
-  const auto command = static_cast<FtTransferCommand>(f.data[0] & kSegmentFlag ? kSegmentFlag : f.data[0]);
+  const auto command = static_cast<FtTransferCommand>(transfer_command(f));
   if (!valid_ft_transfer(command)) return DecodeResult::kBadValue;
   if (command == FtTransferCommand::kRefused && !is_valid_refusal(f.data[2])) return DecodeResult::kBadValue;
   FtTransfer m{};
   m.command = command;
   switch (command) {
-    case FtTransferCommand::kData:
-      m.sequence = static_cast<std::uint8_t>(f.data[0] & kSequenceMask);
-      for (std::size_t i = 0; i < kSegmentBytes; ++i) m.data[i] = f.data[1 + i];
-      break;
+    case FtTransferCommand::kData: get_segment(f, m.sequence, m.data); break;
     case FtTransferCommand::kBeginAccepted:
     case FtTransferCommand::kListEntry:
       m.kind = f.data[1];
@@ -551,15 +553,12 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtTransfer& out) {
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotTransfer& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
-  const auto command = static_cast<RobotTransferCommand>(f.data[0] & kSegmentFlag ? kSegmentFlag : f.data[0]);
+  const auto command = static_cast<RobotTransferCommand>(transfer_command(f));
   if (!valid_robot_transfer(command)) return DecodeResult::kBadValue;
   RobotTransfer m{};
   m.command = command;
   switch (command) {
-    case RobotTransferCommand::kData:
-      m.sequence = static_cast<std::uint8_t>(f.data[0] & kSequenceMask);
-      for (std::size_t i = 0; i < kSegmentBytes; ++i) m.data[i] = f.data[1 + i];
-      break;
+    case RobotTransferCommand::kData: get_segment(f, m.sequence, m.data); break;
     case RobotTransferCommand::kBeginWrite:
       m.kind = f.data[1];
       m.layout = get_le16(&f.data[2]);
