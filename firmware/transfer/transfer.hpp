@@ -73,7 +73,7 @@
 //             of 32 B), the counters (84 B) and the state. Stack: at most 104 B of its own (begin
 //             write; -fstack-usage, -Os) plus the sink's or the source's.
 //   Code:     2.4 KiB at -Os (arm-none-eabi-g++ 12, -mcpu=cortex-m4 -mthumb), plus core's CRC-32
-//             (its 1 KiB table is shared) and the two codecs in proto (1.6 KiB).
+//             (its 1 KiB table is shared) and the two codecs in proto (1.5 KiB).
 //   The sink's and the source's own costs are theirs: a sink that saves to flash in commit() can
 //   take a sector erase (up to 2 s on the STM32F405); run it where that is allowed (the persist
 //   task) or stage the image in RAM and save it from there.
