@@ -112,7 +112,7 @@ constexpr const char* kBoardModeNames[kBoardModeCount] = {
 constexpr const char* kAckResultNames[] = {"done", "failed"};
 constexpr const char* kStrategyNames[kStrategyIdCount] = {"neural network", "contact formation", "rigid impedance",
                                                           "fuzzy stiffness", "stiffness policy"};
-constexpr const char* kConfigurationNames[] = {"development defaults", "stored"};
+constexpr const char* kConfigurationNames[] = {"development defaults", "configured"};
 constexpr const char* kRobotTransferNames[] = {"begin write", "end write", "abort",
                                                "begin read",  "list",      "where am I"};  // 0x01..0x06
 constexpr const char* kFtTransferNames[] = {"begin accepted", "acknowledgement", "committed",
