@@ -56,10 +56,11 @@ class DbcError(Exception):
 
 
 class Signal:
-    def __init__(self, name, start, length, signed, factor, offset, minimum, maximum, unit):
+    def __init__(self, name, start, length, signed, factor, offset, minimum, maximum, unit, mux=None):
         self.name, self.start, self.length, self.signed = name, start, length, signed
         self.factor, self.offset, self.minimum, self.maximum, self.unit = factor, offset, minimum, maximum, unit
         self.values = {}  # raw -> name (VAL_)
+        self.mux = mux    # None: always present; "M": the multiplexor; N: present when it holds N
 
     def extract(self, data):
         raw = int.from_bytes(bytes(data), "little") >> self.start & ((1 << self.length) - 1)
@@ -102,13 +103,24 @@ class Message:
             n.add(int(self.attributes["VersionOneLength"]))
         return n
 
+    def multiplexor(self):
+        return next((s for s in self.signals if s.mux == "M"), None)
+
+    def present(self, s, mux_value):
+        """Whether signal s is in a frame whose multiplexor holds mux_value (simple multiplexing)."""
+        return not isinstance(s.mux, int) or s.mux == mux_value
+
     def encode(self, raw):
         """Bytes from raw signal values (missing signals: 0). ValueError names a value out of range."""
         unknown = set(raw) - {s.name for s in self.signals}
         if unknown:
             raise ValueError("%s has no signal %s" % (self.name, ", ".join(sorted(unknown))))
+        mux = self.multiplexor()
+        mux_value = int(raw.get(mux.name, 0)) if mux else None
         word = 0
         for s in self.signals:
+            if not self.present(s, mux_value):
+                continue
             v = int(raw.get(s.name, 0))
             lo, hi = s.raw_range()
             phys = v * s.factor + s.offset
@@ -119,7 +131,10 @@ class Message:
 
     def decode(self, data):
         """Raw values of the signals that lie inside data (a version-1 FT_HEARTBEAT has 4 bytes)."""
-        return {s.name: s.extract(data) for s in self.signals if s.start + s.length <= 8 * len(data)}
+        mux = self.multiplexor()
+        mux_value = mux.extract(data) if mux and mux.start + mux.length <= 8 * len(data) else None
+        return {s.name: s.extract(data) for s in self.signals
+                if s.start + s.length <= 8 * len(data) and self.present(s, mux_value)}
 
 
 class Dbc:
@@ -165,14 +180,19 @@ class Dbc:
             if m:
                 if current is None:
                     raise DbcError("%s:%d: a signal outside a message" % (where, no))
-                if m.group(2):
-                    raise DbcError("%s:%d: multiplexed signal %s: not supported" % (where, no, m.group(1)))
+                marker, mux = m.group(2), None
+                if marker == "M":
+                    mux = "M"
+                elif re.match(r"^m\d+$", marker or ""):
+                    mux = int(marker[1:])
+                elif marker:
+                    raise DbcError("%s:%d: extended multiplexing (%s) of %s: not supported" % (where, no, marker, m.group(1)))
                 if m.group(5) != "1":
                     raise DbcError("%s:%d: %s is big-endian: the ftskill DBC is little-endian only" %
                                    (where, no, m.group(1)))
                 current.signals.append(Signal(m.group(1), int(m.group(3)), int(m.group(4)), m.group(6) == "-",
                                               float(m.group(7)), float(m.group(8)), float(m.group(9)),
-                                              float(m.group(10)), m.group(11)))
+                                              float(m.group(10)), m.group(11), mux))
                 continue
             if s.startswith("SG_"):
                 raise DbcError("%s:%d: cannot read the signal line" % (where, no))

@@ -182,6 +182,13 @@ DbcSignal* find_signal(DbcMessage* m, const std::string& name) {
 
 bool DbcSignal::fits(std::size_t len) const { return highest_byte < len; }
 
+bool DbcMessage::present(std::size_t i, const std::uint8_t* data, std::size_t len) const {
+  const DbcSignal& s = signals[i];
+  if (s.multiplexed_by < 0) return true;
+  const DbcSignal& mux = signals[static_cast<std::size_t>(multiplexor)];
+  return mux.fits(len) && mux.raw(data, len) == s.multiplexed_by && s.fits(len);
+}
+
 std::int64_t DbcSignal::raw(const std::uint8_t* data, std::size_t len) const {
   std::uint64_t v = 0;
   if (highest_byte < 8) {
@@ -320,7 +327,14 @@ Dbc parse_dbc(const std::string& text, const std::string& name) {
       c.skip_space();
       if (c.peek() != ':') {
         const std::string mux = c.ident("a multiplexer marker or ':'");
-        c.fail("multiplexed signals are not supported (" + mux + ")");
+        if (mux == "M") {
+          if (current->multiplexor >= 0) c.fail("a second multiplexor in " + current->name);
+          s.multiplexor = true;
+        } else if (mux.size() > 1 && mux[0] == 'm' && mux.find_first_not_of("0123456789", 1) == std::string::npos) {
+          s.multiplexed_by = std::stoll(mux.substr(1));
+        } else {
+          c.fail("extended multiplexing is not supported (" + mux + ")");
+        }
       }
       c.expect(':', "after the signal name");
       s.start_bit = static_cast<unsigned>(c.unsigned_int("start bit"));
@@ -356,6 +370,7 @@ Dbc parse_dbc(const std::string& text, const std::string& name) {
       }
       if (current->signal_index(s.name) >= 0) c.fail("signal name used twice in " + current->name + ": " + s.name);
       finish_signal(c, s, current->length);
+      if (s.multiplexor) current->multiplexor = static_cast<int>(current->signals.size());
       current->signals.push_back(std::move(s));
     } else if (kw == "CM_") {
       c.skip_space();
@@ -425,9 +440,19 @@ Dbc parse_dbc(const std::string& text, const std::string& name) {
         }
       }
       c.expect(';', "ending BA_");
+    } else if (kw == "SG_MUL_VAL_") {
+      c.fail("extended multiplexing (SG_MUL_VAL_) is not supported");
     } else {
       // BA_DEF_, VAL_TABLE_, BO_TX_BU_, SIG_GROUP_, EV_, ENVVAR_DATA_, SGTYPE_ ...: not needed.
       c.skip_statement();
+    }
+  }
+  for (const DbcMessage& m : db.messages) {
+    for (const DbcSignal& sig : m.signals) {
+      if (sig.multiplexed_by >= 0 && m.multiplexor < 0) {
+        throw DbcError(name + ": " + m.name + "." + sig.name + " is multiplexed (m" +
+                       std::to_string(sig.multiplexed_by) + ") but the message has no multiplexor (M)");
+      }
     }
   }
   db.build_index();

@@ -6,7 +6,8 @@
 //
 // Understood: VERSION, NS_ (skipped), BS_, BU_, BO_ (id, name, length, transmitter), SG_ (start
 // bit, length, @1 Intel / @0 Motorola, + unsigned / - signed, (factor,offset), [min|max], "unit",
-// receivers; multiplexor markers are read and refused: multiplexing is not supported), CM_ on
+// receivers; simple multiplexing: one `M` multiplexor per message and `mN` signals present only
+// when it holds N; extended multiplexing, `mNM` and SG_MUL_VAL_, is refused), CM_ on
 // messages and signals, VAL_ (value descriptions), SIG_VALTYPE_ (1 = IEEE float, 2 = double),
 // BA_DEF_/BA_DEF_DEF_/BA_ (numbers and strings, kept as text per message/signal). Every other
 // statement ending in ';' is skipped. Extended ids carry bit 31 in BO_ as DBC files do.
@@ -42,6 +43,8 @@ struct DbcSignal {
   std::string comment;
   std::map<std::int64_t, std::string> values;   // VAL_
   std::map<std::string, std::string> attributes;  // BA_ ... SG_
+  bool multiplexor = false;          // `M`: its value selects the multiplexed signals
+  std::int64_t multiplexed_by = -1;  // `mN`: present only when the multiplexor's raw value is N
 
   // True when the signal's bits lie within `len` bytes.
   bool fits(std::size_t len) const;
@@ -69,6 +72,11 @@ struct DbcMessage {
 
   // Index of signal `name`, or -1.
   int signal_index(const std::string& signal_name) const;
+  // Index of the multiplexor signal, or -1 (a message without multiplexing).
+  int multiplexor = -1;
+  // Whether signal i is in this frame: every plain signal and the multiplexor are; an `mN` signal
+  // only when the multiplexor's raw value in the frame is N (and it fits in len bytes).
+  bool present(std::size_t i, const std::uint8_t* data, std::size_t len) const;
 };
 
 class Dbc {

@@ -305,7 +305,13 @@ void CsvWriter::on_message(int m, const CaptureFrame& f, const double* v) {
   }
   std::fprintf(out, "%lld.%09lld,%u,%llu", static_cast<long long>(f.time_ns / 1000000000), static_cast<long long>(f.time_ns % 1000000000),
                f.source, static_cast<unsigned long long>(f.record));
-  for (std::size_t i = 0; i < msg.signals.size(); ++i) std::fprintf(out, ",%.10g", v[i]);
+  for (std::size_t i = 0; i < msg.signals.size(); ++i) {
+    if (v[i] == v[i]) {
+      std::fprintf(out, ",%.10g", v[i]);
+    } else {
+      std::fprintf(out, ",");  // not in this frame: an empty cell
+    }
+  }
   std::fprintf(out, "\n");
 }
 void CsvWriter::on_wrench(std::int64_t t, const double* f3, const double* m3, double tf, double tm, double merit) {

@@ -200,7 +200,11 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   if (board_hb_.msg == mi) heartbeat(board_hb_, f);
   const bool accepted = !e2e_state_[static_cast<std::size_t>(mi)].protect || check_e2e(mi, f);
   if (opt_.decode_every_signal && obs_ != nullptr) {
-    for (std::size_t i = 0; i < m.signals.size(); ++i) values_[i] = m.signals[i].decode(f.data, f.len);
+    // A signal the frame does not carry (another command's `mN`, past a version-1 frame's end) is NaN.
+    for (std::size_t i = 0; i < m.signals.size(); ++i) {
+      const bool here = m.present(i, f.data, f.len) && m.signals[i].fits(f.len);
+      values_[i] = here ? m.signals[i].decode(f.data, f.len) : std::nan("");
+    }
     obs_->on_message(mi, f, values_.data());
   }
   if (!accepted) return;

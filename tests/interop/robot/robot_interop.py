@@ -76,9 +76,17 @@ def check_dbc_reader(args):
     rounds = 0
     for t in theirs.frames:
         m = ours.by_name[t.name]
-        for _ in range(200):
+        mux = m.multiplexor()
+        mux_values = sorted({s.mux for s in m.signals if isinstance(s.mux, int)}) if mux else [None]
+        for i in range(200):
             raw = {}
+            value = mux_values[i % len(mux_values)]
             for s in m.signals:
+                if not m.present(s, value):
+                    continue
+                if s is mux:
+                    raw[s.name] = value
+                    continue
                 lo, hi = s.raw_range()
                 lo = max(lo, int(round((s.minimum - s.offset) / s.factor)))
                 hi = min(hi, int(round((s.maximum - s.offset) / s.factor)))

@@ -228,7 +228,12 @@ TEST(Canio, DemoSessionCarriesEveryMessageAndDecodesCleanly) {
     ++n;
   }
   CHECK_EQUAL(r.frames, n);
-  for (bool s : seen) CHECK_TRUE(s);
+  // Every message but the image transfer's: the demo's board does not take transfers yet.
+  for (std::size_t k = 0; k < proto::kMessageCount; ++k) {
+    const auto kind = static_cast<proto::MessageKind>(k);
+    if (kind == proto::MessageKind::kFtTransfer || kind == proto::MessageKind::kRobotTransfer) continue;
+    CHECK_TEXT(seen[k], proto::info(kind).name);
+  }
 }
 
 TEST(Canio, MessageFieldsRoundTripThroughTheEncoder) {
@@ -258,23 +263,37 @@ TEST(Canio, FieldNamesOfTheHostToolsAreTheDbcSignalNamesInOrder) {
   for (const test::DbcMessage& m : dbc_messages()) {
     proto::MessageKind kind;
     CHECK_TRUE(kind_from_name(m.name, kind));
-    proto::AnyMessage msg{};
-    msg.kind = kind;
-    const auto fields = fields_of(msg);
-    std::vector<std::string> want;
+    // A multiplexed message is checked once per multiplexor value the DBC names: the fields of a
+    // frame of that command are the multiplexor, the plain signals and that value's mN signals.
+    std::vector<std::int64_t> muxes;
+    const test::DbcSignal* mux = m.multiplexor();
     for (const test::DbcSignal& s : m.signals) {
-      if (s.name != "Crc") want.push_back(s.name);
+      if (s.multiplexed_by >= 0 && std::find(muxes.begin(), muxes.end(), s.multiplexed_by) == muxes.end()) {
+        muxes.push_back(s.multiplexed_by);
+      }
     }
-    CHECK_EQUAL(want.size(), fields.size());
-    for (std::size_t i = 0; i < want.size() && i < fields.size(); ++i) STRCMP_EQUAL(want[i].c_str(), fields[i].name);
-    for (const test::DbcSignal& s : m.signals) {
-      if (s.name == "Crc") continue;
-      for (const FieldValue& f : fields) {
-        if (want.size() == fields.size() && s.name == f.name) {
-          // physical = raw * DBC factor, checked on raw 1
-          proto::AnyMessage one = message_from_fields(kind, {{s.name, 1}});
-          for (const FieldValue& g : fields_of(one)) {
-            if (s.name == g.name) DOUBLES_EQUAL(s.factor, g.physical, 1e-12);
+    if (mux == nullptr) muxes.push_back(-1);
+    for (const std::int64_t value : muxes) {
+      proto::AnyMessage msg{};
+      msg.kind = kind;
+      if (mux != nullptr) msg = message_from_fields(kind, {{mux->name, value}});
+      const auto fields = fields_of(msg);
+      std::vector<std::string> want;
+      for (const test::DbcSignal& s : m.signals) {
+        if (s.name != "Crc" && test::DbcMessage::present(s, value)) want.push_back(s.name);
+      }
+      CHECK_EQUAL_TEXT(want.size(), fields.size(), (m.name + " " + std::to_string(value)).c_str());
+      for (std::size_t i = 0; i < want.size() && i < fields.size(); ++i) STRCMP_EQUAL(want[i].c_str(), fields[i].name);
+      for (const test::DbcSignal& s : m.signals) {
+        if (s.name == "Crc" || s.multiplexor || !test::DbcMessage::present(s, value)) continue;
+        for (const FieldValue& f : fields) {
+          if (want.size() == fields.size() && s.name == f.name) {
+            // physical = raw * DBC factor, checked on raw 1
+            std::vector<std::pair<std::string, std::int64_t>> one_field = {{s.name, 1}};
+            if (mux != nullptr) one_field.insert(one_field.begin(), {mux->name, value});
+            for (const FieldValue& g : fields_of(message_from_fields(kind, one_field))) {
+              if (s.name == g.name) DOUBLES_EQUAL(s.factor, g.physical, 1e-12);
+            }
           }
         }
       }

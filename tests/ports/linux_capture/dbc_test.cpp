@@ -12,7 +12,7 @@ TEST_GROUP(Dbc){};
 
 TEST(Dbc, ReadsTheProtocolDbc) {
   const Dbc db = parse_dbc_file(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
-  CHECK_EQUAL(12u, db.messages.size());
+  CHECK_EQUAL(14u, db.messages.size());
   CHECK_EQUAL(0x1B1u, db.find("FT_PROGRESS")->id);
   const DbcMessage* m = db.find("FT_MOTION");
   CHECK(m != nullptr);
@@ -100,7 +100,12 @@ TEST(Dbc, NamesFileLineAndColumnOfErrors) {
 }
 
 TEST(Dbc, RefusesWhatItCannotDecodeCorrectly) {
-  CHECK(error_of("BO_ 1 A: 8 N\n SG_ X M : 0|8@1+ (1,0) [0|0] \"\" N\n").find("multiplexed") != std::string::npos);
+  CHECK(error_of("BO_ 1 A: 8 N\n SG_ X m1M : 0|8@1+ (1,0) [0|0] \"\" N\n").find("extended multiplexing") != std::string::npos);
+  CHECK(error_of("BO_ 1 A: 8 N\n SG_ X m1 : 0|8@1+ (1,0) [0|0] \"\" N\n").find("no multiplexor") != std::string::npos);
+  CHECK(error_of("BO_ 1 A: 8 N\n SG_ X M : 0|8@1+ (1,0) [0|0] \"\" N\n SG_ Y M : 8|8@1+ (1,0) [0|0] \"\" N\n")
+            .find("second multiplexor") != std::string::npos);
+  CHECK(error_of("BO_ 1 A: 8 N\n SG_ X M : 0|8@1+ (1,0) [0|0] \"\" N\nSG_MUL_VAL_ 1 X X 1-1;\n").find("SG_MUL_VAL_") !=
+        std::string::npos);
   CHECK(error_of("BO_ 1 A: 2 N\n SG_ X : 8|16@1+ (1,0) [0|0] \"\" N\n").find("beyond") != std::string::npos);
   CHECK(error_of("BO_ 1 A: 8 N\nBO_ 1 B: 8 N\n").find("used twice") != std::string::npos);
   CHECK(error_of("BO_ 4096 A: 8 N\n").find("above 0x7FF") != std::string::npos);
@@ -115,4 +120,29 @@ TEST(Dbc, MissingFileIsAnError) {
   } catch (const DbcError& e) {
     CHECK(std::string(e.what()).find("/nonexistent.dbc") != std::string::npos);
   }
+}
+
+TEST(Dbc, ReadsSimpleMultiplexingAndTellsWhichSignalsAFrameCarries) {
+  const Dbc db = parse_dbc(
+      "BO_ 1 A: 8 N\n"
+      " SG_ Cmd M : 0|8@1+ (1,0) [0|255] \"\" N\n"
+      " SG_ Len m1 : 8|32@1+ (1,0) [0|0] \"\" N\n"
+      " SG_ Crc m2 : 8|32@1+ (1,0) [0|0] \"\" N\n"
+      " SG_ Tail : 56|8@1+ (1,0) [0|0] \"\" N\n",
+      "mux.dbc");
+  const DbcMessage& m = db.messages.at(0);
+  CHECK_EQUAL(0, m.multiplexor);
+  CHECK(m.signals[0].multiplexor);
+  CHECK_EQUAL(1, m.signals[1].multiplexed_by);
+  CHECK_EQUAL(2, m.signals[2].multiplexed_by);
+  CHECK_EQUAL(-1, m.signals[3].multiplexed_by);
+  const std::uint8_t one[8] = {1, 0x10, 0, 0, 0, 0, 0, 9};
+  CHECK(m.present(0, one, 8));
+  CHECK(m.present(1, one, 8));
+  CHECK_FALSE(m.present(2, one, 8));
+  CHECK(m.present(3, one, 8));
+  DOUBLES_EQUAL(16.0, m.signals[1].decode(one, 8), 0.0);
+  const std::uint8_t two[8] = {2, 0, 0, 0, 0, 0, 0, 0};
+  CHECK_FALSE(m.present(1, two, 8));
+  CHECK(m.present(2, two, 8));
 }
