@@ -184,6 +184,9 @@ nlohmann::json to_json(const AnalysisResult& r, const Dbc& dbc, const IssueLog& 
   j["acquisitions"] = nlohmann::json::array();
   for (const auto& in : r.insertions) (in.kind == "insert" ? j["insertions"] : j["acquisitions"]).push_back(insertion_json(in, dbc));
   j["notes"] = r.notes;
+  j["board"] = {{"protocol_version", r.board.protocol_version}, {"strategy", r.board.strategy},
+                {"monitors", r.board.monitors}, {"configuration", r.board.configuration},
+                {"strategy_changes", r.board.strategy_changes}};
   return j;
 }
 
@@ -241,6 +244,13 @@ void write_table(std::FILE* out, const AnalysisResult& r, const Dbc& dbc, const 
   }
   if (r.events_total > 10) std::fprintf(out, "  ... %llu events in all (see --json)\n", static_cast<unsigned long long>(r.events_total));
   for (const auto& n : r.notes) std::fprintf(out, "  note: %s\n", n.c_str());
+  if (r.board.protocol_version >= 2) {
+    std::fprintf(out, "\nboard: protocol version %d, strategy %s, monitors 0x%02X, configuration %s\n",
+                 r.board.protocol_version, r.board.strategy.c_str(), static_cast<unsigned>(r.board.monitors),
+                 r.board.configuration.c_str());
+  } else if (r.board.protocol_version == 1) {
+    std::fprintf(out, "\nboard: protocol version 1\n");
+  }
 
   std::fprintf(out, "\ninsertions: %zu\n", r.insertions.size());
   if (r.insertions.empty()) return;

@@ -107,6 +107,17 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
   };
   hb_role(robot_hb_, "ROBOT_HEARTBEAT", opt_.robot_heartbeat_timeout_s);
   hb_role(board_hb_, "FT_HEARTBEAT", opt_.board_heartbeat_timeout_s);
+  // Version 2's announcement, quietly absent from a version-1 DBC.
+  if (board_hb_.msg >= 0) {
+    const DbcMessage& hb = dbc_.messages[static_cast<std::size_t>(board_hb_.msg)];
+    const char* names[] = {"ProtocolVersion", "Strategy", "Monitors", "Configuration"};
+    bool all = true;
+    for (std::size_t k = 0; k < 4; ++k) {
+      announced_.sig[k] = hb.signal_index(names[k]);
+      all = all && announced_.sig[k] >= 0;
+    }
+    announced_.msg = all ? board_hb_.msg : -1;
+  }
 }
 
 SessionAnalysis::Role SessionAnalysis::role(const char* message, std::initializer_list<const char*> names) {
@@ -197,7 +208,10 @@ void SessionAnalysis::add(const CaptureFrame& f) {
     return;
   }
   if (robot_hb_.msg == mi) heartbeat(robot_hb_, f);
-  if (board_hb_.msg == mi) heartbeat(board_hb_, f);
+  if (board_hb_.msg == mi) {
+    heartbeat(board_hb_, f);
+    on_board_heartbeat(f);
+  }
   const bool accepted = !e2e_state_[static_cast<std::size_t>(mi)].protect || check_e2e(mi, f);
   if (opt_.decode_every_signal && obs_ != nullptr) {
     // A signal the frame does not carry (another command's `mN`, past a version-1 frame's end) is NaN.
@@ -291,6 +305,21 @@ void SessionAnalysis::bus_error(const CaptureFrame& f) {
     what = "unspecified";
   }
   event(f.time_ns, "bus_error", "error frame: " + what, f);
+}
+
+void SessionAnalysis::on_board_heartbeat(const CaptureFrame& f) {
+  BoardAnnouncement& b = r_.board;
+  const DbcMessage& m = dbc_.messages[static_cast<std::size_t>(board_hb_.msg)];
+  if (announced_.msg < 0 || f.len < m.length) {  // a version-1 heartbeat (or DBC)
+    b.protocol_version = 1;
+    return;
+  }
+  b.protocol_version = static_cast<int>(value(announced_, 0, f));
+  const std::string strategy = value_name(announced_, 1, value(announced_, 1, f));
+  if (!b.strategy.empty() && strategy != b.strategy) ++b.strategy_changes;
+  b.strategy = strategy;
+  b.monitors = static_cast<int>(value(announced_, 2, f));
+  b.configuration = value_name(announced_, 3, value(announced_, 3, f));
 }
 
 void SessionAnalysis::heartbeat(Heartbeat& hb, const CaptureFrame& f) {

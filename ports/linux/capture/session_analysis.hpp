@@ -148,8 +148,19 @@ struct E2eTally {
   std::uint64_t checked = 0, crc_failures = 0, counter_gaps = 0, frames_lost = 0, repeats = 0, invalid_counter = 0;
 };
 
+// What the board's last FT_HEARTBEAT announced (protocol version 2; a 4-byte heartbeat is version 1
+// and announces nothing more).
+struct BoardAnnouncement {
+  int protocol_version = 0;   // 0: no FT_HEARTBEAT seen
+  std::string strategy;       // the DBC's name of the active strategy ("" for version 1)
+  int monitors = 0;           // bit mask
+  std::string configuration;  // "development defaults", "configured" ("" for version 1)
+  std::uint64_t strategy_changes = 0;  // heartbeats that announced another strategy than the one before
+};
+
 struct AnalysisResult {
   std::uint64_t frames = 0, data_frames = 0, remote_frames = 0, error_frames = 0, fd_frames = 0;
+  BoardAnnouncement board;
   std::int64_t first_ns = 0, last_ns = 0;
   std::vector<MessageTally> by_message;   // index = DBC message index
   std::vector<E2eTally> e2e;              // index = DBC message index (zero for unprotected ones)
@@ -197,6 +208,7 @@ class SessionAnalysis {
     int msg = -1;
     std::array<int, 6> sig{{-1, -1, -1, -1, -1, -1}};
   };
+  Role announced_;  // FT_HEARTBEAT's version-2 signals, when the DBC has them
   struct Heartbeat {
     int msg = -1;
     double timeout_s = 0.0;
@@ -214,6 +226,7 @@ class SessionAnalysis {
   bool check_e2e(int msg, const CaptureFrame& f);
   void bus_error(const CaptureFrame& f);
   void heartbeat(Heartbeat& hb, const CaptureFrame& f);
+  void on_board_heartbeat(const CaptureFrame& f);
   Insertion& open(const char* kind, std::int64_t t, const char* reason);
   void close(std::int64_t t, const std::string& outcome);
   void on_command(const CaptureFrame& f);

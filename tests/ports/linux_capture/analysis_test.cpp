@@ -417,3 +417,36 @@ TEST(LatencyStats, PercentilesAreWithinTheBucketWidth) {
   DOUBLES_EQUAL(0.1, l.percentile(100), 1e-12);
   DOUBLES_EQUAL(0.0, LatencyStats{}.percentile(50), 0.0);
 }
+
+TEST_GROUP(SessionAnalysisBoard) {
+  void setup() override { load_dbc(); }
+  void teardown() override { free_dbc(); }
+};
+
+TEST(SessionAnalysisBoard, AVersionTwoHeartbeatTellsTheStrategyMonitorsAndConfiguration) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  proto::FtHeartbeat h{proto::kNmtOperational, proto::BoardMode::kIdle, 1};
+  h.configuration = proto::ConfigurationState::kConfigured;
+  h.monitors = 0x01;
+  a.add(encoded(h, 0));
+  h.strategy = proto::StrategyId::kContactFormation;
+  a.add(encoded(h, 100 * kMs));
+  a.finish();
+  const BoardAnnouncement& b = a.result().board;
+  CHECK_EQUAL(2, b.protocol_version);
+  STRCMP_EQUAL("contact formation", b.strategy.c_str());
+  CHECK_EQUAL(1, b.monitors);
+  STRCMP_EQUAL("configured", b.configuration.c_str());
+  CHECK_EQUAL(1u, b.strategy_changes);
+}
+
+TEST(SessionAnalysisBoard, AFourByteHeartbeatIsAVersionOneBoardAndNoError) {
+  SessionAnalysis a(protocol_dbc(), AnalysisOptions{});
+  proto::FtHeartbeat h{proto::kNmtOperational, proto::BoardMode::kIdle, 1};
+  h.protocol_version = 1;
+  a.add(encoded(h, 0));
+  a.finish();
+  CHECK_EQUAL(1, a.result().board.protocol_version);
+  CHECK_TRUE(a.result().board.strategy.empty());
+  CHECK_EQUAL(0u, a.result().error_count());
+}
