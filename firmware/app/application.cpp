@@ -373,8 +373,11 @@ void Application::telemetry_entry(void* self) {
   if (!ok(app->link_.queue_wrench(o.wrench, app->wrench_sample_++))) ++app->counters_.frames_refused;
 }
 
-proto::FtStatus Application::status_frame() const {
-  const StrategyStatus s = strategy_->status();
+proto::FtStatus Application::status_frame() const { return status_frame(strategy_->status()); }
+
+proto::FtProgress Application::progress_frame() const { return progress_frame(strategy_->status()); }
+
+proto::FtStatus Application::status_frame(const StrategyStatus& s) const {
   proto::FtStatus f{};
   f.mode = board_mode(s.activity);
   f.zone = s.zone;
@@ -390,8 +393,7 @@ proto::FtStatus Application::status_frame() const {
   return f;
 }
 
-proto::FtProgress Application::progress_frame() const {
-  const StrategyStatus s = strategy_->status();
+proto::FtProgress Application::progress_frame(const StrategyStatus& s) {
   proto::FtProgress f{};
   f.motions = s.motions;
   f.alignment_motions = s.alignment_motions;
@@ -401,8 +403,9 @@ proto::FtProgress Application::progress_frame() const {
 }
 
 void Application::queue_status_now() {
-  link_.set_mode(board_mode(strategy_->status().activity));
-  if (!ok(link_.queue_status(status_frame(), progress_frame()))) ++counters_.frames_refused;
+  const StrategyStatus s = strategy_->status();  // once: the strategy builds it on each call
+  link_.set_mode(board_mode(s.activity));
+  if (!ok(link_.queue_status(status_frame(s), progress_frame(s)))) ++counters_.frames_refused;
 }
 
 void Application::status_entry(void* self) { static_cast<Application*>(self)->queue_status_now(); }

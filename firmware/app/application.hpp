@@ -246,6 +246,8 @@ class Application {
   // FT_STATUS + FT_PROGRESS now: every status period, and once more when a stop or the end of an
   // insertion is queued, so the robot (and a capture) gets the final counts of every run.
   void queue_status_now();
+  proto::FtStatus status_frame(const StrategyStatus& s) const;
+  static proto::FtProgress progress_frame(const StrategyStatus& s);
   [[nodiscard]] Status save();
   [[nodiscard]] Status load();
   [[nodiscard]] Status load_legacy();

@@ -4,22 +4,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/bytes.hpp"
 #include "core/hex.hpp"
 
 namespace ftskill {
 namespace {
-
-std::uint32_t float_bits(float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-
-float bits_float(std::uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
 
 // The words of a record, in record order (kCellFieldCount of them; new fields are appended).
 void to_words(const CellParameters& c, std::uint32_t (&w)[kCellFieldCount]) {

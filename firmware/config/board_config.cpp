@@ -215,18 +215,6 @@ constexpr bool table_is_sound() {
 }
 static_assert(table_is_sound(), "config field table: a count, name, member, range or default is wrong");
 
-std::uint32_t float_bits(float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-
-float bits_float(std::uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
-
 // The default of a row as its word.
 std::uint32_t default_word(const FieldRow& r) {
   if (r.kind == FieldKind::kF32) return float_bits(r.default_value);

@@ -5,9 +5,11 @@
 //
 // Contract: `p` points at 2 (16-bit) or 4 (32-bit) bytes the caller owns; no alignment is needed.
 // Nothing is checked: a short buffer is the caller's contract violation. Cost: a few instructions.
+// float_bits / bits_float: a float as its IEEE-754 bits and back, so a record carries it unrounded.
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 namespace ftskill {
 
@@ -30,6 +32,19 @@ constexpr std::uint16_t get_le16(const std::uint8_t* p) {
 constexpr std::uint32_t get_le32(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+// The IEEE-754 bits of f, and the float of such bits (memcpy: no aliasing, a move on the M4).
+inline std::uint32_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+inline float bits_float(std::uint32_t u) {
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
 }
 
 }  // namespace ftskill
