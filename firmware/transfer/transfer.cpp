@@ -74,11 +74,11 @@ void ImageTransfer::poll(std::uint64_t now_us) {
 void ImageTransfer::begin_write(const RobotTransfer& m, std::uint64_t now_us) {
   if (state_ != TransferState::kIdle) ++counters_.replaced;
   close();
-  if (busy_.busy()) return answer_refused(m.kind, refuse(TransferRefusal::kBusy));
-  const std::uint32_t capacity = sink_.capacity(m.kind);
+  if (busy_.robot_moving()) return answer_refused(m.kind, refuse(TransferRefusal::kBusy));
+  const std::uint32_t capacity = sink_.image_capacity(m.kind);
   if (capacity == 0) return answer_refused(m.kind, refuse(TransferRefusal::kUnknownKind, kinds_taken()));
   if (m.length == 0 || m.length > capacity) return answer_refused(m.kind, refuse(TransferRefusal::kSize, capacity));
-  const Verdict v = sink_.begin(m.kind, m.layout, m.length);
+  const Verdict v = sink_.begin_image(m.kind, m.layout, m.length);
   if (!v.accepted) return answer_refused(m.kind, v);
   state_ = TransferState::kWriting;
   kind_ = m.kind;
@@ -116,7 +116,7 @@ void ImageTransfer::segment(const RobotTransfer& m, std::uint64_t now_us) {
   in_gap_ = false;
   if (offset_ == length_) return drop(refuse(TransferRefusal::kSize, length_));
   const std::uint32_t n = segment_bytes(offset_, length_);
-  const Verdict v = sink_.write(offset_, m.data, n);
+  const Verdict v = sink_.write_image(offset_, m.data, n);
   if (!v.accepted) return drop(v);
   crc_ = crc32_update(crc_, m.data, n);
   offset_ += n;
@@ -129,11 +129,11 @@ void ImageTransfer::end_write(const RobotTransfer& m, std::uint64_t now_us) {
   }
   heard_us_ = now_us;
   // Both leave the write open: the robot sends what is missing, or ends again once still.
-  if (busy_.busy()) return answer_refused(kind_, refuse(TransferRefusal::kBusy));
+  if (busy_.robot_moving()) return answer_refused(kind_, refuse(TransferRefusal::kBusy));
   if (offset_ != length_) return answer_refused(kind_, refuse(TransferRefusal::kSize, offset_));
   const std::uint32_t crc = crc_ ^ kCrcInit;
   if (crc != m.crc) return drop(refuse(TransferRefusal::kCrc, crc));
-  const Verdict v = sink_.commit(crc);
+  const Verdict v = sink_.commit_image(crc);
   if (!v.accepted) return drop(v);
   state_ = TransferState::kIdle;  // committed: no abort
   ++counters_.writes_committed;
@@ -145,7 +145,7 @@ void ImageTransfer::end_write(const RobotTransfer& m, std::uint64_t now_us) {
 std::uint32_t ImageTransfer::kinds_taken() const {
   std::uint32_t mask = 0;
   for (std::uint8_t k = 0; k < kKindsInDetail; ++k) {
-    if (sink_.capacity(k) > 0) mask |= 1u << k;
+    if (sink_.image_capacity(k) > 0) mask |= 1u << k;
   }
   return mask;
 }
@@ -163,7 +163,7 @@ void ImageTransfer::begin_read(const RobotTransfer& m, std::uint64_t now_us) {
   if (state_ != TransferState::kIdle) ++counters_.replaced;
   close();
   ImageEntry entry{};
-  const Verdict v = source_.open(m.kind, entry);
+  const Verdict v = source_.open_image(m.kind, entry);
   if (!v.accepted) return answer_refused(m.kind, v);
   state_ = TransferState::kReading;
   kind_ = m.kind;
@@ -198,7 +198,7 @@ void ImageTransfer::stream_read(std::uint64_t now_us) {
     FtTransfer a = make(FtTransferCommand::kData, 0);
     a.sequence = proto::segment_sequence(sent_ / kSegmentBytes);
     const std::uint32_t n = segment_bytes(sent_, length_);
-    const Verdict v = source_.read(sent_, a.data, n);
+    const Verdict v = source_.read_image(sent_, a.data, n);
     if (!v.accepted) return drop(v);
     answer(a);
     sent_ += n;
@@ -236,7 +236,7 @@ void ImageTransfer::stream_list() {
   // Two frames an image; the kinds are one byte, so at most 256 images and a terminator.
   while (outbox_.size() + 2 <= kOutboxCapacity - kReservedAnswers) {
     ImageEntry e{};
-    if (listed_ > 0xFF || !source_.entry(listed_, e)) {
+    if (listed_ > 0xFF || !source_.list_image(listed_, e)) {
       FtTransfer end = make(FtTransferCommand::kListEntry, 0);
       end.length = listed_;
       answer(end);
@@ -271,7 +271,7 @@ void ImageTransfer::abort(const RobotTransfer& m) {
 // ---- answers ------------------------------------------------------------------------------------
 
 void ImageTransfer::close() {
-  if (state_ == TransferState::kWriting) sink_.abort();
+  if (state_ == TransferState::kWriting) sink_.abort_image();
   state_ = TransferState::kIdle;
 }
 

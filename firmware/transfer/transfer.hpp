@@ -20,10 +20,10 @@
 //
 // WHAT IT DOES (W = write, R = read; "refused" is FT_TRANSFER refused with a reason and a detail)
 //   - One transfer at a time. A begin write, begin read or list ends whatever was open (a write
-//     without commit: sink.abort()), counted as `replaced`: a robot that restarted begins again.
-//   - W begin: busy -> refused busy; sink.capacity(kind) == 0 -> unknown kind (detail: bit k set
+//     without commit: sink.abort_image()), counted as `replaced`: a robot that restarted begins again.
+//   - W begin: busy -> refused busy; sink.image_capacity(kind) == 0 -> unknown kind (detail: bit k set
 //     for every kind k < 32 the sink takes); length 0 or above the capacity -> size (detail: the
-//     capacity); then sink.begin() (its refusal: layout version, configuration, store full, not
+//     capacity); then sink.begin_image() (its refusal: layout version, configuration, store full, not
 //     authenticated) -> begin accepted (length field: the capacity).
 //   - W segments: only the one that follows is taken (sequence = its number mod 128), written to
 //     the sink and added to the CRC-32. Any other is dropped (counted) and the board acknowledges
@@ -34,10 +34,10 @@
 //   - W end: busy -> refused busy, or fewer bytes than announced -> refused size (detail: bytes
 //     received); both leave the write open (send the rest, or end again when still). A CRC-32
 //     that differs from the board's -> refused CRC (detail: the board's CRC), write dropped;
-//     otherwise sink.commit(crc) -> committed, or its refusal. Nothing is committed before the
-//     length and the CRC are checked. After an accepted sink.begin(), exactly one of an accepted
-//     sink.commit() or sink.abort() ends the write.
-//   - R begin: source.open(kind) (its refusal: unknown kind, a kind never read back such as a key,
+//     otherwise sink.commit_image(crc) -> committed, or its refusal. Nothing is committed before the
+//     length and the CRC are checked. After an accepted sink.begin_image(), exactly one of an accepted
+//     sink.commit_image() or sink.abort_image() ends the write.
+//   - R begin: source.open_image(kind) (its refusal: unknown kind, a kind never read back such as a key,
 //     size 0 for no image) -> begin accepted (layout, length of the image), then poll() streams
 //     data segments, at most 16 past the offset the robot acknowledged last. The robot
 //     acknowledges with "where am I" carrying the next offset it expects: the window moves on and
@@ -47,7 +47,7 @@
 //     whole image): sending goes back to the offset acknowledged last (a lost acknowledgement or
 //     a lost last segment costs one window). The robot acknowledging the whole image -> committed
 //     (the image's CRC-32): the read is complete.
-//   - List: for every image source.entry(i) gives, a list entry (kind, layout, length) and a list
+//   - List: for every image source.list_image(i) gives, a list entry (kind, layout, length) and a list
 //     entry CRC, streamed by poll(), then a list entry of kind 0 whose length is the number listed.
 //   - Where am I, end write or a segment with no transfer of that kind open -> refused out of
 //     sequence, detail 0xFFFFFFFF (kNothingOpen); for segments only the first of a run is
@@ -66,15 +66,15 @@
 //
 // COST (bounded per call; no heap, no recursion)
 //   on_robot: O(1), at most two sink or source calls, a CRC-32 over at most 7 bytes; an unknown kind
-//             asks sink.capacity() 32 times for the detail.
-//   poll:     at most kOutboxCapacity - kReservedAnswers source.read() calls of 7 bytes (a read) or
-//             source.entry() calls (a list); O(1) otherwise.
+//             asks sink.image_capacity() 32 times for the detail.
+//   poll:     at most kOutboxCapacity - kReservedAnswers source.read_image() calls of 7 bytes (a read) or
+//             source.list_image() calls (a list); O(1) otherwise.
 //   Memory:   sizeof(ImageTransfer) = 424 B on the Cortex-M4: the outbox (kOutboxCapacity answers
 //             of 32 B), the counters (84 B) and the state. Stack: at most 104 B of its own (begin
 //             write; -fstack-usage, -Os) plus the sink's or the source's.
 //   Code:     2.4 KiB at -Os (arm-none-eabi-g++ 12, -mcpu=cortex-m4 -mthumb), plus core's CRC-32
 //             (its 1 KiB table is shared) and the two codecs in proto (1.5 KiB).
-//   The sink's and the source's own costs are theirs: a sink that saves to flash in commit() can
+//   The sink's and the source's own costs are theirs: a sink that saves to flash in commit_image() can
 //   take a sector erase (up to 2 s on the STM32F405); run it where that is allowed (the persist
 //   task) or stage the image in RAM and save it from there.
 #pragma once
@@ -105,24 +105,26 @@ struct [[nodiscard]] Verdict {
 constexpr Verdict accept() { return Verdict{}; }
 constexpr Verdict refuse(TransferRefusal reason, std::uint32_t detail = 0) { return Verdict{false, reason, detail}; }
 
-// Where a written image goes. After an accepted begin() the engine calls write() for every byte in
-// order, each once, then exactly one of commit() (length and CRC-32 checked) or abort().
+// Where a written image goes. After an accepted begin_image() the engine calls write_image() for
+// every byte in order, each once, then exactly one of commit_image() (length and CRC-32 checked) or
+// abort_image(). (The methods' names are their own: the board's stack analysis resolves a virtual
+// call by its method name, so a plain "write" would be charged as every other write of the image.)
 class ImageSink {
  public:
   // The largest image of `kind` the board takes now (begin accepted announces it); 0 for a kind it
   // does not take. Called for every begin write; must not change state.
-  virtual std::uint32_t capacity(std::uint8_t kind) const = 0;
-  // A write of `length` bytes (1..capacity(kind)) of layout version `layout` begins. Refuse with
+  virtual std::uint32_t image_capacity(std::uint8_t kind) const = 0;
+  // A write of `length` bytes (1..image_capacity(kind)) of layout version `layout` begins. Refuse with
   // layout version (detail: the layout taken), configuration mismatch, store full (detail: bytes
   // the store takes) or not authenticated.
-  virtual Verdict begin(std::uint8_t kind, std::uint16_t layout, std::uint32_t length) = 0;
-  // n (1..7) bytes at offset. A refusal drops the write (the engine calls abort()).
-  virtual Verdict write(std::uint32_t offset, const std::uint8_t* bytes, std::size_t n) = 0;
+  virtual Verdict begin_image(std::uint8_t kind, std::uint16_t layout, std::uint32_t length) = 0;
+  // n (1..7) bytes at offset. A refusal drops the write (the engine calls abort_image()).
+  virtual Verdict write_image(std::uint32_t offset, const std::uint8_t* bytes, std::size_t n) = 0;
   // Every byte arrived and the CRC-32 over them is `crc`: the kind's own check (configuration
-  // mismatch, ...), then apply and store. A refusal: nothing applied (the engine calls abort()).
-  virtual Verdict commit(std::uint32_t crc) = 0;
+  // mismatch, ...), then apply and store. A refusal: nothing applied (the engine calls abort_image()).
+  virtual Verdict commit_image(std::uint32_t crc) = 0;
   // The write ends without a commit: drop what arrived; the previous image stays.
-  virtual void abort() = 0;
+  virtual void abort_image() = 0;
 
  protected:
   ~ImageSink() = default;
@@ -142,11 +144,11 @@ class ImageSource {
   // The image of `kind`, for a read: accepted with its entry, or refused: unknown kind (detail: bit
   // k set for every kind k < 32 read back), also for a kind never read back such as a key; size,
   // detail 0, when the board holds none.
-  virtual Verdict open(std::uint8_t kind, ImageEntry& entry) = 0;
+  virtual Verdict open_image(std::uint8_t kind, ImageEntry& entry) = 0;
   // n (1..7) bytes of the image opened last, at offset (< its length). A refusal drops the read.
-  virtual Verdict read(std::uint32_t offset, std::uint8_t* out, std::size_t n) = 0;
+  virtual Verdict read_image(std::uint32_t offset, std::uint8_t* out, std::size_t n) = 0;
   // The index-th image held (index 0, 1, ...), for the list; false past the last.
-  virtual bool entry(std::size_t index, ImageEntry& out) const = 0;
+  virtual bool list_image(std::size_t index, ImageEntry& out) const = 0;
 
  protected:
   ~ImageSource() = default;
@@ -155,7 +157,7 @@ class ImageSource {
 // True while a strategy moves the robot (the application knows; docs/architecture.md).
 class BusyPredicate {
  public:
-  virtual bool busy() const = 0;
+  virtual bool robot_moving() const = 0;
 
  protected:
   ~BusyPredicate() = default;

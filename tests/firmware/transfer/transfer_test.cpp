@@ -67,11 +67,11 @@ class FakeSink final : public ImageSink {
   std::uint32_t committed_crc = 0;
   Bytes committed;
 
-  std::uint32_t capacity(std::uint8_t k) const override {
+  std::uint32_t image_capacity(std::uint8_t k) const override {
     const auto it = capacities.find(k);
     return it == capacities.end() ? 0 : it->second;
   }
-  Verdict begin(std::uint8_t k, std::uint16_t l, std::uint32_t n) override {
+  Verdict begin_image(std::uint8_t k, std::uint16_t l, std::uint32_t n) override {
     ++begins;
     if (!begin_answer.accepted) return begin_answer;
     kind = k;
@@ -80,7 +80,7 @@ class FakeSink final : public ImageSink {
     bytes.clear();
     return accept();
   }
-  Verdict write(std::uint32_t offset, const std::uint8_t* b, std::size_t n) override {
+  Verdict write_image(std::uint32_t offset, const std::uint8_t* b, std::size_t n) override {
     ++writes;
     CHECK_EQUAL(bytes.size(), offset);  // in order, each byte once
     CHECK_TRUE(n >= 1 && n <= kSegmentBytes);
@@ -88,14 +88,14 @@ class FakeSink final : public ImageSink {
     bytes.insert(bytes.end(), b, b + n);
     return accept();
   }
-  Verdict commit(std::uint32_t crc) override {
+  Verdict commit_image(std::uint32_t crc) override {
     ++commits;
     if (!commit_answer.accepted) return commit_answer;
     committed_crc = crc;
     committed = bytes;
     return accept();
   }
-  void abort() override {
+  void abort_image() override {
     ++aborts;
     bytes.clear();
   }
@@ -111,7 +111,7 @@ class FakeSource final : public ImageSource {
   std::uint8_t opened = 0;
   int reads = 0;
 
-  Verdict open(std::uint8_t k, ImageEntry& e) override {
+  Verdict open_image(std::uint8_t k, ImageEntry& e) override {
     if (k == kKey || k == 0 || k > 8) return refuse(TransferRefusal::kUnknownKind, 0x0FE);
     const auto it = images.find(k);
     if (it == images.end()) return refuse(TransferRefusal::kSize, 0);
@@ -119,14 +119,14 @@ class FakeSource final : public ImageSource {
     e = entry_of(k, it->second);
     return accept();
   }
-  Verdict read(std::uint32_t offset, std::uint8_t* out, std::size_t n) override {
+  Verdict read_image(std::uint32_t offset, std::uint8_t* out, std::size_t n) override {
     ++reads;
     const Bytes& b = images.at(opened).bytes;
     CHECK_TRUE(offset + n <= b.size());
     for (std::size_t i = 0; i < n; ++i) out[i] = b[offset + i];
     return accept();
   }
-  bool entry(std::size_t index, ImageEntry& out) const override {
+  bool list_image(std::size_t index, ImageEntry& out) const override {
     if (index >= images.size()) return false;
     auto it = images.begin();
     std::advance(it, static_cast<long>(index));
@@ -143,7 +143,7 @@ class FakeSource final : public ImageSource {
 class FakeBusy final : public BusyPredicate {
  public:
   bool moving = false;
-  bool busy() const override { return moving; }
+  bool robot_moving() const override { return moving; }
 };
 
 // ---- what the robot sends -----------------------------------------------------------------------
