@@ -7,10 +7,10 @@
 --
 -- Every ftskill frame of nodes 1..15 is named (ftskill.message), its node (ftskill.node) and every
 -- signal decoded as a field ftskill.<message>.<signal> (lower case), with value tables and the
--- physical value for scaled signals. For FT_MOTION, FT_STOP and ROBOT_COMMAND the E2E CRC is
+-- physical value for scaled signals. For FT_MOTION, FT_STOP, ROBOT_COMMAND and ROBOT_POSE_* the E2E CRC is
 -- checked (ftskill.e2e = "ok" or "bad crc"): CRC-8 poly 0x1D, init 0, over Data ID (= CAN id)
 -- low, high, bytes 1..7. Registered on the "can.id" dissector table for each identifier.
--- FT_TRANSFER and ROBOT_TRANSFER are multiplexed by their Command (byte 0, the DBC's `M`): only
+-- FT_IDENTITY is multiplexed by its Row, FT_TRANSFER and ROBOT_TRANSFER by their Command (byte 0, the DBC's `M`): only
 -- the signals of that command (`mN`, here mux = N) are decoded; Command 128..255 is a data segment,
 -- shown as ftskill.<message>.sequence (Command - 128) and ftskill.<message>.data (bytes 1-7).
 -- The message table below mirrors docs/ftskill.dbc (tests/interop/can checks the output).
@@ -50,6 +50,27 @@ local messages = {
     {name = "Sequence", start = 0, length = 16, signed = false, factor = 1.0, unit = ""},
     {name = "Result", start = 16, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "done", [1] = "failed"}},
   }},
+  {name = "ROBOT_POSE_XY", base = 0x150, dlc = 8, sender = "ROBOT", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Sample", start = 12, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "X", start = 16, length = 24, signed = true, factor = 1.0, unit = "um"},
+    {name = "Y", start = 40, length = 24, signed = true, factor = 1.0, unit = "um"},
+  }},
+  {name = "ROBOT_POSE_Z", base = 0x160, dlc = 8, sender = "ROBOT", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Sample", start = 12, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Z", start = 16, length = 24, signed = true, factor = 1.0, unit = "um"},
+  }},
+  {name = "ROBOT_POSE_ROTATION", base = 0x170, dlc = 8, sender = "ROBOT", signals = {
+    {name = "Crc", start = 0, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Counter", start = 8, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Sample", start = 12, length = 4, signed = false, factor = 1.0, unit = ""},
+    {name = "Roll", start = 16, length = 16, signed = true, factor = 0.01, unit = "deg"},
+    {name = "Pitch", start = 32, length = 16, signed = true, factor = 0.01, unit = "deg"},
+    {name = "Yaw", start = 48, length = 16, signed = true, factor = 0.01, unit = "deg"},
+  }},
   {name = "ROBOT_TOOL_ORIENTATION", base = 0x180, dlc = 8, sender = "ROBOT", signals = {
     {name = "Gx", start = 0, length = 16, signed = true, factor = 6.103515625e-05, unit = ""},
     {name = "Gy", start = 16, length = 16, signed = true, factor = 6.103515625e-05, unit = ""},
@@ -72,6 +93,22 @@ local messages = {
     {name = "AlignmentMotions", start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
     {name = "PatternsLearned", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
     {name = "ZMinusMotions", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
+  }},
+  {name = "FT_IDENTITY", base = 0x1E0, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Row", start = 0, length = 8, signed = false, factor = 1.0, unit = "", multiplexor = true, values = {[0] = "firmware", [1] = "commit", [2] = "configuration", [3] = "images"}},
+    {name = "FirmwareMajor", mux = 0, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "FirmwareMinor", mux = 0, start = 16, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "FirmwarePatch", mux = 0, start = 24, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "ProtocolVersion", mux = 0, start = 32, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "NodeId", mux = 0, start = 40, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Strategy", mux = 0, start = 48, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "neural network", [1] = "contact formation", [2] = "rigid impedance", [3] = "fuzzy stiffness", [4] = "stiffness policy"}},
+    {name = "Monitors", mux = 0, start = 56, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Commit", mux = 1, start = 8, length = 56, signed = false, factor = 1.0, unit = "", bytes = true},
+    {name = "ConfigurationFlags", mux = 2, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "ConfigurationLayout", mux = 2, start = 16, length = 16, signed = false, factor = 1.0, unit = ""},
+    {name = "ConfigurationCrc32", mux = 2, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
+    {name = "ImageCount", mux = 3, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "MaxSectorErases", mux = 3, start = 32, length = 32, signed = false, factor = 1.0, unit = ""},
   }},
   {name = "FT_WRENCH_FORCE", base = 0x280, dlc = 8, sender = "FTSKILL", signals = {
     {name = "Fx", start = 0, length = 16, signed = true, factor = 0.01, unit = "N"},
@@ -135,7 +172,9 @@ for _, m in ipairs(messages) do
   by_base[m.base] = m
   for _, s in ipairs(m.signals) do
     local abbr = "ftskill." .. string.lower(m.name) .. "." .. string.lower(s.name)
-    if s.signed then
+    if s.bytes then
+      s.field = ProtoField.bytes(abbr, s.name)  -- wider than a Lua number holds exactly (FT_IDENTITY's commit)
+    elseif s.signed then
       s.field = ProtoField.int32(abbr, s.name, base.DEC, s.values)
     else
       s.field = ProtoField.uint32(abbr, s.name, base.DEC, s.values)
@@ -198,9 +237,14 @@ local function dissect_signal(tvb, sub, m, s, id)
     for i = 1, m.dlc - 1 do table.insert(bytes, tvb(i, 1):uint()) end
     e2e = (crc8_j1850_init0(bytes) == tvb(0, 1):uint()) and "ok" or "bad crc"
   end
-  local raw = extract(tvb, s)
   local first = math.floor(s.start / 8)
   local last = math.floor((s.start + s.length - 1) / 8)
+  if s.bytes then
+    local range = tvb(first, last - first + 1)
+    sub:add(s.field, range)
+    return " " .. s.name .. "=" .. tostring(range:bytes()), nil
+  end
+  local raw = extract(tvb, s)
   local item = sub:add(s.field, tvb(first, last - first + 1), raw)
   local text = tostring(raw)
   if s.values ~= nil and s.values[raw] ~= nil then text = s.values[raw] end

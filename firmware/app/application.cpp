@@ -1,5 +1,7 @@
 #include "app/application.hpp"
 
+#include "build_info.hpp"
+#include "config/board_config.hpp"
 #include "core/text_writer.hpp"
 #include "proto/fault_wire.hpp"
 
@@ -69,6 +71,15 @@ bool strategy_command(const proto::RobotCommand& c, Command& out) {
   return false;
 }
 
+// The images this build takes over CAN (docs/board.md, "Images over CAN"): the seed 000 knowledge
+// in both forms and the configuration record, each written and read back.
+constexpr ImageRule kImageRules[] = {
+    {persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, true, true},
+    {persist::kKindKnowledge, nnc::kPersistLayout, true, true},
+    {persist::kKindConfiguration, config::kImageFormat, true, true},
+};
+constexpr std::size_t kImageRuleCount = sizeof(kImageRules) / sizeof(kImageRules[0]);
+
 bool is_limit(ft::FtFault f) { return f == ft::FtFault::kForceLimit || f == ft::FtFault::kTorqueLimit; }
 
 // The board's cause of a latched F/T fault: a force or torque over its limit is that limit (error
@@ -118,6 +129,10 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
       nnc_(config.nnc),
+      images_(store_, *this, kImageRules, kImageRuleCount),
+      transfer_(images_, images_, *this, config.transfer),
+      configuration_crc_(config.configuration_crc),
+      flash_wear_warning_erases_(config.flash_wear_warning_erases),
       throttle_(config.min_save_interval_us),
       tasks_{bind(kTaskSpecs[0], &Application::safety_entry, this),
              bind(kTaskSpecs[1], &Application::ft_entry, this),
@@ -125,8 +140,9 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
              bind(kTaskSpecs[3], &Application::telemetry_entry, this),
              bind(kTaskSpecs[4], &Application::status_entry, this),
              bind(kTaskSpecs[5], &Application::heartbeat_entry, this),
-             bind(kTaskSpecs[6], &Application::persist_entry, this),
-             bind(kTaskSpecs[7], &Application::report_entry, this)},
+             bind(kTaskSpecs[6], &Application::transfer_entry, this),
+             bind(kTaskSpecs[7], &Application::persist_entry, this),
+             bind(kTaskSpecs[8], &Application::report_entry, this)},
       scheduler_(clock, tasks_, watchdog) {
   boot_.ft_config = pipeline_.configure(config.ft);
   boot_.load = load();
@@ -214,6 +230,11 @@ void Application::handle(const proto::LinkEvent& e) {
     case proto::LinkEventKind::kRobotState:
       strategy_->on_robot_state(static_cast<RobotState>(e.robot_state), now);
       break;
+    case proto::LinkEventKind::kPose:
+      pose_ = e.pose;
+      ++counters_.poses;
+      strategy_->on_pose(e.pose);
+      break;
     case proto::LinkEventKind::kHeartbeatRestored:
     case proto::LinkEventKind::kBusOffRecovered:
       break;
@@ -243,8 +264,11 @@ void Application::command(const proto::RobotCommand& c, std::uint64_t now) {
     for (const Offered& o : offered_) {
       if (static_cast<std::uint8_t>(o.id) == c.option) s = select(*o.strategy, o.id);
     }
+  } else if (c.command == proto::RobotCommandCode::kIdentify) {
+    identity_rows_pending_ = proto::kIdentityRows;  // the transfer task queues them
+    ++counters_.identities;
   } else {
-    s = Status::kNotSupported;  // monitor, monitors, identify: not on this board yet
+    s = Status::kNotSupported;  // monitor, monitors: not on this board yet
   }
   if (!ok(s)) ++counters_.commands_refused;
 }
@@ -389,6 +413,8 @@ proto::FtStatus Application::status_frame(const StrategyStatus& s) const {
   bits |= proto::on_the_wire(s.fault).status_bit;
   if (!boot_.loaded_image && boot_.load == Status::kCorrupt) bits |= proto::kFaultBitKnowledgeBaseCorrupt;
   if (configuration_ == proto::ConfigurationState::kDevelopmentDefaults) bits |= proto::kFaultBitConfigurationDefault;
+  if (images_.last_refused()) bits |= proto::kFaultBitImageRefused;
+  if (store_.max_sector_erases() >= flash_wear_warning_erases_) bits |= proto::kFaultBitFlashWear;
   f.fault_bits = bits;
   return f;
 }
@@ -411,6 +437,104 @@ void Application::queue_status_now() {
 void Application::status_entry(void* self) { static_cast<Application*>(self)->queue_status_now(); }
 
 void Application::heartbeat_entry(void* self) { ++static_cast<Application*>(self)->heartbeats_; }
+
+// ---- images over CAN ----------------------------------------------------------------------------
+
+void Application::transfer_entry(void* self) { static_cast<Application*>(self)->serve_transfer(); }
+
+void Application::serve_transfer() {
+  const std::uint64_t now = clock_.now_us();
+  proto::RobotTransfer m;
+  while (link_.next_transfer(m)) {
+    // A commit saves to flash (at most one sector erase, up to 2 s): only while nothing moves.
+    if (m.command == proto::RobotTransferCommand::kEndWrite && watchdog_ != nullptr) watchdog_->kick();
+    transfer_.on_robot(m, now);
+    flush_service();
+  }
+  transfer_.poll(now);
+  flush_service();
+}
+
+void Application::flush_service() {
+  while (identity_rows_pending_ > 0 && link_.service_slots() > 0) {
+    const auto row = static_cast<std::uint8_t>(proto::kIdentityRows - identity_rows_pending_);
+    if (!ok(link_.queue_service(identity_frame(row)))) ++counters_.frames_refused;
+    --identity_rows_pending_;
+  }
+  proto::FtTransfer a;
+  while (link_.service_slots() > 0 && transfer_.take_answer(a)) {
+    if (!ok(link_.queue_service(a))) ++counters_.frames_refused;
+  }
+}
+
+bool Application::robot_moving() const { return motion_pending_ack_ || moving(strategy_->status().activity); }
+
+transfer::Verdict Application::check_image(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
+                                           std::size_t n) const {
+  using transfer::TransferRefusal;
+  if (kind == persist::kKindConfiguration) {
+    config::BoardConfig c;
+    const config::ImageResult r = config::parse(bytes, n, c);
+    if (r.ok()) return transfer::accept();
+    if (r.check == config::ImageCheck::kBadField) {
+      // The field's index and the rule it breaks (config::FieldProblem): the host names both.
+      return transfer::refuse(TransferRefusal::kConfigurationMismatch,
+                              static_cast<std::uint32_t>(r.field.field) |
+                                  (static_cast<std::uint32_t>(r.field.problem) << 16));
+    }
+    return transfer::refuse(TransferRefusal::kLayoutVersion, config::kImageFormat);
+  }
+  // The knowledge in either form: a payload the strategy would not read is refused as a layout it
+  // does not read (detail: the layout it reads for that kind).
+  if (ok(knowledge_->check_record(kind, layout, bytes, n))) return transfer::accept();
+  return transfer::refuse(TransferRefusal::kLayoutVersion,
+                          kind == knowledge_->kind() ? knowledge_->layout() : nnc::kPersistLayoutKbOnly);
+}
+
+void Application::image_stored(std::uint8_t kind) {
+  ++counters_.images_applied;
+  if (kind == persist::kKindConfiguration) {
+    configuration_pending_ = true;  // the pipeline, the link and the limits are set up at boot
+    return;
+  }
+  // The knowledge: as at boot, the newest of the strategy's own and the provisioning record (the
+  // one just stored). Unsaved learning is replaced, not saved over it.
+  boot_.load = load();
+  boot_.loaded_image = ok(boot_.load);
+  knowledge_->boot(boot_.loaded_image);
+  dirty_ = false;
+}
+
+proto::FtIdentity Application::identity_frame(std::uint8_t row) const {
+  proto::FtIdentity f{};
+  f.row = row;
+  switch (row) {
+    case 0:
+      f.firmware_major = build_info::kVersionMajor;
+      f.firmware_minor = build_info::kVersionMinor;
+      f.firmware_patch = build_info::kVersionPatch;
+      f.protocol_version = proto::kProtocolVersion;
+      f.node_id = link_.node_id();
+      f.strategy = strategy_id_;
+      f.monitors = 0;
+      break;
+    case 1:
+      for (std::size_t i = 0; i < proto::kCommitBytes; ++i) f.commit[i] = build_info::kCommit[i];
+      break;
+    case 2:
+      f.configuration_flags = static_cast<std::uint8_t>(
+          (configuration_ == proto::ConfigurationState::kConfigured ? proto::kConfigurationFlagConfigured : 0) |
+          (configuration_pending_ ? proto::kConfigurationFlagPending : 0));
+      f.configuration_layout = config::kImageFormat;
+      f.configuration_crc = configuration_crc_;
+      break;
+    default:
+      f.image_count = static_cast<std::uint8_t>(store_.kind_count());
+      f.max_sector_erases = store_.max_sector_erases();
+      break;
+  }
+  return f;
+}
 
 void Application::persist_entry(void* self) {
   auto* app = static_cast<Application*>(self);
@@ -473,6 +597,14 @@ void Application::write_report() {
   w.str("store saves=").u64(counters_.saves).str(" save_failures=").u64(counters_.save_failures)
       .str(" loaded=").u64(boot_.loaded_image ? 1 : 0).str(" erases=").u64(store_.max_sector_erases())
       .str(" records=").u64(store_.kind_count()).ch('\n');
+  write_line(w.c_str(), w.length());
+  const transfer::TransferCounters& t = transfer_.counters();
+  std::uint32_t refused = 0;
+  for (const std::uint32_t n : t.refused) refused += n;
+  w.clear();
+  w.str("transfer writes=").u64(t.writes_committed).str(" reads=").u64(t.reads_completed).str(" lists=").u64(t.lists)
+      .str(" refused=").u64(refused).str(" timeouts=").u64(t.timeouts).str(" resends=").u64(t.read_resends)
+      .str(" applied=").u64(counters_.images_applied).ch('\n');
   write_line(w.c_str(), w.length());
   const proto::LinkCounters& l = link_.counters();
   w.clear();

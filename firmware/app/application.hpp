@@ -84,8 +84,10 @@
 #include "platform/storage.hpp"
 #include "platform/watchdog.hpp"
 #include "proto/board_link.hpp"
+#include "app/board_images.hpp"
 #include "app/save_throttle.hpp"
 #include "sched/scheduler.hpp"
+#include "transfer/transfer.hpp"
 
 #ifndef FTSKILL_FT_RATE_HZ
 #define FTSKILL_FT_RATE_HZ 1000
@@ -126,6 +128,14 @@ struct ApplicationConfig {
   // simulation's cell record) or the development defaults; FT_HEARTBEAT says which, and FT_STATUS
   // sets kFaultBitConfigurationDefault for the defaults.
   proto::ConfigurationState configuration = proto::ConfigurationState::kDevelopmentDefaults;
+  // The CRC-32 of the configuration record the board runs (FT_IDENTITY); 0 when it runs none (the
+  // development defaults, or a composition root's own configuration such as the simulation's).
+  std::uint32_t configuration_crc = 0;
+  // FT_STATUS sets kFaultBitFlashWear once a sector of the image store was erased this often: 80 %
+  // of the STM32F4's 10,000 guaranteed cycles (docs/board.md, "Flash that lasts").
+  std::uint32_t flash_wear_warning_erases = 8000;
+  // Images over CAN (firmware/transfer): the timeouts of an open transfer.
+  transfer::TransferSettings transfer{};
 };
 
 // What the constructor found.
@@ -155,9 +165,12 @@ struct ApplicationCounters {
   std::uint32_t monitor_vetoes = 0;     // samples a monitor vetoed learning from
   std::uint32_t monitor_reports = 0;    // reports of the monitors (no frame carries them yet)
   std::uint32_t requests_refused = 0;   // velocity / stiffness requests: no frame carries them yet
+  std::uint32_t poses = 0;              // robot poses handed to the strategy
+  std::uint32_t identities = 0;         // ROBOT_COMMAND identify answered
+  std::uint32_t images_applied = 0;     // images committed over CAN and applied (or pending a reset)
 };
 
-class Application {
+class Application final : private ImageOwner, private transfer::BusyPredicate {
  public:
   // F/T acquisition rate (1 kHz default, up to 8 kHz). A build setting, because the task
   // table is constant: -DFTSKILL_FT_RATE_HZ=1000|2000|4000|8000. development_ft_config() sets the
@@ -172,7 +185,7 @@ class Application {
       {"safety", 1000, 200, 0},   {"ft", kFtPeriodUs, kFtPeriodUs < 200 ? kFtPeriodUs : 200, 1},
       {"control", 1000, 400, 2},
       {"telemetry", 10000, 200, 3}, {"status", 100000, 200, 3},   {"heartbeat", 100000, 100, 4},
-      {"persist", 100000, 100000, 5}, {"report", 1000000, 2000, 6},
+      {"transfer", 1000, 300, 5}, {"persist", 100000, 100000, 5}, {"report", 1000000, 2000, 6},
   };
   static constexpr std::size_t kTaskCount = sizeof(kTaskSpecs) / sizeof(kTaskSpecs[0]);
   static constexpr std::size_t kMaxMonitors = 4;
@@ -224,6 +237,15 @@ class Application {
   // The FT_PROGRESS the status task queues with it: the strategy's counts of the current (or
   // last) task.
   proto::FtProgress progress_frame() const;
+  // FT_IDENTITY row 0..3 as the board answers ROBOT_COMMAND identify now.
+  proto::FtIdentity identity_frame(std::uint8_t row) const;
+  // Images over CAN: the transfer engine's counters, what the store holds, the last pose.
+  const transfer::ImageTransfer& transfer() const { return transfer_; }
+  const BoardImages& images() const { return images_; }
+  const persist::RecordStore& store() const { return store_; }
+  const RobotPose& pose() const { return pose_; }
+  // A configuration committed over CAN waits for the next reset.
+  bool configuration_pending() const { return configuration_pending_; }
 
  private:
   static void safety_entry(void* self);
@@ -232,6 +254,7 @@ class Application {
   static void telemetry_entry(void* self);
   static void status_entry(void* self);
   static void heartbeat_entry(void* self);
+  static void transfer_entry(void* self);
   static void persist_entry(void* self);
   static void report_entry(void* self);
 
@@ -248,6 +271,15 @@ class Application {
   void queue_status_now();
   proto::FtStatus status_frame(const StrategyStatus& s) const;
   static proto::FtProgress progress_frame(const StrategyStatus& s);
+  // The transfer task: the robot's transfer messages into the engine, its answers and the identity
+  // rows onto the link's service class as it has room.
+  void serve_transfer();
+  void flush_service();
+  // ImageOwner (app/board_images.hpp) and BusyPredicate (transfer/transfer.hpp).
+  transfer::Verdict check_image(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
+                                std::size_t n) const override;
+  void image_stored(std::uint8_t kind) override;
+  bool robot_moving() const override;
   [[nodiscard]] Status save();
   [[nodiscard]] Status load();
   [[nodiscard]] Status load_legacy();
@@ -277,6 +309,16 @@ class Application {
   persist::KnowledgeImage* knowledge_ = &nnc_;    // the one that is persisted
   Monitor* monitors_[kMaxMonitors] = {};
   std::size_t monitor_count_ = 0;
+
+  // Images over CAN: the kinds this build takes (application.cpp), the store's records as images,
+  // the engine.
+  BoardImages images_;
+  transfer::ImageTransfer transfer_;
+  const std::uint32_t configuration_crc_;
+  const std::uint32_t flash_wear_warning_erases_;
+  bool configuration_pending_ = false;
+  std::uint8_t identity_rows_pending_ = 0;  // rows of an identify answer not queued yet
+  RobotPose pose_{};
 
   BootReport boot_;
   ApplicationCounters counters_;

@@ -1,5 +1,6 @@
 #include "app/stored_configuration.hpp"
 
+#include "core/crc.hpp"
 #include "persist/record_store.hpp"
 
 namespace ftskill {
@@ -38,6 +39,7 @@ ConfigurationBoot load_stored_configuration(Storage& storage, ApplicationConfig&
   boot.image = config::parse(image, length, c);
   if (!boot.image.ok()) return boot;
   apply_configuration(c, out);
+  out.configuration_crc = crc32(image, length);  // the record's CRC, as the store and a host compute it
   boot.record = c;
   boot.stored = true;
   return boot;

@@ -28,8 +28,9 @@ struct ConfigurationBoot {
   config::ImageResult image{};     // why a record that was found was refused
 };
 
-// Applies the stored record onto `out` (ft, nnc.controller, nnc.knowledge_acquisition, link; and
-// configuration = kConfigured); without a usable record `out` is left as it was.
+// Applies the stored record onto `out` (ft, nnc.controller, nnc.knowledge_acquisition, link;
+// configuration = kConfigured and configuration_crc = the record's CRC-32); without a usable record
+// `out` is left as it was.
 ConfigurationBoot load_stored_configuration(Storage& storage, ApplicationConfig& out);
 
 // Applies a record onto `out` (what load_stored_configuration does once it has one). c must be

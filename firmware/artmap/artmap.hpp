@@ -367,9 +367,15 @@ class FuzzyArtmap {
   template <typename Source>
   Status import_weights(Source& source) {
     clear();
-    const Status s = read_all(source);
+    const Status s = read_weights<true>(*this, source);
     if (!ok(s)) clear();
     return s;
+  }
+  // What import_weights() would answer for this export, changing nothing (an image transfer
+  // checks before it stores). O(size).
+  template <typename Source>
+  Status check_weights(Source& source) const {
+    return read_weights<false>(*this, source);
   }
 
  private:
@@ -547,27 +553,47 @@ class FuzzyArtmap {
     }
     return true;
   }
-  template <typename Source>
-  Status read_all(Source& source) {
+  // The export's checks; kApply: also into self's weights (self non-const), else into scratch.
+  template <bool kApply, typename Self, typename Source>
+  static Status read_weights(Self& self, Source& source) {
     std::uint16_t head[5];
     if (!ok(get_words(source, head, 5))) return Status::kCorrupt;
-    if (head[0] != kExportFormat || head[1] != M || head[2] != MB || head[3] > capacity_a() ||
-        head[4] > capacity_b()) {
+    if (head[0] != kExportFormat || head[1] != M || head[2] != MB || head[3] > self.capacity_a() ||
+        head[4] > self.capacity_b()) {
       return Status::kCorrupt;
     }
     const std::uint16_t na = head[3];
     const std::uint16_t nb = head[4];
+    Unorm scratch_w[2 * (M > MB ? M : MB)];
+    std::uint16_t scratch_label = 0;
+    std::uint32_t scratch_s = 0;
     for (std::uint16_t j = 0; j < na; ++j) {
-      if (!ok(get_words(source, wa_[j], 2 * M)) || !ok(get_words(source, &label_[j], 1))) return Status::kCorrupt;
-      if (!valid_weights(wa_[j], M, sa_[j]) || label_[j] >= nb) return Status::kCorrupt;
+      Unorm* w = scratch_w;
+      std::uint16_t* label = &scratch_label;
+      std::uint32_t* s = &scratch_s;
+      if constexpr (kApply) {
+        w = self.wa_[j];
+        label = &self.label_[j];
+        s = &self.sa_[j];
+      }
+      if (!ok(get_words(source, w, 2 * M)) || !ok(get_words(source, label, 1))) return Status::kCorrupt;
+      if (!valid_weights(w, M, *s) || *label >= nb) return Status::kCorrupt;
     }
     for (std::uint16_t k = 0; k < nb; ++k) {
-      if (!ok(get_words(source, wb_[k], 2 * MB)) || !valid_weights(wb_[k], MB, sb_[k])) return Status::kCorrupt;
+      Unorm* w = scratch_w;
+      std::uint32_t* s = &scratch_s;
+      if constexpr (kApply) {
+        w = self.wb_[k];
+        s = &self.sb_[k];
+      }
+      if (!ok(get_words(source, w, 2 * MB)) || !valid_weights(w, MB, *s)) return Status::kCorrupt;
     }
-    used_a_ = na;
-    used_b_ = nb;
-    if (used_a_ > diag_.peak_a) diag_.peak_a = used_a_;
-    if (used_b_ > diag_.peak_b) diag_.peak_b = used_b_;
+    if constexpr (kApply) {
+      self.used_a_ = na;
+      self.used_b_ = nb;
+      if (self.used_a_ > self.diag_.peak_a) self.diag_.peak_a = self.used_a_;
+      if (self.used_b_ > self.diag_.peak_b) self.diag_.peak_b = self.used_b_;
+    }
     return Status::kOk;
   }
 

@@ -8,7 +8,9 @@
 //   - every filtered sample, tared or faulted (on_percept), or the passing of a control period
 //     without one (on_tick);
 //   - the robot's commands addressed to it (on_command), the acknowledgement of its motion in
-//     flight (on_motion_done), the robot's own state from its heartbeat (on_robot_state);
+//     flight (on_motion_done), the robot's own state from its heartbeat (on_robot_state), the
+//     robot's pose whenever one arrives (on_pose: a strategy that needs it decides what its
+//     absence means; the others ignore it);
 //   - faults found outside it (sensor, link, a monitor's stop; on_fault).
 // What it asks for (take_request, drained by the application after every call): a motion
 // primitive by an amount, a velocity reference, a stiffness with step increments, a stop, a fault
@@ -35,6 +37,7 @@
 #include "core/fault.hpp"
 #include "core/motion.hpp"
 #include "core/percept.hpp"
+#include "core/pose.hpp"
 #include "core/text_writer.hpp"
 #include "core/zone.hpp"
 #include "platform/status.hpp"
@@ -136,6 +139,9 @@ class Strategy {
   virtual void on_motion_done(std::uint64_t now_us) = 0;
   // ROBOT_HEARTBEAT's state changed to s.
   virtual void on_robot_state(RobotState s, std::uint64_t now_us) = 0;
+  // The robot's pose (the three ROBOT_POSE frames of one sample, core/pose.hpp). A strategy that
+  // needs the pose stops with a fault when none arrives in its time; the default ignores it.
+  virtual void on_pose(const RobotPose&) {}
   // A fault found outside the strategy: stop and latch (limit causes: error recovery).
   virtual void on_fault(Fault cause, std::uint64_t now_us) = 0;
   // One filtered sample (tared, or carrying a fault the pipeline flagged).

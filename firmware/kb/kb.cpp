@@ -125,7 +125,7 @@ Result<std::size_t> KnowledgeBase::serialise(std::uint8_t* out, std::size_t out_
   return size;
 }
 
-ImageError KnowledgeBase::parse(const std::uint8_t* image, std::size_t size) {
+ImageError KnowledgeBase::check(const std::uint8_t* image, std::size_t size) {
   if (image == nullptr || size < kHeaderSize) return ImageError::kTruncated;
   for (std::size_t i = 0; i < 4; ++i) {
     if (image[i] != kImageMagic[i]) return ImageError::kBadMagic;
@@ -141,8 +141,15 @@ ImageError KnowledgeBase::parse(const std::uint8_t* image, std::size_t size) {
     const Entry entry = read_entry(image + kHeaderSize + e * kEntrySize);
     if (!valid_entry(entry.pattern, entry.motion)) return ImageError::kBadEntry;
   }
+  return ImageError::kOk;
+}
+
+ImageError KnowledgeBase::parse(const std::uint8_t* image, std::size_t size) {
+  const ImageError e = check(image, size);
+  if (e != ImageError::kOk) return e;
   // Everything checked: only now replace the content.
-  for (std::size_t e = 0; e < count; ++e) entries_[e] = read_entry(image + kHeaderSize + e * kEntrySize);
+  const std::size_t count = get_le16(image + 10);
+  for (std::size_t i = 0; i < count; ++i) entries_[i] = read_entry(image + kHeaderSize + i * kEntrySize);
   size_ = count;
   kind_ = static_cast<Kind>(image[8]);
   source_ = static_cast<Source>(image[9]);

@@ -135,6 +135,8 @@ class KnowledgeBase {
   [[nodiscard]] Result<std::size_t> serialise(std::uint8_t* out, std::size_t out_size) const;
   // Replaces the content with the image's, or returns why not and keeps everything as it was.
   ImageError parse(const std::uint8_t* image, std::size_t size);
+  // What parse() would answer, changing nothing (an image transfer checks before it stores). O(n).
+  static ImageError check(const std::uint8_t* image, std::size_t size);
 
  private:
   Entry entries_[kCapacity];

@@ -248,6 +248,7 @@ Status NncStrategy::write_record(persist::RecordWriter& w) {
 
 template <typename Reader>
 Status NncStrategy::parse_image(Reader& r, std::uint16_t layout, std::uint32_t length) {
+  boot_ = NncBoot{};  // what the next boot() does depends on this image alone
   if (layout != kPersistLayout && layout != kPersistLayoutKbOnly) return Status::kCorrupt;
   std::uint8_t prefix[4];
   Status s = r.read(prefix, sizeof prefix);
@@ -277,6 +278,22 @@ Status NncStrategy::read_record(persist::RecordReader& r, const persist::RecordI
   const std::uint16_t expected = info.kind == persist::kKindKnowledgeBase ? kPersistLayoutKbOnly : kPersistLayout;
   if (info.layout != expected) return Status::kCorrupt;
   return parse_image(r, info.layout, info.length);
+}
+
+Status NncStrategy::check_record(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
+                                 std::size_t n) const {
+  const std::uint16_t expected = kind == persist::kKindKnowledgeBase ? kPersistLayoutKbOnly : kPersistLayout;
+  if ((kind != persist::kKindKnowledgeBase && kind != persist::kKindKnowledge) || layout != expected || n < 4) {
+    return Status::kCorrupt;
+  }
+  const std::uint32_t kb_length = get_le32(bytes);
+  if (kb_length > kb::kMaxImageSize || kb_length > n - 4) return Status::kCorrupt;
+  if (kb::KnowledgeBase::check(bytes + 4, kb_length) != kb::ImageError::kOk) return Status::kCorrupt;
+  if (layout == kPersistLayoutKbOnly) return n == 4 + kb_length ? Status::kOk : Status::kCorrupt;
+  artmap::SpanSource weights(bytes + 4 + kb_length, n - 4 - kb_length);
+  const Status s = network_.check_weights(weights);
+  if (!ok(s)) return s;
+  return weights.remaining() == 0 ? Status::kOk : Status::kCorrupt;
 }
 
 Status NncStrategy::read_legacy_image(persist::ImageReader& r, const persist::ImageInfo& info) {

@@ -53,6 +53,10 @@ constexpr std::uint16_t kPersistLayout = 0x0601;
 // replaces it with a kPersistLayout image in the other slot.
 constexpr std::uint16_t kPersistLayoutKbOnly = 0x0602;
 using ControllerNetwork = artmap::FuzzyArtmap<6, kArtaCapacity, kArtbCapacity, 6>;
+// The largest payload of a knowledge record (kPersistLayout): the u32 length prefix, the largest KB
+// image and the largest ARTMAP export (what an image transfer must be able to stage).
+constexpr std::size_t kMaxKnowledgeRecordSize =
+    4 + kb::kMaxImageSize + 10 + kArtaCapacity * (4 * 6 + 2) + kArtbCapacity * 4 * 6;
 
 struct NncConfig {
   skill::ControllerSettings controller{};
@@ -104,6 +108,13 @@ class NncStrategy final : public Strategy, public persist::KnowledgeImage {
   [[nodiscard]] Status write_record(persist::RecordWriter& w) override;
   [[nodiscard]] Status read_record(persist::RecordReader& r, const persist::RecordInfo& info) override;
   [[nodiscard]] Status read_legacy_image(persist::ImageReader& r, const persist::ImageInfo& info) override;
+  // kOk when read_record() takes the payload: the kind's layout, the KB image's own checks
+  // (kb::KnowledgeBase::check), for kKindKnowledge the ARTMAP export's (check_weights), and the
+  // exact length. O(n), no state change.
+  [[nodiscard]] Status check_record(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
+                                    std::size_t n) const override;
+  // After a load: the provisioned KB pre-trains the ARTMAP; nothing loaded: the GVN-PKB (when
+  // configured). Called once at boot, and again after an image transfer replaced the knowledge.
   void boot(bool loaded) override;
 
   const skill::NeuralNetworkController& controller() const { return controller_; }

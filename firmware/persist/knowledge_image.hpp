@@ -6,6 +6,8 @@
 // two-slot image of the first firmware (FlashImageStore, persist.hpp), that image (read_legacy_image),
 // which the next save turns into a record.
 //
+// check_record() answers, without touching the knowledge, whether read_record() would take a payload
+// (what an image transfer asks before it stores one).
 // Contract: write_record() writes the payload of layout() with w.write(), the same bytes each
 // time it is called (RecordStore calls it twice: measure, then program). read_record() and
 // read_legacy_image() check the layout first and return kCorrupt for one they do not read; on any
@@ -16,6 +18,7 @@
 // Thread model: the application's constructor and persist task only. Costs: the implementation's.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "persist/persist.hpp"
@@ -34,6 +37,11 @@ class KnowledgeImage {
   [[nodiscard]] virtual Status write_record(RecordWriter& w) = 0;
   [[nodiscard]] virtual Status read_record(RecordReader& r, const RecordInfo& info) = 0;
   [[nodiscard]] virtual Status read_legacy_image(ImageReader& r, const ImageInfo& info) = 0;
+  // Whether bytes[0 .. n) is a payload read_record() would take as a record of `kind` (kind() or
+  // provisioning_kind()) with `layout`: kOk, or kCorrupt (another layout, or a payload that does
+  // not read). Changes nothing: an image transfer checks before it stores.
+  [[nodiscard]] virtual Status check_record(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
+                                            std::size_t n) const = 0;
   virtual void boot(bool loaded) = 0;
 
  protected:

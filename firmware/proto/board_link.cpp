@@ -5,7 +5,12 @@
 namespace ftskill::proto {
 
 BoardLink::BoardLink(CanBus& bus, const BoardLinkConfig& config)
-    : bus_(bus), config_(config), command_check_(config.max_counter_delta, config.counter_sync_frames) {
+    : bus_(bus),
+      config_(config),
+      command_check_(config.max_counter_delta, config.counter_sync_frames),
+      pose_checks_{E2eCounterCheck(config.max_counter_delta, config.counter_sync_frames),
+                   E2eCounterCheck(config.max_counter_delta, config.counter_sync_frames),
+                   E2eCounterCheck(config.max_counter_delta, config.counter_sync_frames)} {
   FTSKILL_EXPECT(valid_node_id(config.node_id));
   FTSKILL_EXPECT(config.max_counter_delta >= 1 && config.max_counter_delta <= 14);
   FTSKILL_EXPECT(config.counter_sync_frames >= 1);
@@ -61,17 +66,7 @@ void BoardLink::handle(const CanFrame& f, std::uint64_t now_us) {
         RobotCommand c{};
         r = decode(f, node, c);
         if (r != DecodeResult::kOk) break;
-        const CounterVerdict v = command_check_.check(c.counter);
-        if (v == CounterVerdict::kRepeated) {
-          ++counters_.rx_repeated_counter;
-          fault_bits_ |= kFaultBitRxRejected;
-          return;
-        }
-        if (v == CounterVerdict::kWrongSequence) {
-          ++counters_.rx_wrong_sequence;
-          fault_bits_ |= kFaultBitRxRejected;
-          return;
-        }
+        if (!counter_accepted(command_check_, c.counter)) return;
         if (c.command == RobotCommandCode::kStop) {
           stop_with_fault(StopReason::kRobotCommand, FaultCode::kNone, 0);
         } else if (heartbeat_alive_ && !bus_off_ &&
@@ -126,6 +121,30 @@ void BoardLink::handle(const CanFrame& f, std::uint64_t now_us) {
         }
         break;
       }
+      case MessageKind::kRobotPoseXy: {
+        RobotPoseXy m{};
+        r = decode(f, node, m);
+        if (r == DecodeResult::kOk && !take_pose(m, 0, now_us)) return;
+        break;
+      }
+      case MessageKind::kRobotPoseZ: {
+        RobotPoseZ m{};
+        r = decode(f, node, m);
+        if (r == DecodeResult::kOk && !take_pose(m, 1, now_us)) return;
+        break;
+      }
+      case MessageKind::kRobotPoseRotation: {
+        RobotPoseRotation m{};
+        r = decode(f, node, m);
+        if (r == DecodeResult::kOk && !take_pose(m, 2, now_us)) return;
+        break;
+      }
+      case MessageKind::kRobotTransfer: {
+        RobotTransfer m{};
+        r = decode(f, node, m);
+        if (r == DecodeResult::kOk && !transfers_.push(m)) ++counters_.transfer_rx_dropped;
+        break;
+      }
       default: break;  // board->robot kinds were excluded above
     }
   }
@@ -138,6 +157,60 @@ void BoardLink::handle(const CanFrame& f, std::uint64_t now_us) {
     case DecodeResult::kBadValue: ++counters_.rx_bad_value; break;
   }
   fault_bits_ |= kFaultBitRxRejected;
+}
+
+bool BoardLink::counter_accepted(E2eCounterCheck& check, std::uint8_t counter) {
+  const CounterVerdict v = check.check(counter);
+  if (v == CounterVerdict::kRepeated) {
+    ++counters_.rx_repeated_counter;
+    fault_bits_ |= kFaultBitRxRejected;
+    return false;
+  }
+  if (v == CounterVerdict::kWrongSequence) {
+    ++counters_.rx_wrong_sequence;
+    fault_bits_ |= kFaultBitRxRejected;
+    return false;
+  }
+  return true;
+}
+
+namespace {
+void set_pose_part(RobotPose& p, const RobotPoseXy& m) {
+  p.x_um = m.x_um;
+  p.y_um = m.y_um;
+}
+void set_pose_part(RobotPose& p, const RobotPoseZ& m) { p.z_um = m.z_um; }
+void set_pose_part(RobotPose& p, const RobotPoseRotation& m) {
+  p.roll_cdeg = m.roll_cdeg;
+  p.pitch_cdeg = m.pitch_cdeg;
+  p.yaw_cdeg = m.yaw_cdeg;
+}
+}  // namespace
+
+template <typename Pose>
+bool BoardLink::take_pose(const Pose& m, std::size_t part, std::uint64_t now_us) {
+  if (!counter_accepted(pose_checks_[part], m.counter)) return false;
+  PosePart& p = pose_parts_[part];
+  if (p.present) ++counters_.pose_frames_unmatched;  // its sample never completed
+  p = PosePart{true, m.sample, now_us};
+  set_pose_part(pose_, m);
+  assemble_pose(now_us);
+  return true;
+}
+
+void BoardLink::assemble_pose(std::uint64_t now_us) {
+  std::uint64_t first = now_us;
+  for (const PosePart& p : pose_parts_) {
+    if (!p.present || p.sample != pose_parts_[0].sample) return;
+    if (p.time_us < first) first = p.time_us;
+  }
+  if (now_us - first > config_.pose_window_us) return;  // the late frame waits for its own sample's
+  for (PosePart& p : pose_parts_) p.present = false;
+  ++counters_.poses;
+  LinkEvent e = event(LinkEventKind::kPose, now_us);
+  e.pose = pose_;
+  e.pose.time_us = now_us;
+  emit(e);
 }
 
 // ---- supervision --------------------------------------------------------------------------------
@@ -275,6 +348,7 @@ Status BoardLink::queue_stop(StopReason reason, FaultCode code) {
 void BoardLink::emergency_stop(FaultCode code, std::uint32_t data, std::uint64_t now_us) {
   queue_.purge(TxClass::kStatus);
   queue_.purge(TxClass::kTelemetry);
+  queue_.purge(TxClass::kService);
   stop_with_fault(StopReason::kFault, code, data);  // purges motion, inhibits
   transmit(now_us);
 }
@@ -328,5 +402,18 @@ Status BoardLink::queue_wrench(const Wrench& wrench, std::uint16_t sample) {
   (void)push(TxClass::kTelemetry, force);
   return push(TxClass::kTelemetry, torque);
 }
+
+namespace {
+template <typename Message>
+Status queue_service_frame(PriorityTxQueue& queue, const Message& m, std::uint8_t node_id) {
+  CanFrame f;
+  const Status s = encode(m, node_id, f);
+  if (s != Status::kOk) return s;
+  return queue.push(TxClass::kService, f);  // a full service class is not a link fault
+}
+}  // namespace
+
+Status BoardLink::queue_service(const FtTransfer& m) { return queue_service_frame(queue_, m, config_.node_id); }
+Status BoardLink::queue_service(const FtIdentity& m) { return queue_service_frame(queue_, m, config_.node_id); }
 
 }  // namespace ftskill::proto

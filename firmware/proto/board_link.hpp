@@ -32,7 +32,16 @@
 //      (kFault, kMotionFailed), FT_FAULT (kMotionFailed), inhibition and kMotionFailed.
 //   5. board heartbeat: FT_HEARTBEAT every config.board_heartbeat_period_us.
 //   6. transmission: queued frames go to CanBus::send() in priority order (fault/stop > motion >
-//      status > telemetry) until the bus refuses one (it stays queued) or the queue is empty.
+//      status > telemetry > service) until the bus refuses one (it stays queued) or the queue is
+//      empty.
+//
+// The service frames: ROBOT_TRANSFER messages are decoded and queued for the image transfer
+// (next_transfer(); at most kTransferCapacity wait, more are counted in transfer_rx_dropped: the
+// transfer protocol resends them), and FT_TRANSFER answers and FT_IDENTITY rows go out in the
+// service class, below the telemetry, so a transfer never delays a stop, a motion, the status or
+// the wrench. The three ROBOT_POSE frames are E2E-checked (each its own counter) and assembled:
+// when the three carry the same sample number and arrived within config.pose_window_us of each
+// other, the event kPose carries the pose.
 //
 // Motion is inhibited at start and after any stop, heartbeat loss, ack failure or bus-off. It is
 // enabled again by an accepted ROBOT_COMMAND acquire / insert / monitor / reposition done while the
@@ -49,6 +58,7 @@
 #include "platform/can_bus.hpp"
 #include "platform/status.hpp"
 #include "platform/wrench.hpp"
+#include "core/pose.hpp"
 #include "proto/e2e.hpp"
 #include "proto/messages.hpp"
 #include "proto/tx_queue.hpp"
@@ -64,6 +74,7 @@ struct BoardLinkConfig {
   std::uint8_t max_counter_delta = 3;                 // E2E: lost ROBOT_COMMANDs tolerated
   std::uint8_t counter_sync_frames = 2;               // E2E: re-synchronisation run
   std::uint8_t max_rx_per_poll = 32;                  // bound on the work of one poll()
+  std::uint32_t pose_window_us = 30000;               // the three ROBOT_POSE frames of one pose
 };
 
 enum class LinkEventKind : std::uint8_t {
@@ -77,6 +88,7 @@ enum class LinkEventKind : std::uint8_t {
   kBusOff,
   kBusOffRecovered,
   kRobotState,         // `robot_state`: ROBOT_HEARTBEAT's state changed (0 idle, 1 ready, 2 moving, 3 fault)
+  kPose,               // `pose`: the three ROBOT_POSE frames of one sample arrived
 };
 
 struct LinkEvent {
@@ -87,6 +99,7 @@ struct LinkEvent {
   RobotToolOrientation orientation;
   std::uint16_t sequence;
   std::uint8_t robot_state;
+  RobotPose pose;
 };
 
 struct LinkCounters {
@@ -106,6 +119,9 @@ struct LinkCounters {
   std::uint32_t heartbeat_losses = 0;
   std::uint32_t bus_off_events = 0;
   std::uint32_t events_dropped = 0;      // the event queue was full
+  std::uint32_t transfer_rx_dropped = 0; // ROBOT_TRANSFER messages the transfer queue had no room for
+  std::uint32_t poses = 0;               // poses assembled
+  std::uint32_t pose_frames_unmatched = 0;  // pose frames replaced before their sample was complete
   std::uint32_t rx_rejected() const {
     return rx_unknown_id + rx_wrong_format + rx_wrong_length + rx_bad_crc + rx_bad_value + rx_repeated_counter +
            rx_wrong_sequence;
@@ -115,6 +131,7 @@ struct LinkCounters {
 class BoardLink {
  public:
   static constexpr std::size_t kEventCapacity = 16;
+  static constexpr std::size_t kTransferCapacity = 24;  // a window of 16 segments and its commands
 
   BoardLink(CanBus& bus, const BoardLinkConfig& config);
   BoardLink(const BoardLink&) = delete;
@@ -123,6 +140,14 @@ class BoardLink {
   void poll(std::uint64_t now_us);
   // Oldest pending event; false when none. O(1).
   bool next_event(LinkEvent& out);
+  // Oldest ROBOT_TRANSFER message for the image transfer; false when none. O(1).
+  bool next_transfer(RobotTransfer& out) { return transfers_.pop(out); }
+  // FT_TRANSFER (an answer of the image transfer) and FT_IDENTITY (one row) in the service class:
+  // kFull when it has no room (counted in tx_dropped(kService); not a link fault: the caller
+  // waits for service_slots()), kInvalidArgument for a message encode() refuses.
+  Status queue_service(const FtTransfer& m);
+  Status queue_service(const FtIdentity& m);
+  std::size_t service_slots() const { return queue_.free_slots(TxClass::kService); }
 
   // Queue one corrective motion; returns its sequence number.
   //   kInvalidArgument: primitive is kNone or invalid, phase invalid
@@ -190,6 +215,12 @@ class BoardLink {
   void emit(const LinkEvent& e);
   LinkEvent event(LinkEventKind kind, std::uint64_t now_us) const;
   void stop_with_fault(StopReason reason, FaultCode code, std::uint32_t data);
+  // A ROBOT_POSE frame: counter-checked (false: refused, counted), then kept until its sample's
+  // other two frames arrive.
+  template <typename Pose>
+  bool take_pose(const Pose& m, std::size_t part, std::uint64_t now_us);
+  void assemble_pose(std::uint64_t now_us);
+  bool counter_accepted(E2eCounterCheck& check, std::uint8_t counter);
   Status push_motion_frame();
   Status push(TxClass c, const CanFrame& f);
 
@@ -216,7 +247,19 @@ class BoardLink {
   FtHeartbeat announced_{};  // strategy, monitors and configuration of the next FT_HEARTBEAT
   std::uint16_t fault_bits_ = 0;
 
+  // The parts of the pose being assembled: XY, Z, rotation.
+  struct PosePart {
+    bool present = false;
+    std::uint8_t sample = 0;
+    std::uint64_t time_us = 0;
+  };
+  static constexpr std::size_t kPoseParts = 3;
+  E2eCounterCheck pose_checks_[kPoseParts];
+  PosePart pose_parts_[kPoseParts];
+  RobotPose pose_{};
+
   Ring<LinkEvent, kEventCapacity> events_;
+  Ring<RobotTransfer, kTransferCapacity> transfers_;
   LinkCounters counters_;
 };
 

@@ -229,6 +229,60 @@ Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out) {
   return Status::kOk;
 }
 
+namespace {
+// A signed 24-bit field (pose positions), little-endian.
+void put_s24(std::uint8_t* p, std::int32_t v) {
+  const auto u = static_cast<std::uint32_t>(v);
+  p[0] = static_cast<std::uint8_t>(u);
+  p[1] = static_cast<std::uint8_t>(u >> 8);
+  p[2] = static_cast<std::uint8_t>(u >> 16);
+}
+std::int32_t get_s24(const std::uint8_t* p) {
+  const std::uint32_t u = p[0] | (static_cast<std::uint32_t>(p[1]) << 8) | (static_cast<std::uint32_t>(p[2]) << 16);
+  return static_cast<std::int32_t>(u ^ 0x800000u) - 0x800000;  // sign-extend bit 23
+}
+bool valid_position(std::int32_t um) { return um >= -kPoseMaxMicrometres && um <= kPoseMaxMicrometres; }
+// The pose frames' common start: id, counter and sample number checked; the sample in byte 1's high nibble.
+bool start_pose(MessageKind k, std::uint8_t counter, std::uint8_t sample, std::uint8_t node_id, CanFrame& f) {
+  if (counter > kMaxE2eCounter || sample >= kPoseSampleCount || !start(k, node_id, f)) return false;
+  f.data[1] = static_cast<std::uint8_t>(sample << 4);
+  return true;
+}
+std::uint8_t pose_sample(const CanFrame& f) { return static_cast<std::uint8_t>(f.data[1] >> 4); }
+}  // namespace
+
+Status encode(const RobotPoseXy& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!valid_position(m.x_um) || !valid_position(m.y_um) || !start_pose(m.kKind, m.counter, m.sample, node_id, f)) {
+    return Status::kInvalidArgument;
+  }
+  put_s24(&f.data[2], m.x_um);
+  put_s24(&f.data[5], m.y_um);
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotPoseZ& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!valid_position(m.z_um) || !start_pose(m.kKind, m.counter, m.sample, node_id, f)) return Status::kInvalidArgument;
+  put_s24(&f.data[2], m.z_um);
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const RobotPoseRotation& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (!start_pose(m.kKind, m.counter, m.sample, node_id, f)) return Status::kInvalidArgument;
+  put_le16(&f.data[2], static_cast<std::uint16_t>(m.roll_cdeg));
+  put_le16(&f.data[4], static_cast<std::uint16_t>(m.pitch_cdeg));
+  put_le16(&f.data[6], static_cast<std::uint16_t>(m.yaw_cdeg));
+  e2e_protect(f, m.counter);
+  out = f;
+  return Status::kOk;
+}
+
 Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
@@ -265,6 +319,37 @@ Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out) {
   put_le16(&f.data[2], m.alignment_motions);
   put_le16(&f.data[4], m.patterns_learned);
   put_le16(&f.data[6], m.z_minus_motions);
+  out = f;
+  return Status::kOk;
+}
+
+Status encode(const FtIdentity& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if (m.row >= kIdentityRows || !start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  f.data[0] = m.row;
+  switch (m.row) {
+    case 0:
+      f.data[1] = m.firmware_major;
+      f.data[2] = m.firmware_minor;
+      f.data[3] = m.firmware_patch;
+      f.data[4] = m.protocol_version;
+      f.data[5] = m.node_id;
+      f.data[6] = static_cast<std::uint8_t>(m.strategy);
+      f.data[7] = m.monitors;
+      break;
+    case 1:
+      for (std::size_t i = 0; i < kCommitBytes; ++i) f.data[1 + i] = m.commit[i];
+      break;
+    case 2:
+      f.data[1] = m.configuration_flags;
+      put_le16(&f.data[2], m.configuration_layout);
+      put_le32(&f.data[4], m.configuration_crc);
+      break;
+    default:
+      f.data[1] = m.image_count;
+      put_le32(&f.data[4], m.max_sector_erases);
+      break;
+  }
   out = f;
   return Status::kOk;
 }
@@ -442,6 +527,41 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out
   return DecodeResult::kOk;
 }
 
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseXy& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  out.counter = e2e_counter(f);
+  out.sample = pose_sample(f);
+  const std::int32_t x = get_s24(&f.data[2]);
+  const std::int32_t y = get_s24(&f.data[5]);
+  if (!valid_position(x) || !valid_position(y)) return DecodeResult::kBadValue;
+  out.x_um = x;
+  out.y_um = y;
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseZ& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  const std::int32_t z = get_s24(&f.data[2]);
+  if (f.data[5] != 0 || f.data[6] != 0 || f.data[7] != 0 || !valid_position(z)) return DecodeResult::kBadValue;
+  out.counter = e2e_counter(f);
+  out.sample = pose_sample(f);
+  out.z_um = z;
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseRotation& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  out.counter = e2e_counter(f);
+  out.sample = pose_sample(f);
+  out.roll_cdeg = get_s16(&f.data[2]);
+  out.pitch_cdeg = get_s16(&f.data[4]);
+  out.yaw_cdeg = get_s16(&f.data[6]);
+  return DecodeResult::kOk;
+}
+
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientation& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
@@ -483,6 +603,39 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out) {
   out.alignment_motions = alignment;
   out.patterns_learned = get_le16(&f.data[4]);
   out.z_minus_motions = z_minus;
+  return DecodeResult::kOk;
+}
+
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtIdentity& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if (f.data[0] >= kIdentityRows) return DecodeResult::kBadValue;
+  FtIdentity m{};
+  m.row = f.data[0];
+  switch (m.row) {
+    case 0:
+      m.firmware_major = f.data[1];
+      m.firmware_minor = f.data[2];
+      m.firmware_patch = f.data[3];
+      m.protocol_version = f.data[4];
+      m.node_id = f.data[5];
+      m.strategy = static_cast<StrategyId>(f.data[6]);
+      m.monitors = f.data[7];
+      break;
+    case 1:
+      for (std::size_t i = 0; i < kCommitBytes; ++i) m.commit[i] = f.data[1 + i];
+      break;
+    case 2:
+      m.configuration_flags = f.data[1];
+      m.configuration_layout = get_le16(&f.data[2]);
+      m.configuration_crc = get_le32(&f.data[4]);
+      break;
+    default:
+      m.image_count = f.data[1];
+      m.max_sector_erases = get_le32(&f.data[4]);
+      break;
+  }
+  out = m;
   return DecodeResult::kOk;
 }
 
@@ -603,10 +756,14 @@ Status encode_any(const AnyMessage& m, std::uint8_t node_id, CanFrame& out) {
     case MessageKind::kRobotCommand: return encode(m.command, node_id, out);
     case MessageKind::kFtMotion: return encode(m.motion, node_id, out);
     case MessageKind::kRobotMotionAck: return encode(m.ack, node_id, out);
+    case MessageKind::kRobotPoseXy: return encode(m.pose_xy, node_id, out);
+    case MessageKind::kRobotPoseZ: return encode(m.pose_z, node_id, out);
+    case MessageKind::kRobotPoseRotation: return encode(m.pose_rotation, node_id, out);
     case MessageKind::kRobotToolOrientation: return encode(m.orientation, node_id, out);
     case MessageKind::kFtStatus: return encode(m.status, node_id, out);
     case MessageKind::kRobotHeartbeat: return encode(m.robot_heartbeat, node_id, out);
     case MessageKind::kFtProgress: return encode(m.progress, node_id, out);
+    case MessageKind::kFtIdentity: return encode(m.identity, node_id, out);
     case MessageKind::kFtWrenchForce: return encode(m.force, node_id, out);
     case MessageKind::kFtWrenchTorque: return encode(m.torque, node_id, out);
     case MessageKind::kFtTransfer: return encode(m.transfer, node_id, out);
@@ -626,10 +783,14 @@ DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out
     case MessageKind::kRobotCommand: return decode(f, node_id, out.command);
     case MessageKind::kFtMotion: return decode(f, node_id, out.motion);
     case MessageKind::kRobotMotionAck: return decode(f, node_id, out.ack);
+    case MessageKind::kRobotPoseXy: return decode(f, node_id, out.pose_xy);
+    case MessageKind::kRobotPoseZ: return decode(f, node_id, out.pose_z);
+    case MessageKind::kRobotPoseRotation: return decode(f, node_id, out.pose_rotation);
     case MessageKind::kRobotToolOrientation: return decode(f, node_id, out.orientation);
     case MessageKind::kFtStatus: return decode(f, node_id, out.status);
     case MessageKind::kRobotHeartbeat: return decode(f, node_id, out.robot_heartbeat);
     case MessageKind::kFtProgress: return decode(f, node_id, out.progress);
+    case MessageKind::kFtIdentity: return decode(f, node_id, out.identity);
     case MessageKind::kFtWrenchForce: return decode(f, node_id, out.force);
     case MessageKind::kFtWrenchTorque: return decode(f, node_id, out.torque);
     case MessageKind::kFtTransfer: return decode(f, node_id, out.transfer);

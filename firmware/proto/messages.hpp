@@ -14,10 +14,14 @@
 //   ROBOT_COMMAND           0x0A0   8   yes  robot->board  acquire KB, insert, monitor, stop, ...
 //   FT_MOTION               0x100   8   yes  board->robot  one corrective motion: primitive, step, seq
 //   ROBOT_MOTION_ACK        0x110   4   no   robot->board  sequence number, done or failed
+//   ROBOT_POSE_XY           0x150   8   yes  robot->board  tool point x, y in the base frame (µm)
+//   ROBOT_POSE_Z            0x160   8   yes  robot->board  tool point z (µm)
+//   ROBOT_POSE_ROTATION     0x170   8   yes  robot->board  tool orientation roll, pitch, yaw (0.01°)
 //   ROBOT_TOOL_ORIENTATION  0x180   8   no   robot->board  gravity direction in the tool frame (Q14)
 //   FT_STATUS               0x190   8   no   board->robot  mode, zone, progress, KB counts, fault bits
 //   ROBOT_HEARTBEAT         0x1A0   2   no   robot->board  robot state, alive counter (supervised)
 //   FT_PROGRESS             0x1B0   8   no   board->robot  insertion counts: motions, alignment, learned, Z-
+//   FT_IDENTITY             0x1E0   8   no   board->robot  firmware, commit, configuration, images (4 rows)
 //   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
 //   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
 //   FT_TRANSFER             0x580   8   no   board->robot  image transfer, the board's side (multiplexed)
@@ -59,17 +63,21 @@ enum class MessageKind : std::uint8_t {
   kRobotCommand,
   kFtMotion,
   kRobotMotionAck,
+  kRobotPoseXy,
+  kRobotPoseZ,
+  kRobotPoseRotation,
   kRobotToolOrientation,
   kFtStatus,
   kRobotHeartbeat,
   kFtProgress,
+  kFtIdentity,
   kFtWrenchForce,
   kFtWrenchTorque,
   kFtTransfer,
   kRobotTransfer,
   kFtHeartbeat,
 };
-constexpr std::size_t kMessageCount = 14;
+constexpr std::size_t kMessageCount = 18;
 
 enum class Direction : std::uint8_t { kBoardToRobot, kRobotToBoard };
 
@@ -93,10 +101,14 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MessageKind::kRobotCommand, "ROBOT_COMMAND", 0x0A0, 8, true, Direction::kRobotToBoard},
     {MessageKind::kFtMotion, "FT_MOTION", 0x100, 8, true, Direction::kBoardToRobot},
     {MessageKind::kRobotMotionAck, "ROBOT_MOTION_ACK", 0x110, 4, false, Direction::kRobotToBoard},
+    {MessageKind::kRobotPoseXy, "ROBOT_POSE_XY", 0x150, 8, true, Direction::kRobotToBoard},
+    {MessageKind::kRobotPoseZ, "ROBOT_POSE_Z", 0x160, 8, true, Direction::kRobotToBoard},
+    {MessageKind::kRobotPoseRotation, "ROBOT_POSE_ROTATION", 0x170, 8, true, Direction::kRobotToBoard},
     {MessageKind::kRobotToolOrientation, "ROBOT_TOOL_ORIENTATION", 0x180, 8, false, Direction::kRobotToBoard},
     {MessageKind::kFtStatus, "FT_STATUS", 0x190, 8, false, Direction::kBoardToRobot},
     {MessageKind::kRobotHeartbeat, "ROBOT_HEARTBEAT", 0x1A0, 2, false, Direction::kRobotToBoard},
     {MessageKind::kFtProgress, "FT_PROGRESS", 0x1B0, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtIdentity, "FT_IDENTITY", 0x1E0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtTransfer, "FT_TRANSFER", 0x580, 8, false, Direction::kBoardToRobot},
@@ -468,6 +480,61 @@ struct FtTransfer {
   std::uint8_t data[kSegmentBytes];  // 32 bytes in all (an answer queued by firmware/transfer)
 };
 
+// The robot's pose (docs/can-protocol.md, "ROBOT_POSE"): the tool centre point in the robot's base
+// frame, in three E2E frames that carry the same 4-bit sample number (byte 1, bits 4-7, beside the
+// counter). Positions are signed 24-bit micrometres (±8.388607 m; encode() refuses more), angles
+// signed 16-bit hundredths of a degree, Z-Y-X Euler angles (yaw about base Z, then pitch, then roll).
+constexpr std::int32_t kPoseMaxMicrometres = 8388607;
+constexpr std::uint8_t kPoseSampleCount = 16;  // sample numbers run 0..15 and wrap
+struct RobotPoseXy {
+  static constexpr MessageKind kKind = MessageKind::kRobotPoseXy;
+  std::uint8_t counter;  // 0..14
+  std::uint8_t sample;   // 0..15
+  std::int32_t x_um, y_um;
+};
+struct RobotPoseZ {
+  static constexpr MessageKind kKind = MessageKind::kRobotPoseZ;
+  std::uint8_t counter;
+  std::uint8_t sample;
+  std::int32_t z_um;  // bytes 5-7 are 0; decode() refuses a frame where they are not
+};
+struct RobotPoseRotation {
+  static constexpr MessageKind kKind = MessageKind::kRobotPoseRotation;
+  std::uint8_t counter;
+  std::uint8_t sample;
+  std::int16_t roll_cdeg, pitch_cdeg, yaw_cdeg;  // 0.01°
+};
+
+// FT_IDENTITY: what the board carries, in four rows (byte 0) the board sends in order after
+// ROBOT_COMMAND identify. Only the row's fields are carried (encode() writes zeros for the rest;
+// decode() leaves them 0). Its images are then listed by the transfer's list (FT_TRANSFER).
+constexpr std::uint8_t kIdentityRows = 4;
+constexpr std::size_t kCommitBytes = 7;  // the commit's first 14 hex digits
+// Row 2's configuration flags.
+constexpr std::uint8_t kConfigurationFlagConfigured = 0x01;  // a configuration, not the development defaults
+constexpr std::uint8_t kConfigurationFlagPending = 0x02;     // a newer stored record takes effect at the next reset
+struct FtIdentity {
+  static constexpr MessageKind kKind = MessageKind::kFtIdentity;
+  std::uint8_t row;  // 0..3
+  // Row 0: the firmware's version, the protocol version, the node id, the active strategy and the
+  // monitors that run (bit mask).
+  std::uint8_t firmware_major, firmware_minor, firmware_patch;
+  std::uint8_t protocol_version;
+  std::uint8_t node_id;
+  StrategyId strategy;
+  std::uint8_t monitors;
+  // Row 1: the commit the firmware was built from (7 bytes, 14 hex digits; zeros when unknown).
+  std::uint8_t commit[kCommitBytes];
+  // Row 2: configuration flags (kConfigurationFlag*), the configuration record's format version
+  // and the CRC-32 of the configuration the board runs (0 for the development defaults).
+  std::uint8_t configuration_flags;
+  std::uint16_t configuration_layout;
+  std::uint32_t configuration_crc;
+  // Row 3: the images the store holds, and the most any of its flash sectors was erased.
+  std::uint8_t image_count;
+  std::uint32_t max_sector_erases;
+};
+
 // Version 2 sends 8 bytes; a 4-byte frame is version 1 and decodes with protocol_version 1 and the
 // version-2 fields 0. encode() writes the version-1 form when protocol_version is 1 (for tools that
 // write version-1 captures), the version-2 form otherwise.
@@ -499,9 +566,13 @@ Status encode(const FtStop& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotCommand& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtMotion& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotMotionAck& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotPoseXy& m, std::uint8_t node_id, CanFrame& out);        // + a position out of range
+Status encode(const RobotPoseZ& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const RobotPoseRotation& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out);
+Status encode(const FtIdentity& m, std::uint8_t node_id, CanFrame& out);  // + a row above 3
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out);
@@ -515,9 +586,13 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStop& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotCommand& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMotion& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotMotionAck& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseXy& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseZ& out);  // kBadValue: bytes 5-7 not 0
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotPoseRotation& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientation& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out);
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtIdentity& out);  // kBadValue: a row above 3
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out);
@@ -534,10 +609,14 @@ struct AnyMessage {
   RobotCommand command;
   FtMotion motion;
   RobotMotionAck ack;
+  RobotPoseXy pose_xy;
+  RobotPoseZ pose_z;
+  RobotPoseRotation pose_rotation;
   RobotToolOrientation orientation;
   FtStatus status;
   RobotHeartbeat robot_heartbeat;
   FtProgress progress;
+  FtIdentity identity;
   FtWrenchForce force;
   FtWrenchTorque torque;
   FtTransfer transfer;

@@ -1,7 +1,8 @@
 // firmware/proto/tx_queue.hpp — bounded transmit queue with four priority classes.
 //
 // Classes, served strictly in this order: kSafety (FT_FAULT, FT_STOP) > kMotion (FT_MOTION) >
-// kStatus (FT_STATUS, FT_PROGRESS, FT_HEARTBEAT) > kTelemetry (FT_WRENCH_*). Each class is a FIFO
+// kStatus (FT_STATUS, FT_PROGRESS, FT_HEARTBEAT) > kTelemetry (FT_WRENCH_*) > kService
+// (FT_TRANSFER, FT_IDENTITY: a transfer never delays the telemetry). Each class is a FIFO
 // ring of compile-time capacity; push() on a full class refuses the frame (Status::kFull), counts
 // the drop for that class and never overwrites a queued frame. Within a class the order is FIFO.
 // Cost: push/front/pop O(1), purge O(capacity); no allocation. Not thread-safe (one caller).
@@ -16,16 +17,17 @@
 
 namespace ftskill::proto {
 
-enum class TxClass : std::uint8_t { kSafety = 0, kMotion = 1, kStatus = 2, kTelemetry = 3 };
-constexpr std::size_t kTxClassCount = 4;
+enum class TxClass : std::uint8_t { kSafety = 0, kMotion = 1, kStatus = 2, kTelemetry = 3, kService = 4 };
+constexpr std::size_t kTxClassCount = 5;
 
-// Capacities: safety 8, motion 2 (one motion plus its retry), status 4, telemetry 8.
+// Capacities: safety 8, motion 2 (one motion plus its retry), status 4, telemetry 8, service 8.
 class PriorityTxQueue {
  public:
   static constexpr std::size_t kSafetyCapacity = 8;
   static constexpr std::size_t kMotionCapacity = 2;
   static constexpr std::size_t kStatusCapacity = 4;
   static constexpr std::size_t kTelemetryCapacity = 8;
+  static constexpr std::size_t kServiceCapacity = 8;
 
   [[nodiscard]] Status push(TxClass c, const CanFrame& f) {
     const Status s = push_raw(c, f);
@@ -39,6 +41,7 @@ class PriorityTxQueue {
       case TxClass::kMotion: return motion_.kCapacity - motion_.size();
       case TxClass::kStatus: return status_.kCapacity - status_.size();
       case TxClass::kTelemetry: return telemetry_.kCapacity - telemetry_.size();
+      case TxClass::kService: return service_.kCapacity - service_.size();
     }
     return 0;
   }
@@ -50,6 +53,7 @@ class PriorityTxQueue {
     if (!motion_.empty()) { out = motion_.front(); cls = TxClass::kMotion; return true; }
     if (!status_.empty()) { out = status_.front(); cls = TxClass::kStatus; return true; }
     if (!telemetry_.empty()) { out = telemetry_.front(); cls = TxClass::kTelemetry; return true; }
+    if (!service_.empty()) { out = service_.front(); cls = TxClass::kService; return true; }
     return false;
   }
   void pop(TxClass c) {
@@ -58,6 +62,7 @@ class PriorityTxQueue {
       case TxClass::kMotion: (void)motion_.discard_front(); break;
       case TxClass::kStatus: (void)status_.discard_front(); break;
       case TxClass::kTelemetry: (void)telemetry_.discard_front(); break;
+      case TxClass::kService: (void)service_.discard_front(); break;
     }
   }
   void purge(TxClass c) {
@@ -66,9 +71,12 @@ class PriorityTxQueue {
       case TxClass::kMotion: motion_.clear(); break;
       case TxClass::kStatus: status_.clear(); break;
       case TxClass::kTelemetry: telemetry_.clear(); break;
+      case TxClass::kService: service_.clear(); break;
     }
   }
-  std::size_t size() const { return safety_.size() + motion_.size() + status_.size() + telemetry_.size(); }
+  std::size_t size() const {
+    return safety_.size() + motion_.size() + status_.size() + telemetry_.size() + service_.size();
+  }
   std::uint32_t dropped(TxClass c) const { return dropped_[static_cast<std::size_t>(c)]; }
 
  private:
@@ -78,6 +86,7 @@ class PriorityTxQueue {
       case TxClass::kMotion: return motion_.push(f) ? Status::kOk : Status::kFull;
       case TxClass::kStatus: return status_.push(f) ? Status::kOk : Status::kFull;
       case TxClass::kTelemetry: return telemetry_.push(f) ? Status::kOk : Status::kFull;
+      case TxClass::kService: return service_.push(f) ? Status::kOk : Status::kFull;
     }
     return Status::kInvalidArgument;
   }
@@ -86,6 +95,7 @@ class PriorityTxQueue {
   Ring<CanFrame, kMotionCapacity> motion_;
   Ring<CanFrame, kStatusCapacity> status_;
   Ring<CanFrame, kTelemetryCapacity> telemetry_;
+  Ring<CanFrame, kServiceCapacity> service_;
   std::uint32_t dropped_[kTxClassCount] = {};
 };
 

@@ -36,7 +36,16 @@ DemoResult run_demo(CaptureWriter& capture, const DemoOptions& options) {
     robot.poll(t);
     if (t == 10000) (void)robot.send_tool_orientation(0, 0, -16384);
     if (t == 20000) (void)robot.send_command(proto::RobotCommandCode::kTare, 0, 0);
+    if (t == 25000) (void)robot.send_command(proto::RobotCommandCode::kIdentify, 0, 0);
     if (t == 30000) (void)robot.send_command(proto::RobotCommandCode::kInsert, 0, 25000);
+    if (t >= 10000 && t % 10000 == 0) {
+      // The pose at 100 Hz: the tool 0.4 m in front of the base, descending 1 mm a second.
+      RobotPose pose;
+      pose.x_um = 400000;
+      pose.z_um = 300000 - static_cast<std::int32_t>(t / 1000);
+      pose.pitch_cdeg = 18000;
+      (void)robot.send_pose(pose);
+    }
     proto::RobotEvent re;
     while (robot.next_event(re)) {
       if (re.kind == proto::RobotEventKind::kMotion) {
@@ -57,6 +66,17 @@ DemoResult run_demo(CaptureWriter& capture, const DemoOptions& options) {
     proto::LinkEvent e;
     while (board.next_event(e)) {
       if (e.kind == proto::LinkEventKind::kCommand && e.command.command == proto::RobotCommandCode::kInsert) inserting = true;
+      if (e.kind == proto::LinkEventKind::kCommand && e.command.command == proto::RobotCommandCode::kIdentify) {
+        for (std::uint8_t row = 0; row < proto::kIdentityRows; ++row) {
+          proto::FtIdentity id{};
+          id.row = row;
+          id.firmware_minor = 1;
+          id.protocol_version = proto::kProtocolVersion;
+          id.node_id = options.node_id;
+          id.image_count = 1;
+          (void)board.queue_service(id);
+        }
+      }
       if (e.kind == proto::LinkEventKind::kMotionAcked) ++result.motions_acked;
       if (e.kind == proto::LinkEventKind::kHeartbeatLost) {
         result.heartbeat_loss_seen = true;

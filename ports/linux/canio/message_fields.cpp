@@ -114,6 +114,56 @@ bool set_field(proto::RobotTransfer& t, const std::string& n, std::int64_t v) {
   return true;
 }
 
+// FT_IDENTITY: the row (multiplexor) and the signals of that row, in DBC order.
+std::int64_t commit_value(const proto::FtIdentity& m) {
+  std::int64_t v = 0;
+  for (std::size_t i = proto::kCommitBytes; i-- > 0;) v = (v << 8) | m.commit[i];
+  return v;
+}
+std::vector<FieldValue> fields_of(const proto::FtIdentity& m) {
+  static constexpr const char* kRowNames[] = {"firmware", "commit", "configuration", "images"};
+  std::vector<FieldValue> f{field("Row", m.row, 1.0, m.row < proto::kIdentityRows ? kRowNames[m.row] : nullptr)};
+  switch (m.row) {
+    case 0:
+      f.insert(f.end(), {field("FirmwareMajor", m.firmware_major), field("FirmwareMinor", m.firmware_minor),
+                         field("FirmwarePatch", m.firmware_patch), field("ProtocolVersion", m.protocol_version),
+                         field("NodeId", m.node_id),
+                         field("Strategy", static_cast<std::int64_t>(m.strategy), 1.0,
+                               strategy_text(static_cast<std::int64_t>(m.strategy))),
+                         field("Monitors", m.monitors)});
+      break;
+    case 1: f.push_back(field("Commit", commit_value(m))); break;
+    case 2:
+      f.insert(f.end(), {field("ConfigurationFlags", m.configuration_flags),
+                         field("ConfigurationLayout", m.configuration_layout),
+                         field("ConfigurationCrc32", m.configuration_crc)});
+      break;
+    default:
+      f.insert(f.end(), {field("ImageCount", m.image_count), field("MaxSectorErases", m.max_sector_erases)});
+      break;
+  }
+  return f;
+}
+bool set_field(proto::FtIdentity& m, const std::string& n, std::int64_t v) {
+  if (n == "Row") m.row = static_cast<std::uint8_t>(v);
+  else if (n == "FirmwareMajor") m.firmware_major = static_cast<std::uint8_t>(v);
+  else if (n == "FirmwareMinor") m.firmware_minor = static_cast<std::uint8_t>(v);
+  else if (n == "FirmwarePatch") m.firmware_patch = static_cast<std::uint8_t>(v);
+  else if (n == "ProtocolVersion") m.protocol_version = static_cast<std::uint8_t>(v);
+  else if (n == "NodeId") m.node_id = static_cast<std::uint8_t>(v);
+  else if (n == "Strategy") m.strategy = static_cast<proto::StrategyId>(v);
+  else if (n == "Monitors") m.monitors = static_cast<std::uint8_t>(v);
+  else if (n == "Commit") {
+    for (std::size_t i = 0; i < proto::kCommitBytes; ++i) m.commit[i] = static_cast<std::uint8_t>(v >> (8 * i));
+  } else if (n == "ConfigurationFlags") m.configuration_flags = static_cast<std::uint8_t>(v);
+  else if (n == "ConfigurationLayout") m.configuration_layout = static_cast<std::uint16_t>(v);
+  else if (n == "ConfigurationCrc32") m.configuration_crc = static_cast<std::uint32_t>(v);
+  else if (n == "ImageCount") m.image_count = static_cast<std::uint8_t>(v);
+  else if (n == "MaxSectorErases") m.max_sector_erases = static_cast<std::uint32_t>(v);
+  else return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
@@ -143,6 +193,15 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
     case K::kRobotMotionAck:
       return {field("Sequence", m.ack.sequence),
               field("Result", static_cast<std::int64_t>(m.ack.result), 1.0, result_text(static_cast<std::int64_t>(m.ack.result)))};
+    case K::kRobotPoseXy:
+      return {field("Counter", m.pose_xy.counter), field("Sample", m.pose_xy.sample), field("X", m.pose_xy.x_um),
+              field("Y", m.pose_xy.y_um)};
+    case K::kRobotPoseZ:
+      return {field("Counter", m.pose_z.counter), field("Sample", m.pose_z.sample), field("Z", m.pose_z.z_um)};
+    case K::kRobotPoseRotation:
+      return {field("Counter", m.pose_rotation.counter), field("Sample", m.pose_rotation.sample),
+              field("Roll", m.pose_rotation.roll_cdeg, 0.01), field("Pitch", m.pose_rotation.pitch_cdeg, 0.01),
+              field("Yaw", m.pose_rotation.yaw_cdeg, 0.01)};
     case K::kRobotToolOrientation:
       return {field("Gx", m.orientation.gx, 1.0 / 16384), field("Gy", m.orientation.gy, 1.0 / 16384),
               field("Gz", m.orientation.gz, 1.0 / 16384)};
@@ -156,6 +215,7 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
     case K::kFtProgress:
       return {field("Motions", m.progress.motions), field("AlignmentMotions", m.progress.alignment_motions),
               field("PatternsLearned", m.progress.patterns_learned), field("ZMinusMotions", m.progress.z_minus_motions)};
+    case K::kFtIdentity: return fields_of(m.identity);
     case K::kFtWrenchForce:
       return {field("Fx", m.force.fx, 0.01), field("Fy", m.force.fy, 0.01), field("Fz", m.force.fz, 0.01),
               field("Sample", m.force.sample)};
@@ -220,6 +280,27 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         else if (n == "Result") m.ack.result = static_cast<proto::AckResult>(v);
         else known = false;
         break;
+      case K::kRobotPoseXy:
+        if (n == "Counter") m.pose_xy.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Sample") m.pose_xy.sample = static_cast<std::uint8_t>(v);
+        else if (n == "X") m.pose_xy.x_um = static_cast<std::int32_t>(v);
+        else if (n == "Y") m.pose_xy.y_um = static_cast<std::int32_t>(v);
+        else known = false;
+        break;
+      case K::kRobotPoseZ:
+        if (n == "Counter") m.pose_z.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Sample") m.pose_z.sample = static_cast<std::uint8_t>(v);
+        else if (n == "Z") m.pose_z.z_um = static_cast<std::int32_t>(v);
+        else known = false;
+        break;
+      case K::kRobotPoseRotation:
+        if (n == "Counter") m.pose_rotation.counter = static_cast<std::uint8_t>(v);
+        else if (n == "Sample") m.pose_rotation.sample = static_cast<std::uint8_t>(v);
+        else if (n == "Roll") m.pose_rotation.roll_cdeg = static_cast<std::int16_t>(v);
+        else if (n == "Pitch") m.pose_rotation.pitch_cdeg = static_cast<std::int16_t>(v);
+        else if (n == "Yaw") m.pose_rotation.yaw_cdeg = static_cast<std::int16_t>(v);
+        else known = false;
+        break;
       case K::kRobotToolOrientation:
         if (n == "Gx") m.orientation.gx = static_cast<std::int16_t>(v);
         else if (n == "Gy") m.orientation.gy = static_cast<std::int16_t>(v);
@@ -247,6 +328,7 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         else if (n == "ZMinusMotions") m.progress.z_minus_motions = static_cast<std::uint16_t>(v);
         else known = false;
         break;
+      case K::kFtIdentity: known = set_field(m.identity, n, v); break;
       case K::kFtWrenchForce:
         if (n == "Fx") m.force.fx = static_cast<std::int16_t>(v);
         else if (n == "Fy") m.force.fy = static_cast<std::int16_t>(v);

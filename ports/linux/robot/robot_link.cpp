@@ -62,6 +62,8 @@ void RobotLink::poll(std::uint64_t now_us) {
       case MessageKind::kFtWrenchForce: e.kind = RobotEventKind::kForce; break;
       case MessageKind::kFtWrenchTorque: e.kind = RobotEventKind::kTorque; break;
       case MessageKind::kFtHeartbeat: e.kind = RobotEventKind::kBoardHeartbeat; break;
+      case MessageKind::kFtIdentity: e.kind = RobotEventKind::kIdentity; break;
+      case MessageKind::kFtTransfer: e.kind = RobotEventKind::kTransfer; break;
       default: continue;
     }
     ++counters_.rx_accepted;
@@ -92,6 +94,31 @@ Status RobotLink::send_ack(std::uint16_t sequence, AckResult result) {
 Status RobotLink::send_tool_orientation(std::int16_t gx, std::int16_t gy, std::int16_t gz) {
   CanFrame f;
   const Status s = encode(RobotToolOrientation{gx, gy, gz}, config_.node_id, f);
+  return s == Status::kOk ? send(f) : s;
+}
+
+Status RobotLink::send_pose(const RobotPose& pose) {
+  const std::uint8_t sample = pose_sample_;
+  CanFrame frames[3];
+  if (encode(RobotPoseXy{pose_counters_[0].peek(), sample, pose.x_um, pose.y_um}, config_.node_id, frames[0]) !=
+          Status::kOk ||
+      encode(RobotPoseZ{pose_counters_[1].peek(), sample, pose.z_um}, config_.node_id, frames[1]) != Status::kOk ||
+      encode(RobotPoseRotation{pose_counters_[2].peek(), sample, pose.roll_cdeg, pose.pitch_cdeg, pose.yaw_cdeg},
+             config_.node_id, frames[2]) != Status::kOk) {
+    return Status::kInvalidArgument;
+  }
+  pose_sample_ = static_cast<std::uint8_t>((pose_sample_ + 1) % kPoseSampleCount);
+  for (int i = 0; i < 3; ++i) {
+    const Status s = send(frames[i]);
+    if (s != Status::kOk) return s;
+    (void)pose_counters_[i].next();
+  }
+  return Status::kOk;
+}
+
+Status RobotLink::send_transfer(const RobotTransfer& m) {
+  CanFrame f;
+  const Status s = encode(m, config_.node_id, f);
   return s == Status::kOk ? send(f) : s;
 }
 

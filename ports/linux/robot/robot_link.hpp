@@ -9,6 +9,7 @@
 //         robot.send_ack(e.motion.sequence, AckResult::kDone);   // after executing the motion
 //         robot.send_tool_orientation(0, 0, -16384);
 //
+//         robot.send_pose(pose);                 // at 100 Hz and after every executed motion
 // FT_MOTION and FT_STOP are CRC- and counter-checked (E2eCounterCheck per message); refused frames
 // are counted, never delivered. A FT_MOTION whose sequence equals the last delivered one is a
 // retransmission (the board missed our ack): it is delivered with `repeated = true` so the
@@ -20,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/pose.hpp"
 #include "core/ring.hpp"
 #include "platform/can_bus.hpp"
 #include "platform/status.hpp"
@@ -35,7 +37,7 @@ struct RobotLinkConfig {
 };
 
 enum class RobotEventKind : std::uint8_t {
-  kMotion, kStop, kFault, kStatus, kProgress, kForce, kTorque, kBoardHeartbeat
+  kMotion, kStop, kFault, kStatus, kProgress, kForce, kTorque, kBoardHeartbeat, kIdentity, kTransfer
 };
 
 struct RobotEvent {
@@ -65,6 +67,12 @@ class RobotLink {
   Status send_command(RobotCommandCode command, std::uint8_t option, std::uint32_t argument);
   Status send_ack(std::uint16_t sequence, AckResult result);
   Status send_tool_orientation(std::int16_t gx, std::int16_t gy, std::int16_t gz);
+  // The three ROBOT_POSE frames of one pose (the next sample number, each frame its own E2E
+  // counter): kOk when all three went out, kInvalidArgument (nothing sent) for a position beyond
+  // ±8.388607 m, else the first send failure.
+  Status send_pose(const RobotPose& pose);
+  // One ROBOT_TRANSFER message (the robot's side of an image transfer).
+  Status send_transfer(const RobotTransfer& m);
   void set_heartbeat_enabled(bool on) { heartbeat_enabled_ = on; }
   void set_robot_state(std::uint8_t state) { robot_state_ = state; }
   const RobotLinkCounters& counters() const { return counters_; }
@@ -76,6 +84,8 @@ class RobotLink {
   CanBus& bus_;
   RobotLinkConfig config_;
   E2eCounter command_counter_;
+  E2eCounter pose_counters_[3];
+  std::uint8_t pose_sample_ = 0;
   E2eCounterCheck motion_check_;
   E2eCounterCheck stop_check_;
   bool heartbeat_enabled_ = true;

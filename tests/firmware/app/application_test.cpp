@@ -2,10 +2,14 @@
 // safety paths, against a scripted robot on a CanBusSpy and a scripted gauge front end.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "app/application.hpp"
+#include "app/stored_configuration.hpp"
+#include "core/bytes.hpp"
+#include "core/crc.hpp"
 #include "doubles/can_bus_spy.hpp"
 #include "doubles/fake_clock.hpp"
 #include "firmware/skill/fake_cell.hpp"
@@ -73,6 +77,8 @@ struct ScriptedRobot {
   std::vector<proto::FtStatus> statuses;
   std::vector<proto::FtProgress> progresses;
   std::vector<proto::FtHeartbeat> heartbeats;
+  std::vector<proto::FtTransfer> transfers;
+  std::vector<proto::FtIdentity> identities;
   std::vector<proto::FtProgress> progresses_after_stop;  // FT_PROGRESS frames after the first FT_STOP
   std::size_t status_not_followed_by_progress = 0;
   std::size_t motions_after_stop = 0;  // FT_MOTION frames sent after the first FT_STOP
@@ -122,6 +128,10 @@ struct ScriptedRobot {
         if (!followed) ++status_not_followed_by_progress;
       } else if (m.kind == proto::MessageKind::kFtHeartbeat) {
         heartbeats.push_back(m.heartbeat);
+      } else if (m.kind == proto::MessageKind::kFtTransfer) {
+        transfers.push_back(m.transfer);
+      } else if (m.kind == proto::MessageKind::kFtIdentity) {
+        identities.push_back(m.identity);
       } else if (m.kind == proto::MessageKind::kFtProgress) {
         progresses.push_back(m.progress);
         if (!stops.empty()) progresses_after_stop.push_back(m.progress);
@@ -733,8 +743,8 @@ TEST(Application, TheRobotSelectsAnOfferedStrategyAndTheHeartbeatSaysWhichInVers
   cell.run(app, cell.clock.now_us() + 20000);
   CHECK_EQUAL(2u, app.counters().commands_refused);
   CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
-  // Monitors and identify are version-2 commands this board does not take yet.
-  cell.robot.send_command(proto::RobotCommandCode::kIdentify, cell.clock.now_us());
+  // Monitors is a version-2 command this board does not take yet.
+  cell.robot.send_command(proto::RobotCommandCode::kMonitors, cell.clock.now_us());
   cell.run(app, cell.clock.now_us() + 20000);
   CHECK_EQUAL(3u, app.counters().commands_refused);
 }
@@ -854,4 +864,321 @@ TEST(Application, SavesAreThrottledToTheMinimumInterval) {
   CHECK_EQUAL(1u, app.counters().saves);  // changed again, but within the interval
   cell.run(app, cell.clock.now_us() + 10500000);
   CHECK_EQUAL(2u, app.counters().saves);  // once the interval has passed
+}
+
+// ---- images over CAN ----------------------------------------------------------------------------
+
+namespace {
+
+// The robot's side of the transfer protocol, as simple as it may be on a loss-free bus: windows of
+// 16 segments, the board's acknowledgements, end write with the CRC-32; a read acknowledged every
+// 16 segments and at the end.
+struct TransferRobot {
+  Cell& cell;
+  Application& app;
+  explicit TransferRobot(Cell& c, Application& a) : cell(c), app(a) {}
+
+  void send(const proto::RobotTransfer& m) {
+    CanFrame f;
+    CHECK_TRUE(ok(proto::encode(m, proto::kDefaultNodeId, f)));
+    cell.bus.inject(f, cell.clock.now_us());
+  }
+  // The board's next answer (a data segment of a read counts), within 3 s.
+  proto::FtTransfer answer() {
+    if (cell.robot.transfers.empty()) {
+      cell.run(app, cell.clock.now_us() + 3000000, [&] { return !cell.robot.transfers.empty(); });
+    }
+    CHECK_TEXT(!cell.robot.transfers.empty(), "the board did not answer");
+    const proto::FtTransfer a = cell.robot.transfers.front();
+    cell.robot.transfers.erase(cell.robot.transfers.begin());
+    return a;
+  }
+  // The board's final answer to a write: committed, or the refusal.
+  proto::FtTransfer write(std::uint8_t kind, std::uint16_t layout, const std::vector<std::uint8_t>& image) {
+    cell.robot.transfers.clear();
+    proto::RobotTransfer begin{};
+    begin.command = proto::RobotTransferCommand::kBeginWrite;
+    begin.kind = kind;
+    begin.layout = layout;
+    begin.length = static_cast<std::uint32_t>(image.size());
+    send(begin);
+    proto::FtTransfer a = answer();
+    if (a.command != proto::FtTransferCommand::kBeginAccepted) return a;
+    std::uint32_t offset = 0;
+    while (offset < image.size()) {
+      for (std::uint32_t n = 0; n < 16 && offset + 7 * n < image.size(); ++n) {
+        proto::RobotTransfer seg{};
+        seg.command = proto::RobotTransferCommand::kData;
+        const std::uint32_t at = offset + 7 * n;
+        seg.sequence = static_cast<std::uint8_t>((at / 7) % 128);
+        for (std::uint32_t i = 0; i < 7 && at + i < image.size(); ++i) seg.data[i] = image[at + i];
+        send(seg);
+      }
+      a = answer();
+      if (a.command != proto::FtTransferCommand::kAcknowledgement) return a;
+      offset = a.offset;
+    }
+    proto::RobotTransfer end{};
+    end.command = proto::RobotTransferCommand::kEndWrite;
+    end.kind = kind;
+    end.crc = crc32(image.data(), image.size());
+    send(end);
+    return answer();
+  }
+  // The image of `kind` read back (empty and the refusal in `last` when refused).
+  std::vector<std::uint8_t> read(std::uint8_t kind, proto::FtTransfer& last) {
+    cell.robot.transfers.clear();
+    proto::RobotTransfer begin{};
+    begin.command = proto::RobotTransferCommand::kBeginRead;
+    begin.kind = kind;
+    send(begin);
+    last = answer();
+    std::vector<std::uint8_t> out;
+    if (last.command != proto::FtTransferCommand::kBeginAccepted) return out;
+    const std::uint32_t length = last.length;
+    std::uint32_t taken = 0;
+    while (true) {
+      last = answer();
+      if (last.command == proto::FtTransferCommand::kCommitted || last.command == proto::FtTransferCommand::kRefused) break;
+      CHECK_TRUE(last.command == proto::FtTransferCommand::kData);
+      for (std::uint32_t i = 0; i < 7 && out.size() < length; ++i) out.push_back(last.data[i]);
+      ++taken;
+      if (taken % 16 == 0 || out.size() == length) {
+        proto::RobotTransfer ack{};
+        ack.command = proto::RobotTransferCommand::kWhereAmI;
+        ack.kind = kind;
+        ack.offset = static_cast<std::uint32_t>(out.size());
+        send(ack);
+      }
+    }
+    return out;
+  }
+};
+
+// A provisioning payload (nnc::kPersistLayoutKbOnly): u32 KB length, the KB image.
+std::vector<std::uint8_t> provisioning_payload(const kb::KnowledgeBase& base) {
+  std::uint8_t image[kb::kMaxImageSize];
+  const Result<std::size_t> n = base.serialise(image, sizeof image);
+  CHECK_TRUE(n.ok());
+  std::vector<std::uint8_t> p(4 + n.value());
+  put_le32(p.data(), static_cast<std::uint32_t>(n.value()));
+  for (std::size_t i = 0; i < n.value(); ++i) p[4 + i] = image[i];
+  return p;
+}
+
+std::vector<std::uint8_t> configuration_payload(const config::BoardConfig& c) {
+  std::vector<std::uint8_t> p(config::kImageSize);
+  CHECK_EQUAL(config::kImageSize, config::serialise(c, p.data(), p.size()));
+  return p;
+}
+
+}  // namespace
+
+TEST(Application, AKnowledgeBasePushedOverCanIsCheckedStoredAppliedAndReadBackByteForByte) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());  // the GVN-PKB
+  TransferRobot robot(cell, app);
+  const std::vector<std::uint8_t> image = provisioning_payload(three_entry_base());
+  const proto::FtTransfer done = robot.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, image);
+  CHECK_TRUE(done.command == proto::FtTransferCommand::kCommitted);
+  CHECK_EQUAL(crc32(image.data(), image.size()), done.crc);
+  // Applied at once, as a board booting from it would: the KB and the ARTMAP pre-trained on it.
+  CHECK_EQUAL(3u, app.nnc().knowledge_base().size());
+  CHECK_TRUE(app.nnc().boot_report().provisioned);
+  CHECK_EQUAL(3u, app.nnc().network().categories_a());
+  CHECK_EQUAL(1u, app.counters().images_applied);
+  proto::FtTransfer last{};
+  const std::vector<std::uint8_t> back = robot.read(persist::kKindKnowledgeBase, last);
+  CHECK_TRUE(last.command == proto::FtTransferCommand::kCommitted);
+  CHECK_TRUE(back == image);
+  CHECK_EQUAL(crc32(image.data(), image.size()), last.crc);
+  // And it is the board's knowledge after a reset.
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_TRUE(again.boot().loaded_image);
+  CHECK_EQUAL(3u, again.nnc().knowledge_base().size());
+}
+
+TEST(Application, TheLearnedKnowledgeIsReadBackAndAnotherBoardTakesItWhole) {
+  std::vector<std::uint8_t> learned;
+  {
+    CHECK_TRUE(ok(nnc::write_kb_provisioning_image(cell.storage, three_entry_base())));
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 300000);
+    // The first idle persist period writes nothing (nothing changed): make it save the KB + weights.
+    cell.robot.send_command(proto::RobotCommandCode::kClearKnowledgeBase, cell.clock.now_us());
+    cell.run(app, cell.clock.now_us() + 300000);
+    CHECK_EQUAL(1u, app.counters().saves);
+    TransferRobot robot(cell, app);
+    proto::FtTransfer last{};
+    learned = robot.read(persist::kKindKnowledge, last);
+    CHECK_TRUE(last.command == proto::FtTransferCommand::kCommitted);
+    CHECK_EQUAL(app.store().info(persist::kKindKnowledge).value().length, learned.size());
+  }
+  // A blank board takes the record as it is (kind 2: KB and weights).
+  std::vector<std::uint8_t> other_bytes(64 * 1024, 0xFF);
+  RamFlash other(other_bytes.data(), 4, 16 * 1024, 4);
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, other, cell.config);
+  cell.run(app, cell.clock.now_us() + 300000);
+  TransferRobot robot(cell, app);
+  const proto::FtTransfer done = robot.write(persist::kKindKnowledge, nnc::kPersistLayout, learned);
+  CHECK_TRUE(done.command == proto::FtTransferCommand::kCommitted);
+  CHECK_TRUE(app.boot().loaded_image);
+  CHECK_FALSE(app.nnc().boot_report().provisioned);  // the weights came with it: no pre-training
+  CHECK_EQUAL(0u, app.nnc().knowledge_base().size());  // what the first board held after clearing
+}
+
+TEST(Application, AnImageTheStrategyWouldNotReadIsRefusedAndTheKnowledgeStays) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  TransferRobot robot(cell, app);
+  std::vector<std::uint8_t> image = provisioning_payload(three_entry_base());
+  image[4 + 20] ^= 0x01;  // the KB image's first entry: its own CRC no longer matches
+  const proto::FtTransfer refused = robot.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, image);
+  CHECK_TRUE(refused.command == proto::FtTransferCommand::kRefused);
+  CHECK_TRUE(refused.reason == proto::TransferRefusal::kLayoutVersion);
+  CHECK_EQUAL(nnc::kPersistLayoutKbOnly, refused.detail);
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());  // the GVN-PKB, untouched
+  CHECK_FALSE(app.store().has(persist::kKindKnowledgeBase));
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_TRUE((cell.robot.statuses.back().fault_bits & proto::kFaultBitImageRefused) != 0);
+  // The next good image clears the bit.
+  const proto::FtTransfer done =
+      robot.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, provisioning_payload(three_entry_base()));
+  CHECK_TRUE(done.command == proto::FtTransferCommand::kCommitted);
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_EQUAL(0, cell.robot.statuses.back().fault_bits & proto::kFaultBitImageRefused);
+}
+
+TEST(Application, NoImageIsWrittenWhileTheStrategyMovesTheRobot) {
+  cell.model.x_um = -300;
+  for (int i = 0; i < 3; ++i) cell.config.ft.normalisation.full_scale[i] = 2.0f;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 50000);
+  CHECK_TRUE(moving(app.strategy().status().activity));
+  TransferRobot robot(cell, app);
+  const proto::FtTransfer refused =
+      robot.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, provisioning_payload(three_entry_base()));
+  CHECK_TRUE(refused.command == proto::FtTransferCommand::kRefused);
+  CHECK_TRUE(refused.reason == proto::TransferRefusal::kBusy);
+  CHECK_FALSE(app.store().has(persist::kKindKnowledgeBase));
+  CHECK_EQUAL(16u, app.nnc().knowledge_base().size());
+}
+
+TEST(Application, AConfigurationPushedOverCanIsCheckedFieldByFieldAndTakesEffectAtTheNextReset) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  TransferRobot robot(cell, app);
+  config::BoardConfig c;
+  const std::size_t node = config::find_field("can.node_id", std::strlen("can.node_id"));
+  CHECK_TRUE(node != config::kNoField);
+  std::vector<std::uint8_t> image = configuration_payload(c);
+  // A node id of 0 with a CRC that matches: the board's own check names the field.
+  const std::uint16_t at = config::field(node).image_offset;
+  put_le32(&image[at], 0);
+  put_le32(&image[image.size() - 4], crc32(image.data(), image.size() - 4));
+  const proto::FtTransfer refused = robot.write(persist::kKindConfiguration, config::kImageFormat, image);
+  CHECK_TRUE(refused.command == proto::FtTransferCommand::kRefused);
+  CHECK_TRUE(refused.reason == proto::TransferRefusal::kConfigurationMismatch);
+  CHECK_EQUAL(node, refused.detail & 0xFFFFu);
+  CHECK_EQUAL(static_cast<std::uint32_t>(config::FieldProblem::kOutOfRange), refused.detail >> 16);
+  CHECK_FALSE(app.store().has(persist::kKindConfiguration));
+  // A good one is stored and waits for the reset.
+  CHECK_TRUE(config::parse_field(c, "limits.force_n", 14, "25", 2).ok());
+  const std::vector<std::uint8_t> good = configuration_payload(c);
+  const proto::FtTransfer done = robot.write(persist::kKindConfiguration, config::kImageFormat, good);
+  CHECK_TRUE(done.command == proto::FtTransferCommand::kCommitted);
+  CHECK_TRUE(app.configuration_pending());
+  CHECK_TRUE((app.identity_frame(2).configuration_flags & proto::kConfigurationFlagPending) != 0);
+  CHECK_EQUAL(0, app.identity_frame(2).configuration_flags & proto::kConfigurationFlagConfigured);
+  // The next boot runs it, and says which one.
+  ApplicationConfig next;
+  next.report_to_console = false;
+  const ConfigurationBoot boot = load_stored_configuration(cell.storage, next);
+  CHECK_TRUE(boot.stored);
+  CHECK_EQUAL(crc32(good.data(), good.size()), next.configuration_crc);
+  Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, next);
+  const proto::FtIdentity row2 = again.identity_frame(2);
+  CHECK_EQUAL(proto::kConfigurationFlagConfigured, row2.configuration_flags);
+  CHECK_EQUAL(crc32(good.data(), good.size()), row2.configuration_crc);
+}
+
+TEST(Application, IdentifyAnswersTheFourIdentityRowsAndTheListNamesEveryImage) {
+  CHECK_TRUE(ok(nnc::write_kb_provisioning_image(cell.storage, three_entry_base())));
+  CHECK_TRUE(ok(write_configuration_record(cell.storage, config::BoardConfig{})));
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  cell.robot.send_command(proto::RobotCommandCode::kIdentify, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 20000);
+  CHECK_EQUAL(4u, cell.robot.identities.size());
+  for (std::uint8_t row = 0; row < 4; ++row) CHECK_EQUAL(row, cell.robot.identities[row].row);
+  const proto::FtIdentity& r0 = cell.robot.identities[0];
+  CHECK_EQUAL(proto::kProtocolVersion, r0.protocol_version);
+  CHECK_EQUAL(proto::kDefaultNodeId, r0.node_id);
+  CHECK_TRUE(r0.strategy == proto::StrategyId::kNeuralNetwork);
+  CHECK_EQUAL(2u, cell.robot.identities[3].image_count);
+  CHECK_EQUAL(app.store().max_sector_erases(), cell.robot.identities[3].max_sector_erases);
+  CHECK_EQUAL(0u, app.counters().commands_refused);
+  // The list: one entry and its CRC per record, then the end (kind 0, the count).
+  TransferRobot robot(cell, app);
+  proto::RobotTransfer list{};
+  list.command = proto::RobotTransferCommand::kList;
+  cell.robot.transfers.clear();
+  robot.send(list);
+  std::vector<proto::FtTransfer> answers;
+  for (int i = 0; i < 5; ++i) answers.push_back(robot.answer());
+  CHECK_TRUE(answers[0].command == proto::FtTransferCommand::kListEntry);
+  CHECK_EQUAL(persist::kKindKnowledgeBase, answers[0].kind);
+  CHECK_EQUAL(app.store().info(persist::kKindKnowledgeBase).value().crc, answers[1].crc);
+  CHECK_EQUAL(persist::kKindConfiguration, answers[2].kind);
+  CHECK_EQUAL(config::kImageSize, answers[2].length);
+  CHECK_EQUAL(0, answers[4].kind);
+  CHECK_EQUAL(2u, answers[4].length);
+}
+
+TEST(Application, ThePoseReachesTheStrategy) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  CanFrame f;
+  CHECK_TRUE(ok(proto::encode(proto::RobotPoseXy{0, 9, 450000, -120000}, proto::kDefaultNodeId, f)));
+  cell.bus.inject(f, cell.clock.now_us());
+  CHECK_TRUE(ok(proto::encode(proto::RobotPoseZ{0, 9, 310000}, proto::kDefaultNodeId, f)));
+  cell.bus.inject(f, cell.clock.now_us());
+  CHECK_TRUE(ok(proto::encode(proto::RobotPoseRotation{0, 9, 0, 18000, -4500}, proto::kDefaultNodeId, f)));
+  cell.bus.inject(f, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 5000);
+  CHECK_EQUAL(1u, app.counters().poses);
+  CHECK_EQUAL(450000, app.pose().x_um);
+  CHECK_EQUAL(-120000, app.pose().y_um);
+  CHECK_EQUAL(310000, app.pose().z_um);
+  CHECK_EQUAL(18000, app.pose().pitch_cdeg);
+  CHECK_EQUAL(-4500, app.pose().yaw_cdeg);
+}
+
+TEST(Application, AStoreErasedToItsWarningLevelSetsTheFlashWearBit) {
+  {
+    // Records large enough that the second save compacts: one erase of the spare slot.
+    persist::RecordStore store(cell.storage);
+    (void)store.mount();
+    const std::vector<std::uint8_t> big(20 * 1024, 0x5A);
+    // Blank slots need no erase: the third save compacts into the first slot and erases it.
+    for (int i = 0; i < 3; ++i) {
+      CHECK_TRUE(ok(store.save(persist::kKindSkillGraph, 1, [&](persist::RecordWriter& w) {
+        return w.write(big.data(), big.size());
+      })));
+    }
+    CHECK_EQUAL(1u, store.max_sector_erases());
+  }
+  {
+    Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+    cell.run(app, 300000);
+    CHECK_EQUAL(0, cell.robot.statuses.back().fault_bits & proto::kFaultBitFlashWear);  // 1 of 8,000
+  }
+  cell.config.flash_wear_warning_erases = 1;
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_TRUE((cell.robot.statuses.back().fault_bits & proto::kFaultBitFlashWear) != 0);
+  CHECK_EQUAL(1u, app.identity_frame(3).max_sector_erases);
 }

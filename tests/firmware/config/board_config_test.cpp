@@ -123,6 +123,7 @@ void check_same(const proto::BoardLinkConfig& a, const proto::BoardLinkConfig& b
   SAME(max_counter_delta);
   SAME(counter_sync_frames);
   SAME(max_rx_per_poll);
+  SAME(pose_window_us);
 }
 
 #undef SAME
@@ -147,7 +148,7 @@ void apply_all(const BoardConfig& record, ApplicationConfig& a) {
 static_assert(sizeof(ft::FtConfig) == 464, "FtConfig changed: compare the new member in check_same()");
 static_assert(sizeof(skill::ControllerSettings) == 88, "ControllerSettings changed: compare it in check_same()");
 static_assert(sizeof(skill::KnowledgeAcquisitionSettings) == 32, "KnowledgeAcquisitionSettings changed");
-static_assert(sizeof(proto::BoardLinkConfig) == 24, "BoardLinkConfig changed: compare it in check_same()");
+static_assert(sizeof(proto::BoardLinkConfig) == 28, "BoardLinkConfig changed: compare it in check_same()");
 
 // Everything apply() writes, set to values no default has.
 void poison(ft::FtConfig& f) {

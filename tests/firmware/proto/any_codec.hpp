@@ -40,6 +40,20 @@ FieldAccess transfer_command(Message proto::AnyMessage::*member) {
                      }};
 }
 
+// FT_IDENTITY's commit: 7 bytes in order, as the DBC's little-endian 56-bit signal.
+inline FieldAccess commit_field() {
+  return FieldAccess{[](const proto::AnyMessage& m) {
+                       std::int64_t v = 0;
+                       for (std::size_t i = proto::kCommitBytes; i-- > 0;) v = (v << 8) | m.identity.commit[i];
+                       return v;
+                     },
+                     [](proto::AnyMessage& m, std::int64_t v) {
+                       for (std::size_t i = 0; i < proto::kCommitBytes; ++i) {
+                         m.identity.commit[i] = static_cast<std::uint8_t>(v >> (8 * i));
+                       }
+                     }};
+}
+
 // Signal name -> field, per message kind. "Crc" is not a field (computed by the encoder).
 inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
   using K = proto::MessageKind;
@@ -68,6 +82,21 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
       {K::kRobotMotionAck,
        {{"Sequence", FTSKILL_FIELD(ack, sequence, std::uint16_t)},
         {"Result", FTSKILL_FIELD(ack, result, proto::AckResult)}}},
+      {K::kRobotPoseXy,
+       {{"Counter", FTSKILL_FIELD(pose_xy, counter, std::uint8_t)},
+        {"Sample", FTSKILL_FIELD(pose_xy, sample, std::uint8_t)},
+        {"X", FTSKILL_FIELD(pose_xy, x_um, std::int32_t)},
+        {"Y", FTSKILL_FIELD(pose_xy, y_um, std::int32_t)}}},
+      {K::kRobotPoseZ,
+       {{"Counter", FTSKILL_FIELD(pose_z, counter, std::uint8_t)},
+        {"Sample", FTSKILL_FIELD(pose_z, sample, std::uint8_t)},
+        {"Z", FTSKILL_FIELD(pose_z, z_um, std::int32_t)}}},
+      {K::kRobotPoseRotation,
+       {{"Counter", FTSKILL_FIELD(pose_rotation, counter, std::uint8_t)},
+        {"Sample", FTSKILL_FIELD(pose_rotation, sample, std::uint8_t)},
+        {"Roll", FTSKILL_FIELD(pose_rotation, roll_cdeg, std::int16_t)},
+        {"Pitch", FTSKILL_FIELD(pose_rotation, pitch_cdeg, std::int16_t)},
+        {"Yaw", FTSKILL_FIELD(pose_rotation, yaw_cdeg, std::int16_t)}}},
       {K::kRobotToolOrientation,
        {{"Gx", FTSKILL_FIELD(orientation, gx, std::int16_t)},
         {"Gy", FTSKILL_FIELD(orientation, gy, std::int16_t)},
@@ -87,6 +116,21 @@ inline const std::map<proto::MessageKind, FieldTable>& field_tables() {
         {"AlignmentMotions", FTSKILL_FIELD(progress, alignment_motions, std::uint16_t)},
         {"PatternsLearned", FTSKILL_FIELD(progress, patterns_learned, std::uint16_t)},
         {"ZMinusMotions", FTSKILL_FIELD(progress, z_minus_motions, std::uint16_t)}}},
+      {K::kFtIdentity,
+       {{"Row", FTSKILL_FIELD(identity, row, std::uint8_t)},
+        {"FirmwareMajor", FTSKILL_FIELD(identity, firmware_major, std::uint8_t)},
+        {"FirmwareMinor", FTSKILL_FIELD(identity, firmware_minor, std::uint8_t)},
+        {"FirmwarePatch", FTSKILL_FIELD(identity, firmware_patch, std::uint8_t)},
+        {"ProtocolVersion", FTSKILL_FIELD(identity, protocol_version, std::uint8_t)},
+        {"NodeId", FTSKILL_FIELD(identity, node_id, std::uint8_t)},
+        {"Strategy", FTSKILL_FIELD(identity, strategy, proto::StrategyId)},
+        {"Monitors", FTSKILL_FIELD(identity, monitors, std::uint8_t)},
+        {"Commit", commit_field()},
+        {"ConfigurationFlags", FTSKILL_FIELD(identity, configuration_flags, std::uint8_t)},
+        {"ConfigurationLayout", FTSKILL_FIELD(identity, configuration_layout, std::uint16_t)},
+        {"ConfigurationCrc32", FTSKILL_FIELD(identity, configuration_crc, std::uint32_t)},
+        {"ImageCount", FTSKILL_FIELD(identity, image_count, std::uint8_t)},
+        {"MaxSectorErases", FTSKILL_FIELD(identity, max_sector_erases, std::uint32_t)}}},
       {K::kFtWrenchForce,
        {{"Fx", FTSKILL_FIELD(force, fx, std::int16_t)},
         {"Fy", FTSKILL_FIELD(force, fy, std::int16_t)},

@@ -435,3 +435,111 @@ TEST(BoardLink, RobotStopCommandStopsAndInhibits) {
   CHECK_TRUE(stop.reason == StopReason::kRobotCommand);
   CHECK_TRUE(link->motion_inhibited());
 }
+
+namespace {
+template <typename Pose>
+CanFrame pose_frame(const Pose& m) {
+  CanFrame f;
+  CHECK_TRUE(ok(encode(m, kNode, f)));
+  return f;
+}
+std::vector<LinkEvent> drain(BoardLink& link) {
+  std::vector<LinkEvent> out;
+  LinkEvent e;
+  while (link.next_event(e)) out.push_back(e);
+  return out;
+}
+}  // namespace
+
+TEST(BoardLink, ThreePoseFramesOfOneSampleBecomeOnePoseEvent) {
+  feed(pose_frame(RobotPoseXy{0, 5, 100000, -200000}));
+  feed(pose_frame(RobotPoseZ{0, 5, 350000}));
+  poll_at(2000);
+  CHECK_TRUE(drain(*link).empty());  // the rotation is missing
+  feed(pose_frame(RobotPoseRotation{0, 5, 100, -200, 9000}));
+  poll_at(3000);
+  const std::vector<LinkEvent> events = drain(*link);
+  CHECK_EQUAL(1u, events.size());
+  CHECK_TRUE(events[0].kind == LinkEventKind::kPose);
+  CHECK_EQUAL(100000, events[0].pose.x_um);
+  CHECK_EQUAL(-200000, events[0].pose.y_um);
+  CHECK_EQUAL(350000, events[0].pose.z_um);
+  CHECK_EQUAL(9000, events[0].pose.yaw_cdeg);
+  CHECK_EQUAL(3000u, events[0].pose.time_us);
+  CHECK_EQUAL(1u, link->counters().poses);
+}
+
+TEST(BoardLink, PoseFramesOfDifferentSamplesOrTooFarApartAreNotAPose) {
+  feed(pose_frame(RobotPoseXy{0, 1, 1, 1}));
+  feed(pose_frame(RobotPoseZ{0, 1, 1}));
+  feed(pose_frame(RobotPoseRotation{0, 2, 0, 0, 0}));  // another sample
+  poll_at(2000);
+  CHECK_TRUE(drain(*link).empty());
+  // Sample 3: XY and Z now, the rotation 31 ms later (the window is 30 ms).
+  feed(pose_frame(RobotPoseXy{1, 3, 7, 7}));
+  feed(pose_frame(RobotPoseZ{1, 3, 7}));
+  poll_at(3000);
+  feed(pose_frame(RobotPoseRotation{1, 3, 0, 0, 0}));
+  poll_at(34001);
+  CHECK_TRUE(drain(*link).empty());
+  CHECK_EQUAL(0u, link->counters().poses);
+  CHECK_TRUE(link->counters().pose_frames_unmatched >= 2);
+  // The next complete sample within the window is a pose again.
+  feed(pose_frame(RobotPoseXy{2, 4, 9, 9}));
+  feed(pose_frame(RobotPoseZ{2, 4, 9}));
+  feed(pose_frame(RobotPoseRotation{2, 4, 0, 0, 0}));
+  poll_at(35000);
+  CHECK_EQUAL(1u, drain(*link).size());
+}
+
+TEST(BoardLink, APoseFrameWithARepeatedCounterIsRefused) {
+  feed(pose_frame(RobotPoseZ{4, 0, 1}));
+  poll_at(2000);
+  const std::uint32_t accepted = link->counters().rx_accepted;
+  feed(pose_frame(RobotPoseZ{4, 1, 2}));  // same counter: a replayed or stuck frame
+  poll_at(3000);
+  CHECK_EQUAL(accepted, link->counters().rx_accepted);
+  CHECK_EQUAL(1u, link->counters().rx_repeated_counter);
+  CHECK_TRUE((link->fault_bits() & kFaultBitRxRejected) != 0);
+}
+
+TEST(BoardLink, TransferMessagesAreQueuedForTheTransferAndTheRestCounted) {
+  for (std::uint8_t i = 0; i < BoardLink::kTransferCapacity + 3; ++i) {
+    RobotTransfer m{};
+    m.command = RobotTransferCommand::kData;
+    m.sequence = i;
+    CanFrame f;
+    CHECK_TRUE(ok(encode(m, kNode, f)));
+    feed(f);
+  }
+  poll_at(2000);
+  CHECK_TRUE(drain(*link).empty());  // not link events
+  RobotTransfer got{};
+  for (std::uint8_t i = 0; i < BoardLink::kTransferCapacity; ++i) {
+    CHECK_TRUE(link->next_transfer(got));
+    CHECK_EQUAL(i, got.sequence);
+  }
+  CHECK_FALSE(link->next_transfer(got));
+  CHECK_EQUAL(3u, link->counters().transfer_rx_dropped);
+}
+
+TEST(BoardLink, ServiceFramesGoOutAfterTheTelemetryAndAFullServiceClassIsNoLinkFault) {
+  start_insertion();
+  FtTransfer answer{};
+  answer.command = FtTransferCommand::kAcknowledgement;
+  CHECK_TRUE(ok(link->queue_service(answer)));
+  FtIdentity id{};
+  CHECK_TRUE(ok(link->queue_service(id)));
+  CHECK_TRUE(ok(link->queue_wrench(Wrench{}, 1)));
+  CHECK_TRUE(ok(link->queue_status(FtStatus{})));
+  poll_at(2000);
+  const std::vector<MessageKind> order = kinds(bus.sent);
+  const std::vector<MessageKind> expected = {MessageKind::kFtStatus, MessageKind::kFtWrenchForce,
+                                             MessageKind::kFtWrenchTorque, MessageKind::kFtTransfer,
+                                             MessageKind::kFtIdentity};
+  CHECK_TRUE(order == expected);
+  while (link->service_slots() > 0) CHECK_TRUE(ok(link->queue_service(answer)));
+  CHECK_TRUE(link->queue_service(answer) == Status::kFull);
+  CHECK_EQUAL(1u, link->tx_dropped(TxClass::kService));
+  CHECK_EQUAL(0, link->fault_bits() & kFaultBitTxDropped);
+}

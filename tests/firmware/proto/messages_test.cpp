@@ -327,3 +327,78 @@ TEST(Messages, ADataSegmentCarriesItsSequenceInByteZero) {
   STRCMP_EQUAL("data", to_string(static_cast<RobotTransferCommand>(f.data[0])));
   CHECK_EQUAL(5, segment_sequence(128 + 5));
 }
+
+TEST(Messages, PoseFramesCarryTheSampleNumberBesideTheCounterAndSignExtendPositions) {
+  const RobotPoseXy xy{7, 13, -kPoseMaxMicrometres, 1234567};
+  CanFrame f;
+  CHECK_TRUE(ok(encode(xy, 3, f)));
+  CHECK_EQUAL(0x153u, f.id);
+  CHECK_EQUAL(0xD7, f.data[1]);  // sample 13 in bits 4-7, counter 7 in bits 0-3
+  CHECK_TRUE(e2e_crc_ok(f));
+  RobotPoseXy back{};
+  CHECK_TRUE(decode(f, 3, back) == DecodeResult::kOk);
+  CHECK_EQUAL(7, back.counter);
+  CHECK_EQUAL(13, back.sample);
+  CHECK_EQUAL(-kPoseMaxMicrometres, back.x_um);
+  CHECK_EQUAL(1234567, back.y_um);
+
+  const RobotPoseRotation r{0, 15, -32768, 32767, -1};
+  CHECK_TRUE(ok(encode(r, 1, f)));
+  RobotPoseRotation rb{};
+  CHECK_TRUE(decode(f, 1, rb) == DecodeResult::kOk);
+  CHECK_EQUAL(15, rb.sample);
+  CHECK_EQUAL(-32768, rb.roll_cdeg);
+  CHECK_EQUAL(32767, rb.pitch_cdeg);
+  CHECK_EQUAL(-1, rb.yaw_cdeg);
+}
+
+TEST(Messages, PoseEncodersRefuseWhatTheFrameCannotCarry) {
+  CanFrame f;
+  CHECK_TRUE(encode(RobotPoseXy{0, 0, kPoseMaxMicrometres + 1, 0}, 1, f) == Status::kInvalidArgument);
+  CHECK_TRUE(encode(RobotPoseZ{0, 0, -kPoseMaxMicrometres - 1}, 1, f) == Status::kInvalidArgument);
+  CHECK_TRUE(encode(RobotPoseZ{0, 16, 0}, 1, f) == Status::kInvalidArgument);   // sample 0..15
+  CHECK_TRUE(encode(RobotPoseZ{15, 0, 0}, 1, f) == Status::kInvalidArgument);   // counter 0..14
+}
+
+TEST(Messages, PoseZWithBytesFiveToSevenSetIsRefused) {
+  CanFrame f;
+  CHECK_TRUE(ok(encode(RobotPoseZ{2, 4, -5000}, 1, f)));
+  RobotPoseZ z{};
+  CHECK_TRUE(decode(f, 1, z) == DecodeResult::kOk);
+  CHECK_EQUAL(-5000, z.z_um);
+  f.data[6] = 1;
+  e2e_protect(f, 2);
+  CHECK_TRUE(decode(f, 1, z) == DecodeResult::kBadValue);
+}
+
+TEST(Messages, IdentityRowsCarryOnlyTheirOwnFieldsAndRowsAboveThreeAreRefused) {
+  FtIdentity id{};
+  id.row = 1;
+  id.firmware_major = 9;  // not row 1's: not carried
+  for (std::size_t i = 0; i < kCommitBytes; ++i) id.commit[i] = static_cast<std::uint8_t>(0xA0 + i);
+  CanFrame f;
+  CHECK_TRUE(ok(encode(id, 1, f)));
+  CHECK_EQUAL(0x1E1u, f.id);
+  CHECK_EQUAL(1, f.data[0]);
+  CHECK_EQUAL(0xA0, f.data[1]);
+  CHECK_EQUAL(0xA6, f.data[7]);
+  FtIdentity back{};
+  back.firmware_major = 77;
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_EQUAL(0, back.firmware_major);
+  CHECK_EQUAL(0xA3, back.commit[3]);
+
+  id = FtIdentity{};
+  id.row = 3;
+  id.image_count = 2;
+  id.max_sector_erases = 9999;
+  CHECK_TRUE(ok(encode(id, 1, f)));
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kOk);
+  CHECK_EQUAL(2, back.image_count);
+  CHECK_EQUAL(9999u, back.max_sector_erases);
+
+  id.row = 4;
+  CHECK_TRUE(encode(id, 1, f) == Status::kInvalidArgument);
+  f.data[0] = 4;
+  CHECK_TRUE(decode(f, 1, back) == DecodeResult::kBadValue);
+}

@@ -67,7 +67,8 @@ def check_canmatrix_dbc(args):
     names = sorted(f.name for f in db.frames)
     expected = sorted(["FT_FAULT", "FT_STOP", "ROBOT_COMMAND", "FT_MOTION", "ROBOT_MOTION_ACK",
                        "ROBOT_TOOL_ORIENTATION", "FT_STATUS", "ROBOT_HEARTBEAT", "FT_PROGRESS", "FT_WRENCH_FORCE",
-                       "FT_WRENCH_TORQUE", "FT_TRANSFER", "ROBOT_TRANSFER", "FT_HEARTBEAT"])
+                       "FT_WRENCH_TORQUE", "FT_TRANSFER", "ROBOT_TRANSFER", "FT_HEARTBEAT", "ROBOT_POSE_XY",
+                       "ROBOT_POSE_Z", "ROBOT_POSE_ROTATION", "FT_IDENTITY"])
     if names != expected:
         fail("canmatrix sees %s" % names)
     # canmatrix decodes every frame of the demo capture with our DBC; the raw values must equal
@@ -125,7 +126,7 @@ def check_tshark(args):
     log = demo(args, ".log")
     ours = our_decode(args, log)
     want = [f["message"] for f in ours["frames"]]
-    e2e_kinds = {"FT_MOTION", "FT_STOP", "ROBOT_COMMAND"}
+    e2e_kinds = {"FT_MOTION", "FT_STOP", "ROBOT_COMMAND", "ROBOT_POSE_XY", "ROBOT_POSE_Z", "ROBOT_POSE_ROTATION"}
     for path in (pcap, log):
         rows = tshark_fields(args, path)
         names = [r[0] for r in rows]
