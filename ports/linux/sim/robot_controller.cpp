@@ -10,6 +10,7 @@ SimRobotController::SimRobotController(Cell& cell, CanBus& bus, const Clock& clo
   timestep_us_ = static_cast<std::uint32_t>(std::lround(cell.params().timestep_s * 1e6));
   next_heartbeat_us_ = clock.now_us();
   next_orientation_us_ = clock.now_us();
+  next_pose_us_ = clock.now_us();
   physics_us_ = clock.now_us();
 }
 
@@ -63,6 +64,25 @@ void SimRobotController::send_orientation() {
   if (ok(proto::encode(o, config_.node_id, f))) send(f);
 }
 
+void SimRobotController::send_pose() {
+  const Pose p = cell_.pose();
+  constexpr double kCentidegrees = 18000.0 / 3.14159265358979323846;
+  const auto um = [](double m) { return static_cast<std::int32_t>(std::lround(m * 1e6)); };
+  const auto cdeg = [&](double rad) { return static_cast<std::int16_t>(std::lround(rad * kCentidegrees)); };
+  const std::uint8_t sample = pose_sample_;
+  pose_sample_ = static_cast<std::uint8_t>((pose_sample_ + 1) % proto::kPoseSampleCount);
+  CanFrame f;
+  if (ok(proto::encode(proto::RobotPoseXy{pose_counters_[0].next(), sample, um(p.x_m), um(p.y_m)}, config_.node_id, f))) {
+    send(f);
+  }
+  if (ok(proto::encode(proto::RobotPoseZ{pose_counters_[1].next(), sample, um(p.z_m)}, config_.node_id, f))) send(f);
+  if (ok(proto::encode(proto::RobotPoseRotation{pose_counters_[2].next(), sample, cdeg(p.rx_rad), cdeg(p.ry_rad),
+                                                cdeg(p.rz_rad)},
+                       config_.node_id, f))) {
+    send(f);
+  }
+}
+
 void SimRobotController::start_move(const proto::FtMotion& m) {
   const MotionDirection d = motion_direction(m.primitive);
   const double t = m.step * 1e-6;                               // um -> m
@@ -90,6 +110,7 @@ void SimRobotController::finish_move(bool settled) {
   ack.result = last_result_;
   CanFrame f;
   if (ok(proto::encode(ack, config_.node_id, f))) send(f);
+  send_pose();  // the pose the move ended at, right behind its acknowledgement
   if (on_move_) {
     MoveRecord rec;
     rec.sequence = current_.sequence;
@@ -189,6 +210,10 @@ void SimRobotController::advance() {
   if (now >= next_orientation_us_) {
     send_orientation();
     next_orientation_us_ = now + config_.orientation_period_us;
+  }
+  if (config_.pose_period_us != 0 && now >= next_pose_us_) {
+    send_pose();
+    next_pose_us_ = now + config_.pose_period_us;
   }
 }
 

@@ -16,6 +16,9 @@
 //     are counted as unsettled), then sends ROBOT_MOTION_ACK done. "failed" answers a move that
 //     arrives while one is running. A retry of the sequence it executed last is acknowledged
 //     again without moving twice;
+//   - sends the three ROBOT_POSE frames (the peg's top-face centre in the world frame, which is the
+//     robot's base frame here, in µm; its orientation as roll, pitch, yaw in 0.01°) every
+//     pose_period_us and right after every acknowledged motion;
 //   - on FT_STOP stops executing motions (until the next command it sends) and records the reason.
 //
 // Lockstep (ArduPilot SITL style): the caller owns the simulated clock and calls advance(now) after
@@ -40,6 +43,7 @@ struct RobotControllerConfig {
   std::uint8_t node_id = proto::kDefaultNodeId;
   std::uint32_t heartbeat_period_us = 50000;
   std::uint32_t orientation_period_us = 100000;
+  std::uint32_t pose_period_us = 10000;  // ROBOT_POSE at 100 Hz (docs/can-protocol.md); 0: after moves only
   int max_move_steps = 240;   // physics steps (120 ms at 0.5 ms) after which a move is reported done;
                               // well inside the board's 200 ms acknowledgement timeout
   int still_steps = 8;        // consecutive still steps that end a move
@@ -99,6 +103,7 @@ class SimRobotController {
   void send(const CanFrame& f);
   void send_heartbeat();
   void send_orientation();
+  void send_pose();
 
   Cell& cell_;
   CanBus& bus_;
@@ -109,6 +114,9 @@ class SimRobotController {
   proto::E2eCounterCheck stop_check_;
   std::uint64_t next_heartbeat_us_ = 0;
   std::uint64_t next_orientation_us_ = 0;
+  std::uint64_t next_pose_us_ = 0;
+  proto::E2eCounter pose_counters_[3];
+  std::uint8_t pose_sample_ = 0;
   std::uint64_t physics_us_ = 0;    // clock time the physics has reached while moving
   std::uint32_t timestep_us_ = 500;
   std::uint8_t alive_ = 0;

@@ -107,18 +107,18 @@ function(sim_golden name rc digest)
 endfunction()
 set(golden_offsets ${CMAKE_CURRENT_SOURCE_DIR}/golden_offsets.csv)
 # seed 000 Tables I and II as docs/experiments.md runs them (16 insertions each, about 5 s each).
-# Last changed on purpose by protocol version 2: FT_HEARTBEAT of 8 bytes with the board configured
-# (every run), and the FT_STOP "acquisition complete" (the --kb acq runs); docs/experiments.md,
-# "Golden digests".
-sim_golden(table_one_acq 0 832941cc481aa717b824f0dba08681140de7d5de9cb39628b2d723764797e090 ARGS --kb acq --seed 1)
-sim_golden(table_one_gvn 0 bd021697f8f9098afbd55bcf38faa019fa3f0993975f44d507be0e8cfdddfdf7 ARGS --kb gvn --seed 1)
+# Last changed on purpose by the robot's pose: the simulated robot sends the three ROBOT_POSE frames
+# at 100 Hz and after every acknowledged motion (every run; without them the captures are the ones
+# before, frame for frame); docs/experiments.md, "Golden digests".
+sim_golden(table_one_acq 0 6d36178d74901f1e5773087e482b4cbc148ffec8e29067d73018c88f91cdf8e2 ARGS --kb acq --seed 1)
+sim_golden(table_one_gvn 0 9335ad4f4b5560fede22a19728a84f9cdbfda5d5891f5b2ecc39ed2b90acad18 ARGS --kb gvn --seed 1)
 # Short runs: the rim search and the press take-back, random offsets with learning, the pcap
 # writer, and the lockstep link in process with its --record session (the same frames as built in).
-sim_golden(chamferless 0 bd65cb9451e1982b5a0d5e826bef431348ff7450ab4b750397fbb875be4e8084
+sim_golden(chamferless 0 8eae0661fe6b0045faeadd5a46f1ab02a0c16392a5c7ad29b50f6dd3c51e5e7e
   ARGS --chamfer none --kb acq --seed 1 --offsets ${golden_offsets})
-sim_golden(monte_carlo_learning 0 119f549c84b246398ea454e8c0eb83eb92b87420647181d51a09ad642e21c210
+sim_golden(monte_carlo_learning 0 793aa95e6448b00c7cfb59014dcfcf8d229a890e88381cef63a418f47576258a
   ARGS --kb gvn --monte-carlo 3 --seed 7 --max-offset 1.5,1.5,1.5 --learning on)
-sim_golden(gvn_pcap 0 fae335e504fbade94d270448871789091b0acb5c3f5873c05ebd087a24aa10b7 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
-sim_golden(target_host 0 825384edbf768337b6e696733f8904e2f11df06377a8848c7118ea708cab2992
-  RECORD d3fd5917bcb95366e8a5bfb607a0d66af2ef6b914ac9e16d8aa559930ac3586b
+sim_golden(gvn_pcap 0 96afe5fd4a73a97ad79ba9d14b5eb9a02b7fb123329741d5de399db934730b73 FORMAT pcap ARGS --kb gvn --seed 1 --offsets ${golden_offsets})
+sim_golden(target_host 0 db26f9c3a5a90a0a13ac4546ea09f6b4a8f8be39df53b1af21911273543c5d4f
+  RECORD 134293eaf9f68769fe4a3f2124d25987e2dca0c133f36c221c15ed3d0ccf3043
   ARGS --kb gvn --seed 1 --offsets ${golden_offsets} --target host)
