@@ -14,8 +14,10 @@
 //                     record per 1 ms acquisition period, then data-ready timeouts (a sensor fault)
 //     --ft-config     the F/T pipeline configuration (TOML, drivers/ft_config/ft_config.hpp) over
 //                     the development calibration (1 count = 1 mN or 0.1 mN·m)
-//     --storage FILE  keep the knowledge base and ARTMAP weights in FILE (NOR-flash semantics,
-//                     64 KiB, created if missing); default: a blank in-memory partition
+//     --storage FILE  keep the board's records (knowledge base and ARTMAP weights, the
+//                     configuration record) in FILE (NOR-flash semantics, 64 KiB, created if
+//                     missing); default: a blank in-memory partition. The run boots from the
+//                     configuration record it holds, as the board does (then --ft-config over it)
 // Prints the board's console (task counters, controller, KB, link and F/T counters) and, with
 // --json, writes
 //   {"clock": "sim", "duration_s": 2.0, "tasks": [{"name", "runs", "overruns", "skipped",
@@ -36,6 +38,7 @@
 #include "app/application.hpp"
 #include "canio/canio.hpp"
 #include "canio/capture.hpp"
+#include "app/stored_configuration.hpp"
 #include "file_storage/file_storage.hpp"
 #include "ft_config/ft_config.hpp"
 #include "ft_replay/ft_replay.hpp"
@@ -176,15 +179,6 @@ void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
   if (trace) replay = std::make_unique<ft_replay::ReplaySource>(*trace);
   FtFrontEnd& front_end = replay ? static_cast<FtFrontEnd&>(*replay) : static_cast<FtFrontEnd&>(quiet);
 
-  auto opened = canio::open_can(spec, clock, o.bitrate);
-  std::unique_ptr<canio::CaptureWriter> capture;
-  std::unique_ptr<canio::CapturingCanBus> tap;
-  if (!o.capture_path.empty()) {
-    capture = canio::open_capture(o.capture_path, opened->capture_interface());
-    tap = std::make_unique<canio::CapturingCanBus>(opened->bus(), *capture, clock);
-  }
-  CanBus& can = tap ? static_cast<CanBus&>(*tap) : opened->bus();
-
   MemoryStorage memory;
   FileStorage file(4, 16 * 1024, 4);
   Storage* storage = &memory;
@@ -197,6 +191,27 @@ void run_on(const RunOptions& o, ClockT& clock, Idle idle) {
     }
     storage = &file;
   }
+
+  // As the board boots: the configuration record of the storage, when it holds one (what
+  // `ftskill board config set|load` writes), then --ft-config over it.
+  const ConfigurationBoot stored = load_stored_configuration(*storage, config);
+  if (stored.stored && !o.ft_config_path.empty()) config.ft = host::read_ft_config_file(o.ft_config_path, config.ft);
+  if (!o.quiet) {
+    std::printf("configuration: %s\n", stored.stored ? "the stored record"
+                                          : stored.image.check != config::ImageCheck::kOk
+                                              ? (std::string("the development defaults (the stored record was refused: ") +
+                                                 config::to_string(stored.image.check) + ")").c_str()
+                                              : "the development defaults");
+  }
+
+  auto opened = canio::open_can(spec, clock, o.bitrate);
+  std::unique_ptr<canio::CaptureWriter> capture;
+  std::unique_ptr<canio::CapturingCanBus> tap;
+  if (!o.capture_path.empty()) {
+    capture = canio::open_capture(o.capture_path, opened->capture_interface());
+    tap = std::make_unique<canio::CapturingCanBus>(opened->bus(), *capture, clock);
+  }
+  CanBus& can = tap ? static_cast<CanBus&>(*tap) : opened->bus();
 
   auto app = std::make_unique<Application>(clock, console, nullptr, can, front_end, *storage, config);
   const auto end_us = static_cast<std::uint64_t>(o.duration_s * 1e6);
