@@ -64,11 +64,13 @@
 //   time); libgcc's 64-bit division in start_update() only.
 //
 // COST (n = inputs, P = ceil(n / 2), U = units in use). Instructions counted under QEMU
-//   (-icount, netduinoplus2, -Os as the board image; docs/som.md, "Cost"):
-//   best_match()        O(U x P), no division but one for the winner's column: 19.5 a unit at
-//                       n = 6 (P = 3), 25 at n = 8: 22 x 15 x 6 in 6,450, 32 x 32 x 8 in 25,800.
-//   activation()        one 64-bit integer square root + a table read: about 440.
-//   start_update()      best_match() + about 800 (three 64-bit divisions for the schedule).
+//   (-icount, netduinoplus2, -Os as the board image; test board.bench.som, docs/som.md, "Cost"):
+//   best_match()        O(U x P), no division but one for the winner's column. On the board the
+//                       loop is assembly for n = 5..8 (detail::search_rows): 13 instructions a
+//                       unit at n = 6, 15 at n = 8, plus about 180: 22 x 15 x 6 in 4,510 (goal
+//                       < 5,000, asserted by board.bench.som), 32 x 32 x 8 in 15,630.
+//   activation()        one 64-bit integer square root + a table read: about 400.
+//   start_update()      best_match() + about 950 (three 64-bit divisions for the schedule).
 //   continue_update()   at most TrainingConfig::units_per_call units, each about 42 + 9n
 //                       (bubble) or 73 + 9n (gaussian): the per-call bound of on-line training
 //                       (16 units of 8 inputs, gaussian: 2,350).
@@ -82,7 +84,7 @@
 #include <type_traits>
 
 #if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
-#include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __ssub16, __smlald
+#include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __ssub16, __smuad, __smlad, __smlald
 #endif
 
 #include "core/unorm.hpp"
@@ -232,6 +234,26 @@ inline std::int64_t smlald(std::uint32_t a, std::uint32_t b, std::int64_t acc) {
   return acc + static_cast<std::int64_t>(a_lo * b_lo) + static_cast<std::int64_t>(a_hi * b_hi);
 #endif
 }
+// SMUAD and SMLAD of a difference with itself: the sum of the squares of its two lanes (plus acc),
+// modulo 2^32. Used for the first two pairs only, where the sum of four squares is below 2^32
+// (NUMBER FORMAT 3.: 4 x 32767² = 4,294,705,156), so the unsigned 32-bit result is exact; SMLAD
+// may set the Q flag then, which nothing reads.
+inline std::uint32_t smuad_square(std::uint32_t d) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return static_cast<std::uint32_t>(__smuad(static_cast<int16x2_t>(d), static_cast<int16x2_t>(d)));
+#else
+  const std::int32_t lo = static_cast<std::int16_t>(d & 0xFFFFu), hi = static_cast<std::int16_t>(d >> 16);
+  return static_cast<std::uint32_t>(lo * lo) + static_cast<std::uint32_t>(hi * hi);
+#endif
+}
+inline std::uint32_t smlad_square(std::uint32_t d, std::uint32_t acc) {
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+  return static_cast<std::uint32_t>(
+      __smlad(static_cast<int16x2_t>(d), static_cast<int16x2_t>(d), static_cast<std::int32_t>(acc)));
+#else
+  return acc + smuad_square(d);
+#endif
+}
 // x as P words of two components each, loaded once for a whole search.
 template <int P>
 struct PackedInput {
@@ -244,18 +266,120 @@ inline PackedInput<P> pack(const Component* x) {
   return in;
 }
 // Always inlined: it is the body of the search loop, where a call would cost more than the work.
+// Pairs 0 and 1: SSUB16, SMUAD, SMLAD into an exact unsigned 32-bit sum (four squares < 2^32);
+// pairs 2 and 3: SMLALD on top of it in 64 bits (the whole sum < 2^33).
 template <int P>
 [[gnu::always_inline]] inline SquaredDistance packed_distance(const PackedInput<P>& x, const Component* w) {
-  std::int64_t acc = 0;
+  std::uint32_t b;
+  std::memcpy(&b, w, sizeof b);
+  std::uint32_t low = smuad_square(ssub16(x.pair[0], b));
+  if constexpr (P >= 2) {
+    std::memcpy(&b, w + 2, sizeof b);
+    low = smlad_square(ssub16(x.pair[1], b), low);
+  }
+  std::int64_t acc = static_cast<std::int64_t>(low);
 #pragma GCC unroll 8
-  for (int p = 0; p < P; ++p) {
-    std::uint32_t b;
+  for (int p = 2; p < P; ++p) {
     std::memcpy(&b, w + 2 * p, sizeof b);
     const std::uint32_t d = ssub16(x.pair[p], b);
     acc = smlald(d, d, acc);
   }
   return static_cast<SquaredDistance>(acc);
 }
+// The whole search loop in Thumb-2 assembly, for 3 and 4 pairs (6..8 inputs: the seed's map and
+// the board's capacity), where the compiler's own code of the loop above takes 19 and 25
+// instructions a unit. A unit costs 13 (P = 3) or 15 (P = 4) instructions when it does not win:
+// one LDM of the row (the pad pair included when the row is 16 bytes, so the pointer moves by
+// the row), the SSUB16s, SMUAD + SMLAD for pairs 0 and 1, SMLALD for the rest, a 64-bit compare
+// (CMP, SBCS) and its branch, and the loop's CMP and BNE. The arithmetic is packed_distance()'s
+// instruction for instruction and the compare is the same strict `d < best`, so it finds the unit
+// the portable loop finds (the tests run the portable loop; the board bench checks the two agree).
+// w runs from `first` to `end` (at least one row); returns the winner's row and its distance.
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && defined(__thumb2__)
+constexpr bool kSearchInAssembly = true;
+#define FTSKILL_SOM_SEARCH_TAIL                                                  \
+  "cmp r0, %[blo]\n\t"                                                         \
+  "sbcs r2, r1, %[bhi]\n\t"                                                    \
+  "bcs 2f\n\t"                                                                 \
+  "mov %[blo], r0\n\t"                                                         \
+  "mov %[bhi], r1\n\t"                                                         \
+  "sub %[bw], %[w], %[row]\n\t"                                                \
+  "2:\n\t"                                                                     \
+  "cmp %[w], %[end]\n\t"                                                       \
+  "bne 1b\n\t"
+template <int P, int kRowBytes>
+inline const Component* search_rows(const PackedInput<P>& x, const Component* first, const Component* end,
+                                    SquaredDistance& best_out) {
+  static_assert((P == 3 && (kRowBytes == 12 || kRowBytes == 16)) || (P == 4 && kRowBytes == 16), "P 3 or 4");
+  register std::uint32_t r0 asm("r0");
+  register std::uint32_t r1 asm("r1");
+  register std::uint32_t r2 asm("r2");
+  register std::uint32_t r3 asm("r3");
+  std::uint32_t blo = 0xFFFFFFFFu, bhi = 0xFFFFFFFFu;
+  const Component* w = first;
+  const Component* bw = first;
+  if constexpr (P == 3 && kRowBytes == 12) {
+    asm volatile(
+        "1:\n\t"
+        "ldmia %[w]!, {r0, r1, r2}\n\t"
+        "ssub16 r0, %[x0], r0\n\t"
+        "ssub16 r1, %[x1], r1\n\t"
+        "ssub16 r2, %[x2], r2\n\t"
+        "smuad r0, r0, r0\n\t"
+        "smlad r0, r1, r1, r0\n\t"
+        "movs r1, #0\n\t"
+        "smlald r0, r1, r2, r2\n\t" FTSKILL_SOM_SEARCH_TAIL
+        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2)
+        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
+        : "cc");
+  } else if constexpr (P == 3) {
+    asm volatile(
+        "1:\n\t"
+        "ldmia %[w]!, {r0, r1, r2, r3}\n\t"
+        "ssub16 r0, %[x0], r0\n\t"
+        "ssub16 r1, %[x1], r1\n\t"
+        "ssub16 r2, %[x2], r2\n\t"
+        "smuad r0, r0, r0\n\t"
+        "smlad r0, r1, r1, r0\n\t"
+        "movs r1, #0\n\t"
+        "smlald r0, r1, r2, r2\n\t" FTSKILL_SOM_SEARCH_TAIL
+        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
+          "=&r"(r3)
+        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
+        : "cc");
+  } else {
+    asm volatile(
+        "1:\n\t"
+        "ldmia %[w]!, {r0, r1, r2, r3}\n\t"
+        "ssub16 r0, %[x0], r0\n\t"
+        "ssub16 r1, %[x1], r1\n\t"
+        "ssub16 r2, %[x2], r2\n\t"
+        "ssub16 r3, %[x3], r3\n\t"
+        "smuad r0, r0, r0\n\t"
+        "smlad r0, r1, r1, r0\n\t"
+        "movs r1, #0\n\t"
+        "smlald r0, r1, r2, r2\n\t"
+        "smlald r0, r1, r3, r3\n\t" FTSKILL_SOM_SEARCH_TAIL
+        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
+          "=&r"(r3)
+        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [x3] "r"(x.pair[3]), [end] "r"(end),
+          [row] "I"(kRowBytes)
+        : "cc");
+  }
+  best_out = (static_cast<SquaredDistance>(bhi) << 32) | blo;
+  return bw;
+}
+#undef FTSKILL_SOM_SEARCH_TAIL
+#else
+constexpr bool kSearchInAssembly = false;
+// Never called without the DSP instructions (the search takes the portable loop); declared so
+// that the map's code names one function on every target.
+template <int P, int kRowBytes>
+inline const Component* search_rows(const PackedInput<P>&, const Component* first, const Component*,
+                                    SquaredDistance&) {
+  return first;
+}
+#endif
 template <int P>
 inline SquaredDistance squared_distance_packed(const Component* x, const Component* w) {
   return packed_distance<P>(pack<P>(x), w);
@@ -613,20 +737,26 @@ class SelfOrganizingMap {
   template <int P>
   UnitIndex search_with(const Component* in, SquaredDistance& best_out) const {
     SquaredDistance best = ~SquaredDistance{0};  // above any distance (< 2^33)
-    UnitIndex c = 0;
-    const Component* w = &w_[0][0];
-    const int n = units_;
+    const Component* const first = &w_[0][0];
+    const Component* const end = first + units_ * kStride;  // units_ >= 1 here
+    const Component* best_w = first;
     const detail::PackedInput<P> x = detail::pack<P>(in);  // unused without the DSP instructions
-    for (int i = 0; i < n; ++i, w += kStride) {
+    // The loop walks a pointer and keeps the winner's row, not its index (one instruction a unit
+    // less); the index is computed once at the end.
+    if constexpr (detail::kSearchInAssembly && (P == 3 || P == 4) && (P == 4 ? kStride == 8 : kStride >= 6)) {
+      const Component* const row = detail::search_rows<P, kStride * 2>(x, first, end, best_out);
+      return static_cast<UnitIndex>((row - first) / kStride);
+    }
+    for (const Component* w = first; w != end; w += kStride) {
       const SquaredDistance d = detail::kPackedArithmetic ? detail::packed_distance<P>(x, w)
                                                           : detail::squared_distance_scalar<P>(in, w);
       if (d < best) {  // strict: the first unit keeps a tie
         best = d;
-        c = static_cast<UnitIndex>(i);
+        best_w = w;
       }
     }
     best_out = best;
-    return c;
+    return static_cast<UnitIndex>((best_w - first) / kStride);
   }
 
   // The schedule of update t (SOM_PAK som_training) and the box of units it can move.

@@ -128,3 +128,7 @@ set_tests_properties(board.bench.ft_pipeline PROPERTIES
 # Fails when any fuzzy classification figure reaches 1,000 instructions.
 set_tests_properties(board.bench.fuzzy_classify PROPERTIES
   FAIL_REGULAR_EXPRESSION "bench fuzzy\\.classify\\.[a-z_]+ instructions_per_op=[0-9][0-9][0-9][0-9]")
+# The board's search loop finds the scalar search's winner and distance (selfcheck), and one
+# monitoring step (best match) at the seed's 22 x 15 x 6 takes under 5,000 instructions.
+set_tests_properties(board.bench.som PROPERTIES
+  PASS_REGULAR_EXPRESSION "bench som\\.selfcheck mismatches=0 .*bench som\\.best_match\\.22x15x6 instructions_per_op=[0-4]?[0-9]?[0-9]?[0-9]\\.[0-9] ")
