@@ -87,6 +87,10 @@
 #include <arm_acle.h>  // the compiler's ACLE intrinsics (not a vendor header): __ssub16, __smuad, __smlad, __smlald
 #endif
 
+#if !(defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32) && defined(__SSE2__)
+#include <emmintrin.h>  // the compiler's SSE2 intrinsics, host only: the host's packed search
+#endif
+
 #include "core/unorm.hpp"
 #include "platform/status.hpp"
 
@@ -297,6 +301,8 @@ template <int P>
 // w runs from `first` to `end` (at least one row); returns the winner's row and its distance.
 #if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && defined(__thumb2__)
 constexpr bool kSearchInAssembly = true;
+constexpr bool kHostPackedUpdate = false;
+inline void update_row_host(Component*, const Component*, std::int32_t) {}
 #define FTSKILL_SOM_SEARCH_TAIL                                                  \
   "cmp r0, %[blo]\n\t"                                                         \
   "sbcs r2, r1, %[bhi]\n\t"                                                    \
@@ -308,8 +314,8 @@ constexpr bool kSearchInAssembly = true;
   "cmp %[w], %[end]\n\t"                                                       \
   "bne 1b\n\t"
 template <int P, int kRowBytes>
-inline const Component* search_rows(const PackedInput<P>& x, const Component* first, const Component* end,
-                                    SquaredDistance& best_out) {
+inline const Component* search_rows(const PackedInput<P>& x, const Component*, const Component* first,
+                                    const Component* end, SquaredDistance& best_out) {
   static_assert((P == 3 && (kRowBytes == 12 || kRowBytes == 16)) || (P == 4 && kRowBytes == 16), "P 3 or 4");
   register std::uint32_t r0 asm("r0");
   register std::uint32_t r1 asm("r1");
@@ -370,12 +376,65 @@ inline const Component* search_rows(const PackedInput<P>& x, const Component* fi
   return bw;
 }
 #undef FTSKILL_SOM_SEARCH_TAIL
+#elif defined(__SSE2__)
+// The host (x86-64, where SSE2 is part of the base instruction set): rows of 8 components, one
+// unit a step in 128-bit lanes. PSUBW gives the 8 differences (they fit 16 bits, NUMBER FORMAT
+// 2.), PMADDWD the 4 sums of two squares (each < 2^31, exact), then the two halves are summed in
+// 32 bits (< 2^32, exact as unsigned) and those two in 64: the same integer as the board's, with
+// the same strict `d < best`. Pad components are 0 in the input and in every row, so they add 0.
+// Only for rows of 8 components (kStride 8, the host's capacity); the portable loop otherwise.
+constexpr bool kSearchInAssembly = true;
+template <int P, int kRowBytes>
+inline const Component* search_rows(const PackedInput<P>&, const Component* in, const Component* first,
+                                    const Component* end, SquaredDistance& best_out) {
+  static_assert(kRowBytes == 16, "rows of 8 components");
+  const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in));
+  SquaredDistance best = ~SquaredDistance{0};
+  const Component* bw = first;
+  for (const Component* w = first; w != end; w += 8) {
+    const __m128i d = _mm_sub_epi16(x, _mm_loadu_si128(reinterpret_cast<const __m128i*>(w)));
+    const __m128i s = _mm_madd_epi16(d, d);
+    const __m128i t = _mm_add_epi32(s, _mm_srli_epi64(s, 32));
+    const SquaredDistance dist = static_cast<SquaredDistance>(static_cast<std::uint32_t>(_mm_cvtsi128_si32(t))) +
+                                 static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(t, 8)));
+    if (dist < best) {
+      best = dist;
+      bw = w;
+    }
+  }
+  best_out = best;
+  return bw;
+}
+// The training update of one row of 8 on the host: w_k + floor((f d_k + 2^14) / 2^15), the
+// portable update_unit()'s arithmetic in 16-bit lanes. f <= 2^15; the product f d needs 32 bits,
+// made from PMULLW and PMULHW; the result lies between w and x, so the packs and the add neither
+// saturate nor wrap. f = 2^15 (alpha 1, the neighbourhood's centre) gives d exactly: w becomes x.
+// Pad components are 0 in x and w and stay 0.
+constexpr bool kHostPackedUpdate = true;
+inline void update_row_host(Component* w, const Component* x, std::int32_t f) {
+  const __m128i wv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w));
+  const __m128i xv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(x));
+  if (f >= 32768) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(w), xv);
+    return;
+  }
+  const __m128i d = _mm_sub_epi16(xv, wv);
+  const __m128i fv = _mm_set1_epi16(static_cast<std::int16_t>(f));
+  const __m128i lo = _mm_mullo_epi16(fv, d);
+  const __m128i hi = _mm_mulhi_epi16(fv, d);
+  const __m128i half = _mm_set1_epi32(1 << 14);
+  const __m128i p0 = _mm_srai_epi32(_mm_add_epi32(_mm_unpacklo_epi16(lo, hi), half), 15);
+  const __m128i p1 = _mm_srai_epi32(_mm_add_epi32(_mm_unpackhi_epi16(lo, hi), half), 15);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(w), _mm_add_epi16(wv, _mm_packs_epi32(p0, p1)));
+}
 #else
 constexpr bool kSearchInAssembly = false;
+constexpr bool kHostPackedUpdate = false;
+inline void update_row_host(Component*, const Component*, std::int32_t) {}
 // Never called without the DSP instructions (the search takes the portable loop); declared so
 // that the map's code names one function on every target.
 template <int P, int kRowBytes>
-inline const Component* search_rows(const PackedInput<P>&, const Component* first, const Component*,
+inline const Component* search_rows(const PackedInput<P>&, const Component*, const Component* first, const Component*,
                                     SquaredDistance&) {
   return first;
 }
@@ -384,14 +443,23 @@ template <int P>
 inline SquaredDistance squared_distance_packed(const Component* x, const Component* w) {
   return packed_distance<P>(pack<P>(x), w);
 }
+// Unrolled, with the first four squares summed in 32 bits as the board does (exact: below 2^32),
+// so that the host compiler keeps the sums in registers (and may use its own packed
+// multiply-adds); the result is the same integer whatever the order.
 template <int P>
 inline SquaredDistance squared_distance_scalar(const Component* x, const Component* w) {
-  SquaredDistance acc = 0;
+  std::uint32_t low = 0;
+  SquaredDistance high = 0;
+#pragma GCC unroll 8
   for (int k = 0; k < 2 * P; ++k) {
     const std::int32_t d = static_cast<std::int32_t>(x[k]) - w[k];
-    acc += static_cast<std::uint32_t>(d * d);
+    if (k < 4) {
+      low += static_cast<std::uint32_t>(d * d);
+    } else {
+      high += static_cast<std::uint32_t>(d * d);
+    }
   }
-  return acc;
+  return high + low;
 }
 template <int P>
 inline SquaredDistance squared_distance(const Component* x, const Component* w) {
@@ -743,8 +811,10 @@ class SelfOrganizingMap {
     const detail::PackedInput<P> x = detail::pack<P>(in);  // unused without the DSP instructions
     // The loop walks a pointer and keeps the winner's row, not its index (one instruction a unit
     // less); the index is computed once at the end.
-    if constexpr (detail::kSearchInAssembly && (P == 3 || P == 4) && (P == 4 ? kStride == 8 : kStride >= 6)) {
-      const Component* const row = detail::search_rows<P, kStride * 2>(x, first, end, best_out);
+    if constexpr (detail::kSearchInAssembly && (detail::kPackedArithmetic
+                                                    ? (P == 3 || P == 4) && (P == 4 ? kStride == 8 : kStride >= 6)
+                                                    : kStride == 8)) {
+      const Component* const row = detail::search_rows<P, kStride * 2>(x, in, first, end, best_out);
       return static_cast<UnitIndex>((row - first) / kStride);
     }
     for (const Component* w = first; w != end; w += kStride) {
@@ -816,6 +886,10 @@ class SelfOrganizingMap {
     }
     if (f == 0) return;
     Component* w = &w_[y * shape_.width + x][0];
+    if constexpr (detail::kHostPackedUpdate && kStride == 8) {
+      detail::update_row_host(w, sample_, f);
+      return;
+    }
     const int n = shape_.inputs;
     for (int k = 0; k < n; ++k) {
       const std::int32_t d = static_cast<std::int32_t>(sample_[k]) - w[k];

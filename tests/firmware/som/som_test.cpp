@@ -593,3 +593,63 @@ TEST(SomRangeEdges, FullRateTrainingReachesTheOppositeEdgeAndNeverPassesIt) {
   }
   for (Component c : all_weights(*map)) CHECK(component_valid(c));
 }
+
+TEST_GROUP(SomPacked){};
+
+// The host's packed row update (SSE2 where it exists) moves every component exactly as the
+// portable formula w + floor((f d + 2^14) / 2^15) does, at the range edges and for f = 0 .. 2^15.
+TEST(SomPacked, HostRowUpdateEqualsThePortableFormula) {
+  test::SomRng rng(77);
+  for (int t = 0; t < 20000; ++t) {
+    alignas(16) Component w[8] = {}, x[8] = {};
+    for (int k = 0; k < 6; ++k) {
+      const int r = rng.between(0, 7);
+      w[k] = r == 0 ? kComponentMin : (r == 1 ? kComponentMax : rng.component());
+      const int q = rng.between(0, 7);
+      x[k] = q == 0 ? kComponentMin : (q == 1 ? kComponentMax : rng.component());
+    }
+    const int pick = rng.between(0, 5);
+    const std::int32_t f = pick == 0 ? 0 : pick == 1 ? 1 : pick == 2 ? 32767 : pick == 3 ? 32768 : rng.between(0, 32768);
+    Component want[8];
+    for (int k = 0; k < 8; ++k) want[k] = static_cast<Component>(w[k] + ((f * (x[k] - w[k]) + (1 << 14)) >> 15));
+    if (detail::kHostPackedUpdate) {
+      detail::update_row_host(w, x, f);
+      for (int k = 0; k < 8; ++k) CHECK_EQUAL(want[k], w[k]);
+    }
+  }
+}
+
+// The map's search (packed on the host and on the board) finds the first unit of least squared
+// distance, the distance of the portable sum, on rows with copies (ties) and range edges.
+TEST(SomPacked, SearchFindsTheFirstMinimumOfThePortableDistance) {
+  auto map = std::make_unique<Map8>();
+  reshape(*map, 32, 32, 8);
+  test::SomRng rng(5);
+  for (int i = 0; i < map->units(); ++i) {
+    Map8::Input x{};
+    for (int k = 0; k < 8; ++k) {
+      const int r = rng.between(0, 5);
+      x[k] = r == 0 ? kComponentMin : (r == 1 ? kComponentMax : rng.component());
+    }
+    if (i % 5 == 4) {
+      for (int k = 0; k < 8; ++k) x[k] = map->weights(static_cast<UnitIndex>(i / 3))[k];
+    }
+    CHECK_EQUAL(status(Status::kOk), status(map->set_weights(static_cast<UnitIndex>(i), x)));
+  }
+  for (int t = 0; t < 500; ++t) {
+    Map8::Input x{};
+    for (int k = 0; k < 8; ++k) x[k] = t % 3 == 0 ? map->weights(static_cast<UnitIndex>(t))[k] : rng.component();
+    SquaredDistance best = ~SquaredDistance{0};
+    int winner = -1;
+    for (int i = 0; i < map->units(); ++i) {
+      const SquaredDistance d = detail::squared_distance_scalar<4>(x, map->weights(static_cast<UnitIndex>(i)));
+      if (d < best) {
+        best = d;
+        winner = i;
+      }
+    }
+    const Match m = map->best_match(x);
+    CHECK_EQUAL(winner, m.unit);
+    CHECK_EQUAL(best, m.squared_distance);
+  }
+}

@@ -1,0 +1,425 @@
+// `ftskill som`: the self-organizing map of seed 003 on the host: train, label, eval, classify,
+// export. The map is the firmware's (firmware/som), trained with the board's integer update. A
+// contract: keep names, options and JSON fields stable (docs/som.md, "ftskill som").
+//
+//   ftskill som train --data FILE... --size WxH [--topology rect|hexa] [--neighbourhood bubble|gaussian]
+//                     [--init random|linear] [--init-map MAP] [--order STEPS,ALPHA,RADIUS]
+//                     [--tune STEPS,ALPHA,RADIUS] [--seed N] [--scale none|fullscale|zscore]
+//                     [--force-full-scale N] [--torque-full-scale NM] [--sample-rate HZ]
+//                     [--window MS] --out MAP
+//   ftskill som label --map MAP --data FILE... [--mu D | --mu-quantile Q --mu-margin M] [--out MAP]
+//   ftskill som eval --map MAP --data FILE... [--json FILE]
+//   ftskill som classify --map MAP --data FILE
+//   ftskill som export --map MAP --board FILE
+// Data: CSV with a header fx,fy,fz,mx,my,mz[,label][,run] (other columns are extra inputs), or
+// SOM_PAK .dat. Maps: .json (ours), .cod (SOM_PAK), or a board image (read only; export writes
+// it). Bad data: file, line and column (exit 3); bad options name the option (exit 2).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "host/exit_code.hpp"
+#include "som/som_host.hpp"
+
+namespace {
+
+using ftskill::host::CommandError;
+using ftskill::host::kExitBadInput;
+using ftskill::host::kExitIoError;
+using ftskill::host::kExitUsage;
+namespace som = ftskill::som;
+namespace sh = ftskill::somhost;
+
+[[noreturn]] void usage(const std::string& option, const std::string& what) {
+  throw CommandError(kExitUsage, option + ": " + what);
+}
+
+sh::Phase parse_phase(const std::string& option, const std::string& text) {
+  std::vector<std::string> f;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) f.push_back(item);
+  if (f.size() != 3) usage(option, "'" + text + "' is not STEPS,ALPHA,RADIUS");
+  sh::Phase p;
+  char* end = nullptr;
+  const long long steps = std::strtoll(f[0].c_str(), &end, 10);
+  if (*end != '\0' || steps < 0 || steps > 1000000000LL) usage(option, "steps '" + f[0] + "' is not an integer 0..1e9");
+  p.steps = static_cast<std::uint32_t>(steps);
+  p.alpha = std::strtod(f[1].c_str(), &end);
+  if (*end != '\0' || !(p.alpha * 32768.0 >= 0.5) || p.alpha > 1.0) usage(option, "alpha '" + f[1] + "' is not in [1/32768, 1]");
+  p.radius = std::strtod(f[2].c_str(), &end);
+  if (*end != '\0' || !(p.radius >= 1.0) || p.radius > 64.0) usage(option, "radius '" + f[2] + "' is not in [1, 64]");
+  return p;
+}
+
+struct Samples {
+  sh::Dataset data;
+  std::vector<std::vector<som::Component>> c;
+  std::size_t clipped = 0;
+};
+
+Samples load(const std::vector<std::string>& files, const std::vector<std::string>& columns) {
+  Samples s;
+  for (const auto& f : files) sh::read_data(f, columns, s.data);
+  if (s.data.x.empty()) throw CommandError(kExitBadInput, "no samples in " + files.front());
+  return s;
+}
+
+void to_components(const sh::InputScaling& scale, Samples& s) {
+  s.c.assign(s.data.x.size(), std::vector<som::Component>(s.data.columns.size()));
+  for (std::size_t i = 0; i < s.data.x.size(); ++i) sh::to_components(scale, s.data.x[i], s.c[i].data(), s.clipped);
+}
+
+Samples load_for(const sh::HostMap& m, const std::vector<std::string>& files) {
+  Samples s = load(files, m.columns);
+  to_components(m.scale, s);
+  return s;
+}
+
+std::string label_name(const sh::HostMap& m, som::Label l) { return l == som::kUnlabelled ? "" : m.label_names[l]; }
+
+// Quantization error (mean distance, full scales) and topographic error (share of samples whose
+// two best units are not lattice neighbours).
+void quality(const sh::FirmwareMap& map, const Samples& s, double& qe, double& te) {
+  double sum = 0;
+  std::size_t bad = 0;
+  for (const auto& x : s.c) {
+    const sh::Winners w = sh::winners(map, x.data());
+    sum += sh::distance_full_scales(w.best.squared_distance);
+    if (w.second >= 0 && !sh::adjacent(map, w.best.unit, w.second)) ++bad;
+  }
+  qe = sum / static_cast<double>(s.c.size());
+  te = static_cast<double>(bad) / static_cast<double>(s.c.size());
+}
+
+// ----- train -----
+
+struct TrainOptions {
+  std::vector<std::string> data;
+  std::string size, topology = "rect", neighbourhood = "bubble", init = "random", init_map, order = "1000,0.05,10",
+                    tune = "10000,0.02,3", scale = "fullscale", out;
+  std::uint32_t seed = 1;
+  double force_fs = 40.0, torque_fs = 2.0;
+  int sample_rate = 1000, window = 0;
+};
+
+int run_train(const TrainOptions& o) {
+  sh::TrainSettings s;
+  int w = 0, h = 0;
+  {
+    char x = 0;
+    std::istringstream ss(o.size);
+    if (!(ss >> w >> x >> h) || x != 'x' || !ss.eof() || w < 1 || h < 1 || w > 128 || h > 128) {
+      usage("--size", "'" + o.size + "' is not WxH with 1..128 each");
+    }
+  }
+  s.width = w;
+  s.height = h;
+  s.topology = o.topology == "hexa" ? som::Topology::kHexa : som::Topology::kRect;
+  s.neighbourhood = o.neighbourhood == "gaussian" ? som::Neighbourhood::kGaussian : som::Neighbourhood::kBubble;
+  s.init = o.init == "linear" ? sh::InitKind::kLinear : sh::InitKind::kRandom;
+  s.order = parse_phase("--order", o.order);
+  s.tune = parse_phase("--tune", o.tune);
+  s.seed = o.seed;
+  s.progress = isatty(STDERR_FILENO) != 0;
+  const sh::ScaleKind kind = o.scale == "none" ? sh::ScaleKind::kNone
+                             : o.scale == "zscore" ? sh::ScaleKind::kZScore : sh::ScaleKind::kFullScale;
+  Samples d = load(o.data, {});
+  sh::HostMap m;
+  m.columns = d.data.columns;
+  m.scaling = kind;
+  m.scale = sh::fit_scaling(kind, d.data, o.force_fs, o.torque_fs);
+  m.force_full_scale_n = o.force_fs;
+  m.torque_full_scale_nm = o.torque_fs;
+  m.sample_rate_hz = o.sample_rate;
+  m.window_ms = o.window;
+  m.neighbourhood = s.neighbourhood;
+  to_components(m.scale, d);
+  const int n = static_cast<int>(m.columns.size());
+  (void)m.map->reshape(som::Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), s.topology});
+  if (!o.init_map.empty()) {
+    const sh::HostMap start = sh::read_map(o.init_map);
+    if (start.width() != w || start.height() != h || start.inputs() != n || start.map->shape().topology != s.topology) {
+      usage("--init-map", o.init_map + " is " + std::to_string(start.width()) + " x " + std::to_string(start.height()) + " x " +
+                              std::to_string(start.inputs()) + ", not the --size, --topology and data's inputs");
+    }
+    for (int i = 0; i < m.map->units(); ++i) {
+      sh::FirmwareMap::Input x{};
+      for (int k = 0; k < n; ++k) x[k] = start.map->weights(static_cast<som::UnitIndex>(i))[k];
+      (void)m.map->set_weights(static_cast<som::UnitIndex>(i), x);
+    }
+  } else {
+    sh::initialise(*m.map, s.init, d.c, s.seed);
+  }
+  const double seconds = sh::train(*m.map, s, d.c);
+  const std::uint64_t steps = static_cast<std::uint64_t>(s.order.steps) + s.tune.steps;
+  double qe = 0, te = 0;
+  quality(*m.map, d, qe, te);
+  sh::write_map(m, o.out);
+  std::printf("map %d x %d %s, %d inputs (%s), %s, scale %s\n", w, h, o.topology.c_str(), n, [&] {
+    std::string c;
+    for (const auto& col : m.columns) c += (c.empty() ? "" : ",") + col;
+    return c;
+  }().c_str(), o.neighbourhood.c_str(), o.scale.c_str());
+  std::printf("samples %zu (clipped values %zu)\n", d.c.size(), d.clipped);
+  std::printf("training %llu steps in %.3f s (%.3f us a step)\n", static_cast<unsigned long long>(steps), seconds,
+              steps > 0 ? seconds * 1e6 / static_cast<double>(steps) : 0.0);
+  std::printf("quantization error %.6f full scales, topographic error %.4f\n", qe, te);
+  std::printf("wrote %s\n", o.out.c_str());
+  return 0;
+}
+
+// ----- label -----
+
+struct LabelOptions {
+  std::string map, out;
+  std::vector<std::string> data;
+  double mu = -1, mu_quantile = 0.99, mu_margin = 1.5;
+};
+
+int run_label(const LabelOptions& o) {
+  sh::HostMap m = sh::read_map(o.map);
+  const Samples d = load_for(m, o.data);
+  if (!d.data.has_labels) throw CommandError(kExitBadInput, o.data.front() + ": no label column: labelling needs labelled samples");
+  m.map->clear_labels();
+  m.label_names.clear();
+  std::vector<std::map<som::Label, std::size_t>> votes(m.map->units());
+  std::vector<double> distances;
+  for (std::size_t i = 0; i < d.c.size(); ++i) {
+    if (d.data.label[i].empty()) continue;
+    const som::Label l = m.label_index(d.data.label[i]);
+    const sh::Winners w = sh::winners(*m.map, d.c[i].data());
+    ++votes[w.best.unit][l];
+    distances.push_back(std::sqrt(static_cast<double>(w.best.squared_distance)));
+  }
+  if (distances.empty()) throw CommandError(kExitBadInput, "no labelled sample in the data");
+  int unlabelled = 0;
+  std::vector<int> per_label(m.label_names.size(), 0);
+  for (int u = 0; u < m.map->units(); ++u) {
+    if (votes[u].empty()) {
+      ++unlabelled;
+      continue;
+    }
+    // The label of most samples; a tie goes to the label named first in the data.
+    som::Label best = votes[u].begin()->first;
+    for (const auto& [l, count] : votes[u]) {
+      if (count > votes[u][best]) best = l;
+    }
+    (void)m.map->set_label(static_cast<som::UnitIndex>(u), best);
+    ++per_label[best];
+  }
+  double mu_lsb = 0;
+  std::string rule;
+  if (o.mu >= 0) {
+    mu_lsb = o.mu * 16384.0;
+    rule = "set by --mu";
+  } else {
+    std::sort(distances.begin(), distances.end());
+    const std::size_t at = std::min(distances.size() - 1, static_cast<std::size_t>(std::ceil(o.mu_quantile * distances.size())) - (o.mu_quantile > 0 ? 1 : 0));
+    mu_lsb = distances[at] * o.mu_margin;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.3g x the %.3g quantile of the best-match distances", o.mu_margin, o.mu_quantile);
+    rule = buf;
+  }
+  m.map->set_unknown_threshold(static_cast<std::uint32_t>(std::min(4294967294.0, std::ceil(mu_lsb))));
+  const std::string out = o.out.empty() ? o.map : o.out;
+  sh::write_map(m, out);
+  std::printf("labelled %d of %d units from %zu samples; unlabelled units %d\n", m.map->units() - unlabelled, m.map->units(),
+              distances.size(), unlabelled);
+  for (std::size_t l = 0; l < m.label_names.size(); ++l) std::printf("  %-15s %d units\n", m.label_names[l].c_str(), per_label[l]);
+  std::printf("mu %.6f full scales (%u LSB): %s\n", m.map->unknown_threshold() / 16384.0, m.map->unknown_threshold(), rule.c_str());
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+// ----- eval -----
+
+struct EvalOptions {
+  std::string map, json;
+  std::vector<std::string> data;
+};
+
+int run_eval(const EvalOptions& o) {
+  const sh::HostMap m = sh::read_map(o.map);
+  const Samples d = load_for(m, o.data);
+  const sh::FirmwareMap& map = *m.map;
+  double qe = 0, te = 0;
+  quality(map, d, qe, te);
+  std::size_t labelled = 0, correct = 0, unknown = 0;
+  std::map<std::string, std::map<std::string, std::size_t>> confusion;
+  // Per run: the summed activation of every unit (whole-sequence activation, seed 003 §3.3) and
+  // the votes of the true labels.
+  std::map<std::string, std::vector<std::uint64_t>> run_activation;
+  std::map<std::string, std::map<std::string, std::size_t>> run_truth;
+  std::vector<ftskill::Unorm> act(map.units());
+  for (std::size_t i = 0; i < d.c.size(); ++i) {
+    sh::FirmwareMap::Input x{};
+    for (int k = 0; k < map.inputs(); ++k) x[k] = d.c[i][k];
+    const som::Match best = map.best_match(x);
+    const std::string predicted = best.unknown ? "unknown" : (best.label == som::kUnlabelled ? "unlabelled" : m.label_names[best.label]);
+    if (best.unknown) ++unknown;
+    (void)map.activations(x, 0, static_cast<som::UnitIndex>(map.units()), act.data());
+    auto& sum = run_activation[d.data.run[i]];
+    sum.resize(map.units(), 0);
+    for (int u = 0; u < map.units(); ++u) sum[u] += act[u];
+    const std::string& truth = d.data.label[i];
+    if (truth.empty()) continue;
+    ++labelled;
+    if (predicted == truth) ++correct;
+    ++confusion[truth][predicted];
+    ++run_truth[d.data.run[i]][truth];
+  }
+  std::size_t runs = 0, runs_correct = 0;
+  for (const auto& [run, truth_votes] : run_truth) {
+    std::string truth;
+    std::size_t most = 0;
+    for (const auto& [t, c] : truth_votes) {
+      if (c > most) {
+        most = c;
+        truth = t;
+      }
+    }
+    const auto& sum = run_activation[run];
+    int best = -1;
+    for (int u = 0; u < map.units(); ++u) {
+      if (map.label(static_cast<som::UnitIndex>(u)) == som::kUnlabelled) continue;
+      if (best < 0 || sum[u] > sum[best]) best = u;
+    }
+    ++runs;
+    if (best >= 0 && m.label_names[map.label(static_cast<som::UnitIndex>(best))] == truth) ++runs_correct;
+  }
+  const auto share = [](std::size_t a, std::size_t b) { return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b); };
+  std::printf("samples %zu, labelled %zu, runs %zu\n", d.c.size(), labelled, runs);
+  std::printf("quantization error %.6f full scales, topographic error %.4f\n", qe, te);
+  std::printf("accuracy by sample %.2f%% (%zu/%zu), by run %.2f%% (%zu/%zu)\n", 100 * share(correct, labelled), correct, labelled,
+              100 * share(runs_correct, runs), runs_correct, runs);
+  std::printf("unknown %.2f%% (%zu/%zu)\n", 100 * share(unknown, d.c.size()), unknown, d.c.size());
+  if (!confusion.empty()) {
+    std::vector<std::string> cols = m.label_names;
+    cols.push_back("unlabelled");
+    cols.push_back("unknown");
+    std::printf("confusion (rows: true label, columns: map's answer)\n%-15s", "");
+    for (const auto& c : cols) std::printf(" %10.10s", c.c_str());
+    std::printf("\n");
+    for (const auto& [t, row] : confusion) {
+      std::printf("%-15s", t.c_str());
+      for (const auto& c : cols) {
+        const auto it = row.find(c);
+        std::printf(" %10zu", it == row.end() ? std::size_t{0} : it->second);
+      }
+      std::printf("\n");
+    }
+  }
+  if (!o.json.empty()) {
+    nlohmann::json j;
+    j["samples"] = d.c.size();
+    j["labelled_samples"] = labelled;
+    j["quantization_error"] = qe;
+    j["topographic_error"] = te;
+    j["accuracy_by_sample"] = share(correct, labelled);
+    j["runs"] = runs;
+    j["accuracy_by_run"] = share(runs_correct, runs);
+    j["unknown_rate"] = share(unknown, d.c.size());
+    j["confusion"] = confusion;
+    std::ofstream f(o.json);
+    if (!f) throw CommandError(kExitIoError, "--json: cannot write " + o.json);
+    f << j.dump(1) << "\n";
+  }
+  return 0;
+}
+
+// ----- classify -----
+
+int run_classify(const std::string& map_path, const std::string& data) {
+  const sh::HostMap m = sh::read_map(map_path);
+  const Samples d = load_for(m, {data});
+  std::printf("unit_x,unit_y,label,distance,unknown\n");
+  for (const auto& c : d.c) {
+    sh::FirmwareMap::Input x{};
+    for (int k = 0; k < m.inputs(); ++k) x[k] = c[k];
+    const som::Match b = m.map->best_match(x);
+    std::printf("%d,%d,%s,%.6f,%d\n", b.x, b.y, label_name(m, b.label).c_str(), sh::distance_full_scales(b.squared_distance),
+                b.unknown ? 1 : 0);
+  }
+  return 0;
+}
+
+// ----- export -----
+
+int run_export(const std::string& map_path, const std::string& board) {
+  const sh::HostMap m = sh::read_map(map_path);
+  const std::vector<std::uint8_t> image = sh::board_image(m);
+  std::FILE* f = std::fopen(board.c_str(), "wb");
+  if (f == nullptr) throw CommandError(kExitIoError, "--board: cannot write " + board);
+  const bool ok = std::fwrite(image.data(), 1, image.size(), f) == image.size();
+  if (std::fclose(f) != 0 || !ok) throw CommandError(kExitIoError, "--board: cannot write " + board);
+  std::printf("board image %s: %zu bytes, %d x %d x %d, %zu labels, layout version %u\n", board.c_str(), image.size(), m.width(),
+              m.height(), m.inputs(), m.label_names.size(), static_cast<unsigned>(som::kImageVersion));
+  return 0;
+}
+
+}  // namespace
+
+void register_som(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export");
+  cmd->require_subcommand(1);
+
+  auto t = std::make_shared<TrainOptions>();
+  CLI::App* train = cmd->add_subcommand("train", "Train a map on F/T samples (two phases, the board's integer update)");
+  train->add_option("--data", t->data, "CSV (fx,fy,fz,mx,my,mz[,label][,run]) or SOM_PAK .dat files")->required()->check(CLI::ExistingFile);
+  train->add_option("--size", t->size, "map size WxH, e.g. 22x15")->required();
+  train->add_option("--topology", t->topology, "lattice")->check(CLI::IsMember({"rect", "hexa"}))->capture_default_str();
+  train->add_option("--neighbourhood", t->neighbourhood, "neighbourhood function")->check(CLI::IsMember({"bubble", "gaussian"}))->capture_default_str();
+  train->add_option("--init", t->init, "initial weights")->check(CLI::IsMember({"random", "linear"}))->capture_default_str();
+  train->add_option("--init-map", t->init_map, "start from this map's weights instead (same shape)")->check(CLI::ExistingFile);
+  train->add_option("--order", t->order, "ordering phase STEPS,ALPHA,RADIUS (alpha -> 0, radius -> 1)")->capture_default_str();
+  train->add_option("--tune", t->tune, "tuning phase STEPS,ALPHA,RADIUS")->capture_default_str();
+  train->add_option("--seed", t->seed, "seed of the initial weights and the sample order")->capture_default_str();
+  train->add_option("--scale", t->scale, "input scaling")->check(CLI::IsMember({"none", "fullscale", "zscore"}))->capture_default_str();
+  train->add_option("--force-full-scale", t->force_fs, "force full scale, N (--scale fullscale)")->check(CLI::Range(0.001, 100000.0))->capture_default_str();
+  train->add_option("--torque-full-scale", t->torque_fs, "torque full scale, N m (--scale fullscale)")->check(CLI::Range(0.001, 100000.0))->capture_default_str();
+  train->add_option("--sample-rate", t->sample_rate, "sample rate of the data, Hz (kept with the map)")->check(CLI::Range(1, 65535))->capture_default_str();
+  train->add_option("--window", t->window, "window from first contact of the data, ms, 0 whole run (kept with the map)")->check(CLI::Range(0, 65535))->capture_default_str();
+  train->add_option("--out", t->out, "map to write: .json or SOM_PAK .cod")->required();
+  train->callback([t]() { ftskill::host::run_command("som train", [&] { return run_train(*t); }); });
+
+  auto l = std::make_shared<LabelOptions>();
+  CLI::App* label = cmd->add_subcommand("label", "Label the units by the majority of the samples they win; set mu");
+  label->add_option("--map", l->map, "map (.json, .cod, board image)")->required()->check(CLI::ExistingFile);
+  label->add_option("--data", l->data, "labelled samples")->required()->check(CLI::ExistingFile);
+  label->add_option("--mu", l->mu, "unknown threshold in full scales (default: the rule of --mu-quantile, --mu-margin)")->check(CLI::Range(0.0, 4.0));
+  label->add_option("--mu-quantile", l->mu_quantile, "quantile of the labelling samples' best-match distances")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  label->add_option("--mu-margin", l->mu_margin, "factor on that quantile")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  label->add_option("--out", l->out, "map to write (default: --map itself)");
+  label->callback([l]() { ftskill::host::run_command("som label", [&] { return run_label(*l); }); });
+
+  auto e = std::make_shared<EvalOptions>();
+  CLI::App* eval = cmd->add_subcommand("eval", "Quantization and topographic error, accuracy by sample and run, unknown rate, confusion");
+  eval->add_option("--map", e->map, "map")->required()->check(CLI::ExistingFile);
+  eval->add_option("--data", e->data, "samples (labelled for the accuracy)")->required()->check(CLI::ExistingFile);
+  eval->add_option("--json", e->json, "write the figures as JSON to FILE");
+  eval->callback([e]() { ftskill::host::run_command("som eval", [&] { return run_eval(*e); }); });
+
+  auto c = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* classify = cmd->add_subcommand("classify", "One CSV line a sample: unit_x,unit_y,label,distance,unknown");
+  classify->add_option("--map", c->first, "map")->required()->check(CLI::ExistingFile);
+  classify->add_option("--data", c->second, "samples")->required()->check(CLI::ExistingFile);
+  classify->callback([c]() { ftskill::host::run_command("som classify", [&] { return run_classify(c->first, c->second); }); });
+
+  auto x = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* exp = cmd->add_subcommand("export", "Write the map's board image (versioned, CRC-32)");
+  exp->add_option("--map", x->first, "map")->required()->check(CLI::ExistingFile);
+  exp->add_option("--board", x->second, "board image to write")->required();
+  exp->callback([x]() { ftskill::host::run_command("som export", [&] { return run_export(x->first, x->second); }); });
+}
