@@ -324,31 +324,25 @@ inline const Component* search_rows(const PackedInput<P>& x, const Component*, c
   std::uint32_t blo = 0xFFFFFFFFu, bhi = 0xFFFFFFFFu;
   const Component* w = first;
   const Component* bw = first;
+#define FTSKILL_SOM_SEARCH_THREE_PAIRS                                           \
+  "ssub16 r0, %[x0], r0\n\t"                                                   \
+  "ssub16 r1, %[x1], r1\n\t"                                                   \
+  "ssub16 r2, %[x2], r2\n\t"                                                   \
+  "smuad r0, r0, r0\n\t"                                                       \
+  "smlad r0, r1, r1, r0\n\t"                                                   \
+  "movs r1, #0\n\t"                                                            \
+  "smlald r0, r1, r2, r2\n\t"
   if constexpr (P == 3 && kRowBytes == 12) {
     asm volatile(
         "1:\n\t"
-        "ldmia %[w]!, {r0, r1, r2}\n\t"
-        "ssub16 r0, %[x0], r0\n\t"
-        "ssub16 r1, %[x1], r1\n\t"
-        "ssub16 r2, %[x2], r2\n\t"
-        "smuad r0, r0, r0\n\t"
-        "smlad r0, r1, r1, r0\n\t"
-        "movs r1, #0\n\t"
-        "smlald r0, r1, r2, r2\n\t" FTSKILL_SOM_SEARCH_TAIL
+        "ldmia %[w]!, {r0, r1, r2}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_TAIL
         : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2)
         : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
         : "cc");
   } else if constexpr (P == 3) {
     asm volatile(
         "1:\n\t"
-        "ldmia %[w]!, {r0, r1, r2, r3}\n\t"
-        "ssub16 r0, %[x0], r0\n\t"
-        "ssub16 r1, %[x1], r1\n\t"
-        "ssub16 r2, %[x2], r2\n\t"
-        "smuad r0, r0, r0\n\t"
-        "smlad r0, r1, r1, r0\n\t"
-        "movs r1, #0\n\t"
-        "smlald r0, r1, r2, r2\n\t" FTSKILL_SOM_SEARCH_TAIL
+        "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_TAIL
         : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
           "=&r"(r3)
         : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
@@ -375,6 +369,7 @@ inline const Component* search_rows(const PackedInput<P>& x, const Component*, c
   best_out = (static_cast<SquaredDistance>(bhi) << 32) | blo;
   return bw;
 }
+#undef FTSKILL_SOM_SEARCH_THREE_PAIRS
 #undef FTSKILL_SOM_SEARCH_TAIL
 #elif defined(__SSE2__)
 // The host (x86-64, where SSE2 is part of the base instruction set): rows of 8 components, one

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "bench.hpp"
+#include "core/text_writer.hpp"
 #include "som/som.hpp"
 
 using namespace ftskill;
@@ -39,23 +40,10 @@ void fill(Map& map, std::uint8_t w, std::uint8_t h, std::uint8_t n, Lcg& rng) {
 }
 
 void print_count(const char* prefix, std::uint32_t v) {
-  char line[80];
-  std::uint32_t len = 0;
-  while (prefix[len] != '\0') {
-    line[len] = prefix[len];
-    ++len;
-  }
-  char digits[12];
-  int k = 0;
-  do {
-    digits[k++] = static_cast<char>('0' + v % 10);
-    v /= 10;
-  } while (v != 0);
-  while (k > 0) line[len++] = digits[--k];
-  line[len++] = ' ';
-  line[len++] = '\n';
-  line[len] = '\0';
-  bench::print_line(line);
+  char buffer[96];
+  TextWriter w(buffer, sizeof buffer);
+  w.str(prefix).u64(v).str(" \n");
+  bench::print_line(w.c_str());
 }
 
 // The board's packed distance against the scalar one, on random rows with many range edges.
