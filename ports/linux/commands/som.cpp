@@ -1,5 +1,5 @@
 // `ftskill som`: the self-organizing map of seed 003 on the host: train, label, eval, classify,
-// export. The map is the firmware's (firmware/som), trained with the board's integer update. A
+// export, plot. The map is the firmware's (firmware/som), trained with the board's integer update. A
 // contract: keep names, options and JSON fields stable (docs/som.md, "ftskill som").
 //
 //   ftskill som train --data FILE... --size WxH [--topology rect|hexa] [--neighbourhood bubble|gaussian]
@@ -11,6 +11,7 @@
 //   ftskill som eval --map MAP --data FILE... [--json FILE]
 //   ftskill som classify --map MAP --data FILE
 //   ftskill som export --map MAP --board FILE
+//   ftskill som plot --map MAP [--data FILE [--run RUN]] --out DIR
 // Data: CSV with a header fx,fy,fz,mx,my,mz[,label][,run] (other columns are extra inputs), or
 // SOM_PAK .dat. Maps: .json (ours), .cod (SOM_PAK), or a board image (read only; export writes
 // it). Bad data: file, line and column (exit 3); bad options name the option (exit 2).
@@ -369,10 +370,142 @@ int run_export(const std::string& map_path, const std::string& board) {
   return 0;
 }
 
+// ----- plot -----
+
+struct PlotOptions {
+  std::string map, data, run, out;
+};
+
+// Unit positions on the plane: SOM_PAK's lattice (odd rows half a unit right, rows sqrt(3)/2
+// apart when hexagonal), y downwards as in the seed's figures.
+void position(const sh::FirmwareMap& map, int u, double& px, double& py) {
+  const int w = map.shape().width;
+  const bool hexa = map.shape().topology == som::Topology::kHexa;
+  px = u % w + (hexa && (u / w) % 2 == 1 ? 0.5 : 0.0);
+  py = -(u / w) * (hexa ? std::sqrt(3.0) / 2.0 : 1.0);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f) throw CommandError(kExitIoError, "--out: cannot write " + path);
+  f << text;
+}
+
+int run_plot(const PlotOptions& o) {
+  const sh::HostMap m = sh::read_map(o.map);
+  const sh::FirmwareMap& map = *m.map;
+  if (std::system(("mkdir -p '" + o.out + "'").c_str()) != 0) throw CommandError(kExitIoError, "--out: cannot make " + o.out);
+  // U-matrix: each unit's mean weight distance to its lattice neighbours, in full scales.
+  std::string um, lab;
+  for (int u = 0; u < map.units(); ++u) {
+    double sum = 0;
+    int count = 0;
+    for (int v = 0; v < map.units(); ++v) {
+      if (v == u || !sh::adjacent(map, u, v)) continue;
+      sh::FirmwareMap::Input x{};
+      for (int k = 0; k < map.inputs(); ++k) x[k] = map.weights(static_cast<som::UnitIndex>(v))[k];
+      som::SquaredDistance d = 0;
+      (void)map.squared_distance(x, static_cast<som::UnitIndex>(u), d);
+      sum += sh::distance_full_scales(d);
+      ++count;
+    }
+    double px = 0, py = 0;
+    position(map, u, px, py);
+    char line[160];
+    std::snprintf(line, sizeof line, "%.3f %.3f %.6f\n", px, py, count > 0 ? sum / count : 0.0);
+    um += line;
+    const som::Label l = map.label(static_cast<som::UnitIndex>(u));
+    std::snprintf(line, sizeof line, "%.3f %.3f %d %s\n", px, py, l == som::kUnlabelled ? -1 : static_cast<int>(l),
+                  l == som::kUnlabelled ? "-" : m.label_names[l].c_str());
+    lab += line;
+  }
+  write_text(o.out + "/umatrix.dat", um);
+  write_text(o.out + "/labels.dat", lab);
+  // Each label's name at the centre of its units.
+  std::string names;
+  for (std::size_t l = 0; l < m.label_names.size(); ++l) {
+    double sx = 0, sy = 0;
+    int count = 0;
+    for (int u = 0; u < map.units(); ++u) {
+      if (map.label(static_cast<som::UnitIndex>(u)) != l) continue;
+      double px = 0, py = 0;
+      position(map, u, px, py);
+      sx += px;
+      sy += py;
+      ++count;
+    }
+    if (count == 0) continue;
+    char line[96];
+    std::snprintf(line, sizeof line, "%.3f %.3f %s\n", sx / count, sy / count, m.label_names[l].c_str());
+    names += line;
+  }
+  write_text(o.out + "/label_names.dat", names.empty() ? "0 0 -\n" : names);
+  const double size = std::max(1.0, 60.0 / std::max(m.width(), m.height()));
+  char ps0[32];
+  std::snprintf(ps0, sizeof ps0, "%.2f", size);
+  const std::string label_layer = "plot 'labels.dat' using 1:2:($3 < 0 ? 1 : $3 + 2) with points pt 5 ps " + std::string(ps0) +
+                                  " lc variable";
+  std::string gp = "# Written by `ftskill som plot`; run `gnuplot plots.gp` in this folder to redraw.\n"
+                   "set terminal pngcairo size 900,700 noenhanced\nunset key\nset size ratio -1\n"
+                   "unset xtics\nunset ytics\nset border 0\nset linetype 1 lc rgb '#dddddd'\n";
+  char ps[64];
+  std::snprintf(ps, sizeof ps, "%.2f", size);
+  gp += "set output 'umatrix.png'\nset title 'U-matrix: mean distance to the neighbours (full scales)'\n"
+        "set palette grey negative\nplot 'umatrix.dat' using 1:2:3 with points pt 5 ps " + std::string(ps) + " palette\n";
+  gp += "set output 'labels.png'\nset title 'Labelled map (grey: unlabelled)'\n" + label_layer + ", "
+        "'label_names.dat' using 1:2:3 with labels font ',11'\n";
+  std::vector<std::string> pngs = {o.out + "/umatrix.png", o.out + "/labels.png"};
+  if (!o.data.empty()) {
+    const Samples d = load_for(m, {o.data});
+    const std::string run = o.run.empty() ? d.data.run.front() : o.run;
+    std::vector<std::uint64_t> sum(map.units(), 0);
+    std::vector<ftskill::Unorm> act(map.units());
+    std::string trace;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < d.c.size(); ++i) {
+      if (d.data.run[i] != run) continue;
+      sh::FirmwareMap::Input x{};
+      for (int k = 0; k < map.inputs(); ++k) x[k] = d.c[i][k];
+      (void)map.activations(x, 0, static_cast<som::UnitIndex>(map.units()), act.data());
+      for (int u = 0; u < map.units(); ++u) sum[u] += act[u];
+      const som::Match b = map.best_match(x);
+      double px = 0, py = 0;
+      position(map, b.unit, px, py);
+      char line[96];
+      std::snprintf(line, sizeof line, "%.3f %.3f %zu\n", px, py, n++);
+      trace += line;
+    }
+    if (n == 0) usage("--run", "no run '" + run + "' in " + o.data);
+    std::string activation;
+    for (int u = 0; u < map.units(); ++u) {
+      double px = 0, py = 0;
+      position(map, u, px, py);
+      char line[96];
+      std::snprintf(line, sizeof line, "%.3f %.3f %.6f\n", px, py, static_cast<double>(sum[u]) / (32768.0 * n));
+      activation += line;
+    }
+    write_text(o.out + "/activation.dat", activation);
+    write_text(o.out + "/trace.dat", trace);
+    gp += "set output 'activation.png'\nset title 'Activation of the sequence " + run + " (mean exp(-k d) a unit)'\n"
+          "set palette grey negative\nplot 'activation.dat' using 1:2:3 with points pt 5 ps " + std::string(ps) + " palette\n";
+    gp += "set output 'trace.png'\nset title 'Winner trace of " + run + " on the labelled map'\n" +
+          label_layer + ", 'trace.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 lc rgb '#000000'\n";
+    pngs.push_back(o.out + "/activation.png");
+    pngs.push_back(o.out + "/trace.png");
+  }
+  write_text(o.out + "/plots.gp", gp);
+  const std::string cmd = "cd '" + o.out + "' && gnuplot plots.gp 2> gnuplot.log";
+  if (std::system(cmd.c_str()) != 0) {
+    throw CommandError(kExitIoError, "gnuplot failed; see " + o.out + "/gnuplot.log (plot needs gnuplot with pngcairo; Debian: gnuplot-nox)");
+  }
+  for (const auto& p : pngs) std::printf("wrote %s\n", p.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void register_som(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export");
+  CLI::App* cmd = app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export, plot");
   cmd->require_subcommand(1);
 
   auto t = std::make_shared<TrainOptions>();
@@ -422,4 +555,12 @@ void register_som(CLI::App& app) {
   exp->add_option("--map", x->first, "map")->required()->check(CLI::ExistingFile);
   exp->add_option("--board", x->second, "board image to write")->required();
   exp->callback([x]() { ftskill::host::run_command("som export", [&] { return run_export(x->first, x->second); }); });
+
+  auto p = std::make_shared<PlotOptions>();
+  CLI::App* plot = cmd->add_subcommand("plot", "PNG: U-matrix, labelled map; with --data the activation and winner trace of a run");
+  plot->add_option("--map", p->map, "map")->required()->check(CLI::ExistingFile);
+  plot->add_option("--data", p->data, "samples of a sequence")->check(CLI::ExistingFile);
+  plot->add_option("--run", p->run, "the run to draw (default: the data's first)");
+  plot->add_option("--out", p->out, "folder for the PNGs, the data and plots.gp")->required();
+  plot->callback([p]() { ftskill::host::run_command("som plot", [&] { return run_plot(*p); }); });
 }

@@ -39,7 +39,8 @@ function(som_cli name)
 endfunction()
 
 # --- help: every subcommand and its options (a contract) ---
-som_cli(help_lists_the_subcommands RC 0 ARGS som --help SET "-DEXPECT_OUT=train.*label.*eval.*classify.*export")
+som_cli(help_lists_the_subcommands RC 0 ARGS som --help SET "-DEXPECT_OUT=train.*label.*eval.*classify.*export.*plot")
+som_cli(plot_help_lists_the_options RC 0 ARGS som plot --help SET "-DEXPECT_OUT=--map.*--data.*--run.*--out")
 som_cli(train_help_lists_the_options RC 0 ARGS som train --help
   SET "-DEXPECT_OUT=--data.*--size.*--topology.*--neighbourhood.*--init.*--order.*--tune.*--seed.*--scale.*--out")
 som_cli(label_help_lists_the_options RC 0 ARGS som label --help SET "-DEXPECT_OUT=--map.*--data.*--mu.*--mu-quantile.*--mu-margin.*--out")
@@ -149,6 +150,16 @@ som_cli(export_refuses_a_map_beyond_the_board RC 3
   ARGS som export --map ${w}/wide.json --board ${w}/wide.som
   SET -DBEFORE=$<TARGET_FILE:ftskill>|som|train|--data|${d}/train.csv|--size|40x4|--order|10,0.05,2|--tune|10,0.02,1|--out|${w}/wide.json
       "-DEXPECT_OUT=a 40 x 4 map does not fit the board's 32 x 32 units")
+
+# --- plot ---
+som_cli(plot_writes_the_map_pictures RC 0 NEEDS som_labelled ARGS som plot --map ${w}/labelled.json --out ${w}/plots_map
+  SET "-DPNG_FILES=${w}/plots_map/umatrix.png|${w}/plots_map/labels.png" "-DNOT_OUT=activation.png")
+som_cli(plot_with_data_draws_the_run RC 0 NEEDS som_labelled
+  ARGS som plot --map ${w}/labelled.json --data ${d}/test.csv --run test.csv:3_1 --out ${w}/plots_run
+  SET "-DPNG_FILES=${w}/plots_run/umatrix.png|${w}/plots_run/labels.png|${w}/plots_run/activation.png|${w}/plots_run/trace.png"
+      -DEXPECT_FILE=${w}/plots_run/trace.dat "-DFILE_MATCH=^([-0-9.]+ [-0-9.]+ [0-9]+\n)+$")
+som_cli(plot_unknown_run_names_the_option RC 2 NEEDS som_labelled
+  ARGS som plot --map ${w}/labelled.json --data ${d}/test.csv --run nope --out ${w}/plots_nope SET "-DEXPECT_OUT=--run: no run 'nope'")
 
 # --- against R kohonen, and the speed goal ---
 add_test(NAME agree.som.kohonen_quantization_and_topographic_error
