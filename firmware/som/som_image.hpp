@@ -69,8 +69,8 @@ struct InputScale {
 // Everything of the image but the map itself.
 struct ImageDescription {
   Scaling scaling = Scaling::kFullScales;
-  std::uint32_t force_full_scale_mn = 40000;    // the pipeline's default 40 N
-  std::uint32_t torque_full_scale_mnm = 2000;   // and 2 N·m
+  std::uint32_t force_full_scale_mn = 40000;   // the pipeline's default 40 N
+  std::uint32_t torque_full_scale_mnm = 2000;  // and 2 N·m
   std::uint16_t sample_rate_hz = 1000;
   std::uint16_t window_ms = 0;
   InputScale input[8] = {};
@@ -106,8 +106,9 @@ inline const char* to_string(ImageRefusal r) {
 // The image's size for a shape and L label names. O(1).
 constexpr std::size_t image_size(int width, int height, int inputs, int label_count) {
   const std::size_t units = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return kImageHeaderBytes + 8u * static_cast<std::size_t>(inputs) + kLabelNameBytes * static_cast<std::size_t>(label_count) +
-         units + 2u * units * static_cast<std::size_t>(inputs) + 4u;
+  return kImageHeaderBytes + 8u * static_cast<std::size_t>(inputs) +
+         kLabelNameBytes * static_cast<std::size_t>(label_count) + units +
+         2u * units * static_cast<std::size_t>(inputs) + 4u;
 }
 
 // The header's fields, read by read_image_header() (som_image.cpp).

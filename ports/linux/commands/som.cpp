@@ -15,20 +15,19 @@
 // Data: CSV with a header fx,fy,fz,mx,my,mz[,label][,run] (other columns are extra inputs), or
 // SOM_PAK .dat. Maps: .json (ours), .cod (SOM_PAK), or a board image (read only; export writes
 // it). Bad data: file, line and column (exit 3); bad options name the option (exit 2).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "host/exit_code.hpp"
 #include "som/som_host.hpp"
@@ -58,7 +57,8 @@ sh::Phase parse_phase(const std::string& option, const std::string& text) {
   if (*end != '\0' || steps < 0 || steps > 1000000000LL) usage(option, "steps '" + f[0] + "' is not an integer 0..1e9");
   p.steps = static_cast<std::uint32_t>(steps);
   p.alpha = std::strtod(f[1].c_str(), &end);
-  if (*end != '\0' || !(p.alpha * 32768.0 >= 0.5) || p.alpha > 1.0) usage(option, "alpha '" + f[1] + "' is not in [1/32768, 1]");
+  if (*end != '\0' || !(p.alpha * 32768.0 >= 0.5) || p.alpha > 1.0)
+    usage(option, "alpha '" + f[1] + "' is not in [1/32768, 1]");
   p.radius = std::strtod(f[2].c_str(), &end);
   if (*end != '\0' || !(p.radius >= 1.0) || p.radius > 64.0) usage(option, "radius '" + f[2] + "' is not in [1, 64]");
   return p;
@@ -134,8 +134,9 @@ int run_train(const TrainOptions& o) {
   s.tune = parse_phase("--tune", o.tune);
   s.seed = o.seed;
   s.progress = isatty(STDERR_FILENO) != 0;
-  const sh::ScaleKind kind = o.scale == "none" ? sh::ScaleKind::kNone
-                             : o.scale == "zscore" ? sh::ScaleKind::kZScore : sh::ScaleKind::kFullScale;
+  const sh::ScaleKind kind = o.scale == "none"     ? sh::ScaleKind::kNone
+                             : o.scale == "zscore" ? sh::ScaleKind::kZScore
+                                                   : sh::ScaleKind::kFullScale;
   Samples d = load(o.data, {});
   sh::HostMap m;
   m.columns = d.data.columns;
@@ -148,12 +149,14 @@ int run_train(const TrainOptions& o) {
   m.neighbourhood = s.neighbourhood;
   to_components(m.scale, d);
   const int n = static_cast<int>(m.columns.size());
-  (void)m.map->reshape(som::Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), s.topology});
+  (void)m.map->reshape(
+      som::Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), s.topology});
   if (!o.init_map.empty()) {
     const sh::HostMap start = sh::read_map(o.init_map);
     if (start.width() != w || start.height() != h || start.inputs() != n || start.map->shape().topology != s.topology) {
-      usage("--init-map", o.init_map + " is " + std::to_string(start.width()) + " x " + std::to_string(start.height()) + " x " +
-                              std::to_string(start.inputs()) + ", not the --size, --topology and data's inputs");
+      usage("--init-map", o.init_map + " is " + std::to_string(start.width()) + " x " + std::to_string(start.height()) +
+                              " x " + std::to_string(start.inputs()) +
+                              ", not the --size, --topology and data's inputs");
     }
     for (int i = 0; i < m.map->units(); ++i) {
       sh::FirmwareMap::Input x{};
@@ -168,11 +171,15 @@ int run_train(const TrainOptions& o) {
   double qe = 0, te = 0;
   quality(*m.map, d, qe, te);
   sh::write_map(m, o.out);
-  std::printf("map %d x %d %s, %d inputs (%s), %s, scale %s\n", w, h, o.topology.c_str(), n, [&] {
-    std::string c;
-    for (const auto& col : m.columns) c += (c.empty() ? "" : ",") + col;
-    return c;
-  }().c_str(), o.neighbourhood.c_str(), o.scale.c_str());
+  std::printf(
+      "map %d x %d %s, %d inputs (%s), %s, scale %s\n", w, h, o.topology.c_str(), n,
+      [&] {
+        std::string c;
+        for (const auto& col : m.columns) c += (c.empty() ? "" : ",") + col;
+        return c;
+      }()
+          .c_str(),
+      o.neighbourhood.c_str(), o.scale.c_str());
   std::printf("samples %zu (clipped values %zu)\n", d.c.size(), d.clipped);
   std::printf("training %llu steps in %.3f s (%.3f us a step)\n", static_cast<unsigned long long>(steps), seconds,
               steps > 0 ? seconds * 1e6 / static_cast<double>(steps) : 0.0);
@@ -192,7 +199,8 @@ struct LabelOptions {
 int run_label(const LabelOptions& o) {
   sh::HostMap m = sh::read_map(o.map);
   const Samples d = load_for(m, o.data);
-  if (!d.data.has_labels) throw CommandError(kExitBadInput, o.data.front() + ": no label column: labelling needs labelled samples");
+  if (!d.data.has_labels)
+    throw CommandError(kExitBadInput, o.data.front() + ": no label column: labelling needs labelled samples");
   m.map->clear_labels();
   m.label_names.clear();
   std::vector<std::map<som::Label, std::size_t>> votes(m.map->units());
@@ -227,7 +235,9 @@ int run_label(const LabelOptions& o) {
     rule = "set by --mu";
   } else {
     std::sort(distances.begin(), distances.end());
-    const std::size_t at = std::min(distances.size() - 1, static_cast<std::size_t>(std::ceil(o.mu_quantile * distances.size())) - (o.mu_quantile > 0 ? 1 : 0));
+    const std::size_t at =
+        std::min(distances.size() - 1,
+                 static_cast<std::size_t>(std::ceil(o.mu_quantile * distances.size())) - (o.mu_quantile > 0 ? 1 : 0));
     mu_lsb = distances[at] * o.mu_margin;
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.3g x the %.3g quantile of the best-match distances", o.mu_margin, o.mu_quantile);
@@ -236,10 +246,12 @@ int run_label(const LabelOptions& o) {
   m.map->set_unknown_threshold(static_cast<std::uint32_t>(std::min(4294967294.0, std::ceil(mu_lsb))));
   const std::string out = o.out.empty() ? o.map : o.out;
   sh::write_map(m, out);
-  std::printf("labelled %d of %d units from %zu samples; unlabelled units %d\n", m.map->units() - unlabelled, m.map->units(),
-              distances.size(), unlabelled);
-  for (std::size_t l = 0; l < m.label_names.size(); ++l) std::printf("  %-15s %d units\n", m.label_names[l].c_str(), per_label[l]);
-  std::printf("mu %.6f full scales (%u LSB): %s\n", m.map->unknown_threshold() / 16384.0, m.map->unknown_threshold(), rule.c_str());
+  std::printf("labelled %d of %d units from %zu samples; unlabelled units %d\n", m.map->units() - unlabelled,
+              m.map->units(), distances.size(), unlabelled);
+  for (std::size_t l = 0; l < m.label_names.size(); ++l)
+    std::printf("  %-15s %d units\n", m.label_names[l].c_str(), per_label[l]);
+  std::printf("mu %.6f full scales (%u LSB): %s\n", m.map->unknown_threshold() / 16384.0, m.map->unknown_threshold(),
+              rule.c_str());
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }
@@ -268,7 +280,8 @@ int run_eval(const EvalOptions& o) {
     sh::FirmwareMap::Input x{};
     for (int k = 0; k < map.inputs(); ++k) x[k] = d.c[i][k];
     const som::Match best = map.best_match(x);
-    const std::string predicted = best.unknown ? "unknown" : (best.label == som::kUnlabelled ? "unlabelled" : m.label_names[best.label]);
+    const std::string predicted =
+        best.unknown ? "unknown" : (best.label == som::kUnlabelled ? "unlabelled" : m.label_names[best.label]);
     if (best.unknown) ++unknown;
     (void)map.activations(x, 0, static_cast<som::UnitIndex>(map.units()), act.data());
     auto& sum = run_activation[d.data.run[i]];
@@ -300,11 +313,13 @@ int run_eval(const EvalOptions& o) {
     ++runs;
     if (best >= 0 && m.label_names[map.label(static_cast<som::UnitIndex>(best))] == truth) ++runs_correct;
   }
-  const auto share = [](std::size_t a, std::size_t b) { return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b); };
+  const auto share = [](std::size_t a, std::size_t b) {
+    return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);
+  };
   std::printf("samples %zu, labelled %zu, runs %zu\n", d.c.size(), labelled, runs);
   std::printf("quantization error %.6f full scales, topographic error %.4f\n", qe, te);
-  std::printf("accuracy by sample %.2f%% (%zu/%zu), by run %.2f%% (%zu/%zu)\n", 100 * share(correct, labelled), correct, labelled,
-              100 * share(runs_correct, runs), runs_correct, runs);
+  std::printf("accuracy by sample %.2f%% (%zu/%zu), by run %.2f%% (%zu/%zu)\n", 100 * share(correct, labelled), correct,
+              labelled, 100 * share(runs_correct, runs), runs_correct, runs);
   std::printf("unknown %.2f%% (%zu/%zu)\n", 100 * share(unknown, d.c.size()), unknown, d.c.size());
   if (!confusion.empty()) {
     std::vector<std::string> cols = m.label_names;
@@ -350,8 +365,8 @@ int run_classify(const std::string& map_path, const std::string& data) {
     sh::FirmwareMap::Input x{};
     for (int k = 0; k < m.inputs(); ++k) x[k] = c[k];
     const som::Match b = m.map->best_match(x);
-    std::printf("%d,%d,%s,%.6f,%d\n", b.x, b.y, label_name(m, b.label).c_str(), sh::distance_full_scales(b.squared_distance),
-                b.unknown ? 1 : 0);
+    std::printf("%d,%d,%s,%.6f,%d\n", b.x, b.y, label_name(m, b.label).c_str(),
+                sh::distance_full_scales(b.squared_distance), b.unknown ? 1 : 0);
   }
   return 0;
 }
@@ -365,8 +380,8 @@ int run_export(const std::string& map_path, const std::string& board) {
   if (f == nullptr) throw CommandError(kExitIoError, "--board: cannot write " + board);
   const bool ok = std::fwrite(image.data(), 1, image.size(), f) == image.size();
   if (std::fclose(f) != 0 || !ok) throw CommandError(kExitIoError, "--board: cannot write " + board);
-  std::printf("board image %s: %zu bytes, %d x %d x %d, %zu labels, layout version %u\n", board.c_str(), image.size(), m.width(),
-              m.height(), m.inputs(), m.label_names.size(), static_cast<unsigned>(som::kImageVersion));
+  std::printf("board image %s: %zu bytes, %d x %d x %d, %zu labels, layout version %u\n", board.c_str(), image.size(),
+              m.width(), m.height(), m.inputs(), m.label_names.size(), static_cast<unsigned>(som::kImageVersion));
   return 0;
 }
 
@@ -394,7 +409,8 @@ void write_text(const std::string& path, const std::string& text) {
 int run_plot(const PlotOptions& o) {
   const sh::HostMap m = sh::read_map(o.map);
   const sh::FirmwareMap& map = *m.map;
-  if (std::system(("mkdir -p '" + o.out + "'").c_str()) != 0) throw CommandError(kExitIoError, "--out: cannot make " + o.out);
+  if (std::system(("mkdir -p '" + o.out + "'").c_str()) != 0)
+    throw CommandError(kExitIoError, "--out: cannot make " + o.out);
   // U-matrix: each unit's mean weight distance to its lattice neighbours, in full scales.
   std::string um, lab;
   for (int u = 0; u < map.units(); ++u) {
@@ -443,16 +459,20 @@ int run_plot(const PlotOptions& o) {
   const double size = std::max(1.0, 60.0 / std::max(m.width(), m.height()));
   char ps0[32];
   std::snprintf(ps0, sizeof ps0, "%.2f", size);
-  const std::string label_layer = "plot 'labels.dat' using 1:2:($3 < 0 ? 1 : $3 + 2) with points pt 5 ps " + std::string(ps0) +
-                                  " lc variable";
-  std::string gp = "# Written by `ftskill som plot`; run `gnuplot plots.gp` in this folder to redraw.\n"
-                   "set terminal pngcairo size 900,700 noenhanced\nunset key\nset size ratio -1\n"
-                   "unset xtics\nunset ytics\nset border 0\nset linetype 1 lc rgb '#dddddd'\n";
+  const std::string label_layer =
+      "plot 'labels.dat' using 1:2:($3 < 0 ? 1 : $3 + 2) with points pt 5 ps " + std::string(ps0) + " lc variable";
+  std::string gp =
+      "# Written by `ftskill som plot`; run `gnuplot plots.gp` in this folder to redraw.\n"
+      "set terminal pngcairo size 900,700 noenhanced\nunset key\nset size ratio -1\n"
+      "unset xtics\nunset ytics\nset border 0\nset linetype 1 lc rgb '#dddddd'\n";
   char ps[64];
   std::snprintf(ps, sizeof ps, "%.2f", size);
-  gp += "set output 'umatrix.png'\nset title 'U-matrix: mean distance to the neighbours (full scales)'\n"
-        "set palette grey negative\nplot 'umatrix.dat' using 1:2:3 with points pt 5 ps " + std::string(ps) + " palette\n";
-  gp += "set output 'labels.png'\nset title 'Labelled map (grey: unlabelled)'\n" + label_layer + ", "
+  gp +=
+      "set output 'umatrix.png'\nset title 'U-matrix: mean distance to the neighbours (full scales)'\n"
+      "set palette grey negative\nplot 'umatrix.dat' using 1:2:3 with points pt 5 ps " +
+      std::string(ps) + " palette\n";
+  gp += "set output 'labels.png'\nset title 'Labelled map (grey: unlabelled)'\n" + label_layer +
+        ", "
         "'label_names.dat' using 1:2:3 with labels font ',11'\n";
   std::vector<std::string> pngs = {o.out + "/umatrix.png", o.out + "/labels.png"};
   if (!o.data.empty()) {
@@ -486,17 +506,20 @@ int run_plot(const PlotOptions& o) {
     }
     write_text(o.out + "/activation.dat", activation);
     write_text(o.out + "/trace.dat", trace);
-    gp += "set output 'activation.png'\nset title 'Activation of the sequence " + run + " (mean exp(-k d) a unit)'\n"
-          "set palette grey negative\nplot 'activation.dat' using 1:2:3 with points pt 5 ps " + std::string(ps) + " palette\n";
-    gp += "set output 'trace.png'\nset title 'Winner trace of " + run + " on the labelled map'\n" +
-          label_layer + ", 'trace.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 lc rgb '#000000'\n";
+    gp += "set output 'activation.png'\nset title 'Activation of the sequence " + run +
+          " (mean exp(-k d) a unit)'\n"
+          "set palette grey negative\nplot 'activation.dat' using 1:2:3 with points pt 5 ps " +
+          std::string(ps) + " palette\n";
+    gp += "set output 'trace.png'\nset title 'Winner trace of " + run + " on the labelled map'\n" + label_layer +
+          ", 'trace.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 lc rgb '#000000'\n";
     pngs.push_back(o.out + "/activation.png");
     pngs.push_back(o.out + "/trace.png");
   }
   write_text(o.out + "/plots.gp", gp);
   const std::string cmd = "cd '" + o.out + "' && gnuplot plots.gp 2> gnuplot.log";
   if (std::system(cmd.c_str()) != 0) {
-    throw CommandError(kExitIoError, "gnuplot failed; see " + o.out + "/gnuplot.log (plot needs gnuplot with pngcairo; Debian: gnuplot-nox)");
+    throw CommandError(kExitIoError, "gnuplot failed; see " + o.out +
+                                         "/gnuplot.log (plot needs gnuplot with pngcairo; Debian: gnuplot-nox)");
   }
   for (const auto& p : pngs) std::printf("wrote %s\n", p.c_str());
   return 0;
@@ -505,25 +528,46 @@ int run_plot(const PlotOptions& o) {
 }  // namespace
 
 void register_som(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export, plot");
+  CLI::App* cmd =
+      app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export, plot");
   cmd->require_subcommand(1);
 
   auto t = std::make_shared<TrainOptions>();
   CLI::App* train = cmd->add_subcommand("train", "Train a map on F/T samples (two phases, the board's integer update)");
-  train->add_option("--data", t->data, "CSV (fx,fy,fz,mx,my,mz[,label][,run]) or SOM_PAK .dat files")->required()->check(CLI::ExistingFile);
+  train->add_option("--data", t->data, "CSV (fx,fy,fz,mx,my,mz[,label][,run]) or SOM_PAK .dat files")
+      ->required()
+      ->check(CLI::ExistingFile);
   train->add_option("--size", t->size, "map size WxH, e.g. 22x15")->required();
-  train->add_option("--topology", t->topology, "lattice")->check(CLI::IsMember({"rect", "hexa"}))->capture_default_str();
-  train->add_option("--neighbourhood", t->neighbourhood, "neighbourhood function")->check(CLI::IsMember({"bubble", "gaussian"}))->capture_default_str();
-  train->add_option("--init", t->init, "initial weights")->check(CLI::IsMember({"random", "linear"}))->capture_default_str();
-  train->add_option("--init-map", t->init_map, "start from this map's weights instead (same shape)")->check(CLI::ExistingFile);
-  train->add_option("--order", t->order, "ordering phase STEPS,ALPHA,RADIUS (alpha -> 0, radius -> 1)")->capture_default_str();
+  train->add_option("--topology", t->topology, "lattice")
+      ->check(CLI::IsMember({"rect", "hexa"}))
+      ->capture_default_str();
+  train->add_option("--neighbourhood", t->neighbourhood, "neighbourhood function")
+      ->check(CLI::IsMember({"bubble", "gaussian"}))
+      ->capture_default_str();
+  train->add_option("--init", t->init, "initial weights")
+      ->check(CLI::IsMember({"random", "linear"}))
+      ->capture_default_str();
+  train->add_option("--init-map", t->init_map, "start from this map's weights instead (same shape)")
+      ->check(CLI::ExistingFile);
+  train->add_option("--order", t->order, "ordering phase STEPS,ALPHA,RADIUS (alpha -> 0, radius -> 1)")
+      ->capture_default_str();
   train->add_option("--tune", t->tune, "tuning phase STEPS,ALPHA,RADIUS")->capture_default_str();
   train->add_option("--seed", t->seed, "seed of the initial weights and the sample order")->capture_default_str();
-  train->add_option("--scale", t->scale, "input scaling")->check(CLI::IsMember({"none", "fullscale", "zscore"}))->capture_default_str();
-  train->add_option("--force-full-scale", t->force_fs, "force full scale, N (--scale fullscale)")->check(CLI::Range(0.001, 100000.0))->capture_default_str();
-  train->add_option("--torque-full-scale", t->torque_fs, "torque full scale, N m (--scale fullscale)")->check(CLI::Range(0.001, 100000.0))->capture_default_str();
-  train->add_option("--sample-rate", t->sample_rate, "sample rate of the data, Hz (kept with the map)")->check(CLI::Range(1, 65535))->capture_default_str();
-  train->add_option("--window", t->window, "window from first contact of the data, ms, 0 whole run (kept with the map)")->check(CLI::Range(0, 65535))->capture_default_str();
+  train->add_option("--scale", t->scale, "input scaling")
+      ->check(CLI::IsMember({"none", "fullscale", "zscore"}))
+      ->capture_default_str();
+  train->add_option("--force-full-scale", t->force_fs, "force full scale, N (--scale fullscale)")
+      ->check(CLI::Range(0.001, 100000.0))
+      ->capture_default_str();
+  train->add_option("--torque-full-scale", t->torque_fs, "torque full scale, N m (--scale fullscale)")
+      ->check(CLI::Range(0.001, 100000.0))
+      ->capture_default_str();
+  train->add_option("--sample-rate", t->sample_rate, "sample rate of the data, Hz (kept with the map)")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  train->add_option("--window", t->window, "window from first contact of the data, ms, 0 whole run (kept with the map)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   train->add_option("--out", t->out, "map to write: .json or SOM_PAK .cod")->required();
   train->callback([t]() { ftskill::host::run_command("som train", [&] { return run_train(*t); }); });
 
@@ -531,14 +575,20 @@ void register_som(CLI::App& app) {
   CLI::App* label = cmd->add_subcommand("label", "Label the units by the majority of the samples they win; set mu");
   label->add_option("--map", l->map, "map (.json, .cod, board image)")->required()->check(CLI::ExistingFile);
   label->add_option("--data", l->data, "labelled samples")->required()->check(CLI::ExistingFile);
-  label->add_option("--mu", l->mu, "unknown threshold in full scales (default: the rule of --mu-quantile, --mu-margin)")->check(CLI::Range(0.0, 4.0));
-  label->add_option("--mu-quantile", l->mu_quantile, "quantile of the labelling samples' best-match distances")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  label->add_option("--mu-margin", l->mu_margin, "factor on that quantile")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  label->add_option("--mu", l->mu, "unknown threshold in full scales (default: the rule of --mu-quantile, --mu-margin)")
+      ->check(CLI::Range(0.0, 4.0));
+  label->add_option("--mu-quantile", l->mu_quantile, "quantile of the labelling samples' best-match distances")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  label->add_option("--mu-margin", l->mu_margin, "factor on that quantile")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   label->add_option("--out", l->out, "map to write (default: --map itself)");
   label->callback([l]() { ftskill::host::run_command("som label", [&] { return run_label(*l); }); });
 
   auto e = std::make_shared<EvalOptions>();
-  CLI::App* eval = cmd->add_subcommand("eval", "Quantization and topographic error, accuracy by sample and run, unknown rate, confusion");
+  CLI::App* eval = cmd->add_subcommand(
+      "eval", "Quantization and topographic error, accuracy by sample and run, unknown rate, confusion");
   eval->add_option("--map", e->map, "map")->required()->check(CLI::ExistingFile);
   eval->add_option("--data", e->data, "samples (labelled for the accuracy)")->required()->check(CLI::ExistingFile);
   eval->add_option("--json", e->json, "write the figures as JSON to FILE");
@@ -548,7 +598,8 @@ void register_som(CLI::App& app) {
   CLI::App* classify = cmd->add_subcommand("classify", "One CSV line a sample: unit_x,unit_y,label,distance,unknown");
   classify->add_option("--map", c->first, "map")->required()->check(CLI::ExistingFile);
   classify->add_option("--data", c->second, "samples")->required()->check(CLI::ExistingFile);
-  classify->callback([c]() { ftskill::host::run_command("som classify", [&] { return run_classify(c->first, c->second); }); });
+  classify->callback(
+      [c]() { ftskill::host::run_command("som classify", [&] { return run_classify(c->first, c->second); }); });
 
   auto x = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* exp = cmd->add_subcommand("export", "Write the map's board image (versioned, CRC-32)");
@@ -557,7 +608,8 @@ void register_som(CLI::App& app) {
   exp->callback([x]() { ftskill::host::run_command("som export", [&] { return run_export(x->first, x->second); }); });
 
   auto p = std::make_shared<PlotOptions>();
-  CLI::App* plot = cmd->add_subcommand("plot", "PNG: U-matrix, labelled map; with --data the activation and winner trace of a run");
+  CLI::App* plot =
+      cmd->add_subcommand("plot", "PNG: U-matrix, labelled map; with --data the activation and winner trace of a run");
   plot->add_option("--map", p->map, "map")->required()->check(CLI::ExistingFile);
   plot->add_option("--data", p->data, "samples of a sequence")->check(CLI::ExistingFile);
   plot->add_option("--run", p->run, "the run to draw (default: the data's first)");

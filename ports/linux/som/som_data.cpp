@@ -75,7 +75,8 @@ void read_dat(const std::string& path, std::ifstream& in, const std::vector<std:
       if (cols.empty()) {
         for (int k = 0; k < dim; ++k) cols.push_back(k < 6 ? kWrench[k] : "x" + std::to_string(k + 1));
       } else if (static_cast<int>(cols.size()) != dim) {
-        bad(path, line_no, 1, "dimension " + std::to_string(dim) + ", the map has " + std::to_string(cols.size()) + " inputs");
+        bad(path, line_no, 1,
+            "dimension " + std::to_string(dim) + ", the map has " + std::to_string(cols.size()) + " inputs");
       }
       check_columns(path, cols, out);
       continue;
@@ -127,7 +128,8 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
       if (want.empty()) {
         for (int k = 0; k < 6; ++k) cols.push_back(kWrench[k]);
         for (const auto& name : f) {
-          if (name != "label" && name != "run" && std::find(cols.begin(), cols.end(), name) == cols.end()) cols.push_back(name);
+          if (name != "label" && name != "run" && std::find(cols.begin(), cols.end(), name) == cols.end())
+            cols.push_back(name);
         }
       } else {
         cols = want;
@@ -151,7 +153,8 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
     }
     out.x.push_back(std::move(x));
     std::string label = label_at >= 0 ? f[label_at] : "";
-    if (label_at >= 0 && label.size() > 15) bad(path, line_no, label_at + 1, "label '" + label + "' is longer than 15 characters");
+    if (label_at >= 0 && label.size() > 15)
+      bad(path, line_no, label_at + 1, "label '" + label + "' is longer than 15 characters");
     out.label.push_back(label);
     out.run.push_back(run_at >= 0 ? file + ":" + f[run_at] : file);
   }
@@ -221,8 +224,8 @@ void to_components(const InputScaling& s, const std::vector<double>& x, som::Com
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double c = std::round(16384.0 * (x[k] - s.centre[k]) / s.full_scale[k]);
     if (c < som::kComponentMin || c > som::kComponentMax) ++clipped;
-    out[k] = static_cast<som::Component>(std::clamp(c, static_cast<double>(som::kComponentMin),
-                                                    static_cast<double>(som::kComponentMax)));
+    out[k] = static_cast<som::Component>(
+        std::clamp(c, static_cast<double>(som::kComponentMin), static_cast<double>(som::kComponentMax)));
   }
 }
 

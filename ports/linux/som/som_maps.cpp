@@ -4,9 +4,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "host/csv_fields.hpp"
 #include "host/exit_code.hpp"
@@ -37,7 +36,8 @@ void shape(const std::string& path, HostMap& m, int w, int h, int n, som::Topolo
     bad(path, std::to_string(w) + " x " + std::to_string(h) + " x " + std::to_string(n) +
                   " is outside the host's 1..128 x 1..128 units of 1..8 inputs");
   }
-  (void)m.map->reshape(som::Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), t});
+  (void)m.map->reshape(
+      som::Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(n), t});
 }
 
 void default_columns(HostMap& m, int n) {
@@ -58,7 +58,8 @@ HostMap read_json(const std::string& path, std::ifstream& in) {
   HostMap m;
   try {
     if (j.at("format").get<std::string>() != "ftskill-som-map") bad(path, "'format' is not ftskill-som-map");
-    if (j.at("version").get<int>() != 1) bad(path, "map format version " + std::to_string(j.at("version").get<int>()) + ", this build reads 1");
+    if (j.at("version").get<int>() != 1)
+      bad(path, "map format version " + std::to_string(j.at("version").get<int>()) + ", this build reads 1");
     const std::string topo = j.at("topology").get<std::string>();
     if (topo != "rect" && topo != "hexa") bad(path, "'topology' is '" + topo + "', not rect or hexa");
     const std::string nb = j.at("neighbourhood").get<std::string>();
@@ -102,17 +103,20 @@ HostMap read_json(const std::string& path, std::ifstream& in) {
     for (int i = 0; i < m.map->units(); ++i) {
       const auto& u = units[i];
       const auto& w = u.at("weights");
-      if (static_cast<int>(w.size()) != n) bad(path, "unit " + std::to_string(i) + ": " + std::to_string(w.size()) + " weights");
+      if (static_cast<int>(w.size()) != n)
+        bad(path, "unit " + std::to_string(i) + ": " + std::to_string(w.size()) + " weights");
       FirmwareMap::Input x{};
       for (int c = 0; c < n; ++c) {
         const int v = w[c].get<int>();
-        if (!som::component_valid(v)) bad(path, "unit " + std::to_string(i) + ": weight " + std::to_string(v) + " outside -16384..16383");
+        if (!som::component_valid(v))
+          bad(path, "unit " + std::to_string(i) + ": weight " + std::to_string(v) + " outside -16384..16383");
         x[c] = static_cast<som::Component>(v);
       }
       (void)m.map->set_weights(static_cast<som::UnitIndex>(i), x);
       if (!u.at("label").is_null()) {
         const int l = u.at("label").get<int>();
-        if (l < 0 || l >= static_cast<int>(m.label_names.size())) bad(path, "unit " + std::to_string(i) + ": label " + std::to_string(l) + " has no name");
+        if (l < 0 || l >= static_cast<int>(m.label_names.size()))
+          bad(path, "unit " + std::to_string(i) + ": label " + std::to_string(l) + " has no name");
         (void)m.map->set_label(static_cast<som::UnitIndex>(i), static_cast<som::Label>(l));
       }
     }
@@ -134,10 +138,13 @@ HostMap read_cod(const std::string& path, std::ifstream& in) {
     std::istringstream ss(t);
     std::vector<std::string> tok{std::istream_iterator<std::string>(ss), std::istream_iterator<std::string>()};
     if (n == 0) {
-      if (tok.size() < 5) bad_at(path, line_no, tok.size() + 1, "a header 'DIM TOPOLOGY XDIM YDIM NEIGHBOURHOOD' has 5 fields");
+      if (tok.size() < 5)
+        bad_at(path, line_no, tok.size() + 1, "a header 'DIM TOPOLOGY XDIM YDIM NEIGHBOURHOOD' has 5 fields");
       const int dim = std::atoi(tok[0].c_str()), w = std::atoi(tok[2].c_str()), h = std::atoi(tok[3].c_str());
-      if (tok[1] != "rect" && tok[1] != "hexa") bad_at(path, line_no, 2, "topology '" + tok[1] + "' is not rect or hexa");
-      if (tok[4] != "bubble" && tok[4] != "gaussian") bad_at(path, line_no, 5, "neighbourhood '" + tok[4] + "' is not bubble or gaussian");
+      if (tok[1] != "rect" && tok[1] != "hexa")
+        bad_at(path, line_no, 2, "topology '" + tok[1] + "' is not rect or hexa");
+      if (tok[4] != "bubble" && tok[4] != "gaussian")
+        bad_at(path, line_no, 5, "neighbourhood '" + tok[4] + "' is not bubble or gaussian");
       if (dim < 1 || dim > kMaxInputs) bad_at(path, line_no, 1, "dimension '" + tok[0] + "' is not 1..8");
       shape(path, m, w, h, dim, tok[1] == "rect" ? som::Topology::kRect : som::Topology::kHexa);
       m.neighbourhood = tok[4] == "bubble" ? som::Neighbourhood::kBubble : som::Neighbourhood::kGaussian;
@@ -146,7 +153,8 @@ HostMap read_cod(const std::string& path, std::ifstream& in) {
       continue;
     }
     if (unit >= m.map->units()) bad_at(path, line_no, 1, "more units than " + std::to_string(m.map->units()));
-    if (static_cast<int>(tok.size()) < n) bad_at(path, line_no, tok.size() + 1, std::to_string(tok.size()) + " values, expected " + std::to_string(n));
+    if (static_cast<int>(tok.size()) < n)
+      bad_at(path, line_no, tok.size() + 1, std::to_string(tok.size()) + " values, expected " + std::to_string(n));
     FirmwareMap::Input x{};
     for (int k = 0; k < n; ++k) {
       char* end = nullptr;
@@ -159,11 +167,13 @@ HostMap read_cod(const std::string& path, std::ifstream& in) {
       x[k] = static_cast<som::Component>(c);
     }
     (void)m.map->set_weights(static_cast<som::UnitIndex>(unit), x);
-    if (static_cast<int>(tok.size()) > n) (void)m.map->set_label(static_cast<som::UnitIndex>(unit), m.label_index(tok[n]));
+    if (static_cast<int>(tok.size()) > n)
+      (void)m.map->set_label(static_cast<som::UnitIndex>(unit), m.label_index(tok[n]));
     ++unit;
   }
   if (n == 0) bad(path, "no header line");
-  if (unit != m.map->units()) bad(path, std::to_string(unit) + " units, the header says " + std::to_string(m.map->units()));
+  if (unit != m.map->units())
+    bad(path, std::to_string(unit) + " units, the header says " + std::to_string(m.map->units()));
   return m;
 }
 
@@ -172,12 +182,14 @@ HostMap read_image(const std::string& path, std::ifstream& in) {
   auto board = std::make_unique<som::SelfOrganizingMap<32, 32, 8>>();
   som::ImageDescription d;
   const som::ImageRefusal r = som::decode_image(bytes.data(), bytes.size(), *board, d);
-  if (r != som::ImageRefusal::kNone) bad(path, std::string("not a map image the board would take: ") + som::to_string(r));
+  if (r != som::ImageRefusal::kNone)
+    bad(path, std::string("not a map image the board would take: ") + som::to_string(r));
   HostMap m;
   const som::Shape s = board->shape();
   shape(path, m, s.width, s.height, s.inputs, s.topology);
-  m.scaling = d.scaling == som::Scaling::kNone ? ScaleKind::kNone
-              : d.scaling == som::Scaling::kZScore ? ScaleKind::kZScore : ScaleKind::kFullScale;
+  m.scaling = d.scaling == som::Scaling::kNone     ? ScaleKind::kNone
+              : d.scaling == som::Scaling::kZScore ? ScaleKind::kZScore
+                                                   : ScaleKind::kFullScale;
   default_columns(m, s.inputs);
   for (int k = 0; k < s.inputs; ++k) {
     m.scale.centre[k] = d.input[k].centre_milli / 1000.0;
@@ -224,8 +236,9 @@ void write_map(const HostMap& m, const std::string& path) {
   std::string text;
   if (ends_with(path, ".cod")) {
     char buf[64];
-    text = std::to_string(n) + (map.shape().topology == som::Topology::kRect ? " rect " : " hexa ") + std::to_string(m.width()) +
-           " " + std::to_string(m.height()) + (m.neighbourhood == som::Neighbourhood::kBubble ? " bubble\n" : " gaussian\n");
+    text = std::to_string(n) + (map.shape().topology == som::Topology::kRect ? " rect " : " hexa ") +
+           std::to_string(m.width()) + " " + std::to_string(m.height()) +
+           (m.neighbourhood == som::Neighbourhood::kBubble ? " bubble\n" : " gaussian\n");
     for (int i = 0; i < map.units(); ++i) {
       const som::Component* w = map.weights(static_cast<som::UnitIndex>(i));
       for (int k = 0; k < n; ++k) {
@@ -247,7 +260,8 @@ void write_map(const HostMap& m, const std::string& path) {
     j["neighbourhood"] = m.neighbourhood == som::Neighbourhood::kBubble ? "bubble" : "gaussian";
     j["scaling"] = to_string(m.scaling);
     json inputs = json::array();
-    for (int k = 0; k < n; ++k) inputs.push_back({{"name", m.columns[k]}, {"centre", m.scale.centre[k]}, {"full_scale", m.scale.full_scale[k]}});
+    for (int k = 0; k < n; ++k)
+      inputs.push_back({{"name", m.columns[k]}, {"centre", m.scale.centre[k]}, {"full_scale", m.scale.full_scale[k]}});
     j["inputs"] = inputs;
     j["force_full_scale_n"] = m.force_full_scale_n;
     j["torque_full_scale_nm"] = m.torque_full_scale_nm;
@@ -260,7 +274,9 @@ void write_map(const HostMap& m, const std::string& path) {
     for (int i = 0; i < map.units(); ++i) {
       const som::Component* w = map.weights(static_cast<som::UnitIndex>(i));
       const som::Label l = map.label(static_cast<som::UnitIndex>(i));
-      units.push_back({{"x", i % m.width()}, {"y", i / m.width()}, {"label", l == som::kUnlabelled ? json(nullptr) : json(l)},
+      units.push_back({{"x", i % m.width()},
+                       {"y", i / m.width()},
+                       {"label", l == som::kUnlabelled ? json(nullptr) : json(l)},
                        {"weights", std::vector<int>(w, w + n)}});
     }
     j["units"] = units;
@@ -292,8 +308,9 @@ std::vector<std::uint8_t> board_image(const HostMap& m) {
   board->set_unknown_threshold(m.map->unknown_threshold());
   board->set_activation_steepness(m.map->activation_steepness());
   som::ImageDescription d;
-  d.scaling = m.scaling == ScaleKind::kNone ? som::Scaling::kNone
-              : m.scaling == ScaleKind::kZScore ? som::Scaling::kZScore : som::Scaling::kFullScales;
+  d.scaling = m.scaling == ScaleKind::kNone     ? som::Scaling::kNone
+              : m.scaling == ScaleKind::kZScore ? som::Scaling::kZScore
+                                                : som::Scaling::kFullScales;
   d.force_full_scale_mn = static_cast<std::uint32_t>(std::lround(m.force_full_scale_n * 1000));
   d.torque_full_scale_mnm = static_cast<std::uint32_t>(std::lround(m.torque_full_scale_nm * 1000));
   d.sample_rate_hz = static_cast<std::uint16_t>(m.sample_rate_hz);
@@ -305,14 +322,16 @@ std::vector<std::uint8_t> board_image(const HostMap& m) {
   d.label_count = static_cast<std::uint8_t>(m.label_names.size());
   for (std::size_t l = 0; l < m.label_names.size(); ++l) {
     if (m.label_names[l].size() >= som::kLabelNameBytes || !som::label_name_valid(m.label_names[l].c_str())) {
-      throw CommandError(host::kExitBadInput, "label '" + m.label_names[l] + "': the board takes 1..15 printable characters");
+      throw CommandError(host::kExitBadInput,
+                         "label '" + m.label_names[l] + "': the board takes 1..15 printable characters");
     }
     std::snprintf(d.label_names[l], som::kLabelNameBytes, "%s", m.label_names[l].c_str());
   }
   std::vector<std::uint8_t> out(som::image_size(m.width(), m.height(), m.inputs(), d.label_count));
   std::size_t written = 0;
   const Status s = som::encode_image(*board, d, out.data(), out.size(), written);
-  if (s != Status::kOk) throw CommandError(host::kExitBadInput, std::string("the map has no board image: ") + to_string(s));
+  if (s != Status::kOk)
+    throw CommandError(host::kExitBadInput, std::string("the map has no board image: ") + to_string(s));
   return out;
 }
 

@@ -1,12 +1,12 @@
 // ports/linux/som/som_train.cpp — initial weights, the two training phases on the firmware's map,
 // and the figures' building blocks (best and second-best unit, lattice adjacency).
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-
-#include <unistd.h>
 
 #include "som/som_host.hpp"
 
@@ -44,7 +44,8 @@ void power_iteration(const std::vector<double>& a, int n, std::vector<double>& v
 
 }  // namespace
 
-void initialise(FirmwareMap& map, InitKind kind, const std::vector<std::vector<som::Component>>& data, std::uint32_t seed) {
+void initialise(FirmwareMap& map, InitKind kind, const std::vector<std::vector<som::Component>>& data,
+                std::uint32_t seed) {
   const int n = map.inputs();
   const int units = map.units();
   if (kind == InitKind::kRandom) {
@@ -59,7 +60,8 @@ void initialise(FirmwareMap& map, InitKind kind, const std::vector<std::vector<s
       FirmwareMap::Input w{};
       for (int k = 0; k < n; ++k) {
         w[k] = hi[k] < lo[k] ? som::Component{0}
-                             : static_cast<som::Component>(lo[k] + static_cast<int>(below(rng, static_cast<std::uint32_t>(hi[k] - lo[k] + 1))));
+                             : static_cast<som::Component>(
+                                   lo[k] + static_cast<int>(below(rng, static_cast<std::uint32_t>(hi[k] - lo[k] + 1))));
       }
       (void)map.set_weights(static_cast<som::UnitIndex>(i), w);
     }
@@ -86,7 +88,8 @@ void initialise(FirmwareMap& map, InitKind kind, const std::vector<std::vector<s
     const double u = w > 1 ? 2.0 * (i % w) / (w - 1) - 1.0 : 0.0;
     const double v = h > 1 ? 2.0 * (i / w) / (h - 1) - 1.0 : 0.0;
     FirmwareMap::Input x{};
-    for (int k = 0; k < n; ++k) x[k] = clip(mean[k] + u * std::sqrt(std::max(0.0, l1)) * e1[k] + v * std::sqrt(std::max(0.0, l2)) * e2[k]);
+    for (int k = 0; k < n; ++k)
+      x[k] = clip(mean[k] + u * std::sqrt(std::max(0.0, l1)) * e1[k] + v * std::sqrt(std::max(0.0, l2)) * e2[k]);
     (void)map.set_weights(static_cast<som::UnitIndex>(i), x);
   }
 }
@@ -97,7 +100,8 @@ double train(FirmwareMap& map, const TrainSettings& s, const std::vector<std::ve
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
   std::size_t pos = order.size();
   const auto shuffle = [&] {
-    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[below(rng, static_cast<std::uint32_t>(i))]);
+    for (std::size_t i = order.size(); i > 1; --i)
+      std::swap(order[i - 1], order[below(rng, static_cast<std::uint32_t>(i))]);
     pos = 0;
   };
   // The samples as the map's Input rows, once.

@@ -5,11 +5,12 @@
 // Goal: a monitoring step at 22 x 15 x 6 under 5,000 instructions (docs/performance.md).
 // Weights and samples are pseudo-random over the whole component range; the packed distance the
 // board runs is checked against the scalar one first (selfcheck, required mismatches=0).
+#include "som/som.hpp"
+
 #include <cstdint>
 
 #include "bench.hpp"
 #include "core/text_writer.hpp"
-#include "som/som.hpp"
 
 using namespace ftskill;
 

@@ -2,17 +2,17 @@
 // scaling field; each refusal (too short, magic, version, size, CRC, capacity, an invalid field)
 // is reported as itself and leaves the target map and description exactly as they were; the
 // encoder refuses a short buffer or an invalid description without writing past the buffer.
+#include "som/som_image.hpp"
+
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <vector>
 
+#include "CppUTest/TestHarness.h"
 #include "core/bytes.hpp"
 #include "core/crc.hpp"
-#include "som/som_image.hpp"
 #include "som_test_data.hpp"
-
-#include "CppUTest/TestHarness.h"
 
 using namespace ftskill;
 using namespace ftskill::som;
@@ -47,12 +47,13 @@ ImageDescription description(int labels) {
 template <typename M>
 void make_map(M& map, int w, int h, int n, Topology t, int labels, std::uint32_t seed) {
   CHECK_EQUAL(0, static_cast<int>(map.reshape(Shape{static_cast<std::uint8_t>(w), static_cast<std::uint8_t>(h),
-                                                     static_cast<std::uint8_t>(n), t})));
+                                                    static_cast<std::uint8_t>(n), t})));
   test::SomRng rng(seed);
   CHECK_TRUE(test::random_weights(map, rng));
   for (int i = 0; i < map.units(); ++i) {
     const int l = rng.between(-1, labels - 1);
-    CHECK_EQUAL(0, static_cast<int>(map.set_label(static_cast<UnitIndex>(i), l < 0 ? kUnlabelled : static_cast<Label>(l))));
+    CHECK_EQUAL(
+        0, static_cast<int>(map.set_label(static_cast<UnitIndex>(i), l < 0 ? kUnlabelled : static_cast<Label>(l))));
   }
   map.set_unknown_threshold(3210);
   map.set_activation_steepness(1234);
@@ -162,7 +163,8 @@ TEST(SomImage, RoundTripAtTheBoardsCapacityWithEightInputsAndNoNames) {
 }
 
 TEST(SomImage, RefusesTooShort) {
-  check_refused(std::vector<std::uint8_t>(image.begin(), image.begin() + kImageHeaderBytes - 1), ImageRefusal::kTooShort);
+  check_refused(std::vector<std::uint8_t>(image.begin(), image.begin() + kImageHeaderBytes - 1),
+                ImageRefusal::kTooShort);
   check_refused({}, ImageRefusal::kTooShort);
 }
 
@@ -250,13 +252,13 @@ TEST(SomImage, RefusesInvalidHeaderFields) {
     std::uint8_t value;
   };
   const std::size_t name0 = kImageHeaderBytes + 6 * 8;
-  for (const Tamper t : {Tamper{15, 2},              // topology
-                         Tamper{16, 3},              // scaling
-                         Tamper{18, 1},              // reserved
-                         Tamper{40, 1},              // reserved
+  for (const Tamper t : {Tamper{15, 2},                     // topology
+                         Tamper{16, 3},                     // scaling
+                         Tamper{18, 1},                     // reserved
+                         Tamper{40, 1},                     // reserved
                          Tamper{kImageHeaderBytes + 4, 0},  // input 0's full scale (low byte) ...
-                         Tamper{name0 + 15, 'x'},    // a name without its NUL ...
-                         Tamper{name0, 0x07}}) {     // ... and one with a control character
+                         Tamper{name0 + 15, 'x'},           // a name without its NUL ...
+                         Tamper{name0, 0x07}}) {            // ... and one with a control character
     auto bad = image;
     bad[t.at] = t.value;
     if (t.at == kImageHeaderBytes + 4) {
