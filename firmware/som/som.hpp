@@ -69,6 +69,9 @@
 //                       loop is assembly for n = 5..8 (detail::search_rows): 13 instructions a
 //                       unit at n = 6, 15 at n = 8, plus about 180: 22 x 15 x 6 in 4,510 (goal
 //                       < 5,000, asserted by board.bench.som), 32 x 32 x 8 in 15,630.
+//                       The host (x86-64, SSE2) searches rows of 8 one unit a step and moves a row in
+//                       one update in 16-bit lanes (detail::search_rows, update_row_host); every
+//                       other target runs the portable C++. All give the same integers.
 //   activation()        one 64-bit integer square root + a table read: about 400.
 //   start_update()      best_match() + about 950 (three 64-bit divisions for the schedule).
 //   continue_update()   at most TrainingConfig::units_per_call units, each about 42 + 9n
