@@ -66,14 +66,15 @@
 // COST (n = inputs, P = ceil(n / 2), U = units in use). Instructions counted under QEMU
 //   (-icount, netduinoplus2, -Os as the board image; test board.bench.som, docs/som.md, "Cost"):
 //   best_match()        O(U x P), no division but one for the winner's column. On the board the
-//                       loop is assembly for n = 5..8 (detail::search_rows): 13 instructions a
-//                       unit at n = 6, 15 at n = 8, plus about 180: 22 x 15 x 6 in 4,510 (goal
-//                       < 5,000, asserted by board.bench.som), 32 x 32 x 8 in 15,630.
+//                       loop is assembly for n = 5..8 (detail::search_rows, two units an
+//                       iteration): 12 instructions a unit at n = 6, 14 at n = 8, plus about 230:
+//                       22 x 15 x 6 in 4,190 (goal < 5,000, asserted by board.bench.som),
+//                       32 x 32 x 8 in 14,610.
 //                       The host (x86-64, SSE2) searches rows of 8 one unit a step and moves a row in
 //                       one update in 16-bit lanes (detail::search_rows, update_row_host); every
 //                       other target runs the portable C++. All give the same integers.
 //   activation()        one 64-bit integer square root + a table read: about 400.
-//   start_update()      best_match() + about 950 (three 64-bit divisions for the schedule).
+//   start_update()      best_match() + about 930 (three 64-bit divisions for the schedule).
 //   continue_update()   at most TrainingConfig::units_per_call units, each about 42 + 9n
 //                       (bubble) or 73 + 9n (gaussian): the per-call bound of on-line training
 //                       (16 units of 8 inputs, gaussian: 2,350).
@@ -293,12 +294,13 @@ template <int P>
   }
   return static_cast<SquaredDistance>(acc);
 }
-// The whole search loop in Thumb-2 assembly, for 3 and 4 pairs (6..8 inputs: the seed's map and
+// The whole search loop in Thumb-2 assembly, for 3 and 4 pairs (5..8 inputs: the seed's map and
 // the board's capacity), where the compiler's own code of the loop above takes 19 and 25
-// instructions a unit. A unit costs 13 (P = 3) or 15 (P = 4) instructions when it does not win:
+// instructions a unit. A unit costs 12 (P = 3) or 14 (P = 4) instructions when it does not win:
 // one LDM of the row (the pad pair included when the row is 16 bytes, so the pointer moves by
 // the row), the SSUB16s, SMUAD + SMLAD for pairs 0 and 1, SMLALD for the rest, a 64-bit compare
-// (CMP, SBCS) and its branch, and the loop's CMP and BNE. The arithmetic is packed_distance()'s
+// (CMP, SBCS) and its branch, and half of the loop's CMP and BNE (two units an iteration; an odd
+// first unit is taken before the loop). The arithmetic is packed_distance()'s
 // instruction for instruction and the compare is the same strict `d < best`, so it finds the unit
 // the portable loop finds (the tests run the portable loop; the board bench checks the two agree).
 // w runs from `first` to `end` (at least one row); returns the winner's row and its distance.
@@ -306,74 +308,96 @@ template <int P>
 constexpr bool kSearchInAssembly = true;
 constexpr bool kHostPackedUpdate = false;
 inline void update_row_host(Component*, const Component*, std::int32_t) {}
-#define FTSKILL_SOM_SEARCH_TAIL                                                  \
-  "cmp r0, %[blo]\n\t"                                                         \
-  "sbcs r2, r1, %[bhi]\n\t"                                                    \
-  "bcs 2f\n\t"                                                                 \
-  "mov %[blo], r0\n\t"                                                         \
-  "mov %[bhi], r1\n\t"                                                         \
-  "sub %[bw], %[w], %[row]\n\t"                                                \
-  "2:\n\t"                                                                     \
-  "cmp %[w], %[end]\n\t"                                                       \
+// One unit's 64-bit compare with the best so far (its row already loaded and summed into r1:r0).
+#define FTSKILL_SOM_SEARCH_COMPARE \
+  "cmp r0, %[blo]\n\t"             \
+  "sbcs r2, r1, %[bhi]\n\t"        \
+  "bcs 2f\n\t"                     \
+  "mov %[blo], r0\n\t"             \
+  "mov %[bhi], r1\n\t"             \
+  "sub %[bw], %[w], %[row]\n\t"    \
+  "2:\n\t"
+#define FTSKILL_SOM_SEARCH_THREE_PAIRS \
+  "ssub16 r0, %[x0], r0\n\t"           \
+  "ssub16 r1, %[x1], r1\n\t"           \
+  "ssub16 r2, %[x2], r2\n\t"           \
+  "smuad r0, r0, r0\n\t"               \
+  "smlad r0, r1, r1, r0\n\t"           \
+  "movs r1, #0\n\t"                    \
+  "smlald r0, r1, r2, r2\n\t"
+#define FTSKILL_SOM_SEARCH_FOUR_PAIRS \
+  "ssub16 r0, %[x0], r0\n\t"          \
+  "ssub16 r1, %[x1], r1\n\t"          \
+  "ssub16 r2, %[x2], r2\n\t"          \
+  "ssub16 r3, %[x3], r3\n\t"          \
+  "smuad r0, r0, r0\n\t"              \
+  "smlad r0, r1, r1, r0\n\t"          \
+  "movs r1, #0\n\t"                   \
+  "smlald r0, r1, r2, r2\n\t"         \
+  "smlald r0, r1, r3, r3\n\t"
+#define FTSKILL_SOM_SEARCH_LOOP \
+  "cmp %[w], %[end]\n\t"        \
   "bne 1b\n\t"
 template <int P, int kRowBytes>
 inline const Component* search_rows(const PackedInput<P>& x, const Component*, const Component* first,
                                     const Component* end, SquaredDistance& best_out) {
   static_assert((P == 3 && (kRowBytes == 12 || kRowBytes == 16)) || (P == 4 && kRowBytes == 16), "P 3 or 4");
+  constexpr int kRow = kRowBytes / 2;  // components a row
   register std::uint32_t r0 asm("r0");
   register std::uint32_t r1 asm("r1");
   register std::uint32_t r2 asm("r2");
   register std::uint32_t r3 asm("r3");
-  std::uint32_t blo = 0xFFFFFFFFu, bhi = 0xFFFFFFFFu;
+  // The loop takes two units an iteration; an odd first unit is done here, so it always starts
+  // with a best (the first unit's, which any later unit must beat strictly).
   const Component* w = first;
   const Component* bw = first;
-#define FTSKILL_SOM_SEARCH_THREE_PAIRS                                           \
-  "ssub16 r0, %[x0], r0\n\t"                                                   \
-  "ssub16 r1, %[x1], r1\n\t"                                                   \
-  "ssub16 r2, %[x2], r2\n\t"                                                   \
-  "smuad r0, r0, r0\n\t"                                                       \
-  "smlad r0, r1, r1, r0\n\t"                                                   \
-  "movs r1, #0\n\t"                                                            \
-  "smlald r0, r1, r2, r2\n\t"
-  if constexpr (P == 3 && kRowBytes == 12) {
-    asm volatile(
-        "1:\n\t"
-        "ldmia %[w]!, {r0, r1, r2}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_TAIL
-        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2)
-        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
-        : "cc");
-  } else if constexpr (P == 3) {
-    asm volatile(
-        "1:\n\t"
-        "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_TAIL
-        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
-          "=&r"(r3)
-        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end), [row] "I"(kRowBytes)
-        : "cc");
+  SquaredDistance first_d = 0;
+  if (((end - first) / kRow) % 2 != 0) {
+    first_d = packed_distance<P>(x, first);
+    w = first + kRow;
   } else {
-    asm volatile(
-        "1:\n\t"
-        "ldmia %[w]!, {r0, r1, r2, r3}\n\t"
-        "ssub16 r0, %[x0], r0\n\t"
-        "ssub16 r1, %[x1], r1\n\t"
-        "ssub16 r2, %[x2], r2\n\t"
-        "ssub16 r3, %[x3], r3\n\t"
-        "smuad r0, r0, r0\n\t"
-        "smlad r0, r1, r1, r0\n\t"
-        "movs r1, #0\n\t"
-        "smlald r0, r1, r2, r2\n\t"
-        "smlald r0, r1, r3, r3\n\t" FTSKILL_SOM_SEARCH_TAIL
-        : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
-          "=&r"(r3)
-        : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [x3] "r"(x.pair[3]), [end] "r"(end),
-          [row] "I"(kRowBytes)
-        : "cc");
+    first_d = ~SquaredDistance{0};
+  }
+  std::uint32_t blo = static_cast<std::uint32_t>(first_d), bhi = static_cast<std::uint32_t>(first_d >> 32);
+  if (w != end) {
+    if constexpr (P == 3 && kRowBytes == 12) {
+      asm volatile("1:\n\t"
+                   "ldmia %[w]!, {r0, r1, r2}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                   "ldmia %[w]!, {r0, r1, r2}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                       FTSKILL_SOM_SEARCH_LOOP
+                   : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2)
+                   : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end),
+                     [row] "I"(kRowBytes)
+                   : "cc");
+    } else if constexpr (P == 3) {
+      asm volatile("1:\n\t"
+                   "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                   "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_THREE_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                       FTSKILL_SOM_SEARCH_LOOP
+                   : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
+                     "=&r"(r3)
+                   : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [end] "r"(end),
+                     [row] "I"(kRowBytes)
+                   : "cc");
+    } else {
+      asm volatile("1:\n\t"
+                   "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_FOUR_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                   "ldmia %[w]!, {r0, r1, r2, r3}\n\t" FTSKILL_SOM_SEARCH_FOUR_PAIRS FTSKILL_SOM_SEARCH_COMPARE
+                       FTSKILL_SOM_SEARCH_LOOP
+                   : [w] "+r"(w), [blo] "+r"(blo), [bhi] "+r"(bhi), [bw] "+r"(bw), "=&r"(r0), "=&r"(r1), "=&r"(r2),
+                     "=&r"(r3)
+                   : [x0] "r"(x.pair[0]), [x1] "r"(x.pair[1]), [x2] "r"(x.pair[2]), [x3] "r"(x.pair[3]),
+                     [end] "r"(end), [row] "I"(kRowBytes)
+                   : "cc");
+    }
   }
   best_out = (static_cast<SquaredDistance>(bhi) << 32) | blo;
   return bw;
 }
+#undef FTSKILL_SOM_SEARCH_LOOP
+#undef FTSKILL_SOM_SEARCH_FOUR_PAIRS
 #undef FTSKILL_SOM_SEARCH_THREE_PAIRS
-#undef FTSKILL_SOM_SEARCH_TAIL
+#undef FTSKILL_SOM_SEARCH_COMPARE
 #elif defined(__SSE2__)
 // The host (x86-64, where SSE2 is part of the base instruction set): rows of 8 components, one
 // unit a step in 128-bit lanes. PSUBW gives the 8 differences (they fit 16 bits, NUMBER FORMAT

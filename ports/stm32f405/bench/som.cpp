@@ -62,10 +62,13 @@ void self_check() {
     if (som::detail::squared_distance_packed<3>(x, w) != som::detail::squared_distance_scalar<3>(x, w)) ++mismatches;
     if (som::detail::squared_distance_packed<4>(x, w) != som::detail::squared_distance_scalar<4>(x, w)) ++mismatches;
   }
-  // The search loop (assembly on the board) against a scalar first-minimum search over the same
-  // map, at both shapes, with rows repeated (ties: the first must win) and samples on units.
-  for (int shape = 0; shape < 2; ++shape) {
-    const std::uint8_t w = shape == 0 ? 22 : 32, h = shape == 0 ? 15 : 32, n = shape == 0 ? 6 : 8;
+  // The search loop (assembly on the board, two units an iteration) against a scalar
+  // first-minimum search over the same map, at both shapes and at two with an odd number of
+  // units (21 x 15 x 6, 31 x 31 x 7), with rows repeated (ties: the first must win) and samples
+  // on units.
+  const std::uint8_t shapes[4][3] = {{22, 15, 6}, {32, 32, 8}, {21, 15, 6}, {31, 31, 7}};
+  for (const auto& shape : shapes) {
+    const std::uint8_t w = shape[0], h = shape[1], n = shape[2];
     fill(g_map, w, h, n, rng);
     for (int i = 0; i < g_map.units(); i += 7) {
       Map::Input row{};
@@ -88,7 +91,7 @@ void self_check() {
       int winner = 0;
       for (int i = 0; i < g_map.units(); ++i) {
         const som::Component* row = g_map.weights(static_cast<som::UnitIndex>(i));
-        const som::SquaredDistance d = n == 6 ? som::detail::squared_distance_scalar<3>(padded, row)
+        const som::SquaredDistance d = n <= 6 ? som::detail::squared_distance_scalar<3>(padded, row)
                                               : som::detail::squared_distance_scalar<4>(padded, row);
         if (d < best) {
           best = d;
