@@ -1,0 +1,112 @@
+#include "board/image_kinds.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "transfer/transfer.hpp"
+
+namespace ftskill::board {
+namespace {
+
+constexpr const char* kKindNames[kLastNamedKind] = {"kb",            "kb-network", "config", "som-map", "skill",
+                                                    "quality-rules", "policy",     "key"};
+
+std::string bytes(std::uint32_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
+
+std::string explain(proto::TransferRefusal reason, std::uint32_t detail, std::uint8_t kind, Step step,
+                    std::uint32_t ours) {
+  using R = proto::TransferRefusal;
+  const std::string k = kind_label(kind);
+  switch (reason) {
+    case R::kUnknownKind:
+      if (step == Step::kBeginRead) {
+        return "the board reads back no image of " + k + "; it reads back " + kinds_in_mask(detail);
+      }
+      return "the board takes no image of " + k + "; it takes " + kinds_in_mask(detail);
+    case R::kLayoutVersion:
+      return "the board does not read layout version " + std::to_string(ours) + " of " + k +
+             "; it takes layout version " + std::to_string(detail);
+    case R::kSize:
+      switch (step) {
+        case Step::kBeginWrite: return "the board takes at most " + bytes(detail) + " of " + k;
+        case Step::kEndWrite: return "the board received only " + bytes(detail) + " of the image";
+        case Step::kSegment: return "a segment went past the image's length of " + bytes(detail);
+        case Step::kBeginRead:
+        case Step::kRead: return "the board holds no image of " + k;
+        default: return "detail " + std::to_string(detail);
+      }
+    case R::kCrc:
+      return "the board computed CRC-32 " + hex32(detail) + " over what it received, the image's is " +
+             hex32(ours) + " (a frame was corrupted on the way; nothing was applied)";
+    case R::kConfigurationMismatch:
+      return "the image does not match the configuration the board runs (the board's word: " + hex32(detail) + ")";
+    case R::kBusy: return "a strategy moves the robot; send it again when the robot is still";
+    case R::kStoreFull: return "the board's store has room for " + bytes(detail) + " only";
+    case R::kOutOfSequence:
+      if (detail == transfer::kNothingOpen) {
+        return "the board has no transfer of " + k +
+               " open (any more): it timed out, was replaced or the board restarted; begin again";
+      }
+      return "the board had sent up to offset " + std::to_string(detail) + " only";
+    case R::kNotAuthenticated: return "an image of " + k + " needs an authenticated session";
+  }
+  return "detail " + std::to_string(detail);
+}
+
+}  // namespace
+
+std::string hex32(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08X", static_cast<unsigned>(v));
+  return b;
+}
+
+const char* kind_name(std::uint8_t kind) {
+  return kind >= 1 && kind <= kLastNamedKind ? kKindNames[kind - 1] : nullptr;
+}
+
+std::string kind_label(std::uint8_t kind) {
+  const char* name = kind_name(kind);
+  std::string s = "kind " + std::to_string(kind);
+  if (name != nullptr) s += std::string(" (") + name + ")";
+  return s;
+}
+
+std::optional<std::uint8_t> parse_kind(const std::string& text) {
+  for (std::uint8_t k = 1; k <= kLastNamedKind; ++k) {
+    if (text == kKindNames[k - 1]) return k;
+  }
+  if (text.empty() || text.size() > 3) return std::nullopt;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+  }
+  const long v = std::strtol(text.c_str(), nullptr, 10);
+  if (v < 1 || v > 255) return std::nullopt;
+  return static_cast<std::uint8_t>(v);
+}
+
+std::string kind_choices() {
+  std::string s;
+  for (std::uint8_t k = 1; k <= kLastNamedKind; ++k) {
+    if (!s.empty()) s += ", ";
+    s += std::string(kKindNames[k - 1]) + " (" + std::to_string(k) + ")";
+  }
+  return s;
+}
+
+std::string kinds_in_mask(std::uint32_t mask) {
+  std::string s;
+  for (std::uint8_t k = 0; k < 32; ++k) {
+    if ((mask & (1u << k)) == 0) continue;
+    if (!s.empty()) s += ", ";
+    s += kind_label(k);
+  }
+  return s.empty() ? "none" : s;
+}
+
+std::string describe_refusal(proto::TransferRefusal reason, std::uint32_t detail, std::uint8_t kind, Step step,
+                             std::uint32_t ours) {
+  return std::string("refused: ") + proto::to_string(reason) + " — " + explain(reason, detail, kind, step, ours);
+}
+
+}  // namespace ftskill::board
