@@ -15,6 +15,7 @@
 #include "board/image_kinds.hpp"
 #include "board/transfer_client.hpp"
 #include "doubles/fake_clock.hpp"
+#include "ports/linux_board/ram_board.hpp"
 #include "transfer/transfer.hpp"
 
 #include "CppUTest/TestHarness.h"
@@ -26,8 +27,6 @@ using proto::FtTransferCommand;
 using proto::RobotTransfer;
 using proto::RobotTransferCommand;
 using proto::TransferRefusal;
-using transfer::accept;
-using transfer::ImageEntry;
 using transfer::refuse;
 using transfer::Verdict;
 
@@ -52,84 +51,6 @@ Bytes random_image(std::size_t n, unsigned seed) {
 }
 
 std::uint32_t segments_of(std::size_t n) { return static_cast<std::uint32_t>((n + 6) / 7); }
-
-// The board's image store, in RAM: capacities and layouts per kind, refusals set by the test.
-class RamBoard final : public transfer::ImageSink, public transfer::ImageSource {
- public:
-  struct Stored {
-    std::uint16_t layout;
-    Bytes bytes;
-    std::uint32_t crc;
-  };
-  std::map<std::uint8_t, std::uint32_t> capacities{{kKindKb, 4096}, {kKindConfig, 512}, {kKindKey, 64}};
-  std::map<std::uint8_t, std::uint16_t> layouts{{kKindKb, 1}, {kKindConfig, 1}};
-  Verdict begin_answer = accept();
-  Verdict commit_answer = accept();
-  std::map<std::uint8_t, Stored> images;
-  int commits = 0;
-
-  void preload(std::uint8_t kind, std::uint16_t layout, const Bytes& b) { images[kind] = {layout, b, oracle_crc32(b)}; }
-
-  std::uint32_t image_capacity(std::uint8_t k) const override {
-    const auto it = capacities.find(k);
-    return it == capacities.end() ? 0 : it->second;
-  }
-  Verdict begin_image(std::uint8_t k, std::uint16_t l, std::uint32_t) override {
-    if (!begin_answer.accepted) return begin_answer;
-    const auto it = layouts.find(k);
-    if (it != layouts.end() && it->second != l) return refuse(TransferRefusal::kLayoutVersion, it->second);
-    kind_ = k;
-    layout_ = l;
-    staging_.clear();
-    return accept();
-  }
-  Verdict write_image(std::uint32_t offset, const std::uint8_t* b, std::size_t n) override {
-    CHECK_EQUAL(staging_.size(), offset);  // in order, each byte once
-    staging_.insert(staging_.end(), b, b + n);
-    return accept();
-  }
-  Verdict commit_image(std::uint32_t crc) override {
-    if (!commit_answer.accepted) return commit_answer;
-    ++commits;
-    images[kind_] = {layout_, staging_, crc};
-    return accept();
-  }
-  void abort_image() override { staging_.clear(); }
-
-  Verdict open_image(std::uint8_t k, ImageEntry& e) override {
-    if (k == kKindKey || image_capacity(k) == 0) return refuse(TransferRefusal::kUnknownKind, readable());
-    const auto it = images.find(k);
-    if (it == images.end()) return refuse(TransferRefusal::kSize, 0);
-    opened_ = k;
-    e = ImageEntry{k, it->second.layout, static_cast<std::uint32_t>(it->second.bytes.size()), it->second.crc};
-    return accept();
-  }
-  Verdict read_image(std::uint32_t offset, std::uint8_t* out, std::size_t n) override {
-    const Bytes& b = images.at(opened_).bytes;
-    std::copy(b.begin() + offset, b.begin() + offset + static_cast<long>(n), out);
-    return accept();
-  }
-  bool list_image(std::size_t index, ImageEntry& out) const override {
-    if (index >= images.size()) return false;
-    auto it = images.begin();
-    std::advance(it, static_cast<long>(index));
-    out = ImageEntry{it->first, it->second.layout, static_cast<std::uint32_t>(it->second.bytes.size()), it->second.crc};
-    return true;
-  }
-  std::uint32_t readable() const {
-    std::uint32_t mask = 0;
-    for (const auto& c : capacities) {
-      if (c.first != kKindKey) mask |= 1u << c.first;
-    }
-    return mask;
-  }
-
- private:
-  std::uint8_t kind_ = 0;
-  std::uint16_t layout_ = 0;
-  std::uint8_t opened_ = 0;
-  Bytes staging_;
-};
 
 class Busy final : public transfer::BusyPredicate {
  public:
@@ -247,23 +168,27 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 class TransferFixture : public Utest {
  public:
   test::FakeClock clock{1000};
-  RamBoard board;
+  test::RamBoard board;
   Busy busy;
   transfer::ImageTransfer* engine = nullptr;
   LossyLink* link = nullptr;
   TransferClient* client = nullptr;
 
   void setup() override {
+    board.capacities = {{kKindKb, 4096}, {kKindConfig, 512}, {kKindKey, 64}};
+    board.layouts = {{kKindKb, 1}, {kKindConfig, 1}};
     engine = new transfer::ImageTransfer(board, board, busy, transfer::TransferSettings{});
     link = new LossyLink(clock, *engine);
     client = new TransferClient(*link, clock, ClientSettings{});
   }
   void teardown() override {
+    CHECK_EQUAL(0, board.out_of_order_writes);
     delete client;
     delete link;
     delete engine;
   }
 
+  void preload(std::uint8_t kind, const Bytes& b) { board.preload(kind, 1, b, oracle_crc32(b)); }
   void check_written(std::uint8_t kind, const Bytes& image, const Outcome& r) {
     CHECK_TRUE_TEXT(r.ok(), r.message.c_str());
     CHECK_EQUAL(1u, board.images.count(kind));
@@ -298,7 +223,7 @@ TEST(TransferClient, WritesOfEverySizeArriveByteIdenticalWithoutAskingWhereTheyA
 TEST(TransferClient, ReadsOfEverySizeArriveByteIdenticalWithTheBoardsLayout) {
   for (std::size_t n : {1u, 7u, 8u, 112u, 113u, 4000u}) {
     const Bytes image = random_image(n, static_cast<unsigned>(n) + 100);
-    board.preload(kKindKb, 3, image);
+    board.preload(kKindKb, 3, image, oracle_crc32(image));
     Image got;
     check_read(image, got, client->read(kKindKb, got));
     CHECK_EQUAL(3, got.layout);
@@ -315,7 +240,7 @@ TEST(TransferClient, AWriteSendsAtMostSixteenSegmentsPastTheLastAcknowledgement)
 
 TEST(TransferClient, AReadIsAcknowledgedEverySixteenSegmentsAndAtTheEnd) {
   const Bytes image = random_image(113 * 3, 8);  // 339 bytes: 49 segments
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   Image got;
   check_read(image, got, client->read(kKindKb, got));
   std::vector<std::uint32_t> acks;
@@ -328,8 +253,8 @@ TEST(TransferClient, AReadIsAcknowledgedEverySixteenSegmentsAndAtTheEnd) {
 
 TEST(TransferClient, ListGivesEveryImageWithItsLayoutLengthAndCrc) {
   const Bytes kb = random_image(300, 1), config = random_image(352, 2);
-  board.preload(kKindKb, 1, kb);
-  board.preload(kKindConfig, 1, config);
+  board.preload(kKindKb, 1, kb, oracle_crc32(kb));
+  board.preload(kKindConfig, 1, config, oracle_crc32(config));
   std::vector<ListedImage> images;
   const Outcome r = client->list(images);
   CHECK_TRUE_TEXT(r.ok(), r.message.c_str());
@@ -417,7 +342,7 @@ TEST(TransferClient, AnEndWriteRefusedBusyIsSentAgainUntilTheRobotIsStill) {
 
 TEST(TransferClient, AReadRecoversALostSegment) {
   const Bytes image = random_image(1000, 21);
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   link->down = nth<FtTransfer>(board_segment(20), 1, Fate::kDrop);
   Image got;
   check_read(image, got, client->read(kKindKb, got));
@@ -426,7 +351,7 @@ TEST(TransferClient, AReadRecoversALostSegment) {
 
 TEST(TransferClient, AReadRecoversALostAcknowledgement) {
   const Bytes image = random_image(1000, 22);
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   link->up = nth<RobotTransfer>(robot_command(RobotTransferCommand::kWhereAmI), 1, Fate::kDrop);
   Image got;
   check_read(image, got, client->read(kKindKb, got));
@@ -435,7 +360,7 @@ TEST(TransferClient, AReadRecoversALostAcknowledgement) {
 
 TEST(TransferClient, AReadRecoversALostLastSegmentAndALostLastAcknowledgement) {
   const Bytes image = random_image(113, 23);
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   link->down = nth<FtTransfer>(board_segment(16), 1, Fate::kDrop);
   auto last_ack = nth<RobotTransfer>([](const RobotTransfer& m) {
     return m.command == RobotTransferCommand::kWhereAmI && m.offset == 113;
@@ -448,7 +373,7 @@ TEST(TransferClient, AReadRecoversALostLastSegmentAndALostLastAcknowledgement) {
 
 TEST(TransferClient, AReadRecoversReorderedAndDuplicatedSegments) {
   const Bytes image = random_image(900, 24);
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   auto reorder = nth<FtTransfer>(board_segment(3), 1, Fate::kHold);
   auto duplicate = nth<FtTransfer>(board_segment(30), 1, Fate::kDuplicate);
   link->down = [=](FtTransfer& m) {
@@ -461,7 +386,7 @@ TEST(TransferClient, AReadRecoversReorderedAndDuplicatedSegments) {
 
 TEST(TransferClient, AReadWhoseCommittedCrcDiffersIsReportedAsACrcMismatch) {
   const Bytes image = random_image(100, 25);
-  board.preload(kKindKb, 1, image);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
   board.images[kKindKb].crc ^= 1;  // the board's record of its CRC is wrong
   Image got;
   const Outcome r = client->read(kKindKb, got);
@@ -470,8 +395,8 @@ TEST(TransferClient, AReadWhoseCommittedCrcDiffersIsReportedAsACrcMismatch) {
 }
 
 TEST(TransferClient, AListWithALostEntryIsAskedAgain) {
-  board.preload(kKindKb, 1, random_image(10, 26));
-  board.preload(kKindConfig, 1, random_image(20, 27));
+  preload(kKindKb, random_image(10, 26));
+  preload(kKindConfig, random_image(20, 27));
   link->down = nth<FtTransfer>(board_command(FtTransferCommand::kListEntryCrc), 2, Fate::kDrop);
   std::vector<ListedImage> images;
   CHECK_TRUE(client->list(images).ok());

@@ -1,0 +1,88 @@
+#!/bin/bash
+# `ftskill board` end to end against a stand-in board (board_responder: the board's transfer engine
+# over a RAM store) on an SLCAN pty, one scenario a run:
+#   board_cli_test.sh SCENARIO FTSKILL RESPONDER WORKDIR
+# Each scenario starts its own responder on WORKDIR/slcan0 (node 3) and stops it at the end.
+set -u
+scenario=$1 ftskill=$2 responder=$3 work=$4
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 2
+bus=(--can "slcan:$work/slcan0" --node 3)
+
+"$responder" --link "$work/slcan0" --node 3 --duration 60 >responder.log 2>&1 &
+responder_pid=$!
+trap 'kill $responder_pid 2>/dev/null; wait $responder_pid 2>/dev/null' EXIT
+for _ in $(seq 100); do [ -e "$work/slcan0" ] && break; sleep 0.05; done
+
+fail() { echo "FAIL: $*"; exit 1; }
+# expect RC REGEX COMMAND...: the command exits RC and its output (stdout + stderr) matches REGEX.
+expect() {
+  local rc=$1 regex=$2
+  shift 2
+  local out
+  out=$("$@" 2>&1)
+  local got=$?
+  echo "\$ ftskill ${*:2} -> $got"
+  echo "$out"
+  [ "$got" -eq "$rc" ] || fail "exit status $got, expected $rc: $*"
+  [[ "$out" =~ $regex ]] || fail "output does not match /$regex/: $*"
+}
+
+case $scenario in
+  push_pull_list)
+    "$ftskill" kb export --given -o given.csv && "$ftskill" kb import given.csv -o kb.img >/dev/null || fail "kb image"
+    expect 0 "0 images on node 3" "$ftskill" board list "${bus[@]}"
+    expect 0 "pushed kb.img as kind 1 \(kb\), layout 1: $(stat -c %s kb.img) bytes" \
+      "$ftskill" board push "${bus[@]}" --kind kb kb.img
+    expect 0 "1     kb +1       $(stat -c %s kb.img) " "$ftskill" board list "${bus[@]}"
+    expect 0 "\"name\": \"kb\"" "$ftskill" board list "${bus[@]}" --json
+    expect 0 "pulled kind 1 \(kb\)" "$ftskill" board pull "${bus[@]}" --kind 1 --out back.img
+    cmp kb.img back.img || fail "the pulled image differs from the pushed one"
+    ;;
+  config)
+    expect 1 "the board holds no configuration record" "$ftskill" board config get "${bus[@]}"
+    expect 0 "pushed the configuration as kind 3 \(config\)" \
+      "$ftskill" board config set "${bus[@]}" limits.force_n=35 steps.insertion_um=150
+    expect 0 "limits.force_n=35 .*steps.insertion_um=150 " \
+      "$ftskill" board config get "${bus[@]}" limits.force_n steps.insertion_um
+    expect 0 "\"limits.force_n\": 35" "$ftskill" board config get "${bus[@]}" limits.force_n --json
+    "$ftskill" board pull "${bus[@]}" --kind config --out before.img >/dev/null || fail "pull"
+    # A value out of range, a record the cross-field rules refuse: named, and nothing pushed.
+    expect 3 "limits.force_n=99999 refused: limits.force_n must be 0.1 .. 5000 N" \
+      "$ftskill" board config set "${bus[@]}" limits.force_n=99999
+    expect 3 "nothing pushed: calibration.matrix.fx.7 must be 0 past calibration.channels" \
+      "$ftskill" board config set "${bus[@]}" calibration.channels=6 calibration.matrix.fx.7=1
+    printf 'limits.force_n = 30   # lower\n\n# a comment\nlimits.torque_nm=abc\n' >bad.cfg
+    expect 3 "bad.cfg:4: limits.torque_nm=abc refused: limits.torque_nm must be" \
+      "$ftskill" board config load "${bus[@]}" bad.cfg
+    printf 'limits.force_n=30\nlimits.forse_n=1\n' >typo.cfg
+    expect 3 "typo.cfg:2: no field named limits.forse_n" "$ftskill" board config load "${bus[@]}" typo.cfg
+    "$ftskill" board pull "${bus[@]}" --kind config --out after.img >/dev/null || fail "pull"
+    cmp before.img after.img || fail "a refused change reached the board"
+    # What get prints loads back unchanged; a file's value is pushed.
+    "$ftskill" board config get "${bus[@]}" >cell.cfg || fail "get"
+    expect 0 "no change" "$ftskill" board config load "${bus[@]}" cell.cfg
+    printf 'limits.force_n = 30   # lower\n' >good.cfg
+    expect 0 "pushed the configuration" "$ftskill" board config load "${bus[@]}" good.cfg
+    expect 0 "limits.force_n=30 " "$ftskill" board config get "${bus[@]}" limits.force_n
+    ;;
+  refusals)
+    "$ftskill" kb export --given -o given.csv && "$ftskill" kb import given.csv -o kb.img >/dev/null || fail "kb image"
+    expect 1 "refused: layout version — the board does not read layout version 9 of kind 1 \(kb\); it takes layout version 1" \
+      "$ftskill" board push "${bus[@]}" --kind kb --layout 9 kb.img
+    expect 1 "refused: unknown kind — the board takes no image of kind 5 \(skill\); it takes kind 1 \(kb\), kind 3 \(config\), kind 8 \(key\)" \
+      "$ftskill" board push "${bus[@]}" --kind skill --layout 1 kb.img
+    expect 1 "refused: unknown kind — the board reads back no image of kind 8 \(key\)" \
+      "$ftskill" board pull "${bus[@]}" --kind key --out key.img
+    expect 1 "refused: size — the board holds no image of kind 3 \(config\)" \
+      "$ftskill" board pull "${bus[@]}" --kind config --out config.img
+    head -c 100 /dev/urandom >big.key && cat big.key big.key >bigger.key
+    expect 1 "refused: size — the board takes at most 64 bytes of kind 8 \(key\)" \
+      "$ftskill" board push "${bus[@]}" --kind 8 --layout 1 bigger.key
+    ;;
+  timeout)
+    expect 4 "timeout: the board did not answer list completely \(3 tries, 50 ms each\); is a board at node 4" \
+      "$ftskill" board list --can "slcan:$work/slcan0" --node 4 --timeout-ms 50 --retries 2
+    ;;
+  *) fail "unknown scenario $scenario" ;;
+esac
+echo "PASS $scenario"
