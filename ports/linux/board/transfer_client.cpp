@@ -341,7 +341,15 @@ Outcome TransferClient::read(std::uint8_t kind, Image& out) {
       ++counters_.stale_answers;
       continue;
     }
-    if (a.command == FtTransferCommand::kRefused) return refused(a, Step::kRead, kind, 0);
+    if (a.command == FtTransferCommand::kRefused) {
+      const std::uint32_t mine = crc32(out.bytes.data(), out.bytes.size());
+      if (offset == length && a.reason == TransferRefusal::kOutOfSequence && a.detail == transfer::kNothingOpen &&
+          confirm_by_list(kind, length, mine)) {
+        out.crc = mine;  // the board completed the read, its committed answer was lost
+        return Outcome{};
+      }
+      return refused(a, Step::kRead, kind, 0);
+    }
     if (a.command != FtTransferCommand::kCommitted || offset != length) {
       ++counters_.stale_answers;  // a repeated begin accepted, or a commit before the end (not the board's)
       continue;

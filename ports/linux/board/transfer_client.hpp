@@ -24,7 +24,8 @@
 //   took, at the last byte, and once for a run of segments that are not the expected one (a gap, or
 //   the board's resend of a window it already has). No segment for answer_timeout_us: the
 //   acknowledgement is sent again. The board's committed CRC-32 is compared with the client's own
-//   over the bytes it got.
+//   over the bytes it got; when that answer was lost (the board then says no read is open), the
+//   list's entry of the kind stands in for it.
 // LIST: list; entries and their CRCs until the terminator, whose count must match.
 // BOUNDS: every wait for the board is answer_timeout_us; a step that heard nothing after
 //   max_retries asks (begin, where am I, end, list) fails with Failure::kTimeout. A transfer never

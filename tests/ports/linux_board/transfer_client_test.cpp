@@ -384,6 +384,25 @@ TEST(TransferClient, AReadRecoversReorderedAndDuplicatedSegments) {
   check_read(image, got, client->read(kKindKb, got));
 }
 
+TEST(TransferClient, AReadWhoseCommittedAnswerWasLostIsConfirmedByTheList) {
+  const Bytes image = random_image(300, 28);
+  board.preload(kKindKb, 1, image, oracle_crc32(image));
+  link->down = nth<FtTransfer>(board_command(FtTransferCommand::kCommitted), 1, Fate::kDrop);
+  Image got;
+  check_read(image, got, client->read(kKindKb, got));
+  CHECK_EQUAL(1u, engine->counters().lists);
+}
+
+TEST(TransferClient, AReadWhoseListedCrcDiffersAfterALostCommitIsRefused) {
+  const Bytes image = random_image(300, 29);
+  board.preload(kKindKb, 1, image, oracle_crc32(image) ^ 1);
+  link->down = nth<FtTransfer>(board_command(FtTransferCommand::kCommitted), 1, Fate::kDrop);
+  Image got;
+  const Outcome r = client->read(kKindKb, got);
+  CHECK_EQUAL(static_cast<int>(Failure::kRefused), static_cast<int>(r.failure));
+  CHECK_EQUAL(static_cast<int>(TransferRefusal::kOutOfSequence), static_cast<int>(r.reason));
+}
+
 TEST(TransferClient, AReadWhoseCommittedCrcDiffersIsReportedAsACrcMismatch) {
   const Bytes image = random_image(100, 25);
   board.preload(kKindKb, 1, image, oracle_crc32(image));
