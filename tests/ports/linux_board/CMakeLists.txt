@@ -1,6 +1,7 @@
 # The robot's side of an image transfer (ports/linux/board) against the board's engine
 # (firmware/transfer) in-process, over a link that loses, reorders, duplicates or alters frames.
-ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp LINK ftskill_board fw_transfer)
+ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp can_transfer_port_test.cpp
+  LINK ftskill_board fw_transfer drv_can_sim)
 
 # A stand-in board on an SLCAN pty (the engine over a RAM store) and the `ftskill board` command
 # driven against it end to end: push, pull, list, config get|set|load, refusals, a timeout.
