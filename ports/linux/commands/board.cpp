@@ -102,7 +102,7 @@ std::string describe(const config::FieldError& e, const std::string& name = {}) 
 class Session {
  public:
   explicit Session(const BoardOptions& o) : node_(o.node) {
-    if (!ftskill::proto::valid_node_id(static_cast<std::uint8_t>(o.node)) || o.node > 255) {
+    if (o.node < ftskill::proto::kMinNodeId || o.node > ftskill::proto::kMaxNodeId) {
       throw CommandError(kExitUsage, "--node must be 1..15, not " + std::to_string(o.node));
     }
     if (o.timeout_ms < 1 || o.retries < 0) throw CommandError(kExitUsage, "--timeout-ms must be >= 1 and --retries >= 0");

@@ -30,6 +30,8 @@ ftskill_cli_test(board.an_unknown_kind_lists_the_kinds RC 2
 ftskill_cli_test(board.the_sim_bus_is_refused RC 2 ARGS board list --can sim OUT "no board on it")
 ftskill_cli_test(board.a_node_out_of_range_is_refused RC 2 ARGS board list --can slcan:/nonexistent --node 16
   OUT "--node must be 1..15")
+ftskill_cli_test(board.a_node_that_wraps_a_byte_is_refused RC 2 ARGS board list --can slcan:/nonexistent --node 257
+  OUT "--node must be 1..15, not 257")
 ftskill_cli_test(board.a_missing_device_is_an_io_error RC 4 ARGS board list --can slcan:/nonexistent/tty
   OUT "cannot open")
 ftskill_cli_test(board.a_file_that_is_not_a_knowledge_base_is_not_pushed RC 3
