@@ -101,10 +101,12 @@ bool TransferClient::ask(const RobotTransfer& m, Outcome& out) {
   return send(m, out);
 }
 
+// The deadline is checked first: answers that keep coming (stale ones, another tool's) do not
+// stretch a wait past it.
 bool TransferClient::await(FtTransfer& a, std::uint64_t deadline_us) {
   for (;;) {
-    if (port_.receive(a)) return true;
     if (clock_.now_us() >= deadline_us) return false;
+    if (port_.receive(a)) return true;
     port_.wait();
   }
 }
@@ -174,7 +176,7 @@ Outcome TransferClient::write(std::uint8_t kind, std::uint16_t layout, const std
   std::uint32_t short_ends = 0;       // end writes refused size (bytes missing)
   bool ending = false;                // every byte acknowledged: end write sent, its answer awaited
   // No progress for this long fails, whatever the board keeps answering.
-  const std::uint64_t stall_us = static_cast<std::uint64_t>(settings_.max_retries + 1) * settings_.answer_timeout_us;
+  const std::uint64_t stall_us = static_cast<std::uint64_t>(settings_.max_retries + 2) * settings_.answer_timeout_us;
   std::uint64_t progress_us = clock_.now_us();
 
   for (;;) {
@@ -192,7 +194,7 @@ Outcome TransferClient::write(std::uint8_t kind, std::uint16_t layout, const std
         high = std::max(high, next);
       }
     }
-    if (clock_.now_us() - progress_us >= stall_us + settings_.answer_timeout_us) {
+    if (clock_.now_us() - progress_us >= stall_us) {
       return timeout(ending ? "end write" : "the segments", kind);
     }
 
@@ -304,10 +306,13 @@ Outcome TransferClient::read(std::uint8_t kind, Image& out) {
   out.bytes.reserve(length);
 
   std::uint32_t offset = 0;     // the next byte expected
-  std::uint32_t since_ack = 0;  // segments taken since the last acknowledgement
+  std::uint32_t since_ack = 0;  // segments taken (or, in a gap, ignored) since the last acknowledgement
   std::uint32_t silent = 0;
   bool in_gap = false;          // a run of unexpected segments, acknowledged once
+  const std::uint64_t stall_us = static_cast<std::uint64_t>(settings_.max_retries + 2) * settings_.answer_timeout_us;
+  std::uint64_t progress_us = clock_.now_us();
   for (;;) {
+    if (clock_.now_us() - progress_us >= stall_us) return timeout("the read", kind);
     FtTransfer a{};
     if (!await(a, clock_.now_us() + settings_.answer_timeout_us)) {
       if (++silent > settings_.max_retries) return timeout("the read", kind);
@@ -321,15 +326,19 @@ Outcome TransferClient::read(std::uint8_t kind, Image& out) {
         out.bytes.insert(out.bytes.end(), a.data, a.data + k);
         offset += k;
         ++counters_.segments_taken;
+        progress_us = clock_.now_us();
         silent = 0;
+        if (in_gap) since_ack = 0;
         in_gap = false;
         if (++since_ack >= transfer::kWindowSegments || offset == length) {
           since_ack = 0;
           if (!ask(where_am_i(kind, offset), o)) return o;
         }
       } else {
+        // Not the one expected: say where to go on from, once, then again every window's worth
+        // (as the board does for a write), so a board that keeps resending hears the robot.
         ++counters_.segments_ignored;
-        if (!in_gap) {
+        if (!in_gap || ++since_ack >= transfer::kWindowSegments) {
           in_gap = true;
           since_ack = 0;
           if (!ask(where_am_i(kind, offset), o)) return o;
@@ -374,14 +383,17 @@ Outcome TransferClient::list(std::vector<ListedImage>& out) {
     if (!send(make(RobotTransferCommand::kList, 0), o)) return o;
     std::vector<bool> has_crc;
     FtTransfer a{};
-    while (await(a, clock_.now_us() + settings_.answer_timeout_us)) {
+    std::uint64_t deadline = clock_.now_us() + settings_.answer_timeout_us;  // moved on by each entry
+    while (await(a, deadline)) {
       if (a.command == FtTransferCommand::kListEntry && a.kind != 0) {
         out.push_back(ListedImage{a.kind, a.layout, a.length, 0});
         has_crc.push_back(false);
+        deadline = clock_.now_us() + settings_.answer_timeout_us;
       } else if (a.command == FtTransferCommand::kListEntryCrc && !out.empty() && out.back().kind == a.kind &&
                  !has_crc.back()) {
         out.back().crc = a.crc;
         has_crc.back() = true;
+        deadline = clock_.now_us() + settings_.answer_timeout_us;
       } else if (a.command == FtTransferCommand::kListEntry) {
         const bool complete = std::all_of(has_crc.begin(), has_crc.end(), [](bool b) { return b; });
         if (a.length == out.size() && complete) return Outcome{};

@@ -22,14 +22,15 @@
 // READ: begin read; begin accepted gives the length and layout. Every segment in order is kept;
 //   the client acknowledges with "where am I" (the next offset it expects) every 16 segments it
 //   took, at the last byte, and once for a run of segments that are not the expected one (a gap, or
-//   the board's resend of a window it already has). No segment for answer_timeout_us: the
+//   the board's resend of a window it already has), then again every 16 of the run. No segment for answer_timeout_us: the
 //   acknowledgement is sent again. The board's committed CRC-32 is compared with the client's own
 //   over the bytes it got; when that answer was lost (the board then says no read is open), the
 //   list's entry of the kind stands in for it.
 // LIST: list; entries and their CRCs until the terminator, whose count must match.
 // BOUNDS: every wait for the board is answer_timeout_us; a step that heard nothing after
-//   max_retries asks (begin, where am I, end, list) fails with Failure::kTimeout. A transfer never
-//   hangs: its longest silent run is (max_retries + 1) x answer_timeout_us.
+//   max_retries asks (begin, where am I, end, list) fails with Failure::kTimeout, and so does a
+//   write or a read that made no progress for (max_retries + 2) x answer_timeout_us whatever the
+//   board keeps sending (stale answers, segments it never gets right). A transfer never hangs.
 // Every refusal reaches the caller with its reason and detail, and a message made by
 //   describe_refusal() (board/image_kinds.hpp).
 // Cost: a transfer of n bytes sends about n/7 frames plus one per 16; memory is the image itself.

@@ -61,10 +61,12 @@ class Busy final : public transfer::BusyPredicate {
 enum class Fate { kDeliver, kDrop, kDuplicate, kHold };  // kHold: after the next frame that way
 
 // The client's port: the board's engine behind a link whose rules decide each frame's fate (and may
-// alter it). Time moves 500 µs a wait(); the engine is polled on every receive() and wait().
+// alter it). Time moves 500 µs a wait() and 250 µs a frame (8 bytes at 500 kbit/s, about); the
+// engine is polled on every receive() and wait().
 class LossyLink final : public TransferPort {
  public:
   static constexpr std::uint64_t kStepUs = 500;
+  static constexpr std::uint64_t kFrameUs = 250;
 
   LossyLink(test::FakeClock& clock, transfer::ImageTransfer& engine) : clock_(clock), engine_(engine) {}
 
@@ -77,6 +79,7 @@ class LossyLink final : public TransferPort {
   std::uint32_t most_segments_past_ack = 0;  // data segments sent between two delivered acks
 
   bool send(const RobotTransfer& m) override {
+    clock_.advance_us(kFrameUs);
     if (m.command == RobotTransferCommand::kData) {
       most_segments_past_ack = std::max(most_segments_past_ack, ++segments_since_ack_);
     }
@@ -123,6 +126,7 @@ class LossyLink final : public TransferPort {
   void drain() {
     FtTransfer a{};
     while (engine_.take_answer(a)) {
+      clock_.advance_us(kFrameUs);
       route<FtTransfer>(down(a), a, held_down_, [this](const FtTransfer& d) {
         if (d.command == FtTransferCommand::kAcknowledgement) segments_since_ack_ = 0;
         delivered_down.push_back(d);
@@ -571,6 +575,34 @@ TEST(TransferClient, ABoardThatStopsAnsweringMidWriteIsATimeout) {
   const Outcome r = client->write(kKindKb, 1, image.data(), image.size());
   CHECK_EQUAL(static_cast<int>(Failure::kTimeout), static_cast<int>(r.failure));
   CHECK_EQUAL(ClientSettings{}.max_retries, client->counters().where_am_i);
+}
+
+TEST(TransferClient, AWriteThatMakesNoProgressIsATimeoutThoughTheBoardAnswers) {
+  // Every segment is lost; the board answers each where am I with offset 0.
+  link->up = [](RobotTransfer& m) { return m.command == RobotTransferCommand::kData ? Fate::kDrop : Fate::kDeliver; };
+  const ClientSettings s{};
+  const Bytes image = random_image(500, 43);
+  const std::uint64_t start = clock.now_us();
+  const Outcome r = client->write(kKindKb, 1, image.data(), image.size());
+  CHECK_EQUAL(static_cast<int>(Failure::kTimeout), static_cast<int>(r.failure));
+  CHECK_TRUE(client->counters().where_am_i >= 1);
+  CHECK_TRUE(clock.now_us() - start <= static_cast<std::uint64_t>(s.max_retries + 3) * s.answer_timeout_us);
+}
+
+TEST(TransferClient, AReadThatMakesNoProgressIsATimeoutThoughSegmentsKeepComing) {
+  // Every segment arrives with a sequence one ahead: never the one expected.
+  board.preload(kKindKb, 1, random_image(500, 44), 0);
+  link->down = [](FtTransfer& m) {
+    if (m.command == FtTransferCommand::kData) m.sequence = proto::segment_sequence(m.sequence + 1u);
+    return Fate::kDeliver;
+  };
+  const ClientSettings s{};
+  Image got;
+  const std::uint64_t start = clock.now_us();
+  const Outcome r = client->read(kKindKb, got);
+  CHECK_EQUAL_TEXT(static_cast<int>(Failure::kTimeout), static_cast<int>(r.failure), r.message.c_str());
+  CHECK_TRUE(client->counters().segments_ignored > transfer::kWindowSegments);
+  CHECK_TRUE(clock.now_us() - start <= static_cast<std::uint64_t>(s.max_retries + 3) * s.answer_timeout_us);
 }
 
 TEST(TransferClient, AnEmptyImageIsRefusedBeforeAnythingIsSent) {
