@@ -24,8 +24,8 @@ std::string explain(proto::TransferRefusal reason, std::uint32_t detail, std::ui
       }
       return "the board takes no image of " + k + "; it takes " + kinds_in_mask(detail);
     case R::kLayoutVersion:
-      return "the board does not read layout version " + std::to_string(ours) + " of " + k +
-             "; it takes layout version " + std::to_string(detail);
+      return "the board does not read layout version " + layout_text(ours) + " of " + k +
+             "; it takes layout version " + layout_text(detail);
     case R::kSize:
       switch (step) {
         case Step::kBeginWrite: return "the board takes at most " + bytes(detail) + " of " + k;
@@ -58,6 +58,12 @@ std::string explain(proto::TransferRefusal reason, std::uint32_t detail, std::ui
 std::string hex32(std::uint32_t v) {
   char b[16];
   std::snprintf(b, sizeof b, "0x%08X", static_cast<unsigned>(v));
+  return b;
+}
+
+std::string layout_text(std::uint32_t layout) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%04X", static_cast<unsigned>(layout & 0xFFFFu));
   return b;
 }
 

@@ -40,6 +40,8 @@ std::string kinds_in_mask(std::uint32_t mask);
 
 // A CRC-32 or a detail word as the tools print it: "0x1234ABCD".
 std::string hex32(std::uint32_t v);
+// A layout version as the tools print it (docs/fuzzy.md writes them so): "0x0602".
+std::string layout_text(std::uint32_t layout);
 
 // Where a refusal came from: the detail word means something else in each (the table of the
 // protocol page).

@@ -2,8 +2,8 @@
 // (ports/linux/board, docs/can-protocol.md "Images over CAN (v2)"; docs/board-tool.md is the
 // user's page). A contract: keep names, options and formats stable.
 //
-//   ftskill board push --can SPEC [--node N] --kind KIND [--layout N] FILE
-//   ftskill board pull --can SPEC [--node N] --kind KIND --out FILE
+//   ftskill board push --can SPEC [--node N] --kind KIND [--layout N] [--raw] FILE
+//   ftskill board pull --can SPEC [--node N] --kind KIND --out FILE [--raw]
 //   ftskill board list --can SPEC [--node N] [--json]
 //   ftskill board config get  --can SPEC [--node N] [NAME ...] [--json]
 //   ftskill board config set  --can SPEC [--node N] [--from-defaults] NAME=VALUE ...
@@ -12,7 +12,9 @@
 // Every subcommand also takes --bitrate B (SLCAN), --timeout-ms MS (one answer's wait) and
 // --retries N (asks before a timeout). SPEC is socketcan:IFACE or slcan:DEVICE (ports/linux/canio).
 // KIND is a name or a number: kb (1), kb-network (2), config (3), som-map (4), skill (5),
-// quality-rules (6), policy (7), key (8).
+// quality-rules (6), policy (7), key (8). Kind 1 goes on the bus in the provisioning form the board
+// keeps (the KB image's length, then the image: firmware/nnc, layout 0x0602): push takes the KB
+// image `ftskill kb import` writes and wraps it, pull unwraps it (--raw: the bytes as they are).
 //
 // Exit status: 0 done; 1 the board refused (the reason's name and its detail explained), or what it
 // sent back does not check (CRC); 2 bad command line (a kind, a field name, NAME=VALUE); 3 a bad
@@ -43,6 +45,7 @@
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
 #include "kb/kb.hpp"
+#include "nnc/nnc_strategy.hpp"
 #include "proto/messages.hpp"
 
 namespace {
@@ -65,11 +68,12 @@ struct BoardOptions {
   int timeout_ms = 200;
   int retries = 5;
   std::string kind;
-  int layout = -1;  // push: -1 = from the image's header
+  int layout = -1;  // push: -1 = the kind's (default_layout)
   std::string file;
   std::string out;
   bool json = false;
   bool from_defaults = false;
+  bool raw = false;  // push/pull: the file's bytes are the bytes on the bus
   std::vector<std::string> words;  // config get: names; config set: NAME=VALUE
 };
 
@@ -144,56 +148,86 @@ class Session {
 
 // ---- push, pull, list ----------------------------------------------------------------------------
 
-// The layout version of an image of kind 1 to 3: every one starts with a 4-byte magic and its
-// format version (u16 at bytes 4-5).
-std::uint16_t layout_of(std::uint8_t kind, const Bytes& image, int option) {
-  if (option >= 0) {
-    if (option > 0xFFFF) throw CommandError(kExitUsage, "--layout must be 0..65535");
-    return static_cast<std::uint16_t>(option);
+// The layout version the board's rules name for each kind this tool knows the form of
+// (docs/board.md, "Images over CAN"): the knowledge base's two record layouts (firmware/nnc) and the
+// configuration record's format.
+std::optional<std::uint16_t> default_layout(std::uint8_t kind) {
+  switch (kind) {
+    case board::kKindKb: return ftskill::nnc::kPersistLayoutKbOnly;
+    case board::kKindKbNetwork: return ftskill::nnc::kPersistLayout;
+    case board::kKindConfig: return config::kImageFormat;
+    default: return std::nullopt;
   }
-  if (kind >= board::kKindKb && kind <= board::kKindConfig && image.size() >= 6) {
-    return ftskill::get_le16(image.data() + 4);
-  }
-  if (kind >= board::kKindKb && kind <= board::kKindConfig) return 1;
-  throw CommandError(kExitUsage, "--layout is required for " + board::kind_label(kind) +
-                                     " (its images carry no header this tool reads)");
 }
 
-// What can be checked here before anything goes on the bus: a knowledge base or a configuration
-// that does not parse is refused naming the file.
-void check_image(std::uint8_t kind, const Bytes& image, const std::string& path) {
-  if (image.empty()) throw CommandError(kExitBadInput, path + ": empty file");
+std::uint16_t layout_of(std::uint8_t kind, int option) {
+  if (option >= 0) {
+    if (option > 0xFFFF) throw CommandError(kExitUsage, "--layout must be 0..65535 (0x0000..0xFFFF)");
+    return static_cast<std::uint16_t>(option);
+  }
+  if (const std::optional<std::uint16_t> l = default_layout(kind)) return *l;
+  throw CommandError(kExitUsage, "--layout is required for " + board::kind_label(kind) +
+                                     " (this tool does not know its layout version)");
+}
+
+std::string kb_problem(const std::uint8_t* bytes, std::size_t n) {
+  auto base = std::make_unique<ftskill::kb::KnowledgeBase>();
+  const ftskill::kb::ImageError e = base->parse(bytes, n);
+  return e == ftskill::kb::ImageError::kOk ? std::string() : ftskill::kb::to_string(e);
+}
+
+// The knowledge base's record forms (firmware/nnc): u32 length of the KB image, the KB image, then
+// (kind 2 only) the ARTMAP weights. True when image is one, with a KB image that parses.
+bool is_knowledge_record(const Bytes& image, bool weights_follow) {
+  if (image.size() < 4) return false;
+  const std::uint32_t n = ftskill::get_le32(image.data());
+  if (n > image.size() - 4 || (!weights_follow && n != image.size() - 4)) return false;
+  return kb_problem(image.data() + 4, n).empty();
+}
+
+// What goes on the bus for a file: kind 1 takes a KB image (what `ftskill kb import` writes) and
+// sends it in the provisioning form the board keeps (its length, then the image), or a file already
+// in that form; kinds 2 and 3 are checked as the board would read them. Anything else is sent as
+// it is. Nothing goes on the bus for a file that is not an image of its kind (exit 3).
+Bytes payload_of(std::uint8_t kind, const Bytes& file, const std::string& path, bool raw) {
+  if (file.empty()) throw CommandError(kExitBadInput, path + ": empty file");
+  if (raw) return file;
   if (kind == board::kKindKb) {
-    auto base = std::make_unique<ftskill::kb::KnowledgeBase>();
-    const ftskill::kb::ImageError e = base->parse(image.data(), image.size());
-    if (e != ftskill::kb::ImageError::kOk) {
-      throw CommandError(kExitBadInput, path + ": not a knowledge-base image: " + ftskill::kb::to_string(e));
-    }
+    if (is_knowledge_record(file, false)) return file;
+    const std::string problem = kb_problem(file.data(), file.size());
+    if (!problem.empty()) throw CommandError(kExitBadInput, path + ": not a knowledge-base image: " + problem);
+    Bytes out(4);
+    ftskill::put_le32(out.data(), static_cast<std::uint32_t>(file.size()));
+    out.insert(out.end(), file.begin(), file.end());
+    return out;
+  }
+  if (kind == board::kKindKbNetwork && !is_knowledge_record(file, true)) {
+    throw CommandError(kExitBadInput, path + ": not a knowledge record (its length, a knowledge-base image, the weights)");
   }
   if (kind == board::kKindConfig) {
     config::BoardConfig c;
-    const config::ImageResult r = config::parse(image.data(), image.size(), c);
+    const config::ImageResult r = config::parse(file.data(), file.size(), c);
     if (!r.ok()) {
       std::string why = config::to_string(r.check);
       if (r.check == config::ImageCheck::kBadField) why += ": " + describe(r.field);
       throw CommandError(kExitBadInput, path + ": not a configuration image: " + why);
     }
   }
+  return file;
 }
 
 void push(Session& s, std::uint8_t kind, std::uint16_t layout, const Bytes& image, const std::string& what) {
   s.check(s.client().write(kind, layout, image.data(), image.size()), "push " + board::kind_label(kind));
   const board::ClientCounters& n = s.client().counters();
-  std::printf("pushed %s as %s, layout %u: %zu bytes, CRC-32 %s (%u frames, %u segments resent)\n", what.c_str(),
-              board::kind_label(kind).c_str(), layout, image.size(),
+  std::printf("pushed %s as %s, layout %s: %zu bytes, CRC-32 %s (%u frames, %u segments resent)\n", what.c_str(),
+              board::kind_label(kind).c_str(), board::layout_text(layout).c_str(), image.size(),
               board::hex32(ftskill::crc32(image.data(), image.size())).c_str(), n.frames_sent, n.segments_resent);
 }
 
 int run_push(const BoardOptions& o) {
   const std::uint8_t kind = kind_of(o.kind);
-  const Bytes image = read_file(o.file);
-  check_image(kind, image, o.file);
-  const std::uint16_t layout = layout_of(kind, image, o.layout);
+  const Bytes image = payload_of(kind, read_file(o.file), o.file, o.raw);
+  const std::uint16_t layout = layout_of(kind, o.layout);
   Session s(o);
   push(s, kind, layout, image, o.file);
   return kExitOk;
@@ -204,9 +238,16 @@ int run_pull(const BoardOptions& o) {
   Session s(o);
   board::Image image;
   s.check(s.client().read(kind, image), "pull " + board::kind_label(kind));
+  std::printf("pulled %s, layout %s: %zu bytes, CRC-32 %s\n", board::kind_label(kind).c_str(),
+              board::layout_text(image.layout).c_str(), image.bytes.size(), board::hex32(image.crc).c_str());
+  if (kind == board::kKindKb && !o.raw && is_knowledge_record(image.bytes, false)) {
+    // The provisioning form: the KB image alone goes to the file, as `ftskill kb` reads it.
+    write_file(o.out, Bytes(image.bytes.begin() + 4, image.bytes.end()));
+    std::printf("wrote the knowledge-base image (%zu bytes) to %s\n", image.bytes.size() - 4, o.out.c_str());
+    return kExitOk;
+  }
   write_file(o.out, image.bytes);
-  std::printf("pulled %s, layout %u: %zu bytes, CRC-32 %s, to %s\n", board::kind_label(kind).c_str(), image.layout,
-              image.bytes.size(), board::hex32(image.crc).c_str(), o.out.c_str());
+  std::printf("wrote %s\n", o.out.c_str());
   return kExitOk;
 }
 
@@ -232,8 +273,8 @@ int run_list(const BoardOptions& o) {
   std::printf("%-5s %-14s %-7s %-8s %s\n", "kind", "name", "layout", "length", "crc32");
   for (const board::ListedImage& e : images) {
     const char* name = board::kind_name(e.kind);
-    std::printf("%-5u %-14s %-7u %-8u %s\n", e.kind, name != nullptr ? name : "-", e.layout, e.length,
-                board::hex32(e.crc).c_str());
+    std::printf("%-5u %-14s %-7s %-8u %s\n", e.kind, name != nullptr ? name : "-", board::layout_text(e.layout).c_str(),
+                e.length, board::hex32(e.crc).c_str());
   }
   std::printf("%zu image%s on node %d\n", images.size(), images.size() == 1 ? "" : "s", o.node);
   return kExitOk;
@@ -453,7 +494,8 @@ void register_board(CLI::App& app) {
   CLI::App* push_cmd = cmd->add_subcommand("push", "Write an image to the board (committed only when whole and CRC-checked)");
   add_bus_options(push_cmd, *o);
   push_cmd->add_option("--kind", o->kind, kinds)->required();
-  push_cmd->add_option("--layout", o->layout, "layout version to announce (default: the image's own, kinds 1-3)");
+  push_cmd->add_option("--layout", o->layout, "layout version to announce (default: the board's for kinds 1-3)");
+  push_cmd->add_flag("--raw", o->raw, "send the file's bytes as they are (kb: no provisioning form around it)");
   push_cmd->add_option("file", o->file, "the image file")->required();
   on_run(push_cmd, "board push", o, run_push);
 
@@ -461,6 +503,7 @@ void register_board(CLI::App& app) {
   add_bus_options(pull_cmd, *o);
   pull_cmd->add_option("--kind", o->kind, kinds)->required();
   pull_cmd->add_option("--out", o->out, "file to write the image to")->required();
+  pull_cmd->add_flag("--raw", o->raw, "write the board's bytes as they are (kb: the provisioning form)");
   on_run(pull_cmd, "board pull", o, run_pull);
 
   CLI::App* list_cmd = cmd->add_subcommand("list", "The images the board holds: kind, layout, length, CRC-32");

@@ -7,7 +7,7 @@ ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp can_transfer_po
 # driven against it end to end: push, pull, list, config get|set|load, refusals, a timeout.
 add_executable(board_responder board_responder.cpp ${PROJECT_SOURCE_DIR}/ports/linux/contract_host.cpp)
 target_include_directories(board_responder PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(board_responder PRIVATE ftskill_canio fw_transfer fw_config fw_kb ftskill_warnings)
+target_link_libraries(board_responder PRIVATE ftskill_canio fw_transfer fw_config fw_kb fw_nnc ftskill_warnings)
 foreach(scenario push_pull_list config refusals timeout)
   add_test(NAME cli.board.${scenario}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/board_cli_test.sh ${scenario} $<TARGET_FILE:ftskill>
@@ -37,3 +37,7 @@ ftskill_cli_test(board.a_missing_device_is_an_io_error RC 4 ARGS board list --ca
 ftskill_cli_test(board.a_file_that_is_not_a_knowledge_base_is_not_pushed RC 3
   ARGS board push --can slcan:/nonexistent --kind kb ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
   OUT "not a knowledge-base image")
+
+# One bus for two SLCAN programs: the real board core (`ftskill run --can slcan:A`) and the tool.
+add_executable(slcan_bridge slcan_bridge.cpp ${PROJECT_SOURCE_DIR}/ports/linux/contract_host.cpp)
+target_link_libraries(slcan_bridge PRIVATE ftskill_canio ftskill_warnings)

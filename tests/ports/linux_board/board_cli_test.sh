@@ -31,12 +31,20 @@ case $scenario in
   push_pull_list)
     "$ftskill" kb export --given -o given.csv && "$ftskill" kb import given.csv -o kb.img >/dev/null || fail "kb image"
     expect 0 "0 images on node 3" "$ftskill" board list "${bus[@]}"
-    expect 0 "pushed kb.img as kind 1 \(kb\), layout 1: $(stat -c %s kb.img) bytes" \
+    # The KB image goes on the bus in the provisioning form (its length first): 4 bytes more.
+    size=$(stat -c %s kb.img)
+    expect 0 "pushed kb.img as kind 1 \(kb\), layout 0x0602: $((size + 4)) bytes" \
       "$ftskill" board push "${bus[@]}" --kind kb kb.img
-    expect 0 "1     kb +1       $(stat -c %s kb.img) " "$ftskill" board list "${bus[@]}"
+    expect 0 "1     kb +0x0602  $((size + 4)) " "$ftskill" board list "${bus[@]}"
     expect 0 "\"name\": \"kb\"" "$ftskill" board list "${bus[@]}" --json
-    expect 0 "pulled kind 1 \(kb\)" "$ftskill" board pull "${bus[@]}" --kind 1 --out back.img
+    expect 0 "wrote the knowledge-base image \($size bytes\) to back.img" \
+      "$ftskill" board pull "${bus[@]}" --kind 1 --out back.img
     cmp kb.img back.img || fail "the pulled image differs from the pushed one"
+    expect 0 "given, source hand" "$ftskill" kb show back.img
+    expect 0 "wrote raw.img" "$ftskill" board pull "${bus[@]}" --kind kb --raw --out raw.img
+    [ "$(stat -c %s raw.img)" -eq $((size + 4)) ] || fail "--raw is not the provisioning form"
+    expect 0 "pushed raw.img as kind 1 \(kb\), layout 0x0602: $((size + 4)) bytes" \
+      "$ftskill" board push "${bus[@]}" --kind kb raw.img
     ;;
   config)
     expect 1 "the board holds no configuration record" "$ftskill" board config get "${bus[@]}"
@@ -67,7 +75,7 @@ case $scenario in
     ;;
   refusals)
     "$ftskill" kb export --given -o given.csv && "$ftskill" kb import given.csv -o kb.img >/dev/null || fail "kb image"
-    expect 1 "refused: layout version — the board does not read layout version 9 of kind 1 \(kb\); it takes layout version 1" \
+    expect 1 "refused: layout version — the board does not read layout version 0x0009 of kind 1 \(kb\); it takes layout version 0x0602" \
       "$ftskill" board push "${bus[@]}" --kind kb --layout 9 kb.img
     expect 1 "refused: unknown kind — the board takes no image of kind 5 \(skill\); it takes kind 1 \(kb\), kind 3 \(config\), kind 8 \(key\)" \
       "$ftskill" board push "${bus[@]}" --kind skill --layout 1 kb.img

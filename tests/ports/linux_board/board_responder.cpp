@@ -5,8 +5,9 @@
 //
 //   board_responder --link PATH [--node N] [--duration S]
 //
-// Kinds taken: 1 (knowledge base, layout kb::kImageVersion, checked by kb's parser at commit),
-// 3 (configuration, layout config::kImageFormat, checked by config::parse at commit; refused
+// Kinds taken, with the board's layouts (docs/board.md, "Images over CAN"): 1 (knowledge base in
+// the provisioning form, layout 0x0602, checked as the board's strategy checks it), 3
+// (configuration, layout config::kImageFormat, checked by config::parse at commit; refused
 // "configuration mismatch" with the check's code as detail), 8 (key, never read back).
 // Prints "responder ready" once the link exists; at the end the engine's counters.
 #include <csignal>
@@ -20,7 +21,9 @@
 #include "canio/serial.hpp"
 #include "config/board_config.hpp"
 #include "host/host_clock.hpp"
+#include "core/bytes.hpp"
 #include "kb/kb.hpp"
+#include "nnc/nnc_strategy.hpp"
 #include "ports/linux_board/ram_board.hpp"
 #include "proto/messages.hpp"
 #include "slcan/slcan.hpp"
@@ -38,12 +41,14 @@ class NeverBusy final : public transfer::BusyPredicate {
   bool robot_moving() const override { return false; }
 };
 
+// As the board's owners check a complete image: kind 1 the provisioning form (the KB image's
+// length, then the image), kind 3 config::parse.
 transfer::Verdict check(std::uint8_t kind, const test::RamBoard::Bytes& image) {
   if (kind == 1) {
+    const std::uint32_t n = image.size() >= 4 ? get_le32(image.data()) : 0;
     auto base = std::make_unique<kb::KnowledgeBase>();
-    const kb::ImageError e = base->parse(image.data(), image.size());
-    if (e != kb::ImageError::kOk) {
-      return transfer::refuse(proto::TransferRefusal::kConfigurationMismatch, static_cast<std::uint32_t>(e));
+    if (image.size() < 4 || n != image.size() - 4 || base->parse(image.data() + 4, n) != kb::ImageError::kOk) {
+      return transfer::refuse(proto::TransferRefusal::kLayoutVersion, nnc::kPersistLayoutKbOnly);
     }
   }
   if (kind == 3) {
@@ -84,7 +89,7 @@ int main(int argc, char** argv) {
   store.capacities = {{1, static_cast<std::uint32_t>(kb::kMaxImageSize)},
                       {3, static_cast<std::uint32_t>(config::kImageSize)},
                       {test::RamBoard::kKey, 64}};
-  store.layouts = {{1, kb::kImageVersion}, {3, config::kImageFormat}};
+  store.layouts = {{1, nnc::kPersistLayoutKbOnly}, {3, config::kImageFormat}};
   store.check = check;
   NeverBusy busy;
   transfer::ImageTransfer engine(store, store, busy, transfer::TransferSettings{});

@@ -456,7 +456,7 @@ TEST(TransferClientRefusals, UnknownKindOfAReadNamesTheKindsReadBack) {
 
 TEST(TransferClientRefusals, LayoutVersionNamesTheLayoutTheBoardTakes) {
   check_refused(write_kb(10, kKindKb, 7), TransferRefusal::kLayoutVersion, 1,
-                "the board does not read layout version 7 of kind 1 (kb); it takes layout version 1");
+                "the board does not read layout version 0x0007 of kind 1 (kb); it takes layout version 0x0001");
 }
 
 TEST(TransferClientRefusals, SizeAtBeginNamesTheLargestImage) {
