@@ -8,7 +8,9 @@
 //   ftskill board config get  --can SPEC [--node N] [NAME ...] [--json]
 //   ftskill board config set  --can SPEC [--node N] [--from-defaults] NAME=VALUE ...
 //   ftskill board config load --can SPEC [--node N] [--from-defaults] FILE
-//   ftskill board info (reserved: the board's identity, once it sends FT_IDENTITY)
+//   ftskill board info        --can SPEC [--node N] [--json]
+//       ROBOT_COMMAND identify, the four FT_IDENTITY rows (firmware and commit, protocol version,
+//       strategy, monitors, configuration, store), then the transfer's list
 // Every subcommand also takes --bitrate B (SLCAN), --timeout-ms MS (one answer's wait) and
 // --retries N (asks before a timeout). SPEC is socketcan:IFACE or slcan:DEVICE (ports/linux/canio).
 // KIND is a name or a number: kb (1), kb-network (2), config (3), som-map (4), skill (5),
@@ -35,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "board/can_transfer_port.hpp"
+#include "board/identity.hpp"
 #include "board/image_kinds.hpp"
 #include "board/transfer_client.hpp"
 #include "canio/canio.hpp"
@@ -44,6 +47,7 @@
 #include "host/csv_fields.hpp"
 #include "host/exit_code.hpp"
 #include "host/host_clock.hpp"
+#include "host/names.hpp"
 #include "kb/kb.hpp"
 #include "nnc/nnc_strategy.hpp"
 #include "proto/messages.hpp"
@@ -60,6 +64,8 @@ using ftskill::host::kExitIoError;
 using ftskill::host::kExitOk;
 using ftskill::host::kExitUsage;
 using Bytes = std::vector<std::uint8_t>;
+using ftskill::CanBus;
+using ftskill::Clock;
 
 struct BoardOptions {
   std::string can;
@@ -118,13 +124,15 @@ class Session {
     where_ = can_->describe();
     port_ = std::make_unique<board::CanTransferPort>(can_->bus(), static_cast<std::uint8_t>(o.node),
                                                      [this] { can_->service(); });
-    board::ClientSettings s;
-    s.answer_timeout_us = static_cast<std::uint32_t>(o.timeout_ms) * 1000u;
-    s.max_retries = static_cast<std::uint32_t>(o.retries);
-    client_ = std::make_unique<board::TransferClient>(*port_, clock_, s);
+    settings_.answer_timeout_us = static_cast<std::uint32_t>(o.timeout_ms) * 1000u;
+    settings_.max_retries = static_cast<std::uint32_t>(o.retries);
+    client_ = std::make_unique<board::TransferClient>(*port_, clock_, settings_);
   }
 
   board::TransferClient& client() { return *client_; }
+  CanBus& bus() { return can_->bus(); }
+  void wait() { port_->wait(); }
+  const board::ClientSettings& settings() const { return settings_; }
 
   // Throws the outcome's failure with its exit status; `what` says what was being done.
   void check(const board::Outcome& r, const std::string& what) const {
@@ -136,11 +144,13 @@ class Session {
   }
 
   const std::string& where() const { return where_; }
+  const Clock& clock() const { return clock_; }
 
  private:
   ftskill::host::MonotonicClock clock_;
   int node_;
   std::string where_;
+  board::ClientSettings settings_;
   std::unique_ptr<canio::OpenCan> can_;
   std::unique_ptr<board::CanTransferPort> port_;
   std::unique_ptr<board::TransferClient> client_;
@@ -251,6 +261,29 @@ int run_pull(const BoardOptions& o) {
   return kExitOk;
 }
 
+nlohmann::json images_json(const std::vector<board::ListedImage>& images) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const board::ListedImage& e : images) {
+    const char* name = board::kind_name(e.kind);
+    a.push_back({{"kind", e.kind},
+                 {"name", name != nullptr ? nlohmann::json(name) : nlohmann::json(nullptr)},
+                 {"layout", e.layout},
+                 {"length", e.length},
+                 {"crc32", board::hex32(e.crc)}});
+  }
+  return a;
+}
+
+void print_images(const std::vector<board::ListedImage>& images, int node) {
+  std::printf("%-5s %-14s %-7s %-8s %s\n", "kind", "name", "layout", "length", "crc32");
+  for (const board::ListedImage& e : images) {
+    const char* name = board::kind_name(e.kind);
+    std::printf("%-5u %-14s %-7s %-8u %s\n", e.kind, name != nullptr ? name : "-", board::layout_text(e.layout).c_str(),
+                e.length, board::hex32(e.crc).c_str());
+  }
+  std::printf("%zu image%s on node %d\n", images.size(), images.size() == 1 ? "" : "s", node);
+}
+
 int run_list(const BoardOptions& o) {
   Session s(o);
   std::vector<board::ListedImage> images;
@@ -258,25 +291,11 @@ int run_list(const BoardOptions& o) {
   if (o.json) {
     nlohmann::json j;
     j["node"] = o.node;
-    j["images"] = nlohmann::json::array();
-    for (const board::ListedImage& e : images) {
-      const char* name = board::kind_name(e.kind);
-      j["images"].push_back({{"kind", e.kind},
-                             {"name", name != nullptr ? nlohmann::json(name) : nlohmann::json(nullptr)},
-                             {"layout", e.layout},
-                             {"length", e.length},
-                             {"crc32", board::hex32(e.crc)}});
-    }
+    j["images"] = images_json(images);
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;
   }
-  std::printf("%-5s %-14s %-7s %-8s %s\n", "kind", "name", "layout", "length", "crc32");
-  for (const board::ListedImage& e : images) {
-    const char* name = board::kind_name(e.kind);
-    std::printf("%-5u %-14s %-7s %-8u %s\n", e.kind, name != nullptr ? name : "-", board::layout_text(e.layout).c_str(),
-                e.length, board::hex32(e.crc).c_str());
-  }
-  std::printf("%zu image%s on node %d\n", images.size(), images.size() == 1 ? "" : "s", o.node);
+  print_images(images, o.node);
   return kExitOk;
 }
 
@@ -400,7 +419,9 @@ int run_config_get(const BoardOptions& o) {
     nlohmann::json j;
     j["node"] = o.node;
     j["layout"] = image.layout;
-    j["crc32"] = board::hex32(image.crc);
+    // The record's own CRC-32 (its last four bytes): the transfer's CRC over a record that ends in
+    // its own CRC is the same for every record (the CRC-32 residue), so it names none.
+    j["record_crc32"] = board::hex32(ftskill::get_le32(image.bytes.data() + image.bytes.size() - 4));
     j["fields"] = values;
     std::printf("%s\n", j.dump(2).c_str());
   }
@@ -461,10 +482,47 @@ int run_config_load(const BoardOptions& o) {
   return set_and_push(o, assignments);
 }
 
-int run_info(const BoardOptions&) {
-  throw CommandError(kExitFailure,
-                     "not in this build yet: the board does not send its identity (FT_IDENTITY, "
-                     "docs/can-protocol.md); `ftskill board list` shows its images");
+// ROBOT_COMMAND identify, the four FT_IDENTITY rows, then the transfer's list.
+int run_info(const BoardOptions& o) {
+  Session s(o);
+  board::Identity id;
+  const board::IdentityOutcome r =
+      board::read_identity(s.bus(), static_cast<std::uint8_t>(o.node), s.clock(), [&s] { s.wait(); }, s.settings(), id);
+  if (!r.ok) {
+    throw CommandError(kExitIoError, "identify: " + r.message + "; is a board at node " + std::to_string(o.node) +
+                                         " on " + s.where() + "?");
+  }
+  std::vector<board::ListedImage> images;
+  s.check(s.client().list(images), "list");
+  const std::string strategy = ftskill::proto::to_string(id.strategy);
+  if (o.json) {
+    nlohmann::json j;
+    j["node"] = o.node;
+    j["firmware"] = {{"version", id.firmware_text()}, {"commit", id.commit_text()}};
+    j["protocol_version"] = id.protocol_version;
+    j["node_id"] = id.node_id;
+    j["strategy"] = {{"id", static_cast<int>(id.strategy)}, {"name", ftskill::host::token(strategy.c_str())}};
+    j["monitors"] = id.monitors;
+    j["configuration"] = {{"configured", id.configured()},
+                          {"pending", id.configuration_pending()},
+                          {"layout", id.configuration_layout},
+                          {"crc32", board::hex32(id.configuration_crc)}};
+    j["store"] = {{"images", id.image_count}, {"max_sector_erases", id.max_sector_erases}};
+    j["images"] = images_json(images);
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("firmware %s, commit %s, protocol version %u, node %u\n", id.firmware_text().c_str(),
+              id.commit_text().c_str(), id.protocol_version, id.node_id);
+  std::printf("strategy %u (%s), monitors 0x%02X\n", static_cast<unsigned>(id.strategy), strategy.c_str(), id.monitors);
+  std::printf("configuration: %s%s, format %s, CRC-32 %s\n",
+              id.configured() ? "configured" : "the development defaults",
+              id.configuration_pending() ? " (a newer record takes effect at the next reset)" : "",
+              board::layout_text(id.configuration_layout).c_str(), board::hex32(id.configuration_crc).c_str());
+  std::printf("store: %u image%s, most erases of a sector %u\n", id.image_count, id.image_count == 1 ? "" : "s",
+              id.max_sector_erases);
+  print_images(images, o.node);
+  return kExitOk;
 }
 
 // ---- registration ---------------------------------------------------------------------------------
@@ -532,7 +590,7 @@ void register_board(CLI::App& app) {
                  "start from the development defaults, not from the board's record");
   on_run(load, "board config load", o, run_config_load);
 
-  CLI::App* info = cmd->add_subcommand("info", "The board's identity (reserved: needs FT_IDENTITY)");
+  CLI::App* info = cmd->add_subcommand("info", "The board's identity (FT_IDENTITY after identify) and its images");
   add_bus_options(info, *o);
   info->add_flag("--json", o->json, "print JSON");
   on_run(info, "board info", o, run_info);

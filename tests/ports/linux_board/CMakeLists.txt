@@ -1,6 +1,6 @@
 # The robot's side of an image transfer (ports/linux/board) against the board's engine
 # (firmware/transfer) in-process, over a link that loses, reorders, duplicates or alters frames.
-ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp can_transfer_port_test.cpp
+ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp can_transfer_port_test.cpp identity_test.cpp
   LINK ftskill_board fw_transfer drv_can_sim)
 
 # A stand-in board on an SLCAN pty (the engine over a RAM store) and the `ftskill board` command
@@ -8,10 +8,10 @@ ftskill_add_cpputest(test_board SOURCES transfer_client_test.cpp can_transfer_po
 add_executable(board_responder board_responder.cpp ${PROJECT_SOURCE_DIR}/ports/linux/contract_host.cpp)
 target_include_directories(board_responder PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(board_responder PRIVATE ftskill_canio fw_transfer fw_config fw_kb fw_nnc ftskill_warnings)
-foreach(scenario push_pull_list config refusals timeout)
+foreach(scenario push_pull_list config refusals timeout real_board)
   add_test(NAME cli.board.${scenario}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/board_cli_test.sh ${scenario} $<TARGET_FILE:ftskill>
-            $<TARGET_FILE:board_responder> ${CMAKE_CURRENT_BINARY_DIR}/work_${scenario})
+            $<TARGET_FILE:board_responder> $<TARGET_FILE:slcan_bridge> ${CMAKE_CURRENT_BINARY_DIR}/work_${scenario})
   set_tests_properties(cli.board.${scenario} PROPERTIES TIMEOUT 60)
 endforeach()
 

@@ -1,17 +1,39 @@
 #!/bin/bash
-# `ftskill board` end to end against a stand-in board (board_responder: the board's transfer engine
-# over a RAM store) on an SLCAN pty, one scenario a run:
-#   board_cli_test.sh SCENARIO FTSKILL RESPONDER WORKDIR
-# Each scenario starts its own responder on WORKDIR/slcan0 (node 3) and stops it at the end.
+# `ftskill board` end to end over SLCAN ptys, one scenario a run:
+#   board_cli_test.sh SCENARIO FTSKILL RESPONDER BRIDGE WORKDIR
+# Most scenarios run against a stand-in board (RESPONDER, board_responder: the board's transfer
+# engine over a RAM store, node 3, on WORKDIR/slcan0). The scenario real_board runs the board's own
+# firmware core (`ftskill run --clock realtime --can slcan:...`, node 1, with a storage file) on one
+# side of BRIDGE (slcan_bridge: one bus, two SLCAN ptys) and the tool on the other. Every process a
+# scenario starts is stopped at its end.
 set -u
-scenario=$1 ftskill=$2 responder=$3 work=$4
+scenario=$1 ftskill=$2 responder=$3 bridge=$4 work=$5
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 2
-bus=(--can "slcan:$work/slcan0" --node 3)
+pids=()
+trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done' EXIT
+wait_for() { for _ in $(seq 100); do [ -e "$1" ] && return 0; sleep 0.05; done; echo "FAIL: $1 never appeared"; exit 1; }
 
-"$responder" --link "$work/slcan0" --node 3 --duration 60 >responder.log 2>&1 &
-responder_pid=$!
-trap 'kill $responder_pid 2>/dev/null; wait $responder_pid 2>/dev/null' EXIT
-for _ in $(seq 100); do [ -e "$work/slcan0" ] && break; sleep 0.05; done
+# start_board: ftskill run as the board on the bridge's first pty (the storage file persists).
+start_board() {
+  "$ftskill" run --clock realtime --can "slcan:$work/board" --duration 60 --storage "$work/store.bin" \
+    >>run.log 2>&1 &
+  board_pid=$!
+  pids+=("$board_pid")
+  sleep 0.5
+}
+stop_board() { kill "$board_pid" 2>/dev/null; wait "$board_pid" 2>/dev/null; }
+
+if [ "$scenario" = real_board ]; then
+  "$bridge" --link "$work/board" --link "$work/robot" --duration 60 >bridge.log 2>&1 &
+  pids+=($!)
+  wait_for "$work/robot"
+  bus=(--can "slcan:$work/robot" --node 1)
+else
+  "$responder" --link "$work/slcan0" --node 3 --duration 60 >responder.log 2>&1 &
+  pids+=($!)
+  wait_for "$work/slcan0"
+  bus=(--can "slcan:$work/slcan0" --node 3)
+fi
 
 fail() { echo "FAIL: $*"; exit 1; }
 # expect RC REGEX COMMAND...: the command exits RC and its output (stdout + stderr) matches REGEX.
@@ -86,6 +108,25 @@ case $scenario in
     head -c 100 /dev/urandom >big.key && cat big.key big.key >bigger.key
     expect 1 "refused: size — the board takes at most 64 bytes of kind 8 \(key\)" \
       "$ftskill" board push "${bus[@]}" --kind 8 --layout 1 bigger.key
+    ;;
+  real_board)
+    "$ftskill" kb export --given -o given.csv && "$ftskill" kb import given.csv -o kb.img >/dev/null || fail "kb image"
+    start_board
+    expect 0 "configuration: the development defaults, format 0x0001.*0 images on node 1" "$ftskill" board info "${bus[@]}"
+    expect 0 "pushed kb.img as kind 1 \(kb\), layout 0x0602" "$ftskill" board push "${bus[@]}" --kind kb kb.img
+    expect 0 "pushed the configuration" "$ftskill" board config set "${bus[@]}" limits.force_n=35
+    expect 0 "configuration: the development defaults \(a newer record takes effect at the next reset\).*store: 2 images" \
+      "$ftskill" board info "${bus[@]}"
+    expect 0 "\"pending\": true" "$ftskill" board info "${bus[@]}" --json
+    # After a reset the board runs the stored record, and still holds the knowledge base.
+    stop_board
+    start_board
+    expect 0 "configuration: configured, format 0x0001" "$ftskill" board info "${bus[@]}"
+    expect 0 "limits.force_n=35 " "$ftskill" board config get "${bus[@]}" limits.force_n
+    expect 0 "wrote the knowledge-base image" "$ftskill" board pull "${bus[@]}" --kind kb --out back.img
+    cmp kb.img back.img || fail "the knowledge base pulled after the reset differs from the one pushed"
+    expect 1 "refused: unknown kind — the board takes no image of kind 5 \(skill\)" \
+      "$ftskill" board push "${bus[@]}" --kind skill --layout 1 kb.img
     ;;
   timeout)
     expect 4 "timeout: the board did not answer list completely \(3 tries, 50 ms each\); is a board at node 4" \
