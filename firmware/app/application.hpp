@@ -128,7 +128,8 @@ struct ApplicationConfig {
   // simulation's cell record) or the development defaults; FT_HEARTBEAT says which, and FT_STATUS
   // sets kFaultBitConfigurationDefault for the defaults.
   proto::ConfigurationState configuration = proto::ConfigurationState::kDevelopmentDefaults;
-  // The CRC-32 of the configuration record the board runs (FT_IDENTITY); 0 when it runs none (the
+  // The configuration record's own CRC-32 (its last four bytes) the board runs (FT_IDENTITY); 0
+  // when it runs none (the
   // development defaults, or a composition root's own configuration such as the simulation's).
   std::uint32_t configuration_crc = 0;
   // FT_STATUS sets kFaultBitFlashWear once a sector of the image store was erased this often: 80 %

@@ -39,7 +39,9 @@ ConfigurationBoot load_stored_configuration(Storage& storage, ApplicationConfig&
   boot.image = config::parse(image, length, c);
   if (!boot.image.ok()) return boot;
   apply_configuration(c, out);
-  out.configuration_crc = crc32(image, length);  // the record's CRC, as the store and a host compute it
+  // The record's own CRC-32 (its last four bytes: the CRC of every byte before them). Not the CRC
+  // over the whole record, which is the CRC-32 residue 0x2144DF1C for every valid record.
+  out.configuration_crc = crc32(image, length - 4);
   boot.record = c;
   boot.stored = true;
   return boot;

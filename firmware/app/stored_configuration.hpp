@@ -29,7 +29,7 @@ struct ConfigurationBoot {
 };
 
 // Applies the stored record onto `out` (ft, nnc.controller, nnc.knowledge_acquisition, link;
-// configuration = kConfigured and configuration_crc = the record's CRC-32); without a usable record
+// configuration = kConfigured and configuration_crc = the record's own CRC-32, its last four bytes); without a usable record
 // `out` is left as it was.
 ConfigurationBoot load_stored_configuration(Storage& storage, ApplicationConfig& out);
 

@@ -1098,11 +1098,12 @@ TEST(Application, AConfigurationPushedOverCanIsCheckedFieldByFieldAndTakesEffect
   next.report_to_console = false;
   const ConfigurationBoot boot = load_stored_configuration(cell.storage, next);
   CHECK_TRUE(boot.stored);
-  CHECK_EQUAL(crc32(good.data(), good.size()), next.configuration_crc);
+  CHECK_EQUAL(crc32(good.data(), good.size() - 4), next.configuration_crc);  // the record's own CRC
+  CHECK_EQUAL(get_le32(&good[good.size() - 4]), next.configuration_crc);
   Application again(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, next);
   const proto::FtIdentity row2 = again.identity_frame(2);
   CHECK_EQUAL(proto::kConfigurationFlagConfigured, row2.configuration_flags);
-  CHECK_EQUAL(crc32(good.data(), good.size()), row2.configuration_crc);
+  CHECK_EQUAL(get_le32(&good[good.size() - 4]), row2.configuration_crc);
 }
 
 TEST(Application, IdentifyAnswersTheFourIdentityRowsAndTheListNamesEveryImage) {
