@@ -91,14 +91,14 @@ add_test(NAME board.qemu.sim_target_qemu_completes_a_table_two_insertion
           -DWORK=${work}/closed_loop -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_target_qemu.cmake)
 set_tests_properties(board.qemu.sim_target_qemu_completes_a_table_two_insertion PROPERTIES TIMEOUT 900 LABELS slow)  # about 6 min
 
-# A flashed KB (--kb FILE --target qemu): the KB goes over the link as F/f records before K, the
-# image boots from it (its first FT_STATUS counts the 2 entries), and one centred insertion
-# completes. One insertion, no acquisition: about a minute.
-add_test(NAME board.qemu.sim_target_qemu_boots_from_a_flashed_kb
+# A KB over CAN (--kb FILE --target qemu): the harness pushes the KB with the image transfer while
+# the image tares, the image takes it (its first FT_STATUS after the commit counts the 2 entries),
+# and one centred insertion completes. One insertion, no acquisition: about a minute.
+add_test(NAME board.qemu.sim_target_qemu_takes_a_kb_over_can
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=${FTSKILL_HOST_PROGRAM} -DTARGET=qemu:$<TARGET_FILE:${lockstep_image}>
           -DKB=${CMAKE_CURRENT_SOURCE_DIR}/two_entry_kb.json -DENTRIES=2 -DWORK=${work}/flashed_kb
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_flashed_kb.cmake)
-set_tests_properties(board.qemu.sim_target_qemu_boots_from_a_flashed_kb PROPERTIES TIMEOUT 300 LABELS slow)
+set_tests_properties(board.qemu.sim_target_qemu_takes_a_kb_over_can PROPERTIES TIMEOUT 300 LABELS slow)
 
 # --- board.bench.*: instruction counts under QEMU -icount -----------------------------------------
 # One test per benchmark image bench-NAME.elf (ports/stm32f405/bench/NAME.cpp, listed in the

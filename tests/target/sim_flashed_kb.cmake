@@ -1,8 +1,9 @@
-# A flashed knowledge base over the lockstep link: `ftskill sim --target TARGET --kb KB` flashes the
-# KB into the lockstep board's storage (F/f records before K), the board boots from it, and one
-# centred insertion completes. The board tells its KB only over CAN, so the bus capture is read:
-# the board's first FT_STATUS (0x191, byte 3 PkbCount) must count ENTRIES, the KB's size (the GVN-PKB
-# has 16; learning may add entries later).
+# A knowledge base pushed over CAN to a lockstep board: `ftskill sim --target TARGET --kb KB` boots
+# the board on blank flash and pushes the KB with the image transfer (ROBOT_TRANSFER / FT_TRANSFER,
+# kind 1) while it tares, the board takes it, and one centred insertion completes. The board tells
+# its KB only over CAN, so the bus capture is read: the transfer is committed (FT_TRANSFER 0x581,
+# command 0x43), and the board's first FT_STATUS after it (0x191, byte 3 PkbCount) counts ENTRIES,
+# the KB's size (the GVN-PKB has 16; learning may add entries later).
 #   cmake -DFTSKILL=build/host/bin/ftskill -DTARGET=host|qemu:IMAGE -DKB=kb.json -DENTRIES=2 -DWORK=DIR
 #         -P sim_flashed_kb.cmake
 if(NOT EXISTS "${FTSKILL}")
@@ -25,10 +26,22 @@ endif()
 if(NOT out MATCHES "board: [^\n]* over the lockstep link, [1-9][0-9]* ticks")
   message(FATAL_ERROR "the run did not go through the lockstep link")
 endif()
-file(STRINGS ${WORK}/flashed_kb.log status REGEX " 191#")
+file(STRINGS ${WORK}/flashed_kb.log lines REGEX " (191|581)#")
+set(status "")
+set(committed FALSE)
+foreach(line IN LISTS lines)
+  if(line MATCHES " 581#43")
+    set(committed TRUE)
+  elseif(committed AND line MATCHES " 191#")
+    list(APPEND status "${line}")
+  endif()
+endforeach()
+if(NOT committed)
+  message(FATAL_ERROR "no committed transfer (FT_TRANSFER 43) in the capture ${WORK}/flashed_kb.log")
+endif()
 list(LENGTH status n)
 if(n EQUAL 0)
-  message(FATAL_ERROR "no FT_STATUS in the capture ${WORK}/flashed_kb.log")
+  message(FATAL_ERROR "no FT_STATUS after the transfer in the capture ${WORK}/flashed_kb.log")
 endif()
 math(EXPR want "${ENTRIES}" OUTPUT_FORMAT HEXADECIMAL)
 string(SUBSTRING "${want}" 2 -1 want)
@@ -37,9 +50,9 @@ string(LENGTH "${want}" len)
 if(len EQUAL 1)
   set(want "0${want}")
 endif()
-# The first FT_STATUS (the board's first 100 ms, before the insertion could learn anything).
+# The first FT_STATUS after the commit (still in the boot, before the insertion could learn anything).
 list(GET status 0 first)
 if(NOT first MATCHES " 191#[0-9A-F][0-9A-F][0-9A-F][0-9A-F][0-9A-F][0-9A-F]${want}")
-  message(FATAL_ERROR "the board's first FT_STATUS does not count the flashed KB's ${ENTRIES} entries: ${first}")
+  message(FATAL_ERROR "the board's first FT_STATUS after the transfer does not count the pushed KB's ${ENTRIES} entries: ${first}")
 endif()
-message("${n} FT_STATUS frames; the first has PkbCount ${ENTRIES}")
+message("${n} FT_STATUS frames after the transfer; the first has PkbCount ${ENTRIES}")

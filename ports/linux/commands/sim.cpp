@@ -10,8 +10,8 @@
 //
 // Offsets default to the seed's: Table I/II (16, square and radiused-square) or Table III (10,
 // circle). `--kb acq` first acquires the ACQ-PKB from scratch in the same scene; `--kb gvn` uses
-// the given PKB the board boots with; `--kb FILE` flashes that base into the board's storage before
-// it boots (read_kb_file below: an FTKB image, `ftskill kb export --format json`, or this command's
+// the given PKB the board boots with; `--kb FILE` pushes that base onto the board over CAN (the
+// image transfer, kind 1) while it tares (read_kb_file below: an FTKB image, `ftskill kb export --format json`, or this command's
 // own `--json` of a `--kb acq` run), so e.g. the square's ACQ-PKB can run the radiused-square. stdout: one table row per insertion and a summary; stderr: a
 // progress line per insertion (unless --quiet). Exit 0 when every insertion succeeded, 1 when one
 // failed, 2 bad command line, 3 bad input file (or board image), 4 unwritable output.
@@ -187,7 +187,7 @@ std::vector<Offset> monte_carlo_offsets(int n, std::uint64_t seed, const std::ve
   return out;
 }
 
-// --kb FILE: the knowledge base to flash into the board (a provisioning image, firmware/nnc), as
+// --kb FILE: the knowledge base to push onto the board (a provisioning image, firmware/nnc), as
 // the binary image of firmware/kb (`ftskill kb import` writes it; magic FTKB), the JSON of
 // `ftskill kb export --format json` ("entries", "kind", "source") or the JSON this command writes
 // with `--kb acq --json` ("acquisition.entries", kind acquired, source from "acquisition.chamfered").

@@ -17,5 +17,5 @@ target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_f
 # The cell with the firmware core (firmware/app Application) in the loop, built in or as a lockstep
 # board (ports/lockstep_board: the host build in process, or the QEMU image), and its session recorder.
 add_library(ftskill_sim_experiment STATIC experiment.cpp lockstep_host.cpp session.cpp)
-target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim ftskill_canio fw_app port_lockstep_board drv_can_sim drv_lockstep drv_slcan ftskill_host
+target_link_libraries(ftskill_sim_experiment PUBLIC ftskill_sim ftskill_canio ftskill_board fw_app port_lockstep_board drv_can_sim drv_lockstep drv_slcan ftskill_host
                       PRIVATE ftskill_warnings)

@@ -1,9 +1,15 @@
 // ports/linux/sim/experiment.cpp — see experiment.hpp.
 #include "sim/experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "board/can_transfer_port.hpp"
+#include "board/transfer_client.hpp"
+#include "core/bytes.hpp"
+#include "nnc/nnc_strategy.hpp"
+#include "persist/record_store.hpp"
 #include "kb/kb.hpp"
 #include "lockstep/lockstep.hpp"
 #include "lockstep_board/lockstep_board.hpp"
@@ -64,19 +70,13 @@ Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* captur
     const kb::ImageError e = base->parse(s.kb_image.data(), s.kb_image.size());
     if (e != kb::ImageError::kOk) throw std::invalid_argument(std::string("knowledge-base image refused: ") + kb::to_string(e));
   }
-  // What the board's flash holds at boot: blank, or the KB as a provisioning image (as a
-  // production tool would flash it); a session records it, so that a replay boots the same way.
-  std::vector<std::uint8_t> flash;
-  if (base != nullptr) flash = kb_provisioning_flash(*base);
+  // The board boots on blank flash; the KB goes onto it over CAN after boot (push_knowledge_base).
+  // A session records the transfer's frames with the rest, so a replay takes the KB the same way.
   if (!s.record_path.empty()) {
     recorder_ = std::make_unique<SessionRecorder>(s.record_path, simulation_cell_parameters(s),
-                                                  "ftskill sim, board " + s.board_target, flash);
+                                                  "ftskill sim, board " + s.board_target, std::vector<std::uint8_t>{});
   }
-  int lockstep_kb_entries = -1;  // the flashed KB's size, checked once the lockstep board reports it
   if (s.board_target == "builtin") {
-    if (!flash.empty() && (flash.size() != storage_.size() || !ok(storage_.program(0, flash.data(), flash.size())))) {
-      throw std::runtime_error("cannot flash the knowledge base");
-    }
     FtFrontEnd* front_end = front_end_.get();
     CanBus* bus = &network_.endpoint(0);
     if (recorder_ != nullptr) {
@@ -87,14 +87,10 @@ Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* captur
     }
     app_ = std::make_unique<Application>(clock_, console_, nullptr, *bus, *front_end, storage_, board);
     if (!ok(app_->boot().ft_config)) throw std::runtime_error("the board refused its F/T configuration");
-    if (!s.kb_image.empty() && !app_->nnc().boot_report().provisioned) throw std::runtime_error("the board did not boot from the flashed KB");
   } else {
     remote_stream_ = make_board(s.board_target);
     remote_ = std::make_unique<LockstepHost>(*remote_stream_);
-    // Flash the KB over the link (F/f records, verified by the board) before K builds its Application.
-    if (!flash.empty()) remote_->flash_image(flash);
     remote_->send_cell(simulation_cell_parameters(s));
-    if (base != nullptr) lockstep_kb_entries = static_cast<int>(base->size());
     remote_state_.chamfered = s.scene.chamfer_mm > 0;
     network_.endpoint(0);  // the bridge to the lockstep board
   }
@@ -112,14 +108,34 @@ Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* captur
     sample.wrench = m.wrench_after;
     trace_->push_back(sample);
   });
-  // Boot: let the board tare in free space (256 samples) and see the robot's heartbeat.
-  run_until([] { return false; }, 0.4);
-  // A lockstep board tells its KB only over CAN: its FT_STATUS (100 ms) must count the flashed KB.
-  if (remote_ != nullptr && lockstep_kb_entries >= 0 && remote_state_.pkb_entries != lockstep_kb_entries) {
-    throw std::runtime_error("the board did not boot from the flashed KB: its FT_STATUS reports " +
-                             std::to_string(remote_state_.pkb_entries) + " KB entries, the KB has " +
-                             std::to_string(lockstep_kb_entries));
+  // Boot: let the board tare in free space (256 samples) and see the robot's heartbeat; a KB
+  // (`--kb FILE`) goes onto it over CAN meanwhile, as `ftskill board push` puts one on a real board.
+  const std::uint64_t boot_end_us = clock_.now_us() + 400000;
+  if (base != nullptr) push_knowledge_base(*base);
+  if (clock_.now_us() >= boot_end_us) throw std::runtime_error("the knowledge-base transfer outlasted the board's boot");
+  run_until([] { return false; }, static_cast<double>(boot_end_us - clock_.now_us()) * 1e-6);
+  // The board tells what it took over CAN: its FT_STATUS must count the pushed KB.
+  if (base != nullptr && board_state().pkb_entries != static_cast<int>(base->size())) {
+    throw std::runtime_error("the board did not take the pushed KB: it reports " +
+                             std::to_string(board_state().pkb_entries) + " KB entries, the KB has " +
+                             std::to_string(base->size()));
   }
+}
+
+void Experiment::push_knowledge_base(const kb::KnowledgeBase& base) {
+  // The provisioning form the board stores (kind 1, nnc::kPersistLayoutKbOnly): u32 length + image.
+  std::vector<std::uint8_t> image(kb::kMaxImageSize);
+  const Result<std::size_t> n = base.serialise(image.data(), image.size());
+  if (!n.ok()) throw std::invalid_argument("knowledge-base image refused: it does not serialise");
+  std::vector<std::uint8_t> payload(4 + n.value());
+  put_le32(payload.data(), static_cast<std::uint32_t>(n.value()));
+  std::copy(image.begin(), image.begin() + static_cast<std::ptrdiff_t>(n.value()), payload.begin() + 4);
+  // The integrator's tool on the cell's bus: an endpoint of its own; time passes one tick a wait.
+  board::CanTransferPort port(network_.endpoint(kToolEndpoint), settings_.robot.node_id, [this] { tick(); }, 0);
+  board::TransferClient client(port, clock_);
+  const board::Outcome r =
+      client.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, payload.data(), payload.size());
+  if (!r.ok()) throw std::runtime_error("the board refused the pushed knowledge base: " + r.message);
 }
 
 Experiment::~Experiment() {

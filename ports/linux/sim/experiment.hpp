@@ -63,9 +63,10 @@ struct ExperimentSettings {
   double full_scale_n = 0.0;
   double full_scale_nm = 0.0;
   double full_scale_mz_nm = 0.0;  // Mz's own full scale; 0: full_scale_nm
-  // A knowledge-base image (firmware/kb format) flashed into the board's storage before it boots,
-  // as a provisioning image (nnc::write_kb_provisioning_image, firmware/nnc): the board boots from it
-  // and pre-trains on it instead of the GVN-PKB. Empty: blank flash.
+  // A knowledge-base image (firmware/kb format) pushed onto the board over CAN while it boots
+  // (docs/can-protocol.md, "Images over CAN": kind 1, the provisioning form, as `ftskill board
+  // push` sends it), from a tool on an endpoint of its own: the board takes it and pre-trains on
+  // it instead of the GVN-PKB. Empty: the GVN-PKB.
   std::vector<std::uint8_t> kb_image;
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take
   double acquisition_timeout_s = 600.0;
@@ -173,6 +174,12 @@ class Experiment {
   InsertionOutcome run_insertion(const Offset& offset, double press_mm);
   bool remote_tick(std::uint64_t now);
   void observe(const CanFrame& f);
+  // `--kb FILE`: the KB onto the board over CAN (kind 1), from the tool's endpoint, the board's
+  // transfer protocol end to end; throws with the board's refusal in words.
+  void push_knowledge_base(const kb::KnowledgeBase& base);
+  // The simulated bus: 0 the board (or the bridge to a lockstep board), 1 the robot controller,
+  // 2 the capture listener, 3 an integrator's tool (`ftskill board`'s place on a real cell).
+  static constexpr int kToolEndpoint = 3;
 
   ExperimentSettings settings_;
   canio::CaptureWriter* capture_;

@@ -41,8 +41,9 @@ replay_refusal(short_sample_before_any_long_one_names_the_line short_sample_firs
 add_test(NAME cli.replay_session.host_build_sends_the_recorded_frames
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DWORK=${ls_out}/host_replay -DPYTHON=/usr/bin/python3
           -DLONG_SESSION=${CMAKE_CURRENT_SOURCE_DIR}/long_session.py -P ${CMAKE_CURRENT_SOURCE_DIR}/host_replay.cmake)
-# The same with a flashed KB (`sim --kb FILE`): the session carries the flash, the replay boots from it.
-add_test(NAME cli.replay_session.host_build_boots_from_the_recorded_flash
+# The same with a KB pushed over CAN (`sim --kb FILE`): the session carries the transfer, the replay
+# board takes the KB the same way.
+add_test(NAME cli.replay_session.host_build_takes_the_recorded_kb_transfer
   COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DWORK=${ls_out}/host_replay_kb -DPYTHON=/usr/bin/python3
           -DKB=${PROJECT_SOURCE_DIR}/tests/target/two_entry_kb.json
           -DLONG_SESSION=${CMAKE_CURRENT_SOURCE_DIR}/long_session.py -P ${CMAKE_CURRENT_SOURCE_DIR}/host_replay.cmake)

@@ -2,8 +2,9 @@
 # the built-in board, and replays the session into the host build behind the lockstep link
 # (replay-session --target host): its frames must equal the recording board's, byte for byte; and
 # so must those of the same session written with the long records only (long_session.py).
-# With -DKB=FILE instead: one insertion with the board booted from that KB (`sim --kb FILE`); the
-# session must carry the flash (F/f lines before K) and the replay board boot from it, too.
+# With -DKB=FILE instead: one insertion with the KB pushed over CAN while the board tares (`sim --kb
+# FILE`): the session carries the transfer's frames like any other, and the replay board takes the
+# KB the same way (its frames, the transfer's answers included, are the recording board's).
 #   cmake -DFTSKILL=ftskill -DPYTHON=python3 -DLONG_SESSION=long_session.py -DWORK=DIR [-DKB=FILE] -P host_replay.cmake
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/first.csv "dx_mm,dy_mm,drz_deg\n0.7,0.8,0.8\n")
@@ -35,12 +36,11 @@ if(n EQUAL 0)
 endif()
 same(${WORK}/builtin.recorded ${WORK}/builtin.host)
 if(DEFINED KB)
-  file(READ ${WORK}/builtin.session text)
-  string(REGEX MATCH "\nF[0-9A-F]+\n(f[0-9A-F]+\n)+K" flash "${text}")
-  if(flash STREQUAL "")
-    message(FATAL_ERROR "the session of a flashed KB has no F/f lines before K")
+  file(STRINGS ${WORK}/builtin.host committed REGEX " 581#4301")
+  if(committed STREQUAL "")
+    message(FATAL_ERROR "the replayed board did not commit the KB pushed over CAN (no FT_TRANSFER 43 of kind 1)")
   endif()
-  message("session with the flash: replayed into the host build, the same frames")
+  message("session with the KB pushed over CAN: replayed into the host build, the same frames, the transfer committed")
   return()
 endif()
 
