@@ -94,6 +94,15 @@ local messages = {
     {name = "PatternsLearned", start = 32, length = 16, signed = false, factor = 1.0, unit = ""},
     {name = "ZMinusMotions", start = 48, length = 16, signed = false, factor = 1.0, unit = ""},
   }},
+  {name = "FT_MONITOR", base = 0x1C0, dlc = 8, sender = "FTSKILL", signals = {
+    {name = "Monitor", start = 0, length = 8, signed = false, factor = 1.0, unit = "", values = {[0] = "contact-state map"}},
+    {name = "Flags", start = 8, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "UnitX", start = 16, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "UnitY", start = 24, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Label", start = 32, length = 8, signed = false, factor = 1.0, unit = ""},
+    {name = "Distance", start = 40, length = 16, signed = false, factor = 0.000244140625, unit = "FS"},
+    {name = "Sequence", start = 56, length = 8, signed = false, factor = 1.0, unit = ""},
+  }},
   {name = "FT_IDENTITY", base = 0x1E0, dlc = 8, sender = "FTSKILL", signals = {
     {name = "Row", start = 0, length = 8, signed = false, factor = 1.0, unit = "", multiplexor = true, values = {[0] = "firmware", [1] = "commit", [2] = "configuration", [3] = "images"}},
     {name = "FirmwareMajor", mux = 0, start = 8, length = 8, signed = false, factor = 1.0, unit = ""},

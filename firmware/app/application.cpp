@@ -77,6 +77,7 @@ constexpr ImageRule kImageRules[] = {
     {persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, true, true},
     {persist::kKindKnowledge, nnc::kPersistLayout, true, true},
     {persist::kKindConfiguration, config::kImageFormat, true, true},
+    {persist::kKindContactStateMap, som::kImageVersion, true, true},
 };
 constexpr std::size_t kImageRuleCount = sizeof(kImageRules) / sizeof(kImageRules[0]);
 
@@ -129,6 +130,7 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
       link_(can, config.link),
       acquisition_(front_end, clock, pipeline_, config.acquisition),
       nnc_(config.nnc),
+      contact_monitor_(config.contact_state_monitor),
       images_(store_, *this, kImageRules, kImageRuleCount),
       transfer_(images_, images_, *this, config.transfer),
       configuration_crc_(config.configuration_crc),
@@ -148,7 +150,18 @@ Application::Application(const Clock& clock, SerialPort& console, Watchdog* watc
   boot_.load = load();
   boot_.loaded_image = ok(boot_.load);
   knowledge_->boot(boot_.loaded_image);
-  link_.set_announced(strategy_id_, 0, configuration_);
+  load_contact_map();
+  announce();
+}
+
+void Application::announce() { link_.set_announced(strategy_id_, monitors_running(), configuration_); }
+
+void Application::load_contact_map() {
+  std::uint32_t n = 0;
+  const std::uint8_t* bytes = images_.stage_record(persist::kKindContactStateMap, n);
+  if (bytes == nullptr) return;
+  boot_.map_check = contact_monitor_.check_map_image(bytes, n, pipeline_.config().normalisation.full_scale);
+  boot_.map_loaded = boot_.map_check.ok() && contact_monitor_.load_map_image(bytes, n) == som::ImageRefusal::kNone;
 }
 
 Status Application::attach(Monitor& m) {
@@ -162,7 +175,7 @@ Status Application::select(Strategy& s, proto::StrategyId id) {
   strategy_ = &s;
   strategy_id_ = id;
   motion_pending_ack_ = false;
-  link_.set_announced(strategy_id_, 0, configuration_);
+  announce();
   return Status::kOk;
 }
 
@@ -208,6 +221,7 @@ void Application::handle(const proto::LinkEvent& e) {
         motion_pending_ack_ = false;
         strategy_->on_motion_done(now);
         motion_in_flight_.time_us = now;
+        contact_monitor_.on_step(motion_in_flight_);
         for (std::size_t i = 0; i < monitor_count_; ++i) monitors_[i]->on_step(motion_in_flight_);
         drain_monitor_reports();
       }
@@ -267,8 +281,18 @@ void Application::command(const proto::RobotCommand& c, std::uint64_t now) {
   } else if (c.command == proto::RobotCommandCode::kIdentify) {
     identity_rows_pending_ = proto::kIdentityRows;  // the transfer task queues them
     ++counters_.identities;
+  } else if (c.command == proto::RobotCommandCode::kMonitors) {
+    // Option: the monitors to run (bit 0 the contact-state map, the only one this board has);
+    // argument bit 0: stop on an unknown state (else report only).
+    if ((c.option & ~1u) != 0) {
+      s = Status::kNotSupported;
+    } else {
+      contact_monitor_.set_enabled((c.option & 1u) != 0);
+      contact_monitor_.set_stop_on_unknown((c.argument & 1u) != 0);
+      announce();
+    }
   } else {
-    s = Status::kNotSupported;  // monitor, monitors: not on this board yet
+    s = Status::kNotSupported;  // monitor: not on this board yet
   }
   if (!ok(s)) ++counters_.commands_refused;
 }
@@ -334,15 +358,33 @@ void Application::drain_requests(std::uint64_t now) {
 
 void Application::drain_monitor_reports() {
   MonitorReport r;
+  while (contact_monitor_.take_report(r)) {
+    ++counters_.monitor_reports;
+    proto::FtMonitor f{};
+    f.monitor = 0;
+    f.flags = r.flags;
+    f.unit_x = static_cast<std::uint8_t>(r.unit & 0xFFu);
+    f.unit_y = static_cast<std::uint8_t>(r.unit >> 8);
+    f.label = r.state == som::kUnlabelled ? proto::kMonitorNoLabel : static_cast<std::uint8_t>(r.state);
+    const std::uint32_t d = (r.distance + 2) / 4;  // LSB (1/16384 full scale) -> 1/4096, rounded
+    f.distance = static_cast<std::uint16_t>(d > 0xFFFFu ? 0xFFFFu : d);
+    f.sequence = monitor_sequence_++;
+    if (ok(link_.queue_monitor(f))) {
+      ++counters_.monitor_frames;
+    } else {
+      ++counters_.frames_refused;
+    }
+  }
   for (std::size_t i = 0; i < monitor_count_; ++i) {
-    while (monitors_[i]->take_report(r)) ++counters_.monitor_reports;
+    while (monitors_[i]->take_report(r)) ++counters_.monitor_reports;  // no frame for these yet
   }
 }
 
 void Application::perceive(Percept& p) {
   Fault stop = Fault::kNone;
-  for (std::size_t i = 0; i < monitor_count_; ++i) {
-    const MonitorVerdict v = monitors_[i]->on_percept(p);
+  for (std::size_t i = 0; i <= monitor_count_; ++i) {
+    Monitor& m = i == 0 ? static_cast<Monitor&>(contact_monitor_) : *monitors_[i - 1];
+    const MonitorVerdict v = m.on_percept(p);
     if (v.veto_learning) {
       p.learning_vetoed = true;
       ++counters_.monitor_vetoes;
@@ -414,6 +456,7 @@ proto::FtStatus Application::status_frame(const StrategyStatus& s) const {
   if (!boot_.loaded_image && boot_.load == Status::kCorrupt) bits |= proto::kFaultBitKnowledgeBaseCorrupt;
   if (configuration_ == proto::ConfigurationState::kDevelopmentDefaults) bits |= proto::kFaultBitConfigurationDefault;
   if (images_.last_refused()) bits |= proto::kFaultBitImageRefused;
+  if (contact_monitor_.unknown_state()) bits |= proto::kFaultBitMonitorUnknownState;
   if (store_.max_sector_erases() >= flash_wear_warning_erases_) bits |= proto::kFaultBitFlashWear;
   f.fault_bits = bits;
   return f;
@@ -472,6 +515,7 @@ bool Application::robot_moving() const { return motion_pending_ack_ || moving(st
 transfer::Verdict Application::check_image(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
                                            std::size_t n) const {
   using transfer::TransferRefusal;
+  if (kind == persist::kKindContactStateMap) return check_map(bytes, n);
   if (kind == persist::kKindConfiguration) {
     config::BoardConfig c;
     const config::ImageResult r = config::parse(bytes, n, c);
@@ -493,6 +537,13 @@ transfer::Verdict Application::check_image(std::uint8_t kind, std::uint16_t layo
 
 void Application::image_stored(std::uint8_t kind) {
   ++counters_.images_applied;
+  if (kind == persist::kKindContactStateMap) {
+    // Checked by check_image() a moment ago: it loads, and the monitor runs from now on.
+    boot_.map_loaded = contact_monitor_.load_map_image(images_.staged(), images_.staged_length()) ==
+                       som::ImageRefusal::kNone;
+    announce();
+    return;
+  }
   if (kind == persist::kKindConfiguration) {
     configuration_pending_ = true;  // the pipeline, the link and the limits are set up at boot
     return;
@@ -503,6 +554,36 @@ void Application::image_stored(std::uint8_t kind) {
   boot_.loaded_image = ok(boot_.load);
   knowledge_->boot(boot_.loaded_image);
   dirty_ = false;
+}
+
+// A map that does not fit the board: the image's own refusal as the transfer's reason, or (a map
+// trained for another board) configuration mismatch with a detail that says what: bits 28-31 the
+// check (1 not six inputs, 2 not the fullscale scaling, 3 another full scale), bits 24-27 the axis
+// and bits 0-23 the board's full scale of that axis in thousandths (mN, mN·m).
+transfer::Verdict Application::check_map(const std::uint8_t* bytes, std::size_t n) const {
+  using transfer::TransferRefusal;
+  const float* full_scale = pipeline_.config().normalisation.full_scale;
+  const som::MapCheck c = contact_monitor_.check_map_image(bytes, n, full_scale);
+  switch (c.fit) {
+    case som::MapFit::kFits: return transfer::accept();
+    case som::MapFit::kImage:
+      switch (c.image) {
+        case som::ImageRefusal::kCrc: return transfer::refuse(TransferRefusal::kCrc, 0);
+        case som::ImageRefusal::kTooShort:
+        case som::ImageRefusal::kSize:
+        case som::ImageRefusal::kCapacity:
+          return transfer::refuse(TransferRefusal::kSize, static_cast<std::uint32_t>(BoardImages::kMaxMapImageSize));
+        default: return transfer::refuse(TransferRefusal::kLayoutVersion, som::kImageVersion);
+      }
+    case som::MapFit::kInputs: return transfer::refuse(TransferRefusal::kConfigurationMismatch, 1u << 28);
+    case som::MapFit::kScaling: return transfer::refuse(TransferRefusal::kConfigurationMismatch, 2u << 28);
+    case som::MapFit::kFullScaleMismatch: {
+      const std::uint32_t fs = static_cast<std::uint32_t>(full_scale[c.axis] * 1000.0f + 0.5f);
+      return transfer::refuse(TransferRefusal::kConfigurationMismatch,
+                              (3u << 28) | (static_cast<std::uint32_t>(c.axis) << 24) | (fs & 0xFFFFFFu));
+    }
+  }
+  return transfer::refuse(TransferRefusal::kLayoutVersion, som::kImageVersion);
 }
 
 proto::FtIdentity Application::identity_frame(std::uint8_t row) const {
@@ -516,7 +597,7 @@ proto::FtIdentity Application::identity_frame(std::uint8_t row) const {
       f.protocol_version = proto::kProtocolVersion;
       f.node_id = link_.node_id();
       f.strategy = strategy_id_;
-      f.monitors = 0;
+      f.monitors = monitors_running();
       break;
     case 1:
       for (std::size_t i = 0; i < proto::kCommitBytes; ++i) f.commit[i] = build_info::kCommit[i];
@@ -586,10 +667,11 @@ void Application::write_report() {
     if (!strategy_->write_report_line(line, w)) break;
     write_line(w.c_str(), w.length());
   }
-  for (std::size_t i = 0; i < monitor_count_; ++i) {
+  for (std::size_t i = 0; i <= monitor_count_; ++i) {
+    const Monitor& m = i == 0 ? static_cast<const Monitor&>(contact_monitor_) : *monitors_[i - 1];
     for (std::size_t line = 0;; ++line) {
       w.clear();
-      if (!monitors_[i]->write_report_line(line, w)) break;
+      if (!m.write_report_line(line, w)) break;
       write_line(w.c_str(), w.length());
     }
   }

@@ -137,6 +137,10 @@ struct ApplicationConfig {
   std::uint32_t flash_wear_warning_erases = 8000;
   // Images over CAN (firmware/transfer): the timeouts of an open transfer.
   transfer::TransferSettings transfer{};
+  // The contact-state monitor (seed 003, firmware/som): its reaction, debounce, report rate and
+  // contact threshold. It runs once a map is on the board (image kind 4), unless the robot turns
+  // it off (ROBOT_COMMAND monitors).
+  som::MonitorSettings contact_state_monitor{};
 };
 
 // What the constructor found.
@@ -147,6 +151,10 @@ struct BootReport {
   // The knowledge came from the first firmware's two-slot image (persist.hpp): the first save
   // (at the first idle persist period) writes it as a record of the RecordStore.
   bool legacy_image = false;
+  // The contact-state map from the store: loaded, or why not (its check against this board's
+  // configuration: a map trained with other full scales is not used).
+  bool map_loaded = false;
+  som::MapCheck map_check{};
 };
 
 struct ApplicationCounters {
@@ -169,6 +177,7 @@ struct ApplicationCounters {
   std::uint32_t poses = 0;              // robot poses handed to the strategy
   std::uint32_t identities = 0;         // ROBOT_COMMAND identify answered
   std::uint32_t images_applied = 0;     // images committed over CAN and applied (or pending a reset)
+  std::uint32_t monitor_frames = 0;     // FT_MONITOR frames queued
 };
 
 class Application final : private ImageOwner, private transfer::BusyPredicate {
@@ -202,8 +211,9 @@ class Application final : private ImageOwner, private transfer::BusyPredicate {
   bool step() { return scheduler_.run_once(); }
   std::uint64_t next_release_us() const { return scheduler_.next_release_us(); }
 
-  // Adds m to the monitors that see every filtered sample, after those attached before. kFull when
-  // kMaxMonitors are attached (nothing changes). m must outlive the Application. O(1).
+  // Adds m to the monitors that see every filtered sample, after the board's own (the contact-state
+  // map, monitor 0) and those attached before. kFull when kMaxMonitors are attached (nothing
+  // changes). m must outlive the Application. O(1).
   [[nodiscard]] Status attach(Monitor& m);
   // Runs s as the strategy from now on, instead of the current one, announced as `id` in
   // FT_HEARTBEAT; its knowledge is not persisted (only the NNC's is, today). kRefused while the
@@ -245,6 +255,10 @@ class Application final : private ImageOwner, private transfer::BusyPredicate {
   const BoardImages& images() const { return images_; }
   const persist::RecordStore& store() const { return store_; }
   const RobotPose& pose() const { return pose_; }
+  // The contact-state monitor (seed 003): its map, counters and state.
+  const som::ContactStateMonitor& contact_monitor() const { return contact_monitor_; }
+  // FT_HEARTBEAT's and FT_IDENTITY's monitor bits: bit 0 while the contact-state map runs.
+  std::uint8_t monitors_running() const { return contact_monitor_.running() ? 1 : 0; }
   // A configuration committed over CAN waits for the next reset.
   bool configuration_pending() const { return configuration_pending_; }
 
@@ -267,6 +281,8 @@ class Application final : private ImageOwner, private transfer::BusyPredicate {
   void perceive(Percept& p);
   void drain_requests(std::uint64_t now_us);
   void drain_monitor_reports();
+  void announce();  // what FT_HEARTBEAT says: strategy, monitors, configuration
+  void load_contact_map();
   // FT_STATUS + FT_PROGRESS now: every status period, and once more when a stop or the end of an
   // insertion is queued, so the robot (and a capture) gets the final counts of every run.
   void queue_status_now();
@@ -280,6 +296,7 @@ class Application final : private ImageOwner, private transfer::BusyPredicate {
   transfer::Verdict check_image(std::uint8_t kind, std::uint16_t layout, const std::uint8_t* bytes,
                                 std::size_t n) const override;
   void image_stored(std::uint8_t kind) override;
+  transfer::Verdict check_map(const std::uint8_t* bytes, std::size_t n) const;
   bool robot_moving() const override;
   [[nodiscard]] Status save();
   [[nodiscard]] Status load();
@@ -308,6 +325,8 @@ class Application final : private ImageOwner, private transfer::BusyPredicate {
   Strategy* strategy_ = &nnc_;                    // the one that runs
   proto::StrategyId strategy_id_ = proto::StrategyId::kNeuralNetwork;
   persist::KnowledgeImage* knowledge_ = &nnc_;    // the one that is persisted
+  som::ContactStateMonitor contact_monitor_;  // the board's own monitor, before the attached ones
+  std::uint8_t monitor_sequence_ = 0;         // FT_MONITOR's
   Monitor* monitors_[kMaxMonitors] = {};
   std::size_t monitor_count_ = 0;
 

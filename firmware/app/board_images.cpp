@@ -72,18 +72,25 @@ Verdict BoardImages::commit_image(std::uint32_t) {
 
 // ---- reading ------------------------------------------------------------------------------------
 
-Verdict BoardImages::open_image(std::uint8_t kind, transfer::ImageEntry& entry) {
-  const ImageRule* r = rule(kind);
-  if (r == nullptr || !r->read) return refuse(TransferRefusal::kUnknownKind, kinds_read());
+const std::uint8_t* BoardImages::stage_record(std::uint8_t kind, std::uint32_t& length) {
   const Result<persist::RecordInfo> info = store_.info(kind);
-  if (!info.ok()) return refuse(TransferRefusal::kSize, 0);
-  if (info.value().length > kStagingCapacity) return refuse(TransferRefusal::kSize, 0);
+  if (!info.ok() || info.value().length > kStagingCapacity) return nullptr;
   const Status s = store_.load(kind, [&](persist::RecordReader& reader, const persist::RecordInfo& i) {
     return reader.read(staging_, i.length);
   });
-  if (!ok(s)) return refuse(TransferRefusal::kSize, 0);  // it no longer checks: as if there were none
-  length_ = info.value().length;
-  entry = transfer::ImageEntry{kind, info.value().layout, info.value().length, info.value().crc};
+  if (!ok(s)) return nullptr;
+  length = length_ = info.value().length;
+  return staging_;
+}
+
+Verdict BoardImages::open_image(std::uint8_t kind, transfer::ImageEntry& entry) {
+  const ImageRule* r = rule(kind);
+  if (r == nullptr || !r->read) return refuse(TransferRefusal::kUnknownKind, kinds_read());
+  std::uint32_t length = 0;
+  // None, too large, or no longer checking: as if there were none.
+  if (stage_record(kind, length) == nullptr) return refuse(TransferRefusal::kSize, 0);
+  const persist::RecordInfo info = store_.info(kind).value();
+  entry = transfer::ImageEntry{kind, info.layout, info.length, info.crc};
   return accept();
 }
 

@@ -35,6 +35,7 @@
 #include "nnc/nnc_strategy.hpp"
 #include "config/board_config.hpp"
 #include "persist/record_store.hpp"
+#include "som/som_monitor.hpp"
 #include "transfer/transfer.hpp"
 
 namespace ftskill {
@@ -64,9 +65,13 @@ class ImageOwner {
 
 class BoardImages final : public transfer::ImageSink, public transfer::ImageSource {
  public:
-  // The largest image this build stages: a knowledge record (the largest kind it takes).
-  static constexpr std::size_t kStagingCapacity =
+  // The largest image this build stages: the largest kind it takes (a map of the monitor's
+  // capacity with every label name, or a knowledge record).
+  static constexpr std::size_t kMaxMapImageSize =
+      som::image_size(FTSKILL_SOM_MAX_WIDTH, FTSKILL_SOM_MAX_HEIGHT, FTSKILL_SOM_MAX_INPUTS, som::kMaxLabelNames);
+  static constexpr std::size_t kLargerRecord =
       nnc::kMaxKnowledgeRecordSize > config::kImageSize ? nnc::kMaxKnowledgeRecordSize : config::kImageSize;
+  static constexpr std::size_t kStagingCapacity = kMaxMapImageSize > kLargerRecord ? kMaxMapImageSize : kLargerRecord;
   // The detail of a store-full refusal when the flash failed rather than filled.
   static constexpr std::uint32_t kFlashFailed = 0xFFFFFFFFu;
 
@@ -90,6 +95,14 @@ class BoardImages final : public transfer::ImageSink, public transfer::ImageSour
 
   // Bit k set for every kind k < 32 a rule reads back (the detail of an unknown-kind read).
   std::uint32_t kinds_read() const;
+  // The record of `kind` copied into the staging buffer (its CRC checked again): the bytes and
+  // `length`, or nullptr when there is none, it is larger than the buffer or no longer checks.
+  // For the application at boot (an image its owner loads from the store); not while a transfer
+  // is open. O(record).
+  const std::uint8_t* stage_record(std::uint8_t kind, std::uint32_t& length);
+  // During ImageOwner::image_stored(): the image just stored (the staging buffer).
+  const std::uint8_t* staged() const { return staging_; }
+  std::uint32_t staged_length() const { return length_; }
   // Images committed since construction, and commits the owner or the store refused.
   std::uint32_t stored() const { return stored_; }
   std::uint32_t refused() const { return refused_; }

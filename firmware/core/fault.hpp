@@ -27,8 +27,9 @@ enum class Fault : std::uint8_t {
   kMotionBudget = 11,       // an insertion used up its motions
   kLinkFault = 12,          // CAN link: bus-off, or a motion the link could not queue
   kContract = 13,           // a contract violation reported by the port
+  kMonitorUnknownState = 14,  // a monitor does not know the contact state (and its reaction is to stop)
 };
-constexpr std::uint8_t kFaultCount = 14;
+constexpr std::uint8_t kFaultCount = 15;
 
 const char* to_string(Fault f);
 

@@ -413,6 +413,13 @@ Status queue_service_frame(PriorityTxQueue& queue, const Message& m, std::uint8_
 }
 }  // namespace
 
+Status BoardLink::queue_monitor(const FtMonitor& m) {
+  CanFrame f;
+  const Status s = encode(m, config_.node_id, f);
+  if (s != Status::kOk) return s;
+  return push(TxClass::kTelemetry, f);
+}
+
 Status BoardLink::queue_service(const FtTransfer& m) { return queue_service_frame(queue_, m, config_.node_id); }
 Status BoardLink::queue_service(const FtIdentity& m) { return queue_service_frame(queue_, m, config_.node_id); }
 

@@ -174,6 +174,9 @@ class BoardLink {
   Status queue_status(const FtStatus& status, const FtProgress& progress);
   // FT_WRENCH_FORCE and FT_WRENCH_TORQUE with the same sample number, both or neither (kFull).
   Status queue_wrench(const Wrench& wrench, std::uint16_t sample);
+  // FT_MONITOR, in the telemetry class (a monitor's report is telemetry: a full class drops it,
+  // counted, kFull); kInvalidArgument for a message encode() refuses.
+  Status queue_monitor(const FtMonitor& m);
   // The mode FT_HEARTBEAT reports.
   void set_mode(BoardMode mode) { mode_ = mode; }
   // What else FT_HEARTBEAT (version 2) reports: the active strategy, the monitors that run (bit

@@ -23,6 +23,7 @@ constexpr FaultOnTheWire kTable[kFaultCount] = {
     {R::kFault, C::kMotionBudget, 0},                                          // motion-budget
     {R::kFault, C::kMotionRefused, 0},                                         // link-fault
     {R::kFault, C::kContractViolation, 0},                                     // contract
+    {R::kMonitor, C::kMonitorUnknownState, kFaultBitMonitorUnknownState},     // monitor-unknown-state
 };
 
 }  // namespace

@@ -354,6 +354,20 @@ Status encode(const FtIdentity& m, std::uint8_t node_id, CanFrame& out) {
   return Status::kOk;
 }
 
+Status encode(const FtMonitor& m, std::uint8_t node_id, CanFrame& out) {
+  CanFrame f;
+  if ((m.flags & ~kMonitorFlagMask) != 0 || !start(m.kKind, node_id, f)) return Status::kInvalidArgument;
+  f.data[0] = m.monitor;
+  f.data[1] = m.flags;
+  f.data[2] = m.unit_x;
+  f.data[3] = m.unit_y;
+  f.data[4] = m.label;
+  put_le16(&f.data[5], m.distance);
+  f.data[7] = m.sequence;
+  out = f;
+  return Status::kOk;
+}
+
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out) {
   CanFrame f;
   if (!start(m.kKind, node_id, f)) return Status::kInvalidArgument;
@@ -639,6 +653,20 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtIdentity& out) {
   return DecodeResult::kOk;
 }
 
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMonitor& out) {
+  const DecodeResult r = check_frame(f, out.kKind, node_id);
+  if (r != DecodeResult::kOk) return r;
+  if ((f.data[1] & ~kMonitorFlagMask) != 0) return DecodeResult::kBadValue;
+  out.monitor = f.data[0];
+  out.flags = f.data[1];
+  out.unit_x = f.data[2];
+  out.unit_y = f.data[3];
+  out.label = f.data[4];
+  out.distance = get_le16(&f.data[5]);
+  out.sequence = f.data[7];
+  return DecodeResult::kOk;
+}
+
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out) {
   const DecodeResult r = check_frame(f, out.kKind, node_id);
   if (r != DecodeResult::kOk) return r;
@@ -763,6 +791,7 @@ Status encode_any(const AnyMessage& m, std::uint8_t node_id, CanFrame& out) {
     case MessageKind::kFtStatus: return encode(m.status, node_id, out);
     case MessageKind::kRobotHeartbeat: return encode(m.robot_heartbeat, node_id, out);
     case MessageKind::kFtProgress: return encode(m.progress, node_id, out);
+    case MessageKind::kFtMonitor: return encode(m.monitor, node_id, out);
     case MessageKind::kFtIdentity: return encode(m.identity, node_id, out);
     case MessageKind::kFtWrenchForce: return encode(m.force, node_id, out);
     case MessageKind::kFtWrenchTorque: return encode(m.torque, node_id, out);
@@ -790,6 +819,7 @@ DecodeResult decode_any(const CanFrame& f, std::uint8_t node_id, AnyMessage& out
     case MessageKind::kFtStatus: return decode(f, node_id, out.status);
     case MessageKind::kRobotHeartbeat: return decode(f, node_id, out.robot_heartbeat);
     case MessageKind::kFtProgress: return decode(f, node_id, out.progress);
+    case MessageKind::kFtMonitor: return decode(f, node_id, out.monitor);
     case MessageKind::kFtIdentity: return decode(f, node_id, out.identity);
     case MessageKind::kFtWrenchForce: return decode(f, node_id, out.force);
     case MessageKind::kFtWrenchTorque: return decode(f, node_id, out.torque);

@@ -21,6 +21,7 @@
 //   FT_STATUS               0x190   8   no   board->robot  mode, zone, progress, KB counts, fault bits
 //   ROBOT_HEARTBEAT         0x1A0   2   no   robot->board  robot state, alive counter (supervised)
 //   FT_PROGRESS             0x1B0   8   no   board->robot  insertion counts: motions, alignment, learned, Z-
+//   FT_MONITOR              0x1C0   8   no   board->robot  a monitor's report: unit, label, distance, flags
 //   FT_IDENTITY             0x1E0   8   no   board->robot  firmware, commit, configuration, images (4 rows)
 //   FT_WRENCH_FORCE         0x280   8   no   board->robot  Fx Fy Fz, 0.01 N, sample number
 //   FT_WRENCH_TORQUE        0x290   8   no   board->robot  Mx My Mz, 0.001 N·m, sample number
@@ -70,6 +71,7 @@ enum class MessageKind : std::uint8_t {
   kFtStatus,
   kRobotHeartbeat,
   kFtProgress,
+  kFtMonitor,
   kFtIdentity,
   kFtWrenchForce,
   kFtWrenchTorque,
@@ -77,7 +79,7 @@ enum class MessageKind : std::uint8_t {
   kRobotTransfer,
   kFtHeartbeat,
 };
-constexpr std::size_t kMessageCount = 18;
+constexpr std::size_t kMessageCount = 19;
 
 enum class Direction : std::uint8_t { kBoardToRobot, kRobotToBoard };
 
@@ -108,6 +110,7 @@ constexpr MessageInfo kMessages[kMessageCount] = {
     {MessageKind::kFtStatus, "FT_STATUS", 0x190, 8, false, Direction::kBoardToRobot},
     {MessageKind::kRobotHeartbeat, "ROBOT_HEARTBEAT", 0x1A0, 2, false, Direction::kRobotToBoard},
     {MessageKind::kFtProgress, "FT_PROGRESS", 0x1B0, 8, false, Direction::kBoardToRobot},
+    {MessageKind::kFtMonitor, "FT_MONITOR", 0x1C0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtIdentity, "FT_IDENTITY", 0x1E0, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchForce, "FT_WRENCH_FORCE", 0x280, 8, false, Direction::kBoardToRobot},
     {MessageKind::kFtWrenchTorque, "FT_WRENCH_TORQUE", 0x290, 8, false, Direction::kBoardToRobot},
@@ -505,6 +508,27 @@ struct RobotPoseRotation {
   std::int16_t roll_cdeg, pitch_cdeg, yaw_cdeg;  // 0.01°
 };
 
+// FT_MONITOR: one report of a monitor (docs/can-protocol.md, "FT_MONITOR"). The contact-state map
+// (monitor 0) reports the winning unit's column and row, its label (kMonitorNoLabel: unlabelled),
+// the distance to it in 1/4096 of a full scale (saturated at 65535) and the flags; `sequence`
+// counts its reports (wraps at 255).
+constexpr std::uint8_t kMonitorNoLabel = 0xFF;
+constexpr std::uint8_t kMonitorFlagUnknownSample = 0x01;  // this sample is farther than mu from every unit
+constexpr std::uint8_t kMonitorFlagUnknownState = 0x02;   // unknown for the configured run of samples
+constexpr std::uint8_t kMonitorFlagTimingAlarm = 0x04;    // reserved: a region out of its time window
+constexpr std::uint8_t kMonitorFlagInContact = 0x08;      // the force says contact (only then unknown counts)
+constexpr std::uint8_t kMonitorFlagStopAsked = 0x10;      // the monitor asked for a stop on this sample
+constexpr std::uint8_t kMonitorFlagMask = 0x1F;
+struct FtMonitor {
+  static constexpr MessageKind kKind = MessageKind::kFtMonitor;
+  std::uint8_t monitor;  // 0 contact-state map (the monitor bit of FT_HEARTBEAT)
+  std::uint8_t flags;    // kMonitorFlag*; other bits refused
+  std::uint8_t unit_x, unit_y;
+  std::uint8_t label;
+  std::uint16_t distance;  // 1/4096 full scale
+  std::uint8_t sequence;
+};
+
 // FT_IDENTITY: what the board carries, in four rows (byte 0) the board sends in order after
 // ROBOT_COMMAND identify. Only the row's fields are carried (encode() writes zeros for the rest;
 // decode() leaves them 0). Its images are then listed by the transfer's list (FT_TRANSFER).
@@ -573,6 +597,7 @@ Status encode(const RobotToolOrientation& m, std::uint8_t node_id, CanFrame& out
 Status encode(const FtStatus& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtProgress& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtIdentity& m, std::uint8_t node_id, CanFrame& out);  // + a row above 3
+Status encode(const FtMonitor& m, std::uint8_t node_id, CanFrame& out);   // + a flag bit not defined
 Status encode(const RobotHeartbeat& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchForce& m, std::uint8_t node_id, CanFrame& out);
 Status encode(const FtWrenchTorque& m, std::uint8_t node_id, CanFrame& out);
@@ -593,6 +618,7 @@ DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotToolOrientatio
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtStatus& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtProgress& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtIdentity& out);  // kBadValue: a row above 3
+DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtMonitor& out);   // kBadValue: an undefined flag
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, RobotHeartbeat& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchForce& out);
 DecodeResult decode(const CanFrame& f, std::uint8_t node_id, FtWrenchTorque& out);
@@ -616,6 +642,7 @@ struct AnyMessage {
   FtStatus status;
   RobotHeartbeat robot_heartbeat;
   FtProgress progress;
+  FtMonitor monitor;
   FtIdentity identity;
   FtWrenchForce force;
   FtWrenchTorque torque;

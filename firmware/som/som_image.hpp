@@ -132,24 +132,37 @@ bool write_image_header(const Shape& shape, std::uint16_t k_q8, std::uint32_t mu
 // True when a name field of kLabelNameBytes holds a NUL and only printable ASCII before it.
 bool label_name_valid(const char* name);
 
+// Every check decode_image() makes for a map of capacity W x H x N, changing nothing: what an
+// image transfer asks before it stores an image. `out` holds the header when kNone. O(size).
+template <int W, int H, int N>
+ImageRefusal check_image(const std::uint8_t* data, std::size_t len, ImageHeader& out) {
+  const ImageRefusal r = read_image_header(data, len, out);
+  if (r != ImageRefusal::kNone) return r;
+  if (out.shape.width > W || out.shape.height > H || out.shape.inputs > N) return ImageRefusal::kCapacity;
+  const int units = out.shape.width * out.shape.height;
+  const int n = out.shape.inputs;
+  const std::uint8_t* labels = data + kImageHeaderBytes + 8u * n + kLabelNameBytes * out.label_count;
+  const std::uint8_t* weights = labels + units;
+  for (int i = 0; i < units; ++i) {
+    if (labels[i] != kUnlabelled && labels[i] >= out.label_count) return ImageRefusal::kInvalidField;
+  }
+  for (int i = 0; i < units * n; ++i) {
+    if (!component_valid(static_cast<std::int16_t>(get_le16(weights + 2 * i)))) return ImageRefusal::kInvalidField;
+  }
+  return ImageRefusal::kNone;
+}
+
 // Decodes an image into `map` and `description`: all or nothing (GUARANTEES).
 template <int W, int H, int N>
 ImageRefusal decode_image(const std::uint8_t* data, std::size_t len, SelfOrganizingMap<W, H, N>& map,
                           ImageDescription& description) {
   ImageHeader h;
-  const ImageRefusal r = read_image_header(data, len, h);
+  const ImageRefusal r = check_image<W, H, N>(data, len, h);
   if (r != ImageRefusal::kNone) return r;
-  if (h.shape.width > W || h.shape.height > H || h.shape.inputs > N) return ImageRefusal::kCapacity;
   const int units = h.shape.width * h.shape.height;
   const int n = h.shape.inputs;
   const std::uint8_t* labels = data + kImageHeaderBytes + 8u * n + kLabelNameBytes * h.label_count;
   const std::uint8_t* weights = labels + units;
-  for (int i = 0; i < units; ++i) {
-    if (labels[i] != kUnlabelled && labels[i] >= h.label_count) return ImageRefusal::kInvalidField;
-  }
-  for (int i = 0; i < units * n; ++i) {
-    if (!component_valid(static_cast<std::int16_t>(get_le16(weights + 2 * i)))) return ImageRefusal::kInvalidField;
-  }
   // Everything checks: apply (none of these can refuse now).
   (void)map.reshape(h.shape);
   for (int i = 0; i < units; ++i) {

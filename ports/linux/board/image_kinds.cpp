@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "config/board_config.hpp"
 #include "transfer/transfer.hpp"
 
 namespace ftskill::board {
@@ -12,6 +13,33 @@ constexpr const char* kKindNames[kLastNamedKind] = {"kb",            "kb-network
                                                     "quality-rules", "policy",     "key"};
 
 std::string bytes(std::uint32_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
+
+// A configuration mismatch, in the words of the kind's owner (docs/can-protocol.md, "The kinds
+// this build takes"): a configuration record names the field and the rule it breaks; a map what
+// in it does not fit the board.
+std::string mismatch(std::uint8_t kind, std::uint32_t detail) {
+  if (kind == 3) {
+    const std::size_t field = detail & 0xFFFFu;
+    const std::string name = field < config::kFieldCount ? config::field(field).name : "field " + std::to_string(field);
+    return "the board's configuration check refused " + name + " (" +
+           config::to_string(static_cast<config::FieldProblem>((detail >> 16) & 0xFFu)) + ")";
+  }
+  if (kind == 4) {
+    static constexpr const char* kAxes[] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz", "?", "?"};
+    switch (detail >> 28) {
+      case 1: return "the map does not have the six F/T inputs the board feeds it";
+      case 2: return "the map was not trained with the fullscale scaling the board normalises with";
+      case 3: {
+        const unsigned axis = (detail >> 24) & 0x7u;
+        char value[32];
+        std::snprintf(value, sizeof value, "%.3f %s", (detail & 0xFFFFFFu) / 1000.0, axis < 3 ? "N" : "N m");
+        return std::string("the map was trained with another full scale of ") + kAxes[axis] + " than the board's " + value;
+      }
+      default: break;
+    }
+  }
+  return "the image does not match the configuration the board runs (the board's word: " + hex32(detail) + ")";
+}
 
 std::string explain(proto::TransferRefusal reason, std::uint32_t detail, std::uint8_t kind, Step step,
                     std::uint32_t ours) {
@@ -38,8 +66,7 @@ std::string explain(proto::TransferRefusal reason, std::uint32_t detail, std::ui
     case R::kCrc:
       return "the board computed CRC-32 " + hex32(detail) + " over what it received, the image's is " +
              hex32(ours) + " (a frame was corrupted on the way; nothing was applied)";
-    case R::kConfigurationMismatch:
-      return "the image does not match the configuration the board runs (the board's word: " + hex32(detail) + ")";
+    case R::kConfigurationMismatch: return mismatch(kind, detail);
     case R::kBusy: return "a strategy moves the robot; send it again when the robot is still";
     case R::kStoreFull: return "the board's store has room for " + bytes(detail) + " only";
     case R::kOutOfSequence:

@@ -99,6 +99,17 @@ DemoResult run_demo(CaptureWriter& capture, const DemoOptions& options) {
       w.my = -0.04f;
       w.mz = 0.001f * static_cast<float>(t / 10000);
       (void)board.queue_wrench(w, sample++);
+      if (inserting) {
+        // A contact-state monitor's report beside the wrench (the demo's map: a 22 x 15 lattice).
+        proto::FtMonitor mon{};
+        mon.flags = proto::kMonitorFlagInContact;
+        mon.unit_x = static_cast<std::uint8_t>(sample % 22);
+        mon.unit_y = static_cast<std::uint8_t>(sample % 15);
+        mon.label = static_cast<std::uint8_t>(sample % 6);
+        mon.distance = static_cast<std::uint16_t>(400 + sample);
+        mon.sequence = static_cast<std::uint8_t>(sample);
+        (void)board.queue_monitor(mon);
+      }
     }
     if (t % 100000 == 50000) {
       proto::FtStatus st{};

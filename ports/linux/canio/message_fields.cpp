@@ -215,6 +215,10 @@ std::vector<FieldValue> fields_of(const proto::AnyMessage& m) {
     case K::kFtProgress:
       return {field("Motions", m.progress.motions), field("AlignmentMotions", m.progress.alignment_motions),
               field("PatternsLearned", m.progress.patterns_learned), field("ZMinusMotions", m.progress.z_minus_motions)};
+    case K::kFtMonitor:
+      return {field("Monitor", m.monitor.monitor), field("Flags", m.monitor.flags), field("UnitX", m.monitor.unit_x),
+              field("UnitY", m.monitor.unit_y), field("Label", m.monitor.label),
+              field("Distance", m.monitor.distance, 1.0 / 4096), field("Sequence", m.monitor.sequence)};
     case K::kFtIdentity: return fields_of(m.identity);
     case K::kFtWrenchForce:
       return {field("Fx", m.force.fx, 0.01), field("Fy", m.force.fy, 0.01), field("Fz", m.force.fz, 0.01),
@@ -326,6 +330,16 @@ proto::AnyMessage message_from_fields(proto::MessageKind kind, const std::vector
         else if (n == "AlignmentMotions") m.progress.alignment_motions = static_cast<std::uint16_t>(v);
         else if (n == "PatternsLearned") m.progress.patterns_learned = static_cast<std::uint16_t>(v);
         else if (n == "ZMinusMotions") m.progress.z_minus_motions = static_cast<std::uint16_t>(v);
+        else known = false;
+        break;
+      case K::kFtMonitor:
+        if (n == "Monitor") m.monitor.monitor = static_cast<std::uint8_t>(v);
+        else if (n == "Flags") m.monitor.flags = static_cast<std::uint8_t>(v);
+        else if (n == "UnitX") m.monitor.unit_x = static_cast<std::uint8_t>(v);
+        else if (n == "UnitY") m.monitor.unit_y = static_cast<std::uint8_t>(v);
+        else if (n == "Label") m.monitor.label = static_cast<std::uint8_t>(v);
+        else if (n == "Distance") m.monitor.distance = static_cast<std::uint16_t>(v);
+        else if (n == "Sequence") m.monitor.sequence = static_cast<std::uint8_t>(v);
         else known = false;
         break;
       case K::kFtIdentity: known = set_field(m.identity, n, v); break;

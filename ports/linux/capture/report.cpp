@@ -87,6 +87,13 @@ nlohmann::json insertion_json(const Insertion& in, const Dbc& dbc) {
   j["zone_time_s"] = ztime;
   j["zone_sequence"] = zseq;
   j["progress_max_percent"] = in.progress_max;
+  if (in.monitor_reports > 0) {
+    nlohmann::json trace = nlohmann::json::array();
+    for (const auto& u : in.monitor_trace) trace.push_back({u[0], u[1], u[2]});
+    j["monitor"] = {{"reports", in.monitor_reports},   {"in_contact", in.monitor_in_contact},
+                    {"unknown", in.monitor_unknown},   {"unknown_states", in.monitor_unknown_states},
+                    {"trace", trace}};
+  }
   j["fault_bits"] = in.fault_bits;
   nlohmann::json faults = nlohmann::json::array();
   for (const auto& f : in.faults) {

@@ -89,6 +89,11 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
   if (std::any_of(dbc.messages.begin(), dbc.messages.end(), is_progress)) {
     progress_ = role("FT_PROGRESS", {"Motions", "AlignmentMotions", "PatternsLearned", "ZMinusMotions"});
   }
+  // FT_MONITOR is version 2's: quietly absent from an older DBC.
+  const auto is_monitor = [](const DbcMessage& m) { return m.name == "FT_MONITOR"; };
+  if (std::any_of(dbc.messages.begin(), dbc.messages.end(), is_monitor)) {
+    monitor_ = role("FT_MONITOR", {"Monitor", "Flags", "UnitX", "UnitY", "Label"});
+  }
   force_ = role("FT_WRENCH_FORCE", {"Fx", "Fy", "Fz", "Sample"});
   torque_ = role("FT_WRENCH_TORQUE", {"Mx", "My", "Mz", "Sample"});
   fault_ = role("FT_FAULT", {"EmcyCode", "ErrorRegister", "FaultCode", "FaultData"});
@@ -226,6 +231,7 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   else if (mi == torque_.msg) on_wrench(f, false);
   else if (mi == status_.msg) on_status(f);
   else if (mi == progress_.msg) on_progress(f);
+  else if (mi == monitor_.msg) on_monitor(f);
   else if (mi == motion_.msg) on_motion(f);
   else if (mi == ack_.msg) on_ack(f);
   else if (mi == command_.msg) on_command(f);
@@ -516,6 +522,23 @@ void SessionAnalysis::on_progress(const CaptureFrame& f) {
   ins.board_alignment = static_cast<unsigned>(value(progress_, 1, f));
   ins.board_learned = static_cast<unsigned>(value(progress_, 2, f));
   ins.board_z_minus = static_cast<unsigned>(value(progress_, 3, f));
+}
+
+void SessionAnalysis::on_monitor(const CaptureFrame& f) {
+  if (cur_ < 0 || value(monitor_, 0, f) != 0) return;  // the contact-state map's, inside an insertion
+  Insertion& ins = r_.insertions[static_cast<std::size_t>(cur_)];
+  const auto flags = static_cast<unsigned>(value(monitor_, 1, f));
+  ++ins.monitor_reports;
+  const bool contact = (flags & 0x08u) != 0, state = (flags & 0x02u) != 0;
+  if (contact) ++ins.monitor_in_contact;
+  if ((flags & 0x01u) != 0) ++ins.monitor_unknown;
+  if (state && !ins.monitor_unknown_state) ++ins.monitor_unknown_states;
+  ins.monitor_unknown_state = state;
+  if (!contact || ins.monitor_trace.size() >= kKeptEvents) return;
+  const int label = static_cast<int>(value(monitor_, 4, f));
+  const std::array<int, 3> unit{static_cast<int>(value(monitor_, 2, f)), static_cast<int>(value(monitor_, 3, f)),
+                                label == 255 ? -1 : label};
+  if (ins.monitor_trace.empty() || ins.monitor_trace.back() != unit) ins.monitor_trace.push_back(unit);
 }
 
 void SessionAnalysis::on_wrench(const CaptureFrame& f, bool force) {

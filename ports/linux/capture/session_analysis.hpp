@@ -122,6 +122,13 @@ struct Insertion {
   RunningStats every_wrench_to_correction;
   double x_um = 0.0, y_um = 0.0, z_um = 0.0, rz_mdeg = 0.0;  // path rebuilt from the corrections
 
+  // FT_MONITOR of the contact-state map (monitor 0) during the insertion: its reports, those in
+  // contact, unknown samples, unknown states begun, and the winner trace of the contact reports
+  // (unit column, row, label; consecutive repeats once, the first kKeptEvents).
+  std::uint64_t monitor_reports = 0, monitor_in_contact = 0, monitor_unknown = 0, monitor_unknown_states = 0;
+  bool monitor_unknown_state = false;
+  std::vector<std::array<int, 3>> monitor_trace;
+
   // FT_PROGRESS, the board's own counts of this insertion (the last frame that belongs to it).
   bool have_progress = false;
   unsigned board_motions = 0, board_alignment = 0, board_learned = 0, board_z_minus = 0;
@@ -235,6 +242,7 @@ class SessionAnalysis {
   void on_stop(const CaptureFrame& f);
   void on_status(const CaptureFrame& f);
   void on_progress(const CaptureFrame& f);
+  void on_monitor(const CaptureFrame& f);
   void on_wrench(const CaptureFrame& f, bool force);
   void on_fault(const CaptureFrame& f);
   std::string value_name(const Role& r, int k, double v) const;
@@ -246,7 +254,7 @@ class SessionAnalysis {
   std::vector<std::int16_t> std_index_;  // standard id -> message index, -1
   std::vector<E2eState> e2e_state_;
   std::vector<double> values_;
-  Role command_, motion_, ack_, stop_, status_, progress_, force_, torque_, fault_;
+  Role command_, motion_, ack_, stop_, status_, progress_, force_, torque_, fault_, monitor_;
   Heartbeat robot_hb_, board_hb_;
   int cur_ = -1;  // index of the open insertion in r_.insertions
   int last_closed_ = -1;  // index of the insertion closed last (FT_PROGRESS after its end)

@@ -58,6 +58,7 @@
 #include "kb_json/kb_json.hpp"
 #include "kb/kb.hpp"
 #include "sim/experiment.hpp"
+#include "som/som_image.hpp"
 
 namespace {
 
@@ -95,6 +96,8 @@ struct SimOptions {
   std::string target = "builtin";
   std::string record_path;
   double collision_mm = 0.0;
+  std::string monitor;                      // som:MAP (a board image of `ftskill som export`)
+  std::string monitor_reaction = "report";  // report | stop
 };
 
 // Where the collision run starts: beside the hole, the peg's bottom over the part's flat top face
@@ -304,6 +307,31 @@ nlohmann::json outcome_json(const ftskill::sim::InsertionOutcome& r) {
           {"final_rz_deg", r.final_rz_deg}};
 }
 
+// --monitor: the contact-state monitor's reports of one insertion (FT_MONITOR off the bus).
+nlohmann::json monitor_json(const ftskill::sim::InsertionOutcome::Monitor& m) {
+  nlohmann::json trace = nlohmann::json::array();
+  for (const auto& u : m.trace) trace.push_back({u[0], u[1], u[2]});
+  return {{"reports", m.reports},       {"in_contact", m.in_contact}, {"unknown", m.unknown},
+          {"unknown_states", m.unknown_states}, {"trace", trace}};
+}
+
+// --monitor som:MAP: the map's board image, checked as the board checks its own part (the rest,
+// its full scales against the board's, is the board's answer to the transfer).
+std::vector<std::uint8_t> read_map_file(const std::string& spec) {
+  if (spec.rfind("som:", 0) != 0) throw CommandError(kExitUsage, "--monitor: expected som:MAP, got '" + spec + "'");
+  const std::string path = spec.substr(4);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError(kExitBadInput, "--monitor " + path + ": cannot read the file");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ftskill::som::ImageHeader h;
+  const ftskill::som::ImageRefusal r = ftskill::som::read_image_header(bytes.data(), bytes.size(), h);
+  if (r != ftskill::som::ImageRefusal::kNone) {
+    throw CommandError(kExitBadInput, "--monitor " + path + ": not a map image (" + ftskill::som::to_string(r) +
+                                          "; `ftskill som export --board` writes one)");
+  }
+  return bytes;
+}
+
 int run_sim(const SimOptions& o) {
   using namespace ftskill::sim;
   ExperimentSettings s;
@@ -343,6 +371,8 @@ int run_sim(const SimOptions& o) {
   s.record_path = o.record_path;
   const bool kb_file = o.kb != "acq" && o.kb != "gvn";
   if (kb_file) s.kb_image = read_kb_file(o.kb);
+  if (!o.monitor.empty()) s.map_image = read_map_file(o.monitor);
+  s.monitor_stop = o.monitor_reaction == "stop";
 
   std::vector<Offset> offsets;
   if (!o.offsets_path.empty()) {
@@ -383,6 +413,9 @@ int run_sim(const SimOptions& o) {
   std::unique_ptr<Experiment> experiment;
   try {
     experiment = std::make_unique<Experiment>(s, capture.get());
+  } catch (const ImageRefused& e) {
+    const bool map = std::string(e.what()).find("contact-state map") != std::string::npos;
+    throw CommandError(kExitBadInput, (map ? "--monitor " + o.monitor : "--kb " + o.kb) + ": " + e.what());
   } catch (const std::invalid_argument& e) {
     if (!kb_file) throw;
     throw CommandError(kExitBadInput, std::string("--kb ") + o.kb + ": " + e.what());
@@ -468,6 +501,7 @@ int run_sim(const SimOptions& o) {
                    r.success ? "ok" : "FAILED", r.stop.c_str(), r.total_motions, successes, i + 1);
     }
     j["insertions"].push_back(outcome_json(r));
+    if (!o.monitor.empty()) j["insertions"].back()["monitor"] = monitor_json(r.monitor);
     runs.push_back(std::move(r));
   }
   try {
@@ -503,6 +537,21 @@ int run_sim(const SimOptions& o) {
   std::printf("summary: success %d/%zu (%.1f %%), mean alignment motions %.1f, mean total motions %.1f, new patterns "
               "%d, max peak force %.2f N, max peak torque %.3f N m\n",
               successes, runs.size(), 100.0 * successes / n, sum_align / n, sum_total / n, new_patterns, max_f, max_m);
+  if (!o.monitor.empty()) {
+    int reports = 0, contact = 0, unknown = 0, states = 0, flagged = 0;
+    for (const auto& r : runs) {
+      reports += r.monitor.reports;
+      contact += r.monitor.in_contact;
+      unknown += r.monitor.unknown;
+      states += r.monitor.unknown_states;
+      if (2 * r.monitor.unknown > r.monitor.in_contact && r.monitor.in_contact > 0) ++flagged;  // docs/som.md
+    }
+    j["monitor"] = {{"reaction", o.monitor_reaction}, {"reports", reports}, {"in_contact", contact},
+                    {"unknown", unknown}, {"unknown_states", states}, {"flagged_runs", flagged}};
+    std::printf("monitor: %d reports, %d in contact, %d unknown (%.1f %% of those), %d unknown states, %d of %zu runs "
+                "flagged unknown\n",
+                reports, contact, unknown, contact > 0 ? 100.0 * unknown / contact : 0.0, states, flagged, runs.size());
+  }
   std::printf("performance: %.2f s wall, %.2f insertions/s, physics %.0f %% / firmware core %.0f %% of the loop\n", wall,
               n / wall, busy > 0 ? 100.0 * share.physics_s / busy : 0.0, busy > 0 ? 100.0 * share.firmware_s / busy : 0.0);
   if (!o.json_path.empty()) write_text(o.json_path, j.dump(2) + "\n");
@@ -540,6 +589,10 @@ void register_sim(CLI::App& app) {
   cmd->add_option("--chamfer", o->chamfer, "45-degree chamfer width in mm, or none")->capture_default_str();
   cmd->add_option("--clearance", o->clearance_mm, "diametral clearance in mm")->capture_default_str();
   cmd->add_option("--friction", o->friction, "Coulomb friction coefficient")->capture_default_str();
+  cmd->add_option("--monitor", o->monitor,
+                  "som:MAP: push the contact-state map MAP (ftskill som export --board) and run the monitor");
+  cmd->add_option("--monitor-reaction", o->monitor_reaction, "report (default) or stop on an unknown contact state")
+      ->check(CLI::IsMember({"report", "stop"}))->capture_default_str();
   cmd->add_option("--kb", o->kb, "acq (acquire the ACQ-PKB here first), gvn (given PKB) or FILE")->capture_default_str();
   cmd->add_option("--learning", o->learning, "on-line learning on or off")
       ->check(CLI::IsMember({"on", "off"}))

@@ -10,6 +10,7 @@
 #include "core/bytes.hpp"
 #include "nnc/nnc_strategy.hpp"
 #include "persist/record_store.hpp"
+#include "som/som_image.hpp"
 #include "kb/kb.hpp"
 #include "lockstep/lockstep.hpp"
 #include "lockstep_board/lockstep_board.hpp"
@@ -112,6 +113,7 @@ Experiment::Experiment(const ExperimentSettings& s, canio::CaptureWriter* captur
   // (`--kb FILE`) goes onto it over CAN meanwhile, as `ftskill board push` puts one on a real board.
   const std::uint64_t boot_end_us = clock_.now_us() + 400000;
   if (base != nullptr) push_knowledge_base(*base);
+  if (!s.map_image.empty()) push_map(s.map_image, s.monitor_stop);
   if (clock_.now_us() >= boot_end_us) throw std::runtime_error("the knowledge-base transfer outlasted the board's boot");
   run_until([] { return false; }, static_cast<double>(boot_end_us - clock_.now_us()) * 1e-6);
   // The board tells what it took over CAN: its FT_STATUS must count the pushed KB.
@@ -130,12 +132,36 @@ void Experiment::push_knowledge_base(const kb::KnowledgeBase& base) {
   std::vector<std::uint8_t> payload(4 + n.value());
   put_le32(payload.data(), static_cast<std::uint32_t>(n.value()));
   std::copy(image.begin(), image.begin() + static_cast<std::ptrdiff_t>(n.value()), payload.begin() + 4);
+  push_image(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, payload, "knowledge base");
+}
+
+void Experiment::push_image(std::uint8_t kind, std::uint16_t layout, const std::vector<std::uint8_t>& bytes,
+                            const char* what) {
   // The integrator's tool on the cell's bus: an endpoint of its own; time passes one tick a wait.
   board::CanTransferPort port(network_.endpoint(kToolEndpoint), settings_.robot.node_id, [this] { tick(); }, 0);
   board::TransferClient client(port, clock_);
-  const board::Outcome r =
-      client.write(persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, payload.data(), payload.size());
-  if (!r.ok()) throw std::runtime_error("the board refused the pushed knowledge base: " + r.message);
+  const board::Outcome r = client.write(kind, layout, bytes.data(), bytes.size());
+  if (!r.ok()) throw ImageRefused(std::string("the board refused the pushed ") + what + ": " + r.message);
+}
+
+void Experiment::push_map(const std::vector<std::uint8_t>& image, bool stop_on_unknown) {
+  push_image(persist::kKindContactStateMap, som::kImageVersion, image, "contact-state map");
+  robot_.command(proto::RobotCommandCode::kMonitors, 1, stop_on_unknown ? 1u : 0u);
+}
+
+void Experiment::listen(const CanFrame& f) {
+  if (monitor_ == nullptr) return;
+  proto::FtMonitor m{};
+  if (proto::decode(f, settings_.robot.node_id, m) != proto::DecodeResult::kOk || m.monitor != 0) return;
+  ++monitor_->reports;
+  if ((m.flags & proto::kMonitorFlagInContact) != 0) ++monitor_->in_contact;
+  if ((m.flags & proto::kMonitorFlagUnknownSample) != 0) ++monitor_->unknown;
+  const bool state = (m.flags & proto::kMonitorFlagUnknownState) != 0;
+  if (state && !unknown_state_) ++monitor_->unknown_states;
+  unknown_state_ = state;
+  if ((m.flags & proto::kMonitorFlagInContact) == 0) return;  // the trace is of contacts
+  const std::array<int, 3> unit{m.unit_x, m.unit_y, m.label == proto::kMonitorNoLabel ? -1 : m.label};
+  if (monitor_->trace.empty() || monitor_->trace.back() != unit) monitor_->trace.push_back(unit);
 }
 
 Experiment::~Experiment() {
@@ -175,6 +201,7 @@ void Experiment::tick() {
   auto& listener = network_.endpoint(2);
   while (listener.receive(rx)) {
     if (capture_ != nullptr) capture_->write(rx.frame, kCaptureEpochUs + rx.timestamp_us);
+    listen(rx.frame);
   }
 }
 
@@ -293,6 +320,7 @@ AcquisitionOutcome Experiment::acquire_pkb() {
       },
       settings_.acquisition_timeout_s);
   trace_ = nullptr;
+  monitor_ = nullptr;
   const BoardState st = board_state();
   out.pkb_entries = st.pkb_entries;
   out.motions = static_cast<int>(robot_.counters().motions_executed - motions0);
@@ -334,6 +362,8 @@ InsertionOutcome Experiment::run_insertion(const Offset& offset, double press_mm
   run_until([] { return false; }, 0.05);
   robot_.new_episode();
   trace_ = &out.trace;
+  monitor_ = &out.monitor;
+  unknown_state_ = false;
   const std::uint64_t t0 = clock_.now_us();
   const std::uint8_t option = settings_.scene.chamfer_mm > 0 ? 1 : 2;  // chamfered / chamferless rules
   // The seed's end condition: 140 Z- motions of 0.3 mm = 42 mm, three-quarter depth (37.5 mm)
@@ -350,6 +380,7 @@ InsertionOutcome Experiment::run_insertion(const Offset& offset, double press_mm
     run_until([this] { return progress_since_stop_; }, 0.2);
   }
   trace_ = nullptr;
+  monitor_ = nullptr;
   const BoardState st = board_state();
   out.completed = robot_.has_stop() && robot_.last_stop().reason == proto::StopReason::kInsertionComplete;
   out.stop = robot_.has_stop() ? proto::to_string(robot_.last_stop().reason) : "none (time limit)";

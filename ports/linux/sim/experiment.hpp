@@ -32,7 +32,9 @@
 #pragma once
 
 #include <chrono>
+#include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <functional>
 #include <memory>
 #include <string>
@@ -68,6 +70,11 @@ struct ExperimentSettings {
   // push` sends it), from a tool on an endpoint of its own: the board takes it and pre-trains on
   // it instead of the GVN-PKB. Empty: the GVN-PKB.
   std::vector<std::uint8_t> kb_image;
+  // A contact-state map (firmware/som board image, `ftskill som export --board`) pushed onto the
+  // board over CAN after the KB (kind 4), then the monitor switched on with ROBOT_COMMAND
+  // monitors: report only, or stop on an unknown state. Empty: no map, the monitor stays off.
+  std::vector<std::uint8_t> map_image;
+  bool monitor_stop = false;
   double insertion_timeout_s = 120.0;  // simulated time an insertion may take
   double acquisition_timeout_s = 600.0;
   RobotControllerConfig robot{};
@@ -93,6 +100,12 @@ struct MotionSample {
   Wrench wrench;                      // the settled contact wrench, sensor frame (Cell conventions)
 };
 
+// The board refused an image the harness pushed (`--kb FILE`, `--monitor som:MAP`): what it was
+// and the board's refusal in words. A bad input, not a failure of the run.
+struct ImageRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct InsertionOutcome {
   Offset offset;
   bool success = false;      // the board reported completion AND the peg is at three-quarter depth
@@ -107,6 +120,16 @@ struct InsertionOutcome {
   double final_xy_error_mm = 0;  // |x| + |y| at the end (seed 000 Fig. 13)
   double final_rz_deg = 0;       // residual angle at the end (seed 000 Fig. 12)
   std::vector<MotionSample> trace;
+  // What the contact-state monitor reported during the insertion (its FT_MONITOR frames, read off
+  // the bus as a robot would): the reports, the unknown samples and states among them, and the
+  // winner trace (the units the reports named, consecutive repeats once: seed 003 §3.3).
+  struct Monitor {
+    int reports = 0;
+    int in_contact = 0;
+    int unknown = 0;          // reports of an unknown sample
+    int unknown_states = 0;   // reports that began an unknown state
+    std::vector<std::array<int, 3>> trace;  // unit x, unit y, label (-1 unlabelled)
+  } monitor;
 };
 
 struct AcquisitionOutcome {
@@ -177,6 +200,13 @@ class Experiment {
   // `--kb FILE`: the KB onto the board over CAN (kind 1), from the tool's endpoint, the board's
   // transfer protocol end to end; throws with the board's refusal in words.
   void push_knowledge_base(const kb::KnowledgeBase& base);
+  // --monitor som:MAP: the map onto the board over CAN (kind 4), then ROBOT_COMMAND monitors.
+  void push_map(const std::vector<std::uint8_t>& image, bool stop_on_unknown);
+  void push_image(std::uint8_t kind, std::uint16_t layout, const std::vector<std::uint8_t>& bytes, const char* what);
+  // Every frame on the bus passes here (the capture listener's): the monitor's reports.
+  void listen(const CanFrame& f);
+  InsertionOutcome::Monitor* monitor_ = nullptr;  // the insertion's, while one runs
+  bool unknown_state_ = false;
   // The simulated bus: 0 the board (or the bridge to a lockstep board), 1 the robot controller,
   // 2 the capture listener, 3 an integrator's tool (`ftskill board`'s place on a real cell).
   static constexpr int kToolEndpoint = 3;

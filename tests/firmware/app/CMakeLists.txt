@@ -5,7 +5,7 @@ ftskill_add_cpputest(test_app SOURCES application_test.cpp acquisition_rate_test
 add_library(fw_app_8k STATIC ${PROJECT_SOURCE_DIR}/firmware/app/application.cpp ${PROJECT_SOURCE_DIR}/firmware/app/board_images.cpp
             ${PROJECT_SOURCE_DIR}/firmware/app/stored_configuration.cpp)
 target_include_directories(fw_app_8k PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(fw_app_8k PUBLIC fw_core fw_sched fw_nnc fw_ft fw_proto fw_persist fw_config fw_transfer
+target_link_libraries(fw_app_8k PUBLIC fw_core fw_sched fw_nnc fw_ft fw_proto fw_persist fw_config fw_transfer fw_som
                       PRIVATE ftskill_firmware_rules)
 target_compile_definitions(fw_app_8k PUBLIC FTSKILL_FT_RATE_HZ=8000)
 add_dependencies(fw_app_8k ftskill_build_info)

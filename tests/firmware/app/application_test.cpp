@@ -11,6 +11,7 @@
 #include "core/bytes.hpp"
 #include "core/crc.hpp"
 #include "doubles/can_bus_spy.hpp"
+#include "firmware/som/board_map.hpp"
 #include "doubles/fake_clock.hpp"
 #include "firmware/skill/fake_cell.hpp"
 #include "platform/ram_flash.hpp"
@@ -743,8 +744,8 @@ TEST(Application, TheRobotSelectsAnOfferedStrategyAndTheHeartbeatSaysWhichInVers
   cell.run(app, cell.clock.now_us() + 20000);
   CHECK_EQUAL(2u, app.counters().commands_refused);
   CHECK_EQUAL(static_cast<int>(skill::Mode::kInsertion), static_cast<int>(app.nnc().controller().status().mode));
-  // Monitors is a version-2 command this board does not take yet.
-  cell.robot.send_command(proto::RobotCommandCode::kMonitors, cell.clock.now_us());
+  // A monitor this board does not have (bit 1, the quality evaluator) is refused.
+  cell.robot.send_command(proto::RobotCommandCode::kMonitors, cell.clock.now_us(), 2);
   cell.run(app, cell.clock.now_us() + 20000);
   CHECK_EQUAL(3u, app.counters().commands_refused);
 }
@@ -1182,4 +1183,108 @@ TEST(Application, AStoreErasedToItsWarningLevelSetsTheFlashWearBit) {
   cell.run(app, cell.clock.now_us() + 300000);
   CHECK_TRUE((cell.robot.statuses.back().fault_bits & proto::kFaultBitFlashWear) != 0);
   CHECK_EQUAL(1u, app.identity_frame(3).max_sector_erases);
+}
+
+// ---- the contact-state monitor (seed 003) -------------------------------------------------------
+
+namespace {
+
+// The cell's two contact states at a 2 N / 0.04 N·m full scale: the chamfer pressed straight, and
+// pressed with a lateral force.
+constexpr double kPressed[6] = {0, 0, -2000, 0, 0, 0};
+constexpr double kPressedSideways[6] = {1500, 0, -2000, 0, 0, 0};
+
+void normalise_to_the_chamfer(ApplicationConfig& c) {
+  for (int i = 0; i < 3; ++i) c.ft.normalisation.full_scale[i] = 2.0f;
+}
+
+}  // namespace
+
+TEST(Application, AMapPushedOverCanRunsTheMonitorOnEveryContactSampleAndItsFramesGoOut) {
+  cell.model.x_um = -300;
+  normalise_to_the_chamfer(cell.config);
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  CHECK_FALSE(app.contact_monitor().running());
+  CHECK_EQUAL(0, cell.robot.heartbeats.back().monitors);
+  TransferRobot robot(cell, app);
+  const std::vector<std::uint8_t> map =
+      test::two_state_map(kPressed, kPressedSideways, cell.config.ft.normalisation.full_scale, 4000);
+  CHECK_TRUE(robot.write(persist::kKindContactStateMap, som::kImageVersion, map).command ==
+             proto::FtTransferCommand::kCommitted);
+  CHECK_TRUE(app.contact_monitor().running());
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, 60000000, [&] { return app.nnc().controller().status().mode == skill::Mode::kDone; });
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_EQUAL(static_cast<int>(skill::Mode::kDone), static_cast<int>(app.nnc().controller().status().mode));
+  CHECK_EQUAL(1, cell.robot.heartbeats.back().monitors);  // FT_HEARTBEAT says the map runs
+  CHECK_EQUAL(1, app.identity_frame(0).monitors);
+  const som::MonitorCounters& m = app.contact_monitor().counters();
+  CHECK_TEXT(m.samples > 20, std::to_string(m.samples).c_str());  // every contact sample, at 1 kHz
+  CHECK_TRUE(app.counters().monitor_frames > 0);
+  CHECK_EQUAL(m.reports, app.counters().monitor_frames);
+  int in_contact = 0;
+  for (const CanFrame& f : cell.bus.sent) {
+    proto::AnyMessage any;
+    if (proto::decode_any(f, proto::kDefaultNodeId, any) != proto::DecodeResult::kOk) continue;
+    if (any.kind != proto::MessageKind::kFtMonitor) continue;
+    if ((any.monitor.flags & proto::kMonitorFlagInContact) != 0) ++in_contact;
+    CHECK_TRUE(any.monitor.label <= 1);
+  }
+  CHECK_TRUE(in_contact > 0);
+  // The robot switches it off: the heartbeat says so.
+  cell.robot.send_command(proto::RobotCommandCode::kMonitors, cell.clock.now_us(), 0);
+  cell.run(app, cell.clock.now_us() + 300000);
+  CHECK_FALSE(app.contact_monitor().running());
+  CHECK_EQUAL(0, cell.robot.heartbeats.back().monitors);
+}
+
+TEST(Application, AnUnknownContactStateStopsTheInsertionWhenTheRobotAsksForIt) {
+  cell.model.x_um = -300;
+  normalise_to_the_chamfer(cell.config);
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 400000);
+  TransferRobot robot(cell, app);
+  // mu 0: every contact sample is unknown to this map.
+  const std::vector<std::uint8_t> map =
+      test::two_state_map(kPressed, kPressedSideways, cell.config.ft.normalisation.full_scale, 0);
+  CHECK_TRUE(robot.write(persist::kKindContactStateMap, som::kImageVersion, map).command ==
+             proto::FtTransferCommand::kCommitted);
+  cell.robot.send_command(proto::RobotCommandCode::kMonitors, cell.clock.now_us(), 1, 1);  // run it, stop on unknown
+  cell.run(app, cell.clock.now_us() + 20000);
+  cell.robot.send_command(proto::RobotCommandCode::kInsert, cell.clock.now_us());
+  cell.run(app, cell.clock.now_us() + 20000000, [&] { return !cell.robot.stops.empty(); });
+  CHECK_EQUAL(1u, cell.robot.stops.size());
+  CHECK_TRUE(cell.robot.stops[0].reason == proto::StopReason::kMonitor);
+  CHECK_TRUE(cell.robot.stops[0].fault_code == proto::FaultCode::kMonitorUnknownState);
+  CHECK_FALSE(cell.robot.faults.empty());
+  CHECK_TRUE(cell.robot.faults[0].fault_code == proto::FaultCode::kMonitorUnknownState);
+  CHECK_EQUAL(1u, app.contact_monitor().counters().stops);
+  cell.run(app, cell.clock.now_us() + 200000);
+  CHECK_TRUE((cell.robot.statuses.back().fault_bits & proto::kFaultBitMonitorUnknownState) != 0);
+}
+
+TEST(Application, AMapTrainedWithOtherFullScalesIsRefusedAndAStoredOneIsNotUsed) {
+  Application app(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  cell.run(app, 300000);
+  TransferRobot robot(cell, app);
+  float other[6] = {2.0f, 40.0f, 40.0f, 2.0f, 2.0f, 2.0f};
+  const std::vector<std::uint8_t> map = test::two_state_map(kPressed, kPressedSideways, other, 4000);
+  const proto::FtTransfer refused = robot.write(persist::kKindContactStateMap, som::kImageVersion, map);
+  CHECK_TRUE(refused.command == proto::FtTransferCommand::kRefused);
+  CHECK_TRUE(refused.reason == proto::TransferRefusal::kConfigurationMismatch);
+  CHECK_EQUAL(3u, refused.detail >> 28);            // another full scale
+  CHECK_EQUAL(0u, (refused.detail >> 24) & 0xFu);   // of Fx
+  CHECK_EQUAL(40000u, refused.detail & 0xFFFFFFu);  // the board's, in mN
+  CHECK_FALSE(app.contact_monitor().has_map());
+  // A map stored for this board is not used by a board configured otherwise.
+  const std::vector<std::uint8_t> good =
+      test::two_state_map(kPressed, kPressedSideways, cell.config.ft.normalisation.full_scale, 4000);
+  CHECK_TRUE(robot.write(persist::kKindContactStateMap, som::kImageVersion, good).command ==
+             proto::FtTransferCommand::kCommitted);
+  normalise_to_the_chamfer(cell.config);
+  Application other_board(cell.clock, cell.console, nullptr, cell.bus, cell.front_end, cell.storage, cell.config);
+  CHECK_FALSE(other_board.boot().map_loaded);
+  CHECK_TRUE(other_board.boot().map_check.fit == som::MapFit::kFullScaleMismatch);
+  CHECK_FALSE(other_board.contact_monitor().running());
 }

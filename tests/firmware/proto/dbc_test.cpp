@@ -407,7 +407,7 @@ TEST(Dbc, EveryFaultCauseGoesOnTheWireAsTheDbcNamesIt) {
     CHECK_TEXT(name == proto::to_string(w.stop) || name == proto::to_string(w.code),
                (cause + " sets bit " + std::to_string(bit) + " '" + name + "'").c_str());
   }
-  CHECK_EQUAL(7, with_a_bit);  // three overloads, sensor, motion failed, two unknown contacts
+  CHECK_EQUAL(8, with_a_bit);  // three overloads, sensor, motion failed, two unknown contacts, the monitor
   // A value outside the causes goes out as a contract violation, never as "none".
   CHECK_TRUE(proto::on_the_wire(static_cast<Fault>(kFaultCount)).code == proto::FaultCode::kContractViolation);
 }

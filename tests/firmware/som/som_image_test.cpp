@@ -38,7 +38,9 @@ ImageDescription description(int labels) {
   }
   d.label_count = static_cast<std::uint8_t>(labels);
   for (int l = 0; l < labels; ++l) {
-    std::snprintf(d.label_names[l], kLabelNameBytes, "offset_%+d_mm", l - 4);
+    char name[32];
+    std::snprintf(name, sizeof name, "offset_%+d_mm", l - 4);
+    for (std::size_t c = 0; c + 1 < kLabelNameBytes && name[c] != '\0'; ++c) d.label_names[l][c] = name[c];
   }
   return d;
 }

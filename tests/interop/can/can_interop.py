@@ -68,7 +68,7 @@ def check_canmatrix_dbc(args):
     expected = sorted(["FT_FAULT", "FT_STOP", "ROBOT_COMMAND", "FT_MOTION", "ROBOT_MOTION_ACK",
                        "ROBOT_TOOL_ORIENTATION", "FT_STATUS", "ROBOT_HEARTBEAT", "FT_PROGRESS", "FT_WRENCH_FORCE",
                        "FT_WRENCH_TORQUE", "FT_TRANSFER", "ROBOT_TRANSFER", "FT_HEARTBEAT", "ROBOT_POSE_XY",
-                       "ROBOT_POSE_Z", "ROBOT_POSE_ROTATION", "FT_IDENTITY"])
+                       "ROBOT_POSE_Z", "ROBOT_POSE_ROTATION", "FT_IDENTITY", "FT_MONITOR"])
     if names != expected:
         fail("canmatrix sees %s" % names)
     # canmatrix decodes every frame of the demo capture with our DBC; the raw values must equal

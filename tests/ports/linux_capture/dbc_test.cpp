@@ -12,7 +12,7 @@ TEST_GROUP(Dbc){};
 
 TEST(Dbc, ReadsTheProtocolDbc) {
   const Dbc db = parse_dbc_file(FTSKILL_SOURCE_DIR "/docs/ftskill.dbc");
-  CHECK_EQUAL(18u, db.messages.size());
+  CHECK_EQUAL(19u, db.messages.size());
   CHECK_EQUAL(0x1B1u, db.find("FT_PROGRESS")->id);
   const DbcMessage* m = db.find("FT_MOTION");
   CHECK(m != nullptr);

@@ -122,3 +122,11 @@ sim_golden(gvn_pcap 0 96afe5fd4a73a97ad79ba9d14b5eb9a02b7fb123329741d5de399db934
 sim_golden(target_host 0 db26f9c3a5a90a0a13ac4546ea09f6b4a8f8be39df53b1af21911273543c5d4f
   RECORD 134293eaf9f68769fe4a3f2124d25987e2dca0c133f36c221c15ed3d0ccf3043
   ARGS --kb gvn --seed 1 --offsets ${golden_offsets} --target host)
+# The contact-state monitor in the simulated cell (sim_monitor.cmake): a map of the cell's own
+# contacts pushed over CAN, its reports on the bus, and the board's refusal of a map of other full
+# scales; on the built-in board and on the lockstep composition.
+foreach(target builtin host)
+  add_test(NAME cli.sim.monitor_som_map_${target}
+    COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DPYTHON=/usr/bin/python3 -DTARGET=${target}
+            -DWORK=${sim_out}/monitor_${target} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_monitor.cmake)
+endforeach()
