@@ -5,7 +5,7 @@
 //   ftskill som train --data FILE... --size WxH [--topology rect|hexa] [--neighbourhood bubble|gaussian]
 //                     [--init random|linear] [--init-map MAP] [--order STEPS,ALPHA,RADIUS]
 //                     [--tune STEPS,ALPHA,RADIUS] [--seed N] [--scale none|fullscale|zscore]
-//                     [--force-full-scale N] [--torque-full-scale NM] [--sample-rate HZ]
+//                     [--force-full-scale N] [--torque-full-scale NM] [--mz-full-scale NM] [--sample-rate HZ]
 //                     [--window MS] --out MAP
 //   ftskill som label --map MAP --data FILE... [--mu D | --mu-quantile Q --mu-margin M] [--out MAP]
 //   ftskill som eval --map MAP --data FILE... [--json FILE]
@@ -112,6 +112,7 @@ struct TrainOptions {
                     tune = "10000,0.02,3", scale = "fullscale", out;
   std::uint32_t seed = 1;
   double force_fs = 40.0, torque_fs = 2.0;
+  double mz_fs = 0.0;  // Mz's own full scale (the board's third: `ftskill sim --full-scale F,M,MZ`); 0: torque_fs
   int sample_rate = 1000, window = 0;
 };
 
@@ -142,6 +143,11 @@ int run_train(const TrainOptions& o) {
   m.columns = d.data.columns;
   m.scaling = kind;
   m.scale = sh::fit_scaling(kind, d.data, o.force_fs, o.torque_fs);
+  if (kind == sh::ScaleKind::kFullScale && o.mz_fs > 0) {
+    for (std::size_t k = 0; k < m.columns.size(); ++k) {
+      if (m.columns[k] == "mz") m.scale.full_scale[k] = o.mz_fs;
+    }
+  }
   m.force_full_scale_n = o.force_fs;
   m.torque_full_scale_nm = o.torque_fs;
   m.sample_rate_hz = o.sample_rate;
@@ -561,6 +567,10 @@ void register_som(CLI::App& app) {
       ->capture_default_str();
   train->add_option("--torque-full-scale", t->torque_fs, "torque full scale, N m (--scale fullscale)")
       ->check(CLI::Range(0.001, 100000.0))
+      ->capture_default_str();
+  train->add_option("--mz-full-scale", t->mz_fs,
+                    "Mz's own full scale, N m (--scale fullscale; 0: --torque-full-scale), as the board normalises it")
+      ->check(CLI::Range(0.0, 100000.0))
       ->capture_default_str();
   train->add_option("--sample-rate", t->sample_rate, "sample rate of the data, Hz (kept with the map)")
       ->check(CLI::Range(1, 65535))
