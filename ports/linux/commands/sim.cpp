@@ -45,6 +45,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,6 +58,7 @@
 #include "host/exit_code.hpp"
 #include "kb_json/kb_json.hpp"
 #include "kb/kb.hpp"
+#include "sim/descent.hpp"
 #include "sim/experiment.hpp"
 #include "som/som_image.hpp"
 
@@ -73,6 +75,7 @@ struct SimOptions {
   std::string chamfer = "5";
   double clearance_mm = 0.1;
   double friction = 0.3;
+  bool compliant_tilt = false;  // the wrist's rx, ry hinges (SceneParams::compliant_tilt)
   std::string kb = "gvn";
   std::string learning = "on";
   std::string offsets_path;
@@ -96,6 +99,7 @@ struct SimOptions {
   std::string target = "builtin";
   std::string record_path;
   double collision_mm = 0.0;
+  std::string descent_data;                 // FILE: seed 003's straight descents instead of insertions
   std::string monitor;                      // som:MAP (a board image of `ftskill som export`)
   std::string monitor_reaction = "report";  // report | stop
 };
@@ -332,6 +336,36 @@ std::vector<std::uint8_t> read_map_file(const std::string& spec) {
   return bytes;
 }
 
+// --descent-data FILE: one straight guarded descent an offset row (sim/descent.hpp), no board, no
+// correction; the samples from first contact as `ftskill som` data, one run a row:
+// fx,fy,fz,mx,my,mz,run (N, N·m, tool frame; run = the row's number from 1).
+int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s, const std::vector<Offset>& offsets) {
+  using namespace ftskill::sim;
+  Cell cell(s.scene);
+  DescentSettings d;
+  d.noise_n = s.noise_n;
+  d.noise_nm = s.noise_nm;
+  std::mt19937_64 rng(o.seed);
+  std::ostringstream csv;
+  csv << "fx,fy,fz,mx,my,mz,run\n";
+  int contacted = 0;
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    const Descent r = guarded_descent(cell, offsets[i], d, rng);
+    contacted += r.contacted ? 1 : 0;
+    samples += r.samples.size();
+    for (const ftskill::Wrench& w : r.samples) {
+      char line[200];
+      std::snprintf(line, sizeof line, "%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%zu\n", w.fx, w.fy, w.fz, w.mx, w.my, w.mz, i + 1);
+      csv << line;
+    }
+  }
+  write_text(o.descent_data, csv.str());
+  std::printf("descent data: %zu runs, %d with contact, %zu samples (%d a run from first contact) -> %s\n",
+              offsets.size(), contacted, samples, d.window_samples, o.descent_data.c_str());
+  return ftskill::host::kExitOk;
+}
+
 int run_sim(const SimOptions& o) {
   using namespace ftskill::sim;
   ExperimentSettings s;
@@ -347,6 +381,7 @@ int run_sim(const SimOptions& o) {
   }
   s.scene.clearance_mm = o.clearance_mm;
   s.scene.friction = o.friction;
+  s.scene.compliant_tilt = o.compliant_tilt;
   try {
     s.scene.validate();
   } catch (const std::invalid_argument& e) {
@@ -409,6 +444,7 @@ int run_sim(const SimOptions& o) {
     if (!probe) throw CommandError(kExitIoError, "--json: cannot write " + o.json_path);
   }
 
+  if (!o.descent_data.empty()) return run_descents(o, s, offsets);
   const auto wall0 = std::chrono::steady_clock::now();
   std::unique_ptr<Experiment> experiment;
   try {
@@ -589,6 +625,10 @@ void register_sim(CLI::App& app) {
   cmd->add_option("--chamfer", o->chamfer, "45-degree chamfer width in mm, or none")->capture_default_str();
   cmd->add_option("--clearance", o->clearance_mm, "diametral clearance in mm")->capture_default_str();
   cmd->add_option("--friction", o->friction, "Coulomb friction coefficient")->capture_default_str();
+  cmd->add_flag("--compliant-tilt", o->compliant_tilt, "a compliant wrist: the peg may tilt about x and y");
+  cmd->add_option("--descent-data", o->descent_data,
+                  "FILE: a straight guarded descent an offset instead of insertions; the contact samples as "
+                  "ftskill som data (seed 003)");
   cmd->add_option("--monitor", o->monitor,
                   "som:MAP: push the contact-state map MAP (ftskill som export --board) and run the monitor");
   cmd->add_option("--monitor-reaction", o->monitor_reaction, "report (default) or stop on an unknown contact state")

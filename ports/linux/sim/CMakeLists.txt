@@ -9,7 +9,8 @@ endif()
 
 # The cell, the sensor and the robot: no firmware core inside.
 add_library(ftskill_sim STATIC
-  scene.cpp box_collision.cpp cylinder_collision.cpp hole_collision.cpp cell.cpp rule_controller.cpp sim_ft_front_end.cpp robot_controller.cpp)
+  scene.cpp box_collision.cpp cylinder_collision.cpp hole_collision.cpp cell.cpp rule_controller.cpp sim_ft_front_end.cpp robot_controller.cpp
+  descent.cpp)
 target_include_directories(ftskill_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(ftskill_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(ftskill_sim PUBLIC ${MUJOCO_LIBRARY} platform fw_core fw_ft fw_proto PRIVATE ftskill_warnings)

@@ -130,3 +130,8 @@ foreach(target builtin host)
     COMMAND ${CMAKE_COMMAND} -DFTSKILL=$<TARGET_FILE:ftskill> -DPYTHON=/usr/bin/python3 -DTARGET=${target}
             -DWORK=${sim_out}/monitor_${target} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_monitor.cmake)
 endforeach()
+# Seed 003's data (--descent-data): one straight guarded descent an offset row, 100 contact samples
+# each from first contact, as `ftskill som` data (the run column numbers the rows).
+sim_cli_test(descent_data_writes_the_contact_samples_of_every_run 0
+  "descent data: 4 runs, 4 with contact, 400 samples \\(100 a run from first contact\\)"
+  --chamfer none --offsets ${golden_offsets} --descent-data ${sim_out}/descent.csv)

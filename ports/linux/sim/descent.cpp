@@ -1,0 +1,38 @@
+// ports/linux/sim/descent.cpp — see descent.hpp.
+#include "sim/descent.hpp"
+
+#include <cmath>
+
+namespace ftskill::sim {
+
+Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings& s, std::mt19937_64& rng) {
+  Descent out;
+  cell.reset(offset);
+  const double dt = cell.params().timestep_s;
+  const double step_m = s.speed_mm_s * 1e-3 * dt;
+  const int steps_per_sample = std::max(1, static_cast<int>(std::lround(1.0 / (s.rate_hz * dt))));
+  const long long max_steps = static_cast<long long>(s.max_travel_mm * 1e-3 / step_m);
+  std::normal_distribution<double> force_noise(0.0, s.noise_n), moment_noise(0.0, s.noise_nm);
+  for (long long i = 1; i <= max_steps; ++i) {
+    cell.command_increment(0, 0, -step_m, 0);
+    cell.step();
+    if (i % steps_per_sample != 0) continue;
+    cell.refresh();
+    Wrench w = cell.contact_wrench();
+    w.fx += static_cast<float>(force_noise(rng));
+    w.fy += static_cast<float>(force_noise(rng));
+    w.fz += static_cast<float>(force_noise(rng));
+    w.mx += static_cast<float>(moment_noise(rng));
+    w.my += static_cast<float>(moment_noise(rng));
+    w.mz += static_cast<float>(moment_noise(rng));
+    const double f = std::sqrt(static_cast<double>(w.fx) * w.fx + static_cast<double>(w.fy) * w.fy +
+                               static_cast<double>(w.fz) * w.fz);
+    if (!out.contacted && f < s.contact_n) continue;
+    out.contacted = true;
+    out.samples.push_back(w);
+    if (static_cast<int>(out.samples.size()) >= s.window_samples || f > s.max_force_n) break;
+  }
+  return out;
+}
+
+}  // namespace ftskill::sim
