@@ -165,6 +165,12 @@ som_cli(plot_unknown_run_names_the_option RC 2 NEEDS som_labelled
 add_test(NAME agree.som.kohonen_quantization_and_topographic_error
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/agree_with_kohonen.sh $<TARGET_FILE:ftskill> ${w}/agree)
 set_tests_properties(agree.som.kohonen_quantization_and_topographic_error PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:" TIMEOUT 600)
+# The speed goal holds for the optimised build; a sanitizer build (host-asan: no optimisation, every
+# access checked) runs it for the figures only, without the goal.
+set(som_speed_goal 3)
+if(FTSKILL_SANITIZE)
+  set(som_speed_goal 0)
+endif()
 add_test(NAME bench.som.train_vs_kohonen
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench_vs_kohonen.sh $<TARGET_FILE:ftskill> ${w}/bench 20 3)
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench_vs_kohonen.sh $<TARGET_FILE:ftskill> ${w}/bench 20 ${som_speed_goal})
 set_tests_properties(bench.som.train_vs_kohonen PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:" TIMEOUT 600 RUN_SERIAL TRUE)
