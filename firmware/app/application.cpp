@@ -72,7 +72,7 @@ bool strategy_command(const proto::RobotCommand& c, Command& out) {
 }
 
 // The images this build takes over CAN (docs/board.md, "Images over CAN"): the seed 000 knowledge
-// in both forms and the configuration record, each written and read back.
+// in both forms, the configuration record and the contact-state map, each written and read back.
 constexpr ImageRule kImageRules[] = {
     {persist::kKindKnowledgeBase, nnc::kPersistLayoutKbOnly, true, true},
     {persist::kKindKnowledge, nnc::kPersistLayout, true, true},
@@ -522,9 +522,7 @@ transfer::Verdict Application::check_image(std::uint8_t kind, std::uint16_t layo
     if (r.ok()) return transfer::accept();
     if (r.check == config::ImageCheck::kBadField) {
       // The field's index and the rule it breaks (config::FieldProblem): the host names both.
-      return transfer::refuse(TransferRefusal::kConfigurationMismatch,
-                              static_cast<std::uint32_t>(r.field.field) |
-                                  (static_cast<std::uint32_t>(r.field.problem) << 16));
+      return transfer::refuse(TransferRefusal::kConfigurationMismatch, config::refusal_detail(r.field));
     }
     return transfer::refuse(TransferRefusal::kLayoutVersion, config::kImageFormat);
   }
@@ -557,9 +555,7 @@ void Application::image_stored(std::uint8_t kind) {
 }
 
 // A map that does not fit the board: the image's own refusal as the transfer's reason, or (a map
-// trained for another board) configuration mismatch with a detail that says what: bits 28-31 the
-// check (1 not six inputs, 2 not the fullscale scaling, 3 another full scale), bits 24-27 the axis
-// and bits 0-23 the board's full scale of that axis in thousandths (mN, mN·m).
+// trained for another board) configuration mismatch with som::refusal_detail's word.
 transfer::Verdict Application::check_map(const std::uint8_t* bytes, std::size_t n) const {
   using transfer::TransferRefusal;
   const float* full_scale = pipeline_.config().normalisation.full_scale;
@@ -575,12 +571,12 @@ transfer::Verdict Application::check_map(const std::uint8_t* bytes, std::size_t 
           return transfer::refuse(TransferRefusal::kSize, static_cast<std::uint32_t>(BoardImages::kMaxMapImageSize));
         default: return transfer::refuse(TransferRefusal::kLayoutVersion, som::kImageVersion);
       }
-    case som::MapFit::kInputs: return transfer::refuse(TransferRefusal::kConfigurationMismatch, 1u << 28);
-    case som::MapFit::kScaling: return transfer::refuse(TransferRefusal::kConfigurationMismatch, 2u << 28);
+    case som::MapFit::kInputs:
+    case som::MapFit::kScaling:
     case som::MapFit::kFullScaleMismatch: {
       const std::uint32_t fs = static_cast<std::uint32_t>(full_scale[c.axis] * 1000.0f + 0.5f);
       return transfer::refuse(TransferRefusal::kConfigurationMismatch,
-                              (3u << 28) | (static_cast<std::uint32_t>(c.axis) << 24) | (fs & 0xFFFFFFu));
+                              som::refusal_detail(som::MapMismatch{c.fit, c.axis, fs}));
     }
   }
   return transfer::refuse(TransferRefusal::kLayoutVersion, som::kImageVersion);

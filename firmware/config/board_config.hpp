@@ -207,6 +207,22 @@ std::size_t describe(const FieldError& e, char* out, std::size_t cap, const char
 // "min .. max" or "one of a, b, c", in the text form; NUL-terminated; returns the length.
 std::size_t format_range(const FieldRow& row, char* out, std::size_t cap);
 
+// A field error as the detail of an image transfer's refusal (configuration mismatch,
+// docs/can-protocol.md): the field's index in bits 0-15, the problem in bits 16-23; and back (a
+// name only for an index the table has). O(1).
+constexpr std::uint32_t refusal_detail(const FieldError& e) {
+  return static_cast<std::uint32_t>(e.field) | (static_cast<std::uint32_t>(e.problem) << 16);
+}
+inline FieldError field_error_of_detail(std::uint32_t detail) {
+  const std::size_t index = detail & 0xFFFFu;
+  const auto problem = static_cast<FieldProblem>((detail >> 16) & 0xFFu);
+  if (index < kFieldCount) return field_error(index, problem);
+  FieldError e;
+  e.field = static_cast<std::uint16_t>(index);
+  e.problem = problem;
+  return e;
+}
+
 // ---- One field as a word (the image's form; also what a CAN get/set by index carries) ----
 
 std::uint32_t field_word(const BoardConfig& c, std::size_t index);

@@ -83,6 +83,24 @@ struct MapCheck {
   bool ok() const { return fit == MapFit::kFits; }
 };
 
+// A map that does not fit (kInputs, kScaling, kFullScaleMismatch) as the detail of an image
+// transfer's refusal (configuration mismatch, docs/can-protocol.md): bits 28-31 the check (1
+// inputs, 2 scaling, 3 full scale), bits 24-27 the axis, bits 0-23 the board's full scale of that
+// axis in thousandths (mN, mN·m); and back. O(1).
+struct MapMismatch {
+  MapFit fit = MapFit::kFits;
+  std::uint8_t axis = 0;
+  std::uint32_t full_scale_milli = 0;
+};
+constexpr std::uint32_t refusal_detail(const MapMismatch& m) {
+  return ((static_cast<std::uint32_t>(m.fit) - static_cast<std::uint32_t>(MapFit::kImage)) << 28) |
+         (static_cast<std::uint32_t>(m.axis & 0xFu) << 24) | (m.full_scale_milli & 0xFFFFFFu);
+}
+constexpr MapMismatch map_mismatch_of_detail(std::uint32_t detail) {
+  return MapMismatch{static_cast<MapFit>((detail >> 28) + static_cast<std::uint32_t>(MapFit::kImage)),
+                     static_cast<std::uint8_t>((detail >> 24) & 0xFu), detail & 0xFFFFFFu};
+}
+
 struct MonitorCounters {
   std::uint32_t samples = 0;          // judged in contact
   std::uint32_t unknown_samples = 0;  // of them, farther than mu

@@ -3,4 +3,4 @@
 # `ftskill board`; host only.
 add_library(ftskill_board STATIC transfer_client.cpp can_transfer_port.cpp image_kinds.cpp identity.cpp)
 target_include_directories(ftskill_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ftskill_board PUBLIC fw_proto fw_transfer fw_config platform PRIVATE ftskill_warnings)
+target_link_libraries(ftskill_board PUBLIC fw_proto fw_transfer fw_config fw_som platform PRIVATE ftskill_warnings)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "config/board_config.hpp"
+#include "som/som_monitor.hpp"
 #include "transfer/transfer.hpp"
 
 namespace ftskill::board {
@@ -19,21 +20,22 @@ std::string bytes(std::uint32_t n) { return std::to_string(n) + (n == 1 ? " byte
 // in it does not fit the board.
 std::string mismatch(std::uint8_t kind, std::uint32_t detail) {
   if (kind == 3) {
-    const std::size_t field = detail & 0xFFFFu;
-    const std::string name = field < config::kFieldCount ? config::field(field).name : "field " + std::to_string(field);
-    return "the board's configuration check refused " + name + " (" +
-           config::to_string(static_cast<config::FieldProblem>((detail >> 16) & 0xFFu)) + ")";
+    const config::FieldError e = config::field_error_of_detail(detail);
+    const std::string name = e.name != nullptr ? e.name : "field " + std::to_string(e.field);
+    return "the board's configuration check refused " + name + " (" + config::to_string(e.problem) + ")";
   }
   if (kind == 4) {
-    static constexpr const char* kAxes[] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz", "?", "?"};
-    switch (detail >> 28) {
-      case 1: return "the map does not have the six F/T inputs the board feeds it";
-      case 2: return "the map was not trained with the fullscale scaling the board normalises with";
-      case 3: {
-        const unsigned axis = (detail >> 24) & 0x7u;
+    static constexpr const char* kAxes[] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz", "?", "?", "?", "?", "?", "?", "?",
+                                            "?", "?", "?"};
+    const som::MapMismatch m = som::map_mismatch_of_detail(detail);
+    switch (m.fit) {
+      case som::MapFit::kInputs: return "the map does not have the six F/T inputs the board feeds it";
+      case som::MapFit::kScaling: return "the map was not trained with the fullscale scaling the board normalises with";
+      case som::MapFit::kFullScaleMismatch: {
         char value[32];
-        std::snprintf(value, sizeof value, "%.3f %s", (detail & 0xFFFFFFu) / 1000.0, axis < 3 ? "N" : "N m");
-        return std::string("the map was trained with another full scale of ") + kAxes[axis] + " than the board's " + value;
+        std::snprintf(value, sizeof value, "%.3f %s", m.full_scale_milli / 1000.0, m.axis < 3 ? "N" : "N m");
+        return std::string("the map was trained with another full scale of ") + kAxes[m.axis] + " than the board's " +
+               value;
       }
       default: break;
     }

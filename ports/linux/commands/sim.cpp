@@ -58,6 +58,7 @@
 #include "host/exit_code.hpp"
 #include "kb_json/kb_json.hpp"
 #include "kb/kb.hpp"
+#include "persist/record_store.hpp"
 #include "sim/descent.hpp"
 #include "sim/experiment.hpp"
 #include "som/som_image.hpp"
@@ -450,7 +451,7 @@ int run_sim(const SimOptions& o) {
   try {
     experiment = std::make_unique<Experiment>(s, capture.get());
   } catch (const ImageRefused& e) {
-    const bool map = std::string(e.what()).find("contact-state map") != std::string::npos;
+    const bool map = e.kind == ftskill::persist::kKindContactStateMap;
     throw CommandError(kExitBadInput, (map ? "--monitor " + o.monitor : "--kb " + o.kb) + ": " + e.what());
   } catch (const std::invalid_argument& e) {
     if (!kb_file) throw;

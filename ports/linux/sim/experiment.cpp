@@ -141,7 +141,7 @@ void Experiment::push_image(std::uint8_t kind, std::uint16_t layout, const std::
   board::CanTransferPort port(network_.endpoint(kToolEndpoint), settings_.robot.node_id, [this] { tick(); }, 0);
   board::TransferClient client(port, clock_);
   const board::Outcome r = client.write(kind, layout, bytes.data(), bytes.size());
-  if (!r.ok()) throw ImageRefused(std::string("the board refused the pushed ") + what + ": " + r.message);
+  if (!r.ok()) throw ImageRefused(kind, std::string("the board refused the pushed ") + what + ": " + r.message);
 }
 
 void Experiment::push_map(const std::vector<std::uint8_t>& image, bool stop_on_unknown) {

@@ -103,7 +103,8 @@ struct MotionSample {
 // The board refused an image the harness pushed (`--kb FILE`, `--monitor som:MAP`): what it was
 // and the board's refusal in words. A bad input, not a failure of the run.
 struct ImageRefused : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  ImageRefused(std::uint8_t image_kind, const std::string& what) : std::runtime_error(what), kind(image_kind) {}
+  std::uint8_t kind;  // the record kind (persist/record_store.hpp)
 };
 
 struct InsertionOutcome {

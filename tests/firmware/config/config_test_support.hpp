@@ -13,17 +13,9 @@
 
 namespace ftskill::config::fixture {
 
-inline std::uint32_t bits(float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-
-inline float from_bits(std::uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
+// The float-bits helpers are core's (core/bytes.hpp), under the names the tests read.
+inline std::uint32_t bits(float f) { return float_bits(f); }
+inline float from_bits(std::uint32_t u) { return bits_float(u); }
 
 // Sets a field by name through the text form; fails the test on a refusal.
 void set(BoardConfig& c, const char* name, const char* text);
