@@ -1,6 +1,7 @@
 // `ftskill som`: the self-organizing map of seed 003 on the host: train, label, eval, classify,
-// export, plot. The map is the firmware's (firmware/som), trained with the board's integer update. A
-// contract: keep names, options and JSON fields stable (docs/som.md, "ftskill som").
+// export, plot, and the planar peg's samples of seed 003 section 4 (planar-states). The map is the
+// firmware's (firmware/som), trained with the board's integer update. A contract: keep names,
+// options and JSON fields stable (docs/som.md, "ftskill som").
 //
 //   ftskill som train --data FILE... --size WxH [--topology rect|hexa] [--neighbourhood bubble|gaussian]
 //                     [--init random|linear] [--init-map MAP] [--order STEPS,ALPHA,RADIUS]
@@ -12,6 +13,9 @@
 //   ftskill som classify --map MAP --data FILE
 //   ftskill som export --map MAP --board FILE
 //   ftskill som plot --map MAP [--data FILE [--run RUN]] --out DIR
+//   ftskill som planar-states --out FILE [--states LIST] [--samples N] [--seed N] [--no-angle]
+//                             [--peg-width MM] [--peg-length MM] [--clearance MM] [--depth MM]
+//                             [--max-angle DEG] [--force MIN,MAX] [--noise N,NM]
 // Data: CSV with a header fx,fy,fz,mx,my,mz[,label][,run] (other columns are extra inputs), or
 // SOM_PAK .dat. Maps: .json (ours), .cod (SOM_PAK), or a board image (read only; export writes
 // it). Bad data: file, line and column (exit 3); bad options name the option (exit 2).
@@ -30,6 +34,7 @@
 #include <vector>
 
 #include "host/exit_code.hpp"
+#include "som/planar_peg.hpp"
 #include "som/som_host.hpp"
 
 namespace {
@@ -531,11 +536,84 @@ int run_plot(const PlotOptions& o) {
   return 0;
 }
 
+// ----- planar-states -----
+
+struct PlanarOptions {
+  std::string out;
+  std::string states = "p1-p6";
+  int samples = 200;
+  std::uint64_t seed = 1;
+  bool no_angle = false;
+  sh::PlanarPegGeometry geometry;
+  std::vector<double> force{2.0, 20.0};
+  std::vector<double> noise{0.05, 0.002};
+};
+
+// "p1-p3" (every state from p1 to p3 and its mirror) or names ("p1,p4'"), comma separated.
+std::vector<sh::PlanarState> parse_states(const std::string& text) {
+  std::vector<sh::PlanarState> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto dash = item.find('-');
+    if (dash != std::string::npos) {
+      const auto lo = sh::parse_planar_state(item.substr(0, dash)), hi = sh::parse_planar_state(item.substr(dash + 1));
+      if (!lo || !hi || lo->mirrored || hi->mirrored || hi->number < lo->number)
+        usage("--states", "'" + item + "' is not a range pA-pB of p1..p6");
+      for (int n = lo->number; n <= hi->number; ++n) {
+        out.push_back({n, false});
+        out.push_back({n, true});
+      }
+      continue;
+    }
+    const auto one = sh::parse_planar_state(item);
+    if (!one) usage("--states", "'" + item + "' is not a state p1..p6 (a ' for the mirror)");
+    out.push_back(*one);
+  }
+  if (out.empty()) usage("--states", "no state");
+  return out;
+}
+
+int run_planar(PlanarOptions o) {
+  if (o.force.size() != 2 || !(o.force[0] > 0) || !(o.force[1] >= o.force[0]))
+    usage("--force", "wants MIN,MAX newtons with 0 < MIN <= MAX");
+  if (o.noise.size() != 2 || !(o.noise[0] >= 0) || !(o.noise[1] >= 0)) usage("--noise", "wants N,NM, both >= 0");
+  o.geometry.min_force_n = o.force[0];
+  o.geometry.max_force_n = o.force[1];
+  o.geometry.noise_n = o.noise[0];
+  o.geometry.noise_nm = o.noise[1];
+  const std::vector<sh::PlanarState> states = parse_states(o.states);
+  std::mt19937_64 rng(o.seed);
+  std::ostringstream csv;
+  csv << (o.no_angle ? "fx,fy,fz,mx,my,mz,label\n" : "fx,fy,fz,mx,my,mz,angle,label\n");
+  char line[160];
+  for (const auto& st : states) {
+    for (int i = 0; i < o.samples; ++i) {
+      sh::PlanarSample s;
+      try {
+        s = sh::sample_planar_state(st, o.geometry, rng);
+      } catch (const std::runtime_error& e) {
+        throw CommandError(kExitUsage, e.what());
+      }
+      if (o.no_angle) {
+        std::snprintf(line, sizeof line, "%.4f,0,%.4f,0,%.5f,0,%s\n", s.fx, s.fz, s.my, st.name().c_str());
+      } else {
+        std::snprintf(line, sizeof line, "%.4f,0,%.4f,0,%.5f,0,%.3f,%s\n", s.fx, s.fz, s.my, s.angle_deg,
+                      st.name().c_str());
+      }
+      csv << line;
+    }
+  }
+  write_text(o.out, csv.str());
+  std::printf("planar peg: %zu states x %d samples -> %s\n", states.size(), o.samples, o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void register_som(CLI::App& app) {
   CLI::App* cmd =
-      app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export, plot");
+      app.add_subcommand("som", "Self-organizing map (seed 003): train, label, eval, classify, export, plot, planar-states");
   cmd->require_subcommand(1);
 
   auto t = std::make_shared<TrainOptions>();
@@ -625,4 +703,32 @@ void register_som(CLI::App& app) {
   plot->add_option("--run", p->run, "the run to draw (default: the data's first)");
   plot->add_option("--out", p->out, "folder for the PNGs, the data and plots.gp")->required();
   plot->callback([p]() { ftskill::host::run_command("som plot", [&] { return run_plot(*p); }); });
+
+  auto q = std::make_shared<PlanarOptions>();
+  CLI::App* planar = cmd->add_subcommand(
+      "planar-states", "Samples of the planar peg's contact states p1-p6 and mirrors (seed 003 section 4) as CSV");
+  planar->add_option("--out", q->out, "CSV to write: fx,fy,fz,mx,my,mz,angle,label")->required();
+  planar->add_option("--states", q->states, "states: a range p1-p6 (with mirrors) or names p1,p4' ...")
+      ->capture_default_str();
+  planar->add_option("--samples", q->samples, "samples a state")->check(CLI::Range(1, 1000000))->capture_default_str();
+  planar->add_option("--seed", q->seed, "seed of the configurations, forces and noise")->capture_default_str();
+  planar->add_option("--peg-width", q->geometry.peg_width_mm, "peg width, mm")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  planar->add_option("--peg-length", q->geometry.peg_length_mm, "peg length, the sensor above its bottom face, mm")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  planar->add_option("--clearance", q->geometry.clearance_mm, "hole width minus peg width, mm")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
+  planar->add_option("--depth", q->geometry.hole_depth_mm, "hole depth, mm")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  planar->add_option("--max-angle", q->geometry.max_angle_deg, "largest peg angle from vertical, degrees")
+      ->check(CLI::Range(0.0, 45.0))
+      ->capture_default_str();
+  planar->add_flag("--no-angle", q->no_angle, "leave out the angle column (F/T only)");
+  planar->add_option("--force", q->force, "MIN,MAX contact force a contact, N")->delimiter(',')->expected(2);
+  planar->add_option("--noise", q->noise, "N,NM: sensor noise sigma")->delimiter(',')->expected(2);
+  planar->callback([q]() { ftskill::host::run_command("som planar-states", [&] { return run_planar(*q); }); });
 }

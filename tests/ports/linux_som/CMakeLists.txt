@@ -174,3 +174,25 @@ endif()
 add_test(NAME bench.som.train_vs_kohonen
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench_vs_kohonen.sh $<TARGET_FILE:ftskill> ${w}/bench 20 ${som_speed_goal})
 set_tests_properties(bench.som.train_vs_kohonen PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:" TIMEOUT 600 RUN_SERIAL TRUE)
+
+# --- the planar peg of seed 003 section 4 (ports/linux/som/planar_peg.hpp) ---
+ftskill_add_cpputest(test_planar_peg SOURCES planar_peg_test.cpp LINK ftskill_som)
+som_cli(planar_states_help_lists_the_options RC 0 ARGS som planar-states --help
+  SET "-DEXPECT_OUT=--out.*--states.*--samples.*--seed.*--peg-width.*--peg-length.*--clearance.*--depth.*--max-angle.*--no-angle.*--force.*--noise")
+som_cli(planar_states_writes_every_state_and_its_mirror RC 0
+  ARGS som planar-states --out ${w}/planar.csv --states p1-p2,p6' --samples 3 --seed 4
+  SET "-DEXPECT_OUT=planar peg: 5 states x 3 samples" -DEXPECT_FILE=${w}/planar.csv
+      "-DFILE_MATCH=^fx,fy,fz,mx,my,mz,angle,label\n([-0-9.]+,0,[-0-9.]+,0,[-0-9.]+,0,[-0-9.]+,p1\n)+([^\n]+,p1'\n)+([^\n]+,p2\n)+([^\n]+,p2'\n)+([^\n]+,p6'\n)+$")
+som_cli(planar_states_without_the_angle RC 0 ARGS som planar-states --out ${w}/planar_ft.csv --states p4 --samples 2 --no-angle
+  SET -DEXPECT_FILE=${w}/planar_ft.csv "-DFILE_MATCH=^fx,fy,fz,mx,my,mz,label\n[-0-9.]+,0,[-0-9.]+,0,[-0-9.]+,0,p4\n[-0-9.]+,0,[-0-9.]+,0,[-0-9.]+,0,p4\n$")
+som_cli(planar_states_bad_state_names_the_option RC 2 ARGS som planar-states --out ${w}/x.csv --states p1,p7
+  SET "-DEXPECT_OUT=--states: 'p7' is not a state")
+som_cli(planar_states_bad_range_names_the_option RC 2 ARGS som planar-states --out ${w}/x.csv --states p4-p2
+  SET "-DEXPECT_OUT=--states: 'p4-p2' is not a range")
+som_cli(planar_states_bad_force_names_the_option RC 2 ARGS som planar-states --out ${w}/x.csv --force 5,2
+  SET "-DEXPECT_OUT=--force: wants MIN,MAX")
+# Fig. 6 of the seed, in this model (ports/linux/som/seed_experiments.sh, the main job's run): with
+# F/T only the pairs the seed names overlap; with the angle they separate.
+add_test(NAME seed.som.planar_peg_fig6_overlaps_and_the_angle_separates_them
+  COMMAND sh -c "sh ${PROJECT_SOURCE_DIR}/ports/linux/som/seed_experiments.sh $<TARGET_FILE:ftskill> ${w}/seed && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_planar.py ${w}/seed/planar/table.json")
+set_tests_properties(seed.som.planar_peg_fig6_overlaps_and_the_angle_separates_them PROPERTIES TIMEOUT 300)
