@@ -132,3 +132,8 @@ set_tests_properties(board.bench.fuzzy_classify PROPERTIES
 # monitoring step (best match) at the seed's 22 x 15 x 6 takes under 5,000 instructions.
 set_tests_properties(board.bench.som PROPERTIES
   PASS_REGULAR_EXPRESSION "bench som\\.selfcheck mismatches=0 .*bench som\\.best_match\\.22x15x6 instructions_per_op=[0-4]?[0-9]?[0-9]?[0-9]\\.[0-9] ")
+# The board's scores are the host's bit for bit (selfcheck), and no evaluation figure (the worst
+# case and all 75 rules firing included) reaches 3,000 instructions.
+set_tests_properties(board.bench.quality PROPERTIES
+  PASS_REGULAR_EXPRESSION "bench quality\\.selfcheck mismatches=0 .*bench quality\\.evaluate\\.all_75_rules_fire instructions_per_op="
+  FAIL_REGULAR_EXPRESSION "bench quality\\.evaluate\\.[a-z_0-9]+ instructions_per_op=([3-9][0-9][0-9][0-9]|[0-9][0-9][0-9][0-9][0-9]+)\\.")
