@@ -159,8 +159,9 @@ constexpr Triangle between(float before, float peak, float after) {
   return before < after ? Triangle{before, peak, after} : Triangle{after, peak, before};
 }
 constexpr InputTerms uniform(float very_good, float very_bad) {
-  const float h = (very_bad - very_good) / 4.0f;
-  const float p[kGradeCount] = {very_good, very_good + h, very_good + 2.0f * h, very_good + 3.0f * h, very_bad};
+  // Weighted means, so that round peaks stay round in float (1.6 and 0 give 1.2, 0.8, 0.4).
+  const float p[kGradeCount] = {very_good, (3.0f * very_good + very_bad) / 4.0f, (very_good + very_bad) / 2.0f,
+                                (very_good + 3.0f * very_bad) / 4.0f, very_bad};
   return InputTerms{{between(p[0], p[0], p[1]), between(p[0], p[1], p[2]), between(p[1], p[2], p[3]),
                      between(p[2], p[3], p[4]), between(p[3], p[4], p[4])}};
 }

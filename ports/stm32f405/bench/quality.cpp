@@ -43,7 +43,7 @@ struct Known {
 };
 constexpr Known kKnown[8] = {
     {{0.0f, 0.0f, 30.0f, 1.6f}, 0x00000000u},    {{10.0f, 10.0f, 0.0f, 0.0f}, 0xBF800000u},
-    {{1.0f, 6.0f, 12.0f, 0.9f}, 0xBF1DDDDEu},    {{-2.7f, 3.3f, 27.5f, 0.35f}, 0xBED9CDBFu},
+    {{1.0f, 6.0f, 12.0f, 0.9f}, 0xBF1DDDDEu},    {{-2.7f, 3.3f, 27.5f, 0.35f}, 0xBED9CDC0u},
     {{7.9f, -0.4f, 4.2f, 1.45f}, 0xBF5475EBu},   {{0.3f, 0.2f, 1.0f, 1.58f}, 0xBE855555u},
     {{4.44f, 5.55f, 16.6f, 0.77f}, 0xBF3FA57Du}, {{1.25f, 3.75f, 11.25f, 0.6f}, 0xBF100000u},
 };
