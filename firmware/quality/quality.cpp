@@ -56,7 +56,7 @@ TableRefusal check_terms(const InputTerms& in, int& bad_grade) {
   return TableRefusal::kNone;
 }
 
-TableRefusal check_system(const FuzzySystem& s, RefusalSite& site) {
+TableRefusal check_one(const FuzzySystem& s, RefusalSite& site) {
   for (int i = 0; i < 2; ++i) {
     site.input = i;
     const TableRefusal r = check_terms(s.input[i], site.grade);
@@ -99,16 +99,26 @@ LayerOutput centroid(const FuzzySystem& s, const float mu1[kGradeCount], const f
 
 }  // namespace
 
-TableRefusal check_table(const RuleTable& t, RefusalSite* where) {
+TableRefusal check_system(const FuzzySystem& s, RefusalSite* where) {
   RefusalSite site;
-  TableRefusal r = TableRefusal::kNone;
-  for (int k = 0; k < kSystemCount && r == TableRefusal::kNone; ++k) {
-    site = RefusalSite{};
-    site.system = k;
-    r = check_system(t.system[k], site);
-  }
-  if (where != nullptr) *where = r == TableRefusal::kNone ? RefusalSite{} : site;
+  if (where != nullptr) site.system = where->system;
+  const TableRefusal r = check_one(s, site);
+  if (where != nullptr) *where = r == TableRefusal::kNone ? RefusalSite{where->system, -1, -1} : site;
   return r;
+}
+
+TableRefusal check_table(const RuleTable& t, RefusalSite* where) {
+  for (int k = 0; k < kSystemCount; ++k) {
+    RefusalSite site;
+    site.system = k;
+    const TableRefusal r = check_system(t.system[k], &site);
+    if (r != TableRefusal::kNone) {
+      if (where != nullptr) *where = site;
+      return r;
+    }
+  }
+  if (where != nullptr) *where = RefusalSite{};
+  return TableRefusal::kNone;
 }
 
 float membership(const Triangle& t, float x) {
@@ -167,13 +177,8 @@ TableRefusal QualityEvaluator::set_table(const RuleTable& t) {
 }
 
 TableRefusal QualityEvaluator::load(const std::uint8_t* image, std::size_t len) {
-  RuleTable t{};
-  const TableRefusal r = decode_image(image, len, t);
-  if (r != TableRefusal::kNone) {
-    ++refusals_;
-    return r;
-  }
-  table_ = t;
+  const TableRefusal r = decode_image(image, len, table_);  // writes table_ only when it takes the image
+  if (r != TableRefusal::kNone) ++refusals_;
   return r;
 }
 

@@ -115,6 +115,8 @@ struct RefusalSite {
   int grade = -1;
 };
 TableRefusal check_table(const RuleTable& t, RefusalSite* where = nullptr);
+// The checks of one system (check_table runs them on all three). `where->system` is left as given.
+TableRefusal check_system(const FuzzySystem& s, RefusalSite* where = nullptr);
 
 // One step's inputs (see WHAT IT DOES): forces in N, depths in mm.
 struct StepInputs {

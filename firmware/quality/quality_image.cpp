@@ -56,16 +56,20 @@ TableRefusal decode_image(const std::uint8_t* data, std::size_t len, RuleTable& 
   const std::uint32_t size = get_le32(data + 8);
   if (size != len || size != kImageBytes) return TableRefusal::kSize;
   if (get_le32(data + size - 4) != crc32(data, size - 4)) return TableRefusal::kCrc;
-  RuleTable t{};
-  t.revision = get_le32(data + 12);
-  for (int k = 0; k < kSystemCount; ++k) read_system(data + kImageHeaderBytes + kSystemBytes * k, t.system[k]);
-  const TableRefusal r = check_table(t);
-  if (r != TableRefusal::kNone) return r;
+  // Every system checked from a copy of one system (not of the table: the stack stays small),
+  // then decoded into `out` only when all three pass.
+  for (int k = 0; k < kSystemCount; ++k) {
+    FuzzySystem s{};
+    read_system(data + kImageHeaderBytes + kSystemBytes * k, s);
+    const TableRefusal r = check_system(s);
+    if (r != TableRefusal::kNone) return r;
+  }
   for (int k = 0; k < kSystemCount; ++k) {
     const std::uint8_t* reserved = data + kImageHeaderBytes + kSystemBytes * k + kReservedOffset;
     if (reserved[0] != 0 || reserved[1] != 0 || reserved[2] != 0) return TableRefusal::kInvalidField;
   }
-  out = t;
+  out.revision = get_le32(data + 12);
+  for (int k = 0; k < kSystemCount; ++k) read_system(data + kImageHeaderBytes + kSystemBytes * k, out.system[k]);
   return TableRefusal::kNone;
 }
 

@@ -26,7 +26,8 @@
 //   encode_image() writes exactly kImageBytes or refuses (buffer too small: kFull; a table
 //   check_table() refuses: kInvalidArgument) without writing.
 // COST: O(536): one CRC pass (table-driven) and one decode pass; a few thousand instructions,
-// meant for an image transfer, not for a control period. No heap, no exceptions.
+// meant for an image transfer, not for a control period. Stack: one system's copy (about 200
+// bytes), not the table's. No heap, no exceptions.
 #pragma once
 
 #include <cstddef>
