@@ -36,7 +36,8 @@
 // COST: evaluate() = 30 memberships (a compare or two each and one division where the input is
 // on a ramp), the rules whose two memberships are both > 0 (4 per system in a Ruspini table, 25
 // at most) at a min, a multiply and two adds each, three divisions. Under 3,000 QEMU instructions
-// on the board image, worst case included (docs/performance.md, "Quality evaluator"). No heap,
+// on the board image, worst case included: 1,175 on average, 2,288 with all 75 rules firing
+// (docs/performance.md, "Quality evaluator"). No heap,
 // no recursion, no exceptions; stack under 200 bytes.
 // Thread model: a QualityEvaluator is a plain value. evaluate() is const; load() and
 // set_table() must not run concurrently with it.
