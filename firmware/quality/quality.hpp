@@ -28,10 +28,9 @@
 // same bits. Why float and not Q15: docs/compliance.md, "Arithmetic".
 // ERROR BOUND against exact real arithmetic, for tables whose terms form a Ruspini partition
 // (neighbouring triangles meet at each other's peaks, so the memberships of an input sum to 1 and
-// at most 4 rules fire; the default table and every table `ftskill quality --write-rules`
-// writes): a layer-1 output within 22 u, the score within 4 s (22 u) R + 22 u, u = 2^-24 the
-// float rounding unit, s the steepest slope of a layer-2 term (1 / its narrowest side), R the
-// range of the score singletons. For kDefaultRules (s = 4, R = 1): 1.3e-6 and 2.3e-5
+// at most 4 rules fire, as in the default table): a layer-1 output within 22 u, the score within
+// 4 (s 22 u + 3 u) R + 22 u; u = 2^-24 the float rounding unit, s the steepest slope of a
+// layer-2 term (1 / its narrowest side), R the range of the score singletons. For kDefaultRules (s = 4, R = 1): 1.3e-6 and 2.3e-5
 // (kDefaultScoreErrorBound); tests/firmware/quality checks it against fuzzylite 6 (double).
 // COST: evaluate() = 30 memberships (a compare or two each and one division where the input is
 // on a ramp), the rules whose two memberships are both > 0 (4 per system in a Ruspini table, 25

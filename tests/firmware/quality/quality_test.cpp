@@ -71,14 +71,13 @@ TEST(Fuzzify, AnInputBeyondTheOutermostPeakCountsAsThatPeak) {
 
 TEST(Fuzzify, TheDefaultTermsOfAnInputSumToOne) {
   std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-2.0f, 32.0f);
+  std::uniform_real_distribution<float> u(-0.1f, 1.1f);  // over the peaks' range and 10 % beyond each end
   for (const InputTerms* terms : {&default_table::kForceTerms, &default_table::kDepthTerms, &default_table::kStepTerms,
                                   &default_table::kLayerTerms}) {
+    const float first = terms->term[0].b, last = terms->term[kGradeCount - 1].b;
     for (int n = 0; n < 1000; ++n) {
       float mu[kGradeCount];
-      fuzzify(*terms, u(rng) * 0.1f * (terms == &default_table::kDepthTerms ? 10.0f : 1.0f) -
-                          (terms == &default_table::kLayerTerms ? 2.0f : 0.0f),
-              mu);
+      fuzzify(*terms, first + (last - first) * u(rng), mu);
       DOUBLES_EQUAL(1.0, mu[0] + mu[1] + mu[2] + mu[3] + mu[4], 1e-6);
     }
   }
