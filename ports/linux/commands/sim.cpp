@@ -77,6 +77,7 @@ struct SimOptions {
   double clearance_mm = 0.1;
   double friction = 0.3;
   bool compliant_tilt = false;  // the wrist's rx, ry hinges (SceneParams::compliant_tilt)
+  double lateral_stiffness_n_per_mm = 0.0;  // SceneParams::k_lateral_n_per_m / 1000; 0: the arm's
   std::string kb = "gvn";
   std::string learning = "on";
   std::string offsets_path;
@@ -101,6 +102,7 @@ struct SimOptions {
   std::string record_path;
   double collision_mm = 0.0;
   std::string descent_data;                 // FILE: seed 003's straight descents instead of insertions
+  ftskill::sim::DescentSettings descent;    // --descent-rate, --descent-samples, --descent-speed, --descent-travel
   std::string monitor;                      // som:MAP (a board image of `ftskill som export`)
   std::string monitor_reaction = "report";  // report | stop
 };
@@ -343,7 +345,7 @@ std::vector<std::uint8_t> read_map_file(const std::string& spec) {
 int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s, const std::vector<Offset>& offsets) {
   using namespace ftskill::sim;
   Cell cell(s.scene);
-  DescentSettings d;
+  DescentSettings d = o.descent;
   d.noise_n = s.noise_n;
   d.noise_nm = s.noise_nm;
   std::mt19937_64 rng(o.seed);
@@ -362,8 +364,9 @@ int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s,
     }
   }
   write_text(o.descent_data, csv.str());
-  std::printf("descent data: %zu runs, %d with contact, %zu samples (%d a run from first contact) -> %s\n",
-              offsets.size(), contacted, samples, d.window_samples, o.descent_data.c_str());
+  std::printf("descent data: %zu runs, %d with contact, %zu samples (%d a run from first contact%s) -> %s\n",
+              offsets.size(), contacted, samples, d.window_samples, d.contact_only ? ", contact samples only" : "",
+              o.descent_data.c_str());
   return ftskill::host::kExitOk;
 }
 
@@ -383,6 +386,7 @@ int run_sim(const SimOptions& o) {
   s.scene.clearance_mm = o.clearance_mm;
   s.scene.friction = o.friction;
   s.scene.compliant_tilt = o.compliant_tilt;
+  s.scene.k_lateral_n_per_m = o.lateral_stiffness_n_per_mm * 1000.0;
   try {
     s.scene.validate();
   } catch (const std::invalid_argument& e) {
@@ -627,9 +631,27 @@ void register_sim(CLI::App& app) {
   cmd->add_option("--clearance", o->clearance_mm, "diametral clearance in mm")->capture_default_str();
   cmd->add_option("--friction", o->friction, "Coulomb friction coefficient")->capture_default_str();
   cmd->add_flag("--compliant-tilt", o->compliant_tilt, "a compliant wrist: the peg may tilt about x and y");
+  cmd->add_option("--lateral-stiffness", o->lateral_stiffness_n_per_mm,
+                  "N/mm: the wrist's x, y stiffness (a compliant wrist or fixture; 0: the arm's 50)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--descent-data", o->descent_data,
                   "FILE: a straight guarded descent an offset instead of insertions; the contact samples as "
                   "ftskill som data (seed 003)");
+  cmd->add_option("--descent-rate", o->descent.rate_hz, "Hz: the descent's sample rate")
+      ->check(CLI::Range(1.0, 2000.0))
+      ->capture_default_str();
+  cmd->add_option("--descent-samples", o->descent.window_samples, "samples a descent keeps from first contact")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--descent-speed", o->descent.speed_mm_s, "mm/s: the descent's speed")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--descent-travel", o->descent.max_travel_mm, "mm: the descent's longest travel")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  cmd->add_flag("--descent-contact-only", o->descent.contact_only,
+                "keep only the window's samples of at least 1 N (what the board's monitor sees)");
   cmd->add_option("--monitor", o->monitor,
                   "som:MAP: push the contact-state map MAP (ftskill som export --board) and run the monitor");
   cmd->add_option("--monitor-reaction", o->monitor_reaction, "report (default) or stop on an unknown contact state")

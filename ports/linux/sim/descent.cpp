@@ -29,8 +29,9 @@ Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings&
                                static_cast<double>(w.fz) * w.fz);
     if (!out.contacted && f < s.contact_n) continue;
     out.contacted = true;
-    out.samples.push_back(w);
-    if (static_cast<int>(out.samples.size()) >= s.window_samples || f > s.max_force_n) break;
+    ++out.window;
+    if (!s.contact_only || f >= s.contact_n) out.samples.push_back(w);
+    if (out.window >= s.window_samples || f > s.max_force_n) break;
   }
   return out;
 }

@@ -6,7 +6,9 @@
 // (tool frame, the board's convention) plus the sensor's Gaussian noise is sampled at rate_hz;
 // from the first sample whose |F| reaches contact_n, window_samples samples are kept. The descent
 // stops there, or when |F| passes max_force_n (the guard), or after max_travel_mm: then the run
-// keeps what it has (none when it met nothing, e.g. straight into the hole).
+// keeps what it has (none when it met nothing, e.g. straight into the hole). With contact_only,
+// the samples of the window whose |F| is below contact_n (the peg free in the hole) are left out:
+// what the board's contact-state monitor sees.
 // Cost: one physics step a timestep and one contact evaluation a sample. Deterministic for a seed.
 #pragma once
 
@@ -27,12 +29,14 @@ struct DescentSettings {
   double max_force_n = 40.0;
   double max_travel_mm = 12.0;
   double noise_n = 0.02, noise_nm = 0.002;
+  bool contact_only = false;
 };
 
 // The samples of one descent; `contacted` false when no sample reached contact_n.
 struct Descent {
   bool contacted = false;
   std::vector<Wrench> samples;
+  int window = 0;  // samples from first contact, kept or not
 };
 
 Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings& s, std::mt19937_64& rng);

@@ -251,6 +251,8 @@ void SceneParams::validate() const {
   require(density_kg_m3 > 0.0, "density_kg_m3", density_kg_m3, "must be > 0");
   require(k_translation_n_per_m >= 1e3 && k_translation_n_per_m <= 1e6, "k_translation_n_per_m",
           k_translation_n_per_m, "must be in [1e3, 1e6]");
+  require(k_lateral_n_per_m == 0.0 || (k_lateral_n_per_m >= 1e2 && k_lateral_n_per_m <= 1e6), "k_lateral_n_per_m",
+          k_lateral_n_per_m, "must be 0 (k_translation_n_per_m) or in [1e2, 1e6]");
   require(k_rz_nm_per_rad >= 1.0 && k_rz_nm_per_rad <= 1e3, "k_rz_nm_per_rad", k_rz_nm_per_rad, "must be in [1, 1e3]");
   require(k_tilt_nm_per_rad >= 1.0 && k_tilt_nm_per_rad <= 1e4, "k_tilt_nm_per_rad", k_tilt_nm_per_rad,
           "must be in [1, 1e4]");
@@ -272,6 +274,7 @@ std::string build_mjcf(const SceneParams& p) {
   const double m_y = kCarriageMass + m_z;
   const double m_x = kCarriageMass + m_y;
   const double kt = p.k_translation_n_per_m;
+  const double kl = p.k_lateral_n_per_m > 0 ? p.k_lateral_n_per_m : kt;
   auto damping = [&](double k, double mass) { return p.damping_ratio * 2.0 * std::sqrt(k * mass); };
   const double h = 0.5 * p.peg_size_mm * kMm;
   const double izz_peg = mpeg * (2 * h) * (2 * h) / 6.0;
@@ -302,10 +305,10 @@ std::string build_mjcf(const SceneParams& p) {
   }
   s << "    <body name=\"carriage_x\" pos=\"0 0 " << z0 << "\">\n";
   s << "      <inertial pos=\"0 0 0\" mass=\"" << kCarriageMass << "\" diaginertia=\"1e-3 1e-3 1e-3\"/>\n";
-  s << "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\" damping=\"" << damping(kt, m_x) << "\"/>\n";
+  s << "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\" damping=\"" << damping(kl, m_x) << "\"/>\n";
   s << "      <body name=\"carriage_y\">\n";
   s << "        <inertial pos=\"0 0 0\" mass=\"" << kCarriageMass << "\" diaginertia=\"1e-3 1e-3 1e-3\"/>\n";
-  s << "        <joint name=\"y\" type=\"slide\" axis=\"0 1 0\" damping=\"" << damping(kt, m_y) << "\"/>\n";
+  s << "        <joint name=\"y\" type=\"slide\" axis=\"0 1 0\" damping=\"" << damping(kl, m_y) << "\"/>\n";
   s << "        <body name=\"carriage_z\">\n";
   s << "          <inertial pos=\"0 0 0\" mass=\"" << kCarriageMass << "\" diaginertia=\"1e-3 1e-3 1e-3\"/>\n";
   s << "          <joint name=\"z\" type=\"slide\" axis=\"0 0 1\" damping=\"" << damping(kt, m_z) << "\"/>\n";
@@ -336,8 +339,8 @@ std::string build_mjcf(const SceneParams& p) {
     s << "  </custom>\n";
   }
   s << "  <actuator>\n";
-  s << "    <position name=\"x\" joint=\"x\" kp=\"" << kt << "\"/>\n";
-  s << "    <position name=\"y\" joint=\"y\" kp=\"" << kt << "\"/>\n";
+  s << "    <position name=\"x\" joint=\"x\" kp=\"" << kl << "\"/>\n";
+  s << "    <position name=\"y\" joint=\"y\" kp=\"" << kl << "\"/>\n";
   s << "    <position name=\"z\" joint=\"z\" kp=\"" << kt << "\"/>\n";
   s << "    <position name=\"rz\" joint=\"rz\" kp=\"" << p.k_rz_nm_per_rad << "\"/>\n";
   if (p.compliant_tilt) {

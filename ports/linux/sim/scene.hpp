@@ -44,6 +44,9 @@ struct SceneParams {
 
   // Robot servos (finite stiffness: the arm is compliant).
   double k_translation_n_per_m = 5.0e4;
+  // The x and y servos' own stiffness (a laterally compliant wrist, as a remote-centre-compliance
+  // device or a fixture's flexible claws give); 0: k_translation_n_per_m.
+  double k_lateral_n_per_m = 0.0;
   double k_rz_nm_per_rad = 100.0;
   bool compliant_tilt = false;     // add rx, ry hinges at the wrist
   double k_tilt_nm_per_rad = 200.0;
