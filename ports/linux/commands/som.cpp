@@ -286,6 +286,7 @@ int run_eval(const EvalOptions& o) {
   // the votes of the true labels.
   std::map<std::string, std::vector<std::uint64_t>> run_activation;
   std::map<std::string, std::map<std::string, std::size_t>> run_truth;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> run_unknown;  // samples, unknown
   std::vector<ftskill::Unorm> act(map.units());
   for (std::size_t i = 0; i < d.c.size(); ++i) {
     sh::FirmwareMap::Input x{};
@@ -294,6 +295,9 @@ int run_eval(const EvalOptions& o) {
     const std::string predicted =
         best.unknown ? "unknown" : (best.label == som::kUnlabelled ? "unlabelled" : m.label_names[best.label]);
     if (best.unknown) ++unknown;
+    auto& ru = run_unknown[d.data.run[i]];
+    ++ru.first;
+    if (best.unknown) ++ru.second;
     (void)map.activations(x, 0, static_cast<som::UnitIndex>(map.units()), act.data());
     auto& sum = run_activation[d.data.run[i]];
     sum.resize(map.units(), 0);
@@ -305,14 +309,20 @@ int run_eval(const EvalOptions& o) {
     ++confusion[truth][predicted];
     ++run_truth[d.data.run[i]][truth];
   }
-  std::size_t runs = 0, runs_correct = 0;
-  for (const auto& [run, truth_votes] : run_truth) {
+  // Every run: its majority true label (none when unlabelled), the map's answer by whole-sequence
+  // activation, and whether it is flagged unknown (more than half of its samples unknown).
+  nlohmann::json run_results = nlohmann::json::array();
+  std::size_t runs = 0, runs_correct = 0, runs_flagged = 0;
+  for (const auto& [run, counts] : run_unknown) {
     std::string truth;
     std::size_t most = 0;
-    for (const auto& [t, c] : truth_votes) {
-      if (c > most) {
-        most = c;
-        truth = t;
+    const auto tv = run_truth.find(run);
+    if (tv != run_truth.end()) {
+      for (const auto& [t, c] : tv->second) {
+        if (c > most) {
+          most = c;
+          truth = t;
+        }
       }
     }
     const auto& sum = run_activation[run];
@@ -321,8 +331,19 @@ int run_eval(const EvalOptions& o) {
       if (map.label(static_cast<som::UnitIndex>(u)) == som::kUnlabelled) continue;
       if (best < 0 || sum[u] > sum[best]) best = u;
     }
-    ++runs;
-    if (best >= 0 && m.label_names[map.label(static_cast<som::UnitIndex>(best))] == truth) ++runs_correct;
+    const std::string answer = best < 0 ? "" : m.label_names[map.label(static_cast<som::UnitIndex>(best))];
+    const bool flagged = 2 * counts.second > counts.first;
+    if (flagged) ++runs_flagged;
+    if (!truth.empty()) {
+      ++runs;
+      if (answer == truth) ++runs_correct;
+    }
+    run_results.push_back({{"run", run},
+                           {"label", truth},
+                           {"answer", answer},
+                           {"samples", counts.first},
+                           {"unknown", counts.second},
+                           {"flagged_unknown", flagged}});
   }
   const auto share = [](std::size_t a, std::size_t b) {
     return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);
@@ -332,6 +353,8 @@ int run_eval(const EvalOptions& o) {
   std::printf("accuracy by sample %.2f%% (%zu/%zu), by run %.2f%% (%zu/%zu)\n", 100 * share(correct, labelled), correct,
               labelled, 100 * share(runs_correct, runs), runs_correct, runs);
   std::printf("unknown %.2f%% (%zu/%zu)\n", 100 * share(unknown, d.c.size()), unknown, d.c.size());
+  std::printf("runs flagged unknown %zu/%zu (more than half of their samples unknown)\n", runs_flagged,
+              run_unknown.size());
   if (!confusion.empty()) {
     std::vector<std::string> cols = m.label_names;
     cols.push_back("unlabelled");
@@ -358,6 +381,8 @@ int run_eval(const EvalOptions& o) {
     j["runs"] = runs;
     j["accuracy_by_run"] = share(runs_correct, runs);
     j["unknown_rate"] = share(unknown, d.c.size());
+    j["runs_flagged_unknown"] = runs_flagged;
+    j["run_results"] = run_results;
     j["confusion"] = confusion;
     std::ofstream f(o.json);
     if (!f) throw CommandError(kExitIoError, "--json: cannot write " + o.json);
@@ -476,6 +501,22 @@ int run_plot(const PlotOptions& o) {
       "# Written by `ftskill som plot`; run `gnuplot plots.gp` in this folder to redraw.\n"
       "set terminal pngcairo size 900,700 noenhanced\nunset key\nset size ratio -1\n"
       "unset xtics\nunset ytics\nset border 0\nset linetype 1 lc rgb '#dddddd'\n";
+  // One colour a label (gnuplot's own linetypes repeat after 8): hues a golden angle apart, two
+  // lightnesses alternating, so neighbouring label numbers differ.
+  for (std::size_t l = 0; l < m.label_names.size(); ++l) {
+    const double h = std::fmod(static_cast<double>(l) * 0.618033988749895, 1.0) * 6.0;
+    const double v = l % 2 == 0 ? 0.85 : 0.6, c = v * 0.85, x = c * (1.0 - std::fabs(std::fmod(h, 2.0) - 1.0));
+    double r = 0, g = 0, b = 0;
+    const int sector = static_cast<int>(h);
+    if (sector == 0) { r = c; g = x; } else if (sector == 1) { r = x; g = c; } else if (sector == 2) { g = c; b = x; }
+    else if (sector == 3) { g = x; b = c; } else if (sector == 4) { r = x; b = c; } else { r = c; b = x; }
+    const double base = v - c;
+    char lt[80];
+    std::snprintf(lt, sizeof lt, "set linetype %zu lc rgb '#%02x%02x%02x'\n", l + 2,
+                  static_cast<unsigned>(std::lround(255 * (r + base))), static_cast<unsigned>(std::lround(255 * (g + base))),
+                  static_cast<unsigned>(std::lround(255 * (b + base))));
+    gp += lt;
+  }
   char ps[64];
   std::snprintf(ps, sizeof ps, "%.2f", size);
   gp +=

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "ft/ft_types.hpp"
+
 namespace ftskill::sim {
 
 Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings& s, std::mt19937_64& rng) {
@@ -13,12 +15,20 @@ Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings&
   const int steps_per_sample = std::max(1, static_cast<int>(std::lround(1.0 / (s.rate_hz * dt))));
   const long long max_steps = static_cast<long long>(s.max_travel_mm * 1e-3 / step_m);
   std::normal_distribution<double> force_noise(0.0, s.noise_n), moment_noise(0.0, s.noise_nm);
+  // The mean contact wrench of the physics steps since the previous sample: a box anti-aliasing
+  // filter (the cell's contacts can switch faster than a slow sample rate).
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  int summed = 0;
   for (long long i = 1; i <= max_steps; ++i) {
     cell.command_increment(0, 0, -step_m, 0);
     cell.step();
-    if (i % steps_per_sample != 0) continue;
     cell.refresh();
-    Wrench w = cell.contact_wrench();
+    sum += ft::to_vec6(cell.contact_wrench()).cast<double>();
+    ++summed;
+    if (i % steps_per_sample != 0) continue;
+    Wrench w = ft::to_wrench((sum / summed).cast<float>(), 0);
+    sum.setZero();
+    summed = 0;
     w.fx += static_cast<float>(force_noise(rng));
     w.fy += static_cast<float>(force_noise(rng));
     w.fz += static_cast<float>(force_noise(rng));

@@ -3,13 +3,15 @@
 //
 // From the peg's start height above the part (SceneParams::start_height_mm) at the given offset,
 // the servo set-point moves down at speed_mm_s (one increment a physics step). The contact wrench
-// (tool frame, the board's convention) plus the sensor's Gaussian noise is sampled at rate_hz;
+// (tool frame, the board's convention), averaged over the physics steps of each sample period (a
+// box anti-aliasing filter: the cell's contacts can switch faster than a slow sample rate), plus
+// the sensor's Gaussian noise, is sampled at rate_hz;
 // from the first sample whose |F| reaches contact_n, window_samples samples are kept. The descent
 // stops there, or when |F| passes max_force_n (the guard), or after max_travel_mm: then the run
 // keeps what it has (none when it met nothing, e.g. straight into the hole). With contact_only,
 // the samples of the window whose |F| is below contact_n (the peg free in the hole) are left out:
 // what the board's contact-state monitor sees.
-// Cost: one physics step a timestep and one contact evaluation a sample. Deterministic for a seed.
+// Cost: one physics step and one contact evaluation a timestep. Deterministic for a seed.
 #pragma once
 
 #include <cstdint>

@@ -1,11 +1,13 @@
 #!/bin/sh
 # Seed 003's experiments that the simulation reproduces, printed beside the seed's statements
-# (docs/som.md, "The planar peg"): §4, the contact states p1-p6 of the planar peg, Fig. 6 (a)-(e).
-# Each case makes its training and held-out samples (`ftskill som planar-states`, seeded), trains a
-# 22 x 15 hexagonal map, labels it from the training samples and evaluates the held-out ones.
+# (docs/som.md): §4, the contact states p1-p6 of the planar peg, Fig. 6 (a)-(e) ("The planar
+# peg"): each case makes its training and held-out samples (`ftskill som planar-states`, seeded),
+# trains a 22 x 15 hexagonal map, labels it from the training samples and evaluates the held-out
+# ones; and §5-§6, insertion errors in the square-peg cell ("Insertion errors",
+# insertion_errors.py: straight guarded descents with `ftskill sim --descent-data`).
 #   ports/linux/som/seed_experiments.sh FTSKILL OUT_DIR
-# Writes OUT_DIR/planar/CASE-{train,test}.csv, CASE.json (the map), CASE-eval.json; exit 2 on bad
-# usage, 1 when a step fails.
+# Writes OUT_DIR/planar/ (CASE-{train,test}.csv, CASE.json the map, CASE-eval.json, table.json) and
+# OUT_DIR/insertion/; exit 2 on bad usage, 1 when a step fails.
 set -eu
 if [ $# -lt 2 ]; then echo "usage: $0 FTSKILL OUT_DIR" >&2; exit 2; fi
 FT=$1; OUT=$2/planar
@@ -31,3 +33,5 @@ case_run c p1-p6
 case_run d p1-p4 --no-angle
 case_run e p1-p6 --no-angle
 /usr/bin/python3 "$HERE/planar_table.py" "$OUT"
+echo "== seed 003 sections 5-6: insertion errors in the square-peg cell (-> $2/insertion)" >&2
+/usr/bin/python3 "$HERE/insertion_errors.py" "$FT" "$2"

@@ -123,12 +123,12 @@ som_cli(label_needs_labelled_samples RC 3 NEEDS som_map ARGS som label --map ${w
 set(ev ${w}/eval.json)
 som_cli(eval_json_has_the_contract_fields RC 0 NEEDS som_labelled MAKES som_eval
   ARGS som eval --map ${w}/labelled.json --data ${d}/test.csv --json ${ev}
-  SET "-DEXPECT_OUT=samples 1200, labelled 1200, runs 24.*accuracy by sample (9[0-9]|100)\\.[0-9][0-9]% .*by run 100\\.00% \\(24/24\\).*confusion"
+  SET "-DEXPECT_OUT=samples 1200, labelled 1200, runs 24.*accuracy by sample (9[0-9]|100)\\.[0-9][0-9]% .*by run 100\\.00% \\(24/24\\).*runs flagged unknown 0/24.*confusion"
       -DEXPECT_FILE=${ev}
-      "-DFILE_MATCH=\"accuracy_by_run\": 1.0,.*\"accuracy_by_sample\": (0\\.9[0-9]*|1\\.0),.*\"confusion\": \\{.*\"quantization_error\": 0\\.[0-9]+,.*\"runs\": 24,.*\"topographic_error\": 0\\.[0-9]+,.*\"unknown_rate\": 0\\.0")
-# States never trained on are unknown, not a wrong label.
+      "-DFILE_MATCH=\"accuracy_by_run\": 1.0,.*\"accuracy_by_sample\": (0\\.9[0-9]*|1\\.0),.*\"confusion\": \\{.*\"quantization_error\": 0\\.[0-9]+,.*\"runs\": 24,.*\"runs_flagged_unknown\": 0,.*\"topographic_error\": 0\\.[0-9]+,.*\"unknown_rate\": 0\\.0")
+# States never trained on are unknown, not a wrong label: every run of them is flagged.
 som_cli(eval_untrained_states_are_unknown RC 0 NEEDS som_labelled ARGS som eval --map ${w}/labelled.json --data ${d}/novel.csv
-  SET "-DEXPECT_OUT=unknown (9[0-9]|100)\\.[0-9][0-9]%")
+  SET "-DEXPECT_OUT=unknown (9[0-9]|100)\\.[0-9][0-9]%.*runs flagged unknown 12/12")
 
 # --- classify ---
 som_cli(classify_writes_one_line_a_sample RC 0 NEEDS som_labelled ARGS som classify --map ${w}/labelled.json --data ${d}/test.csv
@@ -193,6 +193,14 @@ som_cli(planar_states_bad_force_names_the_option RC 2 ARGS som planar-states --o
   SET "-DEXPECT_OUT=--force: wants MIN,MAX")
 # Fig. 6 of the seed, in this model (ports/linux/som/seed_experiments.sh, the main job's run): with
 # F/T only the pairs the seed names overlap; with the angle they separate.
+# Sections 5-6 in the square-peg cell: the held-out runs named at 90 % or better, no false alarm,
+# the untrained error classes flagged (the same run makes both tables).
+add_test(NAME seed.som.experiments
+  COMMAND sh ${PROJECT_SOURCE_DIR}/ports/linux/som/seed_experiments.sh $<TARGET_FILE:ftskill> ${w}/seed)
+set_tests_properties(seed.som.experiments PROPERTIES TIMEOUT 900 FIXTURES_SETUP som_seed)
 add_test(NAME seed.som.planar_peg_fig6_overlaps_and_the_angle_separates_them
-  COMMAND sh -c "sh ${PROJECT_SOURCE_DIR}/ports/linux/som/seed_experiments.sh $<TARGET_FILE:ftskill> ${w}/seed && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_planar.py ${w}/seed/planar/table.json")
-set_tests_properties(seed.som.planar_peg_fig6_overlaps_and_the_angle_separates_them PROPERTIES TIMEOUT 300)
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_planar.py ${w}/seed/planar/table.json)
+add_test(NAME seed.som.insertion_errors_named_by_run_and_untrained_classes_flagged
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_insertion.py ${w}/seed/insertion/table.json)
+set_tests_properties(seed.som.planar_peg_fig6_overlaps_and_the_angle_separates_them
+  seed.som.insertion_errors_named_by_run_and_untrained_classes_flagged PROPERTIES FIXTURES_REQUIRED som_seed)
