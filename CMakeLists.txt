@@ -29,6 +29,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 include(cmake/ftskill.cmake)
+include(cmake/mbedtls.cmake)
 include(cmake/check_layering.cmake)
 ftskill_check_layering(${PROJECT_SOURCE_DIR})
 
