@@ -13,7 +13,12 @@ constexpr std::uint8_t kZeroKey[kKeyBytes] = {};
 
 Cmac::Cmac() { mbedtls_cipher_init(&context_); }
 
-Cmac::~Cmac() { mbedtls_cipher_free(&context_); }
+void Cmac::stop() {
+  mbedtls_cipher_free(&context_);  // zeroes the context, key schedule included
+  mbedtls_cipher_init(&context_);
+  started_ = false;
+  has_key_ = false;
+}
 
 Status Cmac::start() {
   if (started_) return Status::kOk;

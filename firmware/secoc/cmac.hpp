@@ -32,8 +32,10 @@ inline constexpr std::size_t kMacBytes = 16;    // a full CMAC (one AES block)
 
 class Cmac {
  public:
+  // No destructor on purpose: a Cmac on the board is a static that lives as long as the image (a
+  // destructor would register an exit handler), so nothing frees its contexts there. Host code and
+  // tests that end one call stop().
   Cmac();
-  ~Cmac();  // frees the contexts (never on the board: a Cmac is a static that lives forever)
   Cmac(const Cmac&) = delete;
   Cmac& operator=(const Cmac&) = delete;
 
@@ -42,6 +44,8 @@ class Cmac {
   // kIoError if mbedTLS fails otherwise. No key yet.
   [[nodiscard]] Status start();
   bool started() const { return started_; }
+  // Gives the contexts back to the crypto memory and forgets the key; start() may follow.
+  void stop();
 
   // Loads a 128-bit key (kRefused before start()). No allocation; O(1): one AES key expansion.
   [[nodiscard]] Status set_key(const std::uint8_t (&key)[kKeyBytes]);

@@ -132,3 +132,9 @@ set_tests_properties(board.bench.fuzzy_classify PROPERTIES
 # monitoring step (best match) at the seed's 22 x 15 x 6 takes under 5,000 instructions.
 set_tests_properties(board.bench.som PROPERTIES
   PASS_REGULAR_EXPRESSION "bench som\\.selfcheck mismatches=0 .*bench som\\.best_match\\.22x15x6 instructions_per_op=[0-4]?[0-9]?[0-9]?[0-9]\\.[0-9] ")
+# RFC 4493's examples, a frame accepted, replayed and forged (selfcheck); the crypto memory: no
+# allocation refused and none after boot; a verified frame under 5,000 instructions (one or two
+# AES input blocks), a refusal before the MAC under 400 ("## Authentication").
+set_tests_properties(board.bench.secoc PROPERTIES
+  PASS_REGULAR_EXPRESSION "bench secoc\\.crypto_memory .* refused_full=0 after_boot=0.*bench secoc\\.selfcheck failures=0"
+  FAIL_REGULAR_EXPRESSION "bench secoc\\.verify\\.[a-z_.0-9]+ instructions_per_op=([5-9][0-9][0-9][0-9]|[0-9][0-9][0-9][0-9][0-9]+)\\.;bench secoc\\.verify\\.(replayed|over_budget) instructions_per_op=([4-9][0-9][0-9]|[0-9][0-9][0-9][0-9]+)\\.")

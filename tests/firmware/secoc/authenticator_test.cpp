@@ -54,6 +54,7 @@ TEST_GROUP(Verifier) {
     CHECK(cmac.start() == Status::kOk);
     CHECK(cmac.set_key(rfc4493::kKey) == Status::kOk);
   }
+  void teardown() override { cmac.stop(); }
 
   Frame sign(std::uint16_t data_id, std::uint64_t freshness, std::uint8_t first_byte = 0x05) {
     Frame f{};

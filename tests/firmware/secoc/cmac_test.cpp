@@ -17,6 +17,7 @@ TEST_GROUP(Cmac) {
     start_crypto_memory();
     CHECK(cmac.start() == Status::kOk);
   }
+  void teardown() override { cmac.stop(); }
 };
 
 TEST(Cmac, MatchesTheFourRfc4493Examples) {
