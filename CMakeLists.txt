@@ -29,7 +29,6 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 include(cmake/ftskill.cmake)
-include(cmake/mbedtls.cmake)
 include(cmake/check_layering.cmake)
 ftskill_check_layering(${PROJECT_SOURCE_DIR})
 
@@ -93,6 +92,9 @@ endif()
 
 enable_testing()
 
+# mbedTLS (ftskill_mbedcrypto) after the compile options above, so the board's copy is built with
+# the stack usage and call graph the stack analysis reads.
+include(cmake/mbedtls.cmake)
 add_subdirectory(platform)
 add_subdirectory(firmware)
 add_subdirectory(drivers)

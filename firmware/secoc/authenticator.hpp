@@ -162,7 +162,10 @@ class Verifier {
   // its authenticator. State changes only on kAccepted (the data id's last freshness) and on
   // kBadAuthenticator (one failure allowance spent); every verdict moves its counter.
   // Cost: O(ids) to find the data id, then O(1) for every refusal before the MAC, and one
-  // Cmac::mac over 8 + length bytes for a frame that reaches it (see cmac.hpp). No allocation.
+  // Cmac::mac over 8 + length bytes for a frame that reaches it (see cmac.hpp). QEMU instructions
+  // (board.bench.secoc): 3,300 accepted with an 8-byte payload (one AES input block), 4,330 with
+  // 24 bytes (two), 3,310 for a bad authenticator, 135 for a replay, 160 dropped over budget.
+  // Stack: about 350 B with the MAC (the compiler's stack usage). No allocation.
   VerifyResult verify(std::uint16_t data_id, const std::uint8_t* payload, std::size_t length,
                       std::uint64_t received_freshness, const std::uint8_t* tag, std::size_t tag_length);
 

@@ -12,11 +12,12 @@
 // No key: until set_key(), and after clear_key(), every MAC call returns Status::kRefused and
 // computes nothing (the module's "no key" state, which the verifier reports as its own reason).
 //
-// Cost (QEMU instructions, board.bench.secoc; docs/performance.md, "Authentication"): mbedTLS
-// 2.28 derives the CMAC subkeys again in every finish, so a MAC over n bytes costs
-// max(1, ceil(n / 16)) + 1 AES-128 block encryptions, about 1,900 instructions each with the
-// tables in flash, plus about 1,000 for the calls around them. Stack: under 200 B (mbedTLS's
-// finish keeps two subkeys and a block on it). Not reentrant: one MAC at a time per Cmac.
+// Cost (QEMU instructions on the board image, board.bench.secoc; docs/performance.md,
+// "Authentication"): mbedTLS 2.28 derives the CMAC subkeys again in every finish, so a MAC over n
+// bytes costs max(1, ceil(n / 16)) + 1 AES-128 block encryptions, about 980 instructions each
+// (tables in flash), plus about 960 for the calls around them: 2,920 for 16 bytes, 3,890 for 32.
+// Stack: about 250 B for a MAC down to the AES rounds (the compiler's stack usage: finish 96 B, the
+// AES round function 104 B). No allocation. Not reentrant: one MAC at a time per Cmac.
 #pragma once
 
 #include <cstddef>
