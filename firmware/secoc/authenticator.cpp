@@ -66,10 +66,7 @@ Verifier::Verifier(Cmac& cmac, const VerifiedDataId* ids, std::size_t count, Ver
 }
 
 Verifier::Entry* Verifier::find(std::uint16_t data_id) {
-  for (std::size_t i = 0; i < count_; ++i) {
-    if (entries_[i].id.data_id == data_id) return &entries_[i];
-  }
-  return nullptr;
+  return const_cast<Entry*>(static_cast<const Verifier*>(this)->find(data_id));
 }
 
 const Verifier::Entry* Verifier::find(std::uint16_t data_id) const {

@@ -7,10 +7,6 @@
 #include <cstddef>
 #include <cstdint>
 
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
-#endif
-
 #include "CppUTest/TestHarness.h"
 #include "secoc/authenticator.hpp"
 #include "secoc/crypto_memory.hpp"
@@ -25,6 +21,9 @@ void count() {
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
+// The sanitizer runtime's hook (sanitizer/allocator_interface.h, which gcc does not install).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                                         void (*)(const volatile void*));
 namespace {
 void on_allocation(const volatile void*, std::size_t) { count(); }
 void on_release(const volatile void*) {}
