@@ -92,6 +92,9 @@ endif()
 
 enable_testing()
 
+# mbedTLS (ftskill_mbedcrypto) after the compile options above, so the board's copy is built with
+# the stack usage and call graph the stack analysis reads.
+include(cmake/mbedtls.cmake)
 add_subdirectory(platform)
 add_subdirectory(firmware)
 add_subdirectory(drivers)

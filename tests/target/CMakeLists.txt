@@ -137,3 +137,9 @@ set_tests_properties(board.bench.som PROPERTIES
 set_tests_properties(board.bench.quality PROPERTIES
   PASS_REGULAR_EXPRESSION "bench quality\\.selfcheck mismatches=0 .*bench quality\\.evaluate\\.all_75_rules_fire instructions_per_op="
   FAIL_REGULAR_EXPRESSION "bench quality\\.evaluate\\.[a-z_0-9]+ instructions_per_op=([3-9][0-9][0-9][0-9]|[0-9][0-9][0-9][0-9][0-9]+)\\.")
+# RFC 4493's examples, a frame accepted, replayed and forged (selfcheck); the crypto memory: no
+# allocation refused and none after boot; a verified frame under 5,000 instructions (one or two
+# AES input blocks), a refusal before the MAC under 400 ("## Authentication").
+set_tests_properties(board.bench.secoc PROPERTIES
+  PASS_REGULAR_EXPRESSION "bench secoc\\.crypto_memory .* refused_full=0 after_boot=0.*bench secoc\\.selfcheck failures=0"
+  FAIL_REGULAR_EXPRESSION "bench secoc\\.verify\\.[a-z_.0-9]+ instructions_per_op=([5-9][0-9][0-9][0-9]|[0-9][0-9][0-9][0-9][0-9]+)\\.;bench secoc\\.verify\\.(replayed|over_budget) instructions_per_op=([4-9][0-9][0-9]|[0-9][0-9][0-9][0-9]+)\\.")
