@@ -39,6 +39,23 @@ Unorm normalise_component(std::int32_t v, std::uint32_t s, std::int32_t k) {
   return static_cast<Unorm>(v < 0 ? kUnormHalf - half : kUnormHalf + half);
 }
 
+// floor(sqrt(x)), bit by bit: 16 iterations, no division.
+std::uint32_t isqrt32(std::uint32_t x) {
+  std::uint32_t r = 0;
+  std::uint32_t bit = 1u << 30;
+  while (bit > x) bit >>= 2;
+  while (bit != 0) {
+    if (x >= r + bit) {
+      x -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return r;
+}
+
 }  // namespace
 
 const char* to_string(ClassifierRefusal r) {
@@ -65,7 +82,8 @@ SecfClassifier::SecfClassifier() {
 
 Status SecfClassifier::configure(const ClassifierSettings& s) {
   if (s.force_full_scale_mN == 0 || s.force_full_scale_mN > kMaxFullScale || s.moment_full_scale_mNm == 0 ||
-      s.moment_full_scale_mNm > kMaxFullScale || s.recall_vigilance > kUnormOne || s.training_vigilance > kUnormOne) {
+      s.moment_full_scale_mNm > kMaxFullScale || s.recall_distance > kUnormOne || s.training_vigilance > kUnormOne ||
+      s.direction_floor > kUnormHalf) {
     return Status::kInvalidArgument;
   }
   artmap::Config c = net_.config();
@@ -88,6 +106,19 @@ NormalisedWrench SecfClassifier::normalise(const std::int32_t force_mN[3], const
     w.v[i] = normalise_component(force_mN[i], settings_.force_full_scale_mN, force_k_);
     w.v[3 + i] = normalise_component(moment_mNm[i], settings_.moment_full_scale_mNm, moment_k_);
   }
+  if (settings_.direction_floor == 0) return w;
+  // The direction: h = u - 0.5 scaled to length 0.5 (|h| <= 16384 sqrt 6 < 2^16: h_i^2 sums fit 32 bits).
+  std::int32_t h[6];
+  std::uint32_t sum = 0;
+  for (int i = 0; i < 6; ++i) {
+    h[i] = static_cast<std::int32_t>(w.v[i]) - kUnormHalf;
+    sum += static_cast<std::uint32_t>(h[i] * h[i]);
+  }
+  const std::uint32_t r = isqrt32(sum);
+  if (r < settings_.direction_floor) return NormalisedWrench{};  // too small to have a direction: no contact
+  for (int i = 0; i < 6; ++i) {
+    w.v[i] = static_cast<Unorm>(kUnormHalf + h[i] * static_cast<std::int32_t>(kUnormHalf) / static_cast<std::int32_t>(r));
+  }
   return w;
 }
 
@@ -96,8 +127,12 @@ Classification SecfClassifier::classify(const NormalisedWrench& w) const {
   const artmap::Prediction p = net_.predict(w.v);
   if (!p.found()) return c;
   c.category = p.category_a;
-  c.match = p.match;
-  if (p.match >= static_cast<std::uint32_t>(settings_.recall_vigilance) * 6u && is_valid_secf(static_cast<std::uint8_t>(p.category_b))) {
+  const Unorm* w_j = net_.weights_a(p.category_a);
+  std::uint32_t size = 0;
+  for (int i = 0; i < 12; ++i) size += w_j[i];
+  c.distance = size - p.match;  // |I ^ w| <= |w|
+  if (c.distance <= static_cast<std::uint32_t>(settings_.recall_distance) * 6u &&
+      is_valid_secf(static_cast<std::uint8_t>(p.category_b))) {
     c.secf = static_cast<std::uint8_t>(p.category_b);
   }
   return c;
@@ -122,8 +157,8 @@ Status SecfClassifier::encode(std::uint8_t* out, std::size_t capacity, std::size
   put_le32(out + 8, static_cast<std::uint32_t>(size));
   put_le32(out + 12, settings_.force_full_scale_mN);
   put_le32(out + 16, settings_.moment_full_scale_mNm);
-  put_le16(out + 20, settings_.recall_vigilance);
-  put_le16(out + 22, 0);
+  put_le16(out + 20, settings_.recall_distance);
+  put_le16(out + 22, settings_.direction_floor);
   ImageSink sink(out + kClassifierHeaderBytes, size - kClassifierHeaderBytes - 4u);
   if (!ok(net_.export_weights(sink))) return Status::kFull;
   put_le32(out + size - 4, crc32(out, size - 4));
@@ -140,7 +175,7 @@ ClassifierRefusal SecfClassifier::check(const std::uint8_t* data, std::size_t le
   if (get_le32(data + len - 4) != crc32(data, len - 4)) return ClassifierRefusal::kCrc;
   const std::uint32_t fs = get_le32(data + 12), ms = get_le32(data + 16);
   if (fs == 0 || fs > kMaxFullScale || ms == 0 || ms > kMaxFullScale || get_le16(data + 20) > kUnormOne ||
-      get_le16(data + 22) != 0) {
+      get_le16(data + 22) > kUnormHalf) {
     return ClassifierRefusal::kInvalidField;
   }
   artmap::SpanSource source(data + kClassifierHeaderBytes, len - kClassifierHeaderBytes - 4u);
@@ -155,7 +190,8 @@ ClassifierRefusal SecfClassifier::decode(const std::uint8_t* data, std::size_t l
   (void)net_.import_weights(source);  // checked above: cannot refuse now
   settings_.force_full_scale_mN = get_le32(data + 12);
   settings_.moment_full_scale_mNm = get_le32(data + 16);
-  settings_.recall_vigilance = get_le16(data + 20);
+  settings_.recall_distance = get_le16(data + 20);
+  settings_.direction_floor = get_le16(data + 22);
   set_reciprocals();
   return ClassifierRefusal::kNone;
 }

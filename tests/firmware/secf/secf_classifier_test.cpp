@@ -21,6 +21,9 @@ TEST_GROUP(SecfClassifier) {
 };
 
 TEST(SecfClassifier, NormalisesAgainstItsOwnFullScalesWithZeroAtOneHalfAndClips) {
+  ClassifierSettings raw;
+  raw.direction_floor = 0;
+  CHECK(ok(c->configure(raw)));
   const NormalisedWrench w = wrench(*c, 10.0, -20.0, 45.0, 0.4, -0.8, 0.0);  // 20 N, 0.8 N m full scales
   LONGS_EQUAL(kUnormHalf + kUnormHalf / 2, w[0]);
   LONGS_EQUAL(0, w[1]);
@@ -28,6 +31,15 @@ TEST(SecfClassifier, NormalisesAgainstItsOwnFullScalesWithZeroAtOneHalfAndClips)
   LONGS_EQUAL(kUnormHalf + kUnormHalf / 2, w[3]);
   LONGS_EQUAL(0, w[4]);
   LONGS_EQUAL(kUnormHalf, w[5]);
+}
+
+TEST(SecfClassifier, TakesTheWrenchsDirectionSoOneContactAtTwoForcesIsOnePattern) {
+  const NormalisedWrench light = wrench(*c, 0, 0, 3.0, 0, 0.06, 0), firm = wrench(*c, 0, 0, 9.0, 0, 0.18, 0);
+  for (int i = 0; i < 6; ++i) CHECK(light[i] >= firm[i] - 2 && light[i] <= firm[i] + 2);  // rounding
+  const NormalisedWrench w = wrench(*c, 0, 0, 4.0, 0, 0, 0);
+  LONGS_EQUAL(kUnormOne, w[2]);  // the direction has length 0.5
+  // below the direction floor (1.2 N at 20 N full scale): the zero wrench, no contact
+  CHECK(wrench(*c, 0.5, 0, 0.8, 0, 0, 0) == NormalisedWrench{});
 }
 
 TEST(SecfClassifier, AnswersTheSecfATrainedWrenchWasLearnedAs) {
@@ -41,7 +53,8 @@ TEST(SecfClassifier, WrenchFarFromEverythingTrainedIsUnclassified) {
   train_three(*c);
   const Classification k = c->classify(wrench(*c, 0, 15, -15, -0.7, 0, 0.7));
   LONGS_EQUAL(kUnclassified, k.secf);
-  CHECK(k.category != artmap::kNoCategory);  // there was a best category, below the recall vigilance
+  CHECK(k.category != artmap::kNoCategory);  // there was a best category, too far from its box
+  CHECK(k.distance > 6u * c->settings().recall_distance);
 }
 
 TEST(SecfClassifier, EmptyNetworkAndFlaggedSampleAreUnclassified) {
@@ -57,6 +70,7 @@ TEST(SecfClassifier, EmptyNetworkAndFlaggedSampleAreUnclassified) {
 TEST(SecfClassifier, FullNetworkRefusesANewCategoryChangesNothingAndKeepsAnswering) {
   ClassifierSettings s;
   s.training_vigilance = kUnormOne;  // every new pattern needs its own category
+  s.direction_floor = 0;             // raw wrenches: each fx its own pattern
   CHECK(ok(c->configure(s)));
   for (int i = 0; i < kCategories; ++i) {
     CHECK(ok(c->learn(wrench(*c, -10.0 + 0.15 * i, 0, 0, 0, 0, 0), static_cast<std::uint8_t>(i % 3))));
@@ -79,7 +93,7 @@ TEST(SecfClassifier, RefusesAnInvalidSecfAndInvalidSettings) {
 TEST(SecfClassifier, ImageRoundTripKeepsScalesVigilanceAndAnswers) {
   ClassifierSettings s;
   s.force_full_scale_mN = 25000;
-  s.recall_vigilance = unorm_from_float(0.85f);
+  s.recall_distance = unorm_from_float(0.08f);
   CHECK(ok(c->configure(s)));
   train_three(*c);
   std::vector<std::uint8_t> b(c->image_size());
@@ -89,7 +103,7 @@ TEST(SecfClassifier, ImageRoundTripKeepsScalesVigilanceAndAnswers) {
   auto d = std::make_unique<SecfClassifier>();
   LONGS_EQUAL(static_cast<int>(ClassifierRefusal::kNone), static_cast<int>(d->decode(b.data(), b.size())));
   LONGS_EQUAL(25000, d->settings().force_full_scale_mN);
-  LONGS_EQUAL(s.recall_vigilance, d->settings().recall_vigilance);
+  LONGS_EQUAL(s.recall_distance, d->settings().recall_distance);
   LONGS_EQUAL(c->categories(), d->categories());
   const NormalisedWrench probe = wrench(*c, -5.5, 0.1, 0, 0, 0.11, 0);
   LONGS_EQUAL(c->classify(probe).secf, d->classify(probe).secf);
