@@ -376,7 +376,7 @@ void register_skill(CLI::App& app) {
   learn->add_option("--events", l->events, "events files, one per demonstration, in the same order")->required()->check(CLI::ExistingFile);
   learn->add_option("--classifier", l->classifier, "classifier image (goes into the skill)")->required()->check(CLI::ExistingFile);
   learn->add_option("--out", l->out, "skill file to write (JSON)")->required();
-  learn->add_option("--reaction", l->reaction, "reaction to an SECF outside the graph")->check(CLI::IsMember({"hold", "back-off", "stop"}))->capture_default_str();
+  learn->add_option("--reaction", l->reaction, "reaction to an SECF outside the graph: hold, back-off or stop")->capture_default_str();
   learn->add_option("--persist", l->persist, "event persistence, s")->check(CLI::Range(0.0, 2.0))->capture_default_str();
   learn->add_option("--linear-speed", l->linear_speed, "constant translational speed, mm/s")->check(CLI::Range(0.001, 100.0))->capture_default_str();
   learn->add_option("--angular-speed", l->angular_speed, "constant rotational speed, deg/s")->check(CLI::Range(0.001, 100.0))->capture_default_str();
