@@ -137,6 +137,10 @@ set_tests_properties(board.bench.som PROPERTIES
 set_tests_properties(board.bench.quality PROPERTIES
   PASS_REGULAR_EXPRESSION "bench quality\\.selfcheck mismatches=0 .*bench quality\\.evaluate\\.all_75_rules_fire instructions_per_op="
   FAIL_REGULAR_EXPRESSION "bench quality\\.evaluate\\.[a-z_0-9]+ instructions_per_op=([3-9][0-9][0-9][0-9]|[0-9][0-9][0-9][0-9][0-9]+)\\.")
+# One control period of a contact-formation skill (classifier + event trigger + supervisor) at the
+# classifier's full 128 categories: mean and worst period under 10,000 instructions (docs/secf.md, "Cost").
+set_tests_properties(board.bench.secf PROPERTIES
+  PASS_REGULAR_EXPRESSION "bench secf\\.period\\.categories_128 instructions_per_op=[0-9]?[0-9]?[0-9]?[0-9]\\.[0-9] .*bench secf\\.period_worst\\.categories_128 instructions_per_op=[0-9]?[0-9]?[0-9]?[0-9]\\.[0-9] .*bench secf\\.selfcheck failures=0")
 # RFC 4493's examples, a frame accepted, replayed and forged (selfcheck); the crypto memory: no
 # allocation refused and none after boot; a verified frame under 5,000 instructions (one or two
 # AES input blocks), a refusal before the MAC under 400 ("## Authentication").
