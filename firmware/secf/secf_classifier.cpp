@@ -3,6 +3,7 @@
 
 #include "core/bytes.hpp"
 #include "core/crc.hpp"
+#include "secf/integer_sqrt.hpp"
 
 #include <cstring>
 
@@ -37,23 +38,6 @@ Unorm normalise_component(std::int32_t v, std::uint32_t s, std::int32_t k) {
   std::uint32_t half = (mag * static_cast<std::uint32_t>(k) + 32768u) >> 16;
   if (half > kUnormHalf) half = kUnormHalf;
   return static_cast<Unorm>(v < 0 ? kUnormHalf - half : kUnormHalf + half);
-}
-
-// floor(sqrt(x)), bit by bit: 16 iterations, no division.
-std::uint32_t isqrt32(std::uint32_t x) {
-  std::uint32_t r = 0;
-  std::uint32_t bit = 1u << 30;
-  while (bit > x) bit >>= 2;
-  while (bit != 0) {
-    if (x >= r + bit) {
-      x -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
-    }
-    bit >>= 2;
-  }
-  return r;
 }
 
 }  // namespace
@@ -114,7 +98,7 @@ NormalisedWrench SecfClassifier::normalise(const std::int32_t force_mN[3], const
     h[i] = static_cast<std::int32_t>(w.v[i]) - kUnormHalf;
     sum += static_cast<std::uint32_t>(h[i] * h[i]);
   }
-  const std::uint32_t r = isqrt32(sum);
+  const std::uint32_t r = integer_sqrt(sum);
   if (r < settings_.direction_floor) return NormalisedWrench{};  // too small to have a direction: no contact
   for (int i = 0; i < 6; ++i) {
     w.v[i] = static_cast<Unorm>(kUnormHalf + h[i] * static_cast<std::int32_t>(kUnormHalf) / static_cast<std::int32_t>(r));

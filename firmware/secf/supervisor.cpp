@@ -2,31 +2,16 @@
 // and the executor chain; the rules are in supervisor.hpp.
 #include "secf/supervisor.hpp"
 
+#include "secf/integer_sqrt.hpp"
+
 namespace ftskill::secf {
 
 namespace {
 
-// floor(sqrt(x)), bit by bit: 32 iterations, no division.
-std::uint32_t isqrt64(std::uint64_t x) {
-  std::uint64_t r = 0;
-  std::uint64_t bit = 1ull << 62;
-  while (bit > x) bit >>= 2;
-  while (bit != 0) {
-    if (x >= r + bit) {
-      x -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
-    }
-    bit >>= 2;
-  }
-  return static_cast<std::uint32_t>(r);
-}
-
 std::uint32_t magnitude(const std::int32_t v[3]) {
   std::uint64_t s = 0;
   for (int i = 0; i < 3; ++i) s += static_cast<std::uint64_t>(static_cast<std::int64_t>(v[i]) * v[i]);
-  return isqrt64(s);
+  return integer_sqrt(s);
 }
 
 std::int32_t scale_q14(std::int32_t q14, std::uint32_t speed) {
