@@ -356,6 +356,13 @@ void Application::drain_requests(std::uint64_t now) {
   }
 }
 
+// The monitor's flags are FT_MONITOR's, bit for bit (the report's flags go on the bus as they are).
+static_assert(som::kFlagUnknownSample == proto::kMonitorFlagUnknownSample, "FT_MONITOR flag bit 0");
+static_assert(som::kFlagUnknownState == proto::kMonitorFlagUnknownState, "FT_MONITOR flag bit 1");
+static_assert(som::kFlagTimingAlarm == proto::kMonitorFlagTimingAlarm, "FT_MONITOR flag bit 2");
+static_assert(som::kFlagInContact == proto::kMonitorFlagInContact, "FT_MONITOR flag bit 3");
+static_assert(som::kFlagStopAsked == proto::kMonitorFlagStopAsked, "FT_MONITOR flag bit 4");
+
 void Application::drain_monitor_reports() {
   MonitorReport r;
   while (contact_monitor_.take_report(r)) {

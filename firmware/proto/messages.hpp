@@ -515,7 +515,7 @@ struct RobotPoseRotation {
 constexpr std::uint8_t kMonitorNoLabel = 0xFF;
 constexpr std::uint8_t kMonitorFlagUnknownSample = 0x01;  // this sample is farther than mu from every unit
 constexpr std::uint8_t kMonitorFlagUnknownState = 0x02;   // unknown for the configured run of samples
-constexpr std::uint8_t kMonitorFlagTimingAlarm = 0x04;    // reserved: a region out of its time window
+constexpr std::uint8_t kMonitorFlagTimingAlarm = 0x04;    // a region out of its time window, or one skipped
 constexpr std::uint8_t kMonitorFlagInContact = 0x08;      // the force says contact (only then unknown counts)
 constexpr std::uint8_t kMonitorFlagStopAsked = 0x10;      // the monitor asked for a stop on this sample
 constexpr std::uint8_t kMonitorFlagMask = 0x1F;

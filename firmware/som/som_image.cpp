@@ -22,7 +22,7 @@ bool description_valid(const ImageDescription& d, int inputs) {
     if (d.input[k].full_scale_milli == 0) return false;
   }
   for (int l = 0; l < d.label_count; ++l) {
-    if (!label_name_valid(d.label_names[l])) return false;
+    if (!label_name_valid(d.label_names[l]) || !window_valid(d.window[l])) return false;
   }
   return true;
 }
@@ -32,10 +32,13 @@ bool description_valid(const ImageDescription& d, int inputs) {
 ImageRefusal read_image_header(const std::uint8_t* data, std::size_t len, ImageHeader& out) {
   if (data == nullptr || len < kImageHeaderBytes) return ImageRefusal::kTooShort;
   if (get_le32(data) != kImageMagic) return ImageRefusal::kBadMagic;
-  if (get_le16(data + 4) != kImageVersion || get_le16(data + 6) != kImageHeaderBytes) return ImageRefusal::kVersion;
+  const std::uint16_t version = get_le16(data + 4);
+  if (version < kOldestImageVersion || version > kImageVersion || get_le16(data + 6) != kImageHeaderBytes) {
+    return ImageRefusal::kVersion;
+  }
   const std::uint32_t size = get_le32(data + 8);
   const int width = data[12], height = data[13], inputs = data[14], labels = data[17];
-  if (size != len || size != image_size(width, height, inputs, labels)) return ImageRefusal::kSize;
+  if (size != len || size != image_size(width, height, inputs, labels, version)) return ImageRefusal::kSize;
   if (get_le32(data + size - 4) != crc32(data, size - 4)) return ImageRefusal::kCrc;
   if (inputs > 8 || labels > kMaxLabelNames) return ImageRefusal::kCapacity;
   if (width == 0 || height == 0 || inputs == 0 || data[15] > 1 || get_le16(data + 18) != 0 ||
@@ -43,6 +46,7 @@ ImageRefusal read_image_header(const std::uint8_t* data, std::size_t len, ImageH
     return ImageRefusal::kInvalidField;
   }
   ImageHeader h;
+  h.version = version;
   h.shape = Shape{static_cast<std::uint8_t>(width), static_cast<std::uint8_t>(height),
                   static_cast<std::uint8_t>(inputs), static_cast<Topology>(data[15])};
   h.label_count = static_cast<std::uint8_t>(labels);
@@ -61,8 +65,13 @@ ImageRefusal read_image_header(const std::uint8_t* data, std::size_t len, ImageH
     d.input[k].centre_milli = static_cast<std::int32_t>(get_le32(p));
     d.input[k].full_scale_milli = get_le32(p + 4);
   }
-  for (int l = 0; l < labels; ++l, p += kLabelNameBytes) {
+  for (int l = 0; l < labels; ++l, p += label_entry_bytes(version)) {
     for (std::size_t c = 0; c < kLabelNameBytes; ++c) d.label_names[l][c] = static_cast<char>(p[c]);
+    if (version >= 2) {
+      const std::uint8_t* w = p + kLabelNameBytes;
+      if (w[5] != 0) return ImageRefusal::kInvalidField;
+      d.window[l] = RegionWindow{get_le16(w), get_le16(w + 2), w[4]};
+    }
   }
   if (!description_valid(d, inputs)) return ImageRefusal::kInvalidField;
   out = h;
@@ -95,8 +104,13 @@ bool write_image_header(const Shape& s, std::uint16_t k_q8, std::uint32_t mu, co
     put_le32(p, static_cast<std::uint32_t>(d.input[k].centre_milli));
     put_le32(p + 4, d.input[k].full_scale_milli);
   }
-  for (int l = 0; l < d.label_count; ++l, p += kLabelNameBytes) {
+  for (int l = 0; l < d.label_count; ++l, p += label_entry_bytes(kImageVersion)) {
     for (std::size_t c = 0; c < kLabelNameBytes; ++c) p[c] = static_cast<std::uint8_t>(d.label_names[l][c]);
+    std::uint8_t* w = p + kLabelNameBytes;
+    put_le16(w, d.window[l].earliest_ms);
+    put_le16(w + 2, d.window[l].latest_ms);
+    w[4] = d.window[l].flags;
+    w[5] = 0;
   }
   return true;
 }

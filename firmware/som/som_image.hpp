@@ -4,7 +4,8 @@
 // centre and full scale, the sample rate and the window from first contact). The host writes it
 // (`ftskill som export --board FILE`); the board decodes it into a SelfOrganizingMap.
 //
-// LAYOUT (version 1, little-endian, no padding; docs/som.md, "The board image")
+// LAYOUT (version 2, little-endian, no padding; docs/som.md, "The board image"; version 1, the
+// same without the regions' timing windows, is still read: its regions have no window)
 //   offset size  field
 //   0      4     magic "SOMI" (0x53 0x4F 0x4D 0x49)
 //   4      2     layout version (kImageVersion)
@@ -21,7 +22,12 @@
 //   48     8 n   per input: centre (int32) and full scale (uint32 > 0), in thousandths of the
 //                input's unit (mN, mN·m, or the unit of an extra input); component =
 //                16384 (v - centre) / full scale
-//   ..     16 L  label names, NUL-padded, at least one NUL, printable ASCII before it
+//   ..     22 L  per label: its name, 16 bytes NUL-padded, at least one NUL, printable ASCII
+//                before it; then its region's timing window (seed 003 §5.2): earliest and latest
+//                time after first contact at which the region may be active, ms (uint16 each),
+//                flags (bit 0 the window holds, bit 1 the region is required: a contact that
+//                passes its latest time without having visited it skipped it), one reserved byte 0
+//                (version 1: 16 L, the names only)
 //   ..     U     one label a unit (0..L-1, or 255 unlabelled), U = width x height, row-major
 //   ..     2 U n weights, int16 components, unit after unit
 //   ..     4     CRC-32 (core/crc.hpp, ISO-HDLC) of every byte before it
@@ -33,12 +39,13 @@
 //   against the bytes given and against the size the shape implies, CRC, capacity (shape or label
 //   names beyond the map's compile-time capacity), invalid fields (a dimension 0, an unknown
 //   topology or scaling, a reserved field not 0, a full scale 0, a label past the names, a name
-//   without its NUL or not printable, a weight outside the component range).
+//   without its NUL or not printable, a window with earliest after latest, unknown flags or a
+//   required region without a window, a weight outside the component range).
 //   encode_image() writes exactly image_size() bytes or refuses (buffer too small, description
 //   invalid) without writing past the buffer.
 // COST
 //   decode: O(size): one pass for the CRC (core crc32, table-driven), one to validate, one to
-//   apply; for 32 x 32 x 8 (18,036 bytes with 32 names) on the order of 10^5 instructions, meant for the image
+//   apply; for 32 x 32 x 8 (18,228 bytes with 32 names) on the order of 10^5 instructions, meant for the image
 //   transfer, not for a control period. encode: O(size). No heap, no exceptions.
 #pragma once
 
@@ -53,7 +60,8 @@
 namespace ftskill::som {
 
 constexpr std::uint32_t kImageMagic = 0x494D4F53u;  // "SOMI" little-endian
-constexpr std::uint16_t kImageVersion = 1;
+constexpr std::uint16_t kImageVersion = 2;        // what encode_image() writes
+constexpr std::uint16_t kOldestImageVersion = 1;  // still read: no timing windows
 constexpr std::size_t kImageHeaderBytes = 48;
 constexpr int kMaxLabelNames = 32;
 constexpr std::size_t kLabelNameBytes = 16;  // 15 characters and a NUL at least
@@ -66,6 +74,23 @@ struct InputScale {
   std::uint32_t full_scale_milli = 1000;
 };
 
+// A region's timing window (seed 003 §5.2): the times after first contact at which the label's
+// region may win. Version 1 images give every region kNoWindow.
+constexpr std::uint8_t kWindowHolds = 0x01;
+constexpr std::uint8_t kWindowRequired = 0x02;
+struct RegionWindow {
+  std::uint16_t earliest_ms = 0;
+  std::uint16_t latest_ms = 0;
+  std::uint8_t flags = 0;  // kWindowHolds, kWindowRequired
+  bool holds() const { return (flags & kWindowHolds) != 0; }
+  bool required() const { return (flags & kWindowRequired) != 0; }
+};
+// Unknown flags, earliest after latest, or required without a window.
+constexpr bool window_valid(const RegionWindow& w) {
+  return (w.flags & ~(kWindowHolds | kWindowRequired)) == 0 &&
+         ((w.flags & kWindowHolds) == 0 ? (w.flags & kWindowRequired) == 0 : w.earliest_ms <= w.latest_ms);
+}
+
 // Everything of the image but the map itself.
 struct ImageDescription {
   Scaling scaling = Scaling::kFullScales;
@@ -76,6 +101,7 @@ struct ImageDescription {
   InputScale input[8] = {};
   std::uint8_t label_count = 0;
   char label_names[kMaxLabelNames][kLabelNameBytes] = {};
+  RegionWindow window[kMaxLabelNames] = {};
 };
 
 enum class ImageRefusal : std::uint8_t {
@@ -103,16 +129,21 @@ inline const char* to_string(ImageRefusal r) {
   return "?";
 }
 
-// The image's size for a shape and L label names. O(1).
-constexpr std::size_t image_size(int width, int height, int inputs, int label_count) {
+// The bytes of one label's entry in a layout version (its name, and from version 2 its window).
+constexpr std::size_t label_entry_bytes(std::uint16_t version) { return kLabelNameBytes + (version >= 2 ? 6u : 0u); }
+
+// The image's size for a shape and L label names, in a layout version. O(1).
+constexpr std::size_t image_size(int width, int height, int inputs, int label_count,
+                                 std::uint16_t version = kImageVersion) {
   const std::size_t units = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   return kImageHeaderBytes + 8u * static_cast<std::size_t>(inputs) +
-         kLabelNameBytes * static_cast<std::size_t>(label_count) + units +
+         label_entry_bytes(version) * static_cast<std::size_t>(label_count) + units +
          2u * units * static_cast<std::size_t>(inputs) + 4u;
 }
 
 // The header's fields, read by read_image_header() (som_image.cpp).
 struct ImageHeader {
+  std::uint16_t version = kImageVersion;
   Shape shape{};
   std::uint8_t label_count = 0;
   std::uint32_t size = 0;
@@ -125,12 +156,17 @@ struct ImageHeader {
 // (kInvalidField), the input scales and the label names. Capacity is the caller's (it knows the
 // map). O(size) (the CRC).
 ImageRefusal read_image_header(const std::uint8_t* data, std::size_t len, ImageHeader& out);
-// Writes the header, the input scales and the label names for `shape`; false when the
-// description is invalid. `out` holds at least image_size() bytes. O(n + L).
+// Writes the header, the input scales and the label entries (names, windows) for `shape`, in the
+// current layout; false when the description is invalid. `out` holds at least image_size() bytes.
+// O(n + L).
 bool write_image_header(const Shape& shape, std::uint16_t k_q8, std::uint32_t mu, const ImageDescription& d,
                         std::uint8_t* out);
 // True when a name field of kLabelNameBytes holds a NUL and only printable ASCII before it.
 bool label_name_valid(const char* name);
+// Where the per-unit labels begin, after the header, the input scales and the label entries.
+constexpr std::size_t labels_offset(const ImageHeader& h) {
+  return kImageHeaderBytes + 8u * h.shape.inputs + label_entry_bytes(h.version) * h.label_count;
+}
 
 // Every check decode_image() makes for a map of capacity W x H x N, changing nothing: what an
 // image transfer asks before it stores an image. `out` holds the header when kNone. O(size).
@@ -141,7 +177,7 @@ ImageRefusal check_image(const std::uint8_t* data, std::size_t len, ImageHeader&
   if (out.shape.width > W || out.shape.height > H || out.shape.inputs > N) return ImageRefusal::kCapacity;
   const int units = out.shape.width * out.shape.height;
   const int n = out.shape.inputs;
-  const std::uint8_t* labels = data + kImageHeaderBytes + 8u * n + kLabelNameBytes * out.label_count;
+  const std::uint8_t* labels = data + labels_offset(out);
   const std::uint8_t* weights = labels + units;
   for (int i = 0; i < units; ++i) {
     if (labels[i] != kUnlabelled && labels[i] >= out.label_count) return ImageRefusal::kInvalidField;
@@ -161,7 +197,7 @@ ImageRefusal decode_image(const std::uint8_t* data, std::size_t len, SelfOrganiz
   if (r != ImageRefusal::kNone) return r;
   const int units = h.shape.width * h.shape.height;
   const int n = h.shape.inputs;
-  const std::uint8_t* labels = data + kImageHeaderBytes + 8u * n + kLabelNameBytes * h.label_count;
+  const std::uint8_t* labels = data + labels_offset(h);
   const std::uint8_t* weights = labels + units;
   // Everything checks: apply (none of these can refuse now).
   (void)map.reshape(h.shape);
@@ -173,13 +209,7 @@ ImageRefusal decode_image(const std::uint8_t* data, std::size_t len, SelfOrganiz
   }
   map.set_unknown_threshold(h.mu);
   map.set_activation_steepness(h.k_q8);
-  description = h.description;
-  const std::uint8_t* names = data + kImageHeaderBytes + 8u * n;
-  for (int l = 0; l < kMaxLabelNames; ++l) {
-    for (std::size_t c = 0; c < kLabelNameBytes; ++c) {
-      description.label_names[l][c] = l < h.label_count ? static_cast<char>(names[l * kLabelNameBytes + c]) : '\0';
-    }
-  }
+  description = h.description;  // the names and windows included (read_image_header)
   return ImageRefusal::kNone;
 }
 
@@ -202,7 +232,7 @@ Status encode_image(const SelfOrganizingMap<W, H, N>& map, const ImageDescriptio
   }
   const int units = map.units();
   const int n = s.inputs;
-  std::uint8_t* labels = out + kImageHeaderBytes + 8u * n + kLabelNameBytes * d.label_count;
+  std::uint8_t* labels = out + kImageHeaderBytes + 8u * n + label_entry_bytes(kImageVersion) * d.label_count;
   std::uint8_t* weights = labels + units;
   for (int i = 0; i < units; ++i) {
     labels[i] = map.label(static_cast<UnitIndex>(i));

@@ -47,6 +47,8 @@ ImageRefusal ContactStateMonitor::load_map_image(const std::uint8_t* bytes, std:
   const ImageRefusal r = decode_image(bytes, n, map_, description);
   if (r != ImageRefusal::kNone) return r;
   ++counters_.maps_loaded;
+  timing_.set_windows(description.window, description.label_count);
+  in_contact_ = false;
   unknown_state_ = false;
   stop_asked_ = false;
   unknown_run_ = 0;
@@ -75,6 +77,23 @@ MonitorVerdict ContactStateMonitor::on_percept(const Percept& p) {
   const bool in_contact = fx * fx + fy * fy + fz * fz >= contact * contact;
   std::uint8_t flags = in_contact ? kFlagInContact : 0;
   const bool began = !unknown_state_;
+  std::uint8_t timing_begun = 0;
+  if (in_contact) {
+    if (!in_contact_) {
+      in_contact_ = true;
+      contact_start_us_ = p.time_us;
+      timing_.begin_contact();
+    }
+    last_contact_us_ = p.time_us;
+    const std::uint64_t t_ms = p.time_us > contact_start_us_ ? (p.time_us - contact_start_us_) / 1000u : 0u;
+    timing_begun = timing_.on_sample(t_ms > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(t_ms),
+                                     m.unknown ? kUnlabelled : m.label);
+  } else if (in_contact_ && p.time_us - last_contact_us_ > 1000u * settings_.contact_end_ms) {
+    in_contact_ = false;
+    timing_begun = timing_.end_contact();
+  }
+  if (timing_begun != 0) ++counters_.timing_alarms;
+  if (timing_.alarmed() && (in_contact_ || timing_begun != 0)) flags |= kFlagTimingAlarm;
   if (in_contact) {
     ++counters_.samples;
     if (m.unknown) {
@@ -100,7 +119,7 @@ MonitorVerdict ContactStateMonitor::on_percept(const Percept& p) {
     }
   }
   ++since_report_;
-  if (since_report_ >= settings_.report_every || (unknown_state_ && began)) {
+  if (since_report_ >= settings_.report_every || (unknown_state_ && began) || timing_begun != 0) {
     since_report_ = 0;
     report(m, flags);
   }
@@ -130,7 +149,9 @@ bool ContactStateMonitor::write_report_line(std::size_t line, TextWriter& w) con
   }
   w.str(" running=").u64(running() ? 1 : 0).str(" samples=").u64(counters_.samples)
       .str(" unknown=").u64(counters_.unknown_samples).str(" unknown_states=").u64(counters_.unknown_states)
-      .str(" stops=").u64(counters_.stops).str(" reports=").u64(counters_.reports).ch('\n');
+      .str(" stops=").u64(counters_.stops).str(" reports=").u64(counters_.reports)
+      .str(" timing_outside=").u64(timing_.counters().outside).str(" timing_skipped=").u64(timing_.counters().skipped)
+      .ch('\n');
   return true;
 }
 

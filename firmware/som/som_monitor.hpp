@@ -15,8 +15,11 @@
 //     stop_on_unknown the monitor asks for a stop once (Fault::kMonitorUnknownState: FT_STOP
 //     reason 9 "monitor", FT_FAULT 18); one known sample ends the unknown state;
 //   - out of contact nothing is judged (the map knows contacts; free space is nobody's state);
-//   - a report every report_every samples, and at once when an unknown state begins.
-// Timing windows per region (seed 003 §5.2) are not in this build.
+//   - the regions' timing windows (seed 003 §5.2, som_timing.hpp), when the map carries them: a
+//     contact begins at its first contact sample and ends after contact_end_ms without one; in
+//     it, a region active outside its window or a required region skipped raises a timing alarm
+//     (FT_MONITOR flag 0x04, latched until the contact ends; reported, it never stops motion);
+//   - a report every report_every samples, and at once when an unknown state or an alarm begins.
 //
 // THE MAP IMAGE (som_image.hpp, record kind 4): check_map_image() says, changing nothing, whether
 // an image fits this board: the image's own checks (decode_image's), six inputs (the board feeds
@@ -40,6 +43,7 @@
 #include "core/ring.hpp"
 #include "som/som.hpp"
 #include "som/som_image.hpp"
+#include "som/som_timing.hpp"
 
 #ifndef FTSKILL_SOM_MAX_WIDTH
 #define FTSKILL_SOM_MAX_WIDTH 32
@@ -55,9 +59,10 @@ namespace ftskill::som {
 
 using BoardMap = SelfOrganizingMap<FTSKILL_SOM_MAX_WIDTH, FTSKILL_SOM_MAX_HEIGHT, FTSKILL_SOM_MAX_INPUTS>;
 
-// The FT_MONITOR flags (the same bits, proto::kMonitorFlag*; checked in the tests).
+// The FT_MONITOR flags (the same bits, proto::kMonitorFlag*; application.cpp asserts it).
 constexpr std::uint8_t kFlagUnknownSample = 0x01;
 constexpr std::uint8_t kFlagUnknownState = 0x02;
+constexpr std::uint8_t kFlagTimingAlarm = 0x04;
 constexpr std::uint8_t kFlagInContact = 0x08;
 constexpr std::uint8_t kFlagStopAsked = 0x10;
 
@@ -66,6 +71,7 @@ struct MonitorSettings {
   std::uint16_t unknown_samples = 20;  // unknown samples in a row that make an unknown state (20 ms)
   std::uint16_t report_every = 10;     // a report every this many samples (100 Hz at 1 kHz); >= 1
   std::int32_t contact_force_mN = 1000;  // |F| from which a sample is a contact (1 N)
+  std::uint16_t contact_end_ms = 100;    // a contact ends after this long without a contact sample
 };
 
 // Why a map image does not fit the board (check_map_image).
@@ -109,6 +115,7 @@ struct MonitorCounters {
   std::uint32_t reports = 0;
   std::uint32_t reports_dropped = 0;  // the queue was full
   std::uint32_t maps_loaded = 0;
+  std::uint32_t timing_alarms = 0;    // samples that began a timing alarm (TimingWatch counts the kinds)
 };
 
 class ContactStateMonitor final : public Monitor {
@@ -137,9 +144,11 @@ class ContactStateMonitor final : public Monitor {
   void on_step(const CompletedStep&) override {}
   bool take_report(MonitorReport& out) override { return reports_.pop(out); }
   // Line 0: som map=WxH|none running=0|1 samples=N unknown=N unknown_states=N stops=N reports=N
+  //         timing_outside=N timing_skipped=N
   bool write_report_line(std::size_t line, TextWriter& w) const override;
 
   const MonitorCounters& counters() const { return counters_; }
+  const TimingWatch& timing() const { return timing_; }
   const Match& last_match() const { return last_; }
 
  private:
@@ -152,6 +161,10 @@ class ContactStateMonitor final : public Monitor {
   bool stop_asked_ = false;        // this unknown state asked for its stop already
   std::uint16_t unknown_run_ = 0;  // unknown samples in a row
   std::uint16_t since_report_ = 0;
+  bool in_contact_ = false;              // a contact is being followed (TimingWatch)
+  std::uint64_t contact_start_us_ = 0;   // its first contact sample
+  std::uint64_t last_contact_us_ = 0;    // its latest
+  TimingWatch timing_;
   Match last_{};
   Ring<MonitorReport, 4> reports_;
   MonitorCounters counters_{};

@@ -341,7 +341,8 @@ std::vector<std::uint8_t> read_map_file(const std::string& spec) {
 
 // --descent-data FILE: one straight guarded descent an offset row (sim/descent.hpp), no board, no
 // correction; the samples from first contact as `ftskill som` data, one run a row:
-// fx,fy,fz,mx,my,mz,run (N, N·m, tool frame; run = the row's number from 1).
+// fx,fy,fz,mx,my,mz,t_ms,run (N, N·m, tool frame; t_ms after the run's first contact sample; run =
+// the row's number from 1).
 int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s, const std::vector<Offset>& offsets) {
   using namespace ftskill::sim;
   Cell cell(s.scene);
@@ -350,7 +351,7 @@ int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s,
   d.noise_nm = s.noise_nm;
   std::mt19937_64 rng(o.seed);
   std::ostringstream csv;
-  csv << "fx,fy,fz,mx,my,mz,run\n";
+  csv << "fx,fy,fz,mx,my,mz,t_ms,run\n";
   int contacted = 0;
   std::size_t samples = 0;
   for (std::size_t i = 0; i < offsets.size(); ++i) {
@@ -359,7 +360,8 @@ int run_descents(const SimOptions& o, const ftskill::sim::ExperimentSettings& s,
     samples += r.samples.size();
     for (const ftskill::Wrench& w : r.samples) {
       char line[200];
-      std::snprintf(line, sizeof line, "%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%zu\n", w.fx, w.fy, w.fz, w.mx, w.my, w.mz, i + 1);
+      std::snprintf(line, sizeof line, "%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.1f,%zu\n", w.fx, w.fy, w.fz, w.mx, w.my, w.mz,
+                    static_cast<double>(w.timestamp_us) / 1000.0, i + 1);
       csv << line;
     }
   }

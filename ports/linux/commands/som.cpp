@@ -29,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,6 +37,7 @@
 #include "host/exit_code.hpp"
 #include "som/planar_peg.hpp"
 #include "som/som_host.hpp"
+#include "som/som_timing.hpp"
 
 namespace {
 
@@ -205,7 +207,46 @@ struct LabelOptions {
   std::string map, out;
   std::vector<std::string> data;
   double mu = -1, mu_quantile = 0.99, mu_margin = 1.5;
+  bool no_windows = false;
+  double window_quantile = 0.01, window_margin_ms = 100, required_share = 0.9;
 };
+
+// The q quantile of sorted values (nearest rank).
+double quantile_of_sorted(const std::vector<double>& v, double q) {
+  const std::size_t at = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - (q > 0 ? 1 : 0));
+  return v[at];
+}
+
+// The regions' timing windows (seed 003 §5.2) from the labelling samples, whose winners now carry
+// their labels: a region's window spans the times at which it won, from the `quantile` to the
+// 1 - `quantile` quantile, widened by `margin_ms` on each side; it is required when it won in at
+// least `required_share` of the runs. Times: sh::sample_times (t_ms, or the place in the run).
+std::vector<som::RegionWindow> region_windows(const sh::HostMap& m, const Samples& d, double quantile, double margin_ms,
+                                              double required_share) {
+  const std::vector<double> t = sh::sample_times(d.data, m.sample_rate_hz);
+  std::vector<std::vector<double>> times(m.label_names.size());
+  std::vector<std::set<std::string>> runs_won(m.label_names.size());
+  std::set<std::string> runs;
+  for (std::size_t i = 0; i < d.c.size(); ++i) {
+    if (d.data.label[i].empty()) continue;
+    runs.insert(d.data.run[i]);
+    const som::Label l = m.map->label(sh::winners(*m.map, d.c[i].data()).best.unit);
+    if (l == som::kUnlabelled || l >= times.size()) continue;
+    times[l].push_back(t[i]);
+    runs_won[l].insert(d.data.run[i]);
+  }
+  std::vector<som::RegionWindow> w(m.label_names.size());
+  for (std::size_t l = 0; l < times.size(); ++l) {
+    if (times[l].empty()) continue;
+    std::sort(times[l].begin(), times[l].end());
+    const double lo = std::max(0.0, quantile_of_sorted(times[l], quantile) - margin_ms);
+    const double hi = std::min(65535.0, quantile_of_sorted(times[l], 1.0 - quantile) + margin_ms);
+    const bool required = static_cast<double>(runs_won[l].size()) >= required_share * static_cast<double>(runs.size());
+    w[l] = som::RegionWindow{static_cast<std::uint16_t>(std::floor(lo)), static_cast<std::uint16_t>(std::ceil(hi)),
+                             static_cast<std::uint8_t>(som::kWindowHolds | (required ? som::kWindowRequired : 0))};
+  }
+  return w;
+}
 
 int run_label(const LabelOptions& o) {
   sh::HostMap m = sh::read_map(o.map);
@@ -246,21 +287,26 @@ int run_label(const LabelOptions& o) {
     rule = "set by --mu";
   } else {
     std::sort(distances.begin(), distances.end());
-    const std::size_t at =
-        std::min(distances.size() - 1,
-                 static_cast<std::size_t>(std::ceil(o.mu_quantile * distances.size())) - (o.mu_quantile > 0 ? 1 : 0));
-    mu_lsb = distances[at] * o.mu_margin;
+    mu_lsb = quantile_of_sorted(distances, o.mu_quantile) * o.mu_margin;
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.3g x the %.3g quantile of the best-match distances", o.mu_margin, o.mu_quantile);
     rule = buf;
   }
   m.map->set_unknown_threshold(static_cast<std::uint32_t>(std::min(4294967294.0, std::ceil(mu_lsb))));
+  m.windows.clear();
+  if (!o.no_windows) m.windows = region_windows(m, d, o.window_quantile, o.window_margin_ms, o.required_share);
   const std::string out = o.out.empty() ? o.map : o.out;
   sh::write_map(m, out);
   std::printf("labelled %d of %d units from %zu samples; unlabelled units %d\n", m.map->units() - unlabelled,
               m.map->units(), distances.size(), unlabelled);
-  for (std::size_t l = 0; l < m.label_names.size(); ++l)
-    std::printf("  %-15s %d units\n", m.label_names[l].c_str(), per_label[l]);
+  for (std::size_t l = 0; l < m.label_names.size(); ++l) {
+    std::printf("  %-15s %d units", m.label_names[l].c_str(), per_label[l]);
+    if (l < m.windows.size() && m.windows[l].holds()) {
+      std::printf(", active %u-%u ms after first contact%s", m.windows[l].earliest_ms, m.windows[l].latest_ms,
+                  m.windows[l].required() ? ", required" : "");
+    }
+    std::printf("\n");
+  }
   std::printf("mu %.6f full scales (%u LSB): %s\n", m.map->unknown_threshold() / 16384.0, m.map->unknown_threshold(),
               rule.c_str());
   std::printf("wrote %s\n", out.c_str());
@@ -287,6 +333,11 @@ int run_eval(const EvalOptions& o) {
   std::map<std::string, std::vector<std::uint64_t>> run_activation;
   std::map<std::string, std::map<std::string, std::size_t>> run_truth;
   std::map<std::string, std::pair<std::size_t, std::size_t>> run_unknown;  // samples, unknown
+  // Per run: the regions' timing windows followed as the board follows a contact (som_timing.hpp).
+  std::vector<som::RegionWindow> windows(m.windows);
+  windows.resize(som::kMaxLabelNames);
+  std::map<std::string, som::TimingWatch> timing;
+  const std::vector<double> times = sh::sample_times(d.data, m.sample_rate_hz);
   std::vector<ftskill::Unorm> act(map.units());
   for (std::size_t i = 0; i < d.c.size(); ++i) {
     sh::FirmwareMap::Input x{};
@@ -298,6 +349,13 @@ int run_eval(const EvalOptions& o) {
     auto& ru = run_unknown[d.data.run[i]];
     ++ru.first;
     if (best.unknown) ++ru.second;
+    if (timing.count(d.data.run[i]) == 0) {
+      som::TimingWatch& w = timing[d.data.run[i]];
+      w.set_windows(windows.data(), static_cast<int>(std::min<std::size_t>(m.label_names.size(), som::kMaxLabelNames)));
+      w.begin_contact();
+    }
+    (void)timing[d.data.run[i]].on_sample(static_cast<std::uint32_t>(std::min(4.0e9, times[i])),
+                                          best.unknown ? som::kUnlabelled : best.label);
     (void)map.activations(x, 0, static_cast<som::UnitIndex>(map.units()), act.data());
     auto& sum = run_activation[d.data.run[i]];
     sum.resize(map.units(), 0);
@@ -312,7 +370,7 @@ int run_eval(const EvalOptions& o) {
   // Every run: its majority true label (none when unlabelled), the map's answer by whole-sequence
   // activation, and whether it is flagged unknown (more than half of its samples unknown).
   nlohmann::json run_results = nlohmann::json::array();
-  std::size_t runs = 0, runs_correct = 0, runs_flagged = 0;
+  std::size_t runs = 0, runs_correct = 0, runs_flagged = 0, runs_timing = 0;
   for (const auto& [run, counts] : run_unknown) {
     std::string truth;
     std::size_t most = 0;
@@ -334,6 +392,9 @@ int run_eval(const EvalOptions& o) {
     const std::string answer = best < 0 ? "" : m.label_names[map.label(static_cast<som::UnitIndex>(best))];
     const bool flagged = 2 * counts.second > counts.first;
     if (flagged) ++runs_flagged;
+    som::TimingWatch& watch = timing[run];
+    (void)watch.end_contact();
+    if (watch.alarmed()) ++runs_timing;
     if (!truth.empty()) {
       ++runs;
       if (answer == truth) ++runs_correct;
@@ -343,7 +404,9 @@ int run_eval(const EvalOptions& o) {
                            {"answer", answer},
                            {"samples", counts.first},
                            {"unknown", counts.second},
-                           {"flagged_unknown", flagged}});
+                           {"flagged_unknown", flagged},
+                           {"timing_outside", watch.counters().outside},
+                           {"timing_skipped", watch.counters().skipped}});
   }
   const auto share = [](std::size_t a, std::size_t b) {
     return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);
@@ -355,6 +418,10 @@ int run_eval(const EvalOptions& o) {
   std::printf("unknown %.2f%% (%zu/%zu)\n", 100 * share(unknown, d.c.size()), unknown, d.c.size());
   std::printf("runs flagged unknown %zu/%zu (more than half of their samples unknown)\n", runs_flagged,
               run_unknown.size());
+  if (!m.windows.empty()) {
+    std::printf("runs with a timing alarm %zu/%zu (a region outside its window, or a required one skipped)\n",
+                runs_timing, run_unknown.size());
+  }
   if (!confusion.empty()) {
     std::vector<std::string> cols = m.label_names;
     cols.push_back("unlabelled");
@@ -382,6 +449,7 @@ int run_eval(const EvalOptions& o) {
     j["accuracy_by_run"] = share(runs_correct, runs);
     j["unknown_rate"] = share(unknown, d.c.size());
     j["runs_flagged_unknown"] = runs_flagged;
+    j["runs_with_timing_alarm"] = runs_timing;
     j["run_results"] = run_results;
     j["confusion"] = confusion;
     std::ofstream f(o.json);
@@ -711,6 +779,18 @@ void register_som(CLI::App& app) {
       ->capture_default_str();
   label->add_option("--mu-margin", l->mu_margin, "factor on that quantile")
       ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  label->add_flag("--no-windows", l->no_windows, "no timing windows for the regions");
+  label->add_option("--window-quantile", l->window_quantile,
+                    "a region's window spans this to 1 - this quantile of the times it won")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  label->add_option("--window-margin", l->window_margin_ms, "ms added on each side of a window")
+      ->check(CLI::Range(0.0, 60000.0))
+      ->capture_default_str();
+  label->add_option("--required-share", l->required_share,
+                    "a region won in at least this share of the runs is required (above 1: none)")
+      ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
   label->add_option("--out", l->out, "map to write (default: --map itself)");
   label->callback([l]() { ftskill::host::run_command("som label", [&] { return run_label(*l); }); });

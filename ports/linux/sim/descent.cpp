@@ -39,6 +39,8 @@ Descent guarded_descent(Cell& cell, const Offset& offset, const DescentSettings&
                                static_cast<double>(w.fz) * w.fz);
     if (!out.contacted && f < s.contact_n) continue;
     out.contacted = true;
+    // The sample's time after the first contact sample: the window's place at the sample rate.
+    w.timestamp_us = static_cast<std::uint64_t>(std::llround(out.window * 1e6 / s.rate_hz));
     ++out.window;
     if (!s.contact_only || f >= s.contact_n) out.samples.push_back(w);
     if (out.window >= s.window_samples || f > s.max_force_n) break;

@@ -37,7 +37,7 @@ struct DescentSettings {
 // The samples of one descent; `contacted` false when no sample reached contact_n.
 struct Descent {
   bool contacted = false;
-  std::vector<Wrench> samples;
+  std::vector<Wrench> samples;  // timestamp_us: the time after the first contact sample
   int window = 0;  // samples from first contact, kept or not
 };
 

@@ -76,12 +76,12 @@ def split(raw, rows, train_path, test_path):
         seen[label] = seen.get(label, 0) + 1
         index_in_class[i + 1] = (label, seen[label] - 1)
     with open(raw) as f, open(train_path, "w") as tr, open(test_path, "w") as te:
-        header = "fx,fy,fz,mx,my,mz,label,run\n"
+        header = "fx,fy,fz,mx,my,mz,t_ms,label,run\n"
         tr.write(header)
         te.write(header)
         for r in csv.DictReader(f):
             label, k = index_in_class[int(r["run"])]
-            line = ",".join(r[c] for c in ("fx", "fy", "fz", "mx", "my", "mz")) + ",%s,%s\n" % (label, r["run"])
+            line = ",".join(r[c] for c in ("fx", "fy", "fz", "mx", "my", "mz", "t_ms")) + ",%s,%s\n" % (label, r["run"])
             (te if k >= RUNS - HELD_OUT else tr).write(line)
 
 
@@ -131,10 +131,12 @@ def main():
                            "by_run": (named + (silent if c == "D0" else 0)) / HELD_OUT}
         total = HELD_OUT * len(classes)
         entry = {"section": section, "accuracy_by_sample": e["accuracy_by_sample"], "accuracy_by_run": right / total,
-                 "runs": total, "false_alarms": e["runs_flagged_unknown"], "by_class": by_class}
+                 "runs": total, "false_alarms": e["runs_flagged_unknown"], "timing_alarms": e["runs_with_timing_alarm"],
+                 "by_class": by_class}
         print("\nsection %s, offsets %s mm along y: accuracy by sample %.1f %%, by run %.1f %% (%d/%d held-out runs),"
-              " false alarms %d" % (section, ",".join("%+d" % o for o in offsets), 100 * e["accuracy_by_sample"],
-                                    100 * right / total, right, total, e["runs_flagged_unknown"]))
+              " false alarms %d, timing alarms %d" % (section, ",".join("%+d" % o for o in offsets),
+                                                     100 * e["accuracy_by_sample"], 100 * right / total, right, total,
+                                                     e["runs_flagged_unknown"], e["runs_with_timing_alarm"]))
         print("    %-6s %10s %8s   %s" % ("class", "by sample", "by run", "held-out runs: named by the map / touched nothing"))
         for c in classes:
             b = by_class[c]
@@ -149,20 +151,20 @@ def main():
                 nraw = descents(ft, out, "novel%d" % k, nrows, extra, 100 + k)
                 ntest = os.path.join(out, "novel%d-test.csv" % k)
                 with open(nraw) as f, open(ntest, "w") as t:
-                    t.write("fx,fy,fz,mx,my,mz,run\n")
+                    t.write("fx,fy,fz,mx,my,mz,t_ms,run\n")
                     for r in csv.DictReader(f):
-                        t.write(",".join(r[c] for c in ("fx", "fy", "fz", "mx", "my", "mz", "run")) + "\n")
+                        t.write(",".join(r[c] for c in ("fx", "fy", "fz", "mx", "my", "mz", "t_ms", "run")) + "\n")
                 nev = os.path.join(out, "novel%d-eval.json" % k)
                 run([ft, "som", "eval", "--map", m, "--data", ntest, "--json", nev])
                 ne = json.load(open(nev))
                 novel[nname] = {"runs": len(ne["run_results"]), "flagged": ne["runs_flagged_unknown"],
-                                "unknown_rate": ne["unknown_rate"]}
+                                "unknown_rate": ne["unknown_rate"], "timing_alarms": ne["runs_with_timing_alarm"]}
             entry["untrained"] = novel
             print("    error classes never trained on (8 runs each; goal: at least 95 % flagged, false alarms at most"
                   " 2 % of normal runs):")
             for nname, v in novel.items():
-                print("    %-18s flagged %d/%d runs, %.0f %% of samples unknown" % (nname, v["flagged"], v["runs"],
-                                                                               100 * v["unknown_rate"]))
+                print("    %-19s flagged %d/%d runs, %.0f %% of samples unknown, timing alarms in %d" % (
+                    nname, v["flagged"], v["runs"], 100 * v["unknown_rate"], v["timing_alarms"]))
         table[name] = entry
     with open(os.path.join(out, "table.json"), "w") as f:
         json.dump(table, f, indent=1, sort_keys=True)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "host/csv_fields.hpp"
@@ -92,6 +93,7 @@ void read_dat(const std::string& path, std::ifstream& in, const std::vector<std:
     out.label.push_back(static_cast<int>(tok.size()) > dim ? tok[dim] : "");
     if (static_cast<int>(tok.size()) > dim) out.has_labels = true;
     out.run.push_back(run);
+    out.t_ms.push_back(-1.0);
   }
   if (dim == 0) bad(path, line_no + 1, 1, "no dimension line");
 }
@@ -101,7 +103,7 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
   std::size_t line_no = 0;
   std::vector<std::string> header;
   std::vector<int> input_at;  // the field of each input column
-  int label_at = -1, run_at = -1;
+  int label_at = -1, run_at = -1, time_at = -1;
   const std::string file = base_name(path);
   while (std::getline(in, line)) {
     ++line_no;
@@ -118,6 +120,8 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
           label_at = static_cast<int>(c);
         } else if (f[c] == "run") {
           run_at = static_cast<int>(c);
+        } else if (f[c] == "t_ms") {
+          time_at = static_cast<int>(c);
         }
       }
       for (int k = 0; k < 6; ++k) {
@@ -128,7 +132,7 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
       if (want.empty()) {
         for (int k = 0; k < 6; ++k) cols.push_back(kWrench[k]);
         for (const auto& name : f) {
-          if (name != "label" && name != "run" && std::find(cols.begin(), cols.end(), name) == cols.end())
+          if (name != "label" && name != "run" && name != "t_ms" && std::find(cols.begin(), cols.end(), name) == cols.end())
             cols.push_back(name);
         }
       } else {
@@ -157,6 +161,11 @@ void read_csv(const std::string& path, std::ifstream& in, const std::vector<std:
       bad(path, line_no, label_at + 1, "label '" + label + "' is longer than 15 characters");
     out.label.push_back(label);
     out.run.push_back(run_at >= 0 ? file + ":" + f[run_at] : file);
+    double time_ms = -1.0;
+    if (time_at >= 0 && (!parse_double(f[time_at], time_ms) || time_ms < 0)) {
+      bad(path, line_no, time_at + 1, "'" + f[time_at] + "' is not a time in ms (>= 0)");
+    }
+    out.t_ms.push_back(time_ms);
   }
   if (header.empty()) bad(path, line_no + 1, 1, "no header line (fx,fy,fz,mx,my,mz[,label][,run])");
   if (label_at >= 0) out.has_labels = true;
@@ -172,6 +181,17 @@ void read_data(const std::string& path, const std::vector<std::string>& want_col
   } else {
     read_csv(path, in, want_columns, out);
   }
+}
+
+std::vector<double> sample_times(const Dataset& d, int sample_rate_hz) {
+  std::vector<double> t(d.x.size(), 0.0);
+  std::map<std::string, std::size_t> index;  // samples seen of each run
+  const double period_ms = 1000.0 / std::max(1, sample_rate_hz);
+  for (std::size_t i = 0; i < d.x.size(); ++i) {
+    const std::size_t k = index[d.run[i]]++;
+    t[i] = i < d.t_ms.size() && d.t_ms[i] >= 0 ? d.t_ms[i] : static_cast<double>(k) * period_ms;
+  }
+  return t;
 }
 
 const char* to_string(ScaleKind k) {

@@ -27,17 +27,23 @@ constexpr int kMaxInputs = 8;
 // ----- data -----
 
 // Samples of one or more files: the input columns (fx..mz first, then extras), and per sample
-// its values, its label (empty: none) and its run (file name, plus the run column when present).
+// its values, its label (empty: none), its run (file name, plus the run column when present) and
+// its time after the run's first contact sample (the t_ms column; -1 without one).
 struct Dataset {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> x;
   std::vector<std::string> label;
   std::vector<std::string> run;
+  std::vector<double> t_ms;
   bool has_labels = false;
 };
 
-// Reads CSV (a header with fx,fy,fz,mx,my,mz, optional label and run columns, any other column an
-// extra input) or SOM_PAK .dat (by the extension .dat: first line the dimension, then one vector a
+// Sample i's time after its run's first sample, ms: its t_ms, or its place in the run at the
+// map's sample rate (samples of a run are consecutive). One pass; the runs in any order.
+std::vector<double> sample_times(const Dataset& d, int sample_rate_hz);
+
+// Reads CSV (a header with fx,fy,fz,mx,my,mz, optional label, run and t_ms columns, any other
+// column an extra input) or SOM_PAK .dat (by the extension .dat: first line the dimension, then one vector a
 // line, an optional label last). `want_columns`, when not empty, are the columns the map was
 // trained on: the file must have them (a CSV may hold them in any order; a .dat is taken in
 // order). Appends to `out`, whose columns must then be the same. Empty lines and lines starting
@@ -76,6 +82,7 @@ struct HostMap {
   int sample_rate_hz = 1000;
   int window_ms = 0;
   std::vector<std::string> label_names;  // label l of a unit names label_names[l]
+  std::vector<som::RegionWindow> windows;  // label l's timing window (none when shorter)
 
   int width() const { return map->shape().width; }
   int height() const { return map->shape().height; }

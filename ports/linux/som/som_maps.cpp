@@ -96,6 +96,21 @@ HostMap read_json(const std::string& path, std::ifstream& in) {
     if (!j.at("mu_lsb").is_null()) m.map->set_unknown_threshold(j.at("mu_lsb").get<std::uint32_t>());
     for (const auto& l : j.at("labels")) m.label_names.push_back(l.get<std::string>());
     if (m.label_names.size() > 254) bad(path, "more than 254 labels");
+    // The regions' timing windows (optional: a map labelled without them has none).
+    if (j.contains("windows")) {
+      m.windows.assign(m.label_names.size(), som::RegionWindow{});
+      for (const auto& w : j.at("windows")) {
+        const std::string name = w.at("label").get<std::string>();
+        const auto it = std::find(m.label_names.begin(), m.label_names.end(), name);
+        if (it == m.label_names.end()) bad(path, "window of '" + name + "', which is no label");
+        const int earliest = w.at("earliest_ms").get<int>(), latest = w.at("latest_ms").get<int>();
+        if (earliest < 0 || latest < earliest || latest > 65535)
+          bad(path, "window of '" + name + "': earliest_ms and latest_ms must satisfy 0 <= earliest <= latest <= 65535");
+        m.windows[it - m.label_names.begin()] = som::RegionWindow{
+            static_cast<std::uint16_t>(earliest), static_cast<std::uint16_t>(latest),
+            static_cast<std::uint8_t>(som::kWindowHolds | (w.at("required").get<bool>() ? som::kWindowRequired : 0))};
+      }
+    }
     const auto& units = j.at("units");
     if (static_cast<int>(units.size()) != m.map->units()) {
       bad(path, std::to_string(units.size()) + " units, the shape has " + std::to_string(m.map->units()));
@@ -199,7 +214,10 @@ HostMap read_image(const std::string& path, std::ifstream& in) {
   m.torque_full_scale_nm = d.torque_full_scale_mnm / 1000.0;
   m.sample_rate_hz = d.sample_rate_hz;
   m.window_ms = d.window_ms;
-  for (int l = 0; l < d.label_count; ++l) m.label_names.emplace_back(d.label_names[l]);
+  for (int l = 0; l < d.label_count; ++l) {
+    m.label_names.emplace_back(d.label_names[l]);
+    m.windows.push_back(d.window[l]);
+  }
   for (int i = 0; i < board->units(); ++i) {
     FirmwareMap::Input x{};
     for (int k = 0; k < s.inputs; ++k) x[k] = board->weights(static_cast<som::UnitIndex>(i))[k];
@@ -270,6 +288,15 @@ void write_map(const HostMap& m, const std::string& path) {
     j["k"] = map.activation_steepness() / 256.0;
     j["mu_lsb"] = map.unknown_threshold() == som::kNoThreshold ? json(nullptr) : json(map.unknown_threshold());
     j["labels"] = m.label_names;
+    json windows = json::array();
+    for (std::size_t l = 0; l < m.windows.size() && l < m.label_names.size(); ++l) {
+      if (!m.windows[l].holds()) continue;
+      windows.push_back({{"label", m.label_names[l]},
+                         {"earliest_ms", m.windows[l].earliest_ms},
+                         {"latest_ms", m.windows[l].latest_ms},
+                         {"required", m.windows[l].required()}});
+    }
+    if (!windows.empty()) j["windows"] = windows;
     json units = json::array();
     for (int i = 0; i < map.units(); ++i) {
       const som::Component* w = map.weights(static_cast<som::UnitIndex>(i));
@@ -326,6 +353,7 @@ std::vector<std::uint8_t> board_image(const HostMap& m) {
                          "label '" + m.label_names[l] + "': the board takes 1..15 printable characters");
     }
     std::snprintf(d.label_names[l], som::kLabelNameBytes, "%s", m.label_names[l].c_str());
+    if (l < m.windows.size()) d.window[l] = m.windows[l];
   }
   std::vector<std::uint8_t> out(som::image_size(m.width(), m.height(), m.inputs(), d.label_count));
   std::size_t written = 0;

@@ -1,5 +1,6 @@
 // tests/firmware/som/board_map.hpp — a two-state map image for the monitor's tests: unit 0 sits
-// where a sample of `state_a` wrench falls, unit 1 at `state_b`, labels "a" and "b", mu given;
+// where a sample of `state_a` wrench falls, unit 1 at `state_b`, labels "a" and "b", mu given,
+// and optionally the two regions' timing windows;
 // scaled as the board scales (fullscale, centre 0, the board's full scales). Shared by the
 // monitor's and the application's tests.
 #pragma once
@@ -25,7 +26,7 @@ inline som::Component component_of(double milli, double full_scale) {
 // a and b: the six wrench values of the two states (mN, mN·m).
 inline std::vector<std::uint8_t> two_state_map(const double a[6], const double b[6], const float full_scale[6],
                                                std::uint32_t mu_lsb, som::Scaling scaling = som::Scaling::kFullScales,
-                                               int inputs = 6) {
+                                               int inputs = 6, const som::RegionWindow* windows = nullptr) {
   som::SelfOrganizingMap<2, 1, 8> map;
   (void)map.reshape(som::Shape{2, 1, static_cast<std::uint8_t>(inputs), som::Topology::kRect});
   som::SelfOrganizingMap<2, 1, 8>::Input wa{}, wb{};
@@ -47,6 +48,10 @@ inline std::vector<std::uint8_t> two_state_map(const double a[6], const double b
   d.label_count = 2;
   d.label_names[0][0] = 'a';
   d.label_names[1][0] = 'b';
+  if (windows != nullptr) {
+    d.window[0] = windows[0];
+    d.window[1] = windows[1];
+  }
   std::vector<std::uint8_t> out(som::image_size(2, 1, inputs, 2));
   std::size_t written = 0;
   (void)som::encode_image(map, d, out.data(), out.size(), written);

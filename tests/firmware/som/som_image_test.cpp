@@ -41,6 +41,11 @@ ImageDescription description(int labels) {
     char name[32];
     std::snprintf(name, sizeof name, "offset_%+d_mm", l - 4);
     for (std::size_t c = 0; c + 1 < kLabelNameBytes && name[c] != '\0'; ++c) d.label_names[l][c] = name[c];
+    // Every other region a window, every third of those required.
+    if (l % 2 == 0) {
+      d.window[l] = RegionWindow{static_cast<std::uint16_t>(10 * l), static_cast<std::uint16_t>(400 + 10 * l),
+                                 static_cast<std::uint8_t>(kWindowHolds | (l % 3 == 0 ? kWindowRequired : 0))};
+    }
   }
   return d;
 }
@@ -100,7 +105,26 @@ void check_same_description(const ImageDescription& a, const ImageDescription& b
     CHECK_EQUAL(a.input[k].centre_milli, b.input[k].centre_milli);
     CHECK_EQUAL(a.input[k].full_scale_milli, b.input[k].full_scale_milli);
   }
-  for (int l = 0; l < a.label_count; ++l) STRCMP_EQUAL(a.label_names[l], b.label_names[l]);
+  for (int l = 0; l < a.label_count; ++l) {
+    STRCMP_EQUAL(a.label_names[l], b.label_names[l]);
+    CHECK_EQUAL(a.window[l].earliest_ms, b.window[l].earliest_ms);
+    CHECK_EQUAL(a.window[l].latest_ms, b.window[l].latest_ms);
+    CHECK_EQUAL(a.window[l].flags, b.window[l].flags);
+  }
+}
+
+// The same image in layout version 1: the label entries without their windows.
+std::vector<std::uint8_t> as_version_1(const std::vector<std::uint8_t>& v2, int inputs, int labels) {
+  std::vector<std::uint8_t> v1(v2.begin(), v2.begin() + kImageHeaderBytes + 8 * inputs);
+  for (int l = 0; l < labels; ++l) {
+    const auto entry = v2.begin() + kImageHeaderBytes + 8 * inputs + l * label_entry_bytes(2);
+    v1.insert(v1.end(), entry, entry + kLabelNameBytes);
+  }
+  v1.insert(v1.end(), v2.begin() + kImageHeaderBytes + 8 * inputs + labels * label_entry_bytes(2), v2.end());
+  put_le16(v1.data() + 4, 1);
+  put_le32(v1.data() + 8, static_cast<std::uint32_t>(v1.size()));
+  put_le32(v1.data() + v1.size() - 4, crc32(v1.data(), v1.size() - 4));
+  return v1;
 }
 
 // Decodes `image` into a map that already holds another map and a description that already holds
@@ -128,8 +152,9 @@ TEST_GROUP(SomImage) {
 };
 
 TEST(SomImage, SizeIsTheLayoutsSum) {
-  // 48 header + 6 x 8 scales + 9 x 16 names + 330 labels + 330 x 6 x 2 weights + 4 CRC.
-  CHECK_EQUAL(48u + 48u + 144u + 330u + 3960u + 4u, image.size());
+  // 48 header + 6 x 8 scales + 9 x (16 name + 6 window) + 330 labels + 330 x 6 x 2 weights + 4 CRC.
+  CHECK_EQUAL(48u + 48u + 9u * 22u + 330u + 3960u + 4u, image.size());
+  CHECK_EQUAL(48u + 48u + 144u + 330u + 3960u + 4u, image_size(22, 15, 6, 9, 1));
   CHECK_EQUAL(kImageMagic, get_le32(image.data()));
   CHECK_EQUAL(kImageVersion, get_le16(image.data() + 4));
 }
@@ -151,6 +176,34 @@ TEST(SomImage, RoundTripKeepsEverything) {
     CHECK_EQUAL(a.squared_distance, b.squared_distance);
     CHECK_EQUAL(a.label, b.label);
     CHECK_EQUAL(a.unknown, b.unknown);
+  }
+}
+
+TEST(SomImage, AVersionOneImageIsReadWithoutWindows) {
+  const auto v1 = as_version_1(image, 6, 9);
+  auto out = std::make_unique<Map8>();
+  ImageDescription d;
+  d.window[0] = RegionWindow{1, 2, kWindowHolds};  // the decoder must clear what it held
+  CHECK_EQUAL(refusal(ImageRefusal::kNone), refusal(decode_image(v1.data(), v1.size(), *out, d)));
+  check_same_map(*map, *out);
+  for (int l = 0; l < kMaxLabelNames; ++l) CHECK_EQUAL(0, d.window[l].flags);
+  STRCMP_EQUAL("offset_-4_mm", d.label_names[0]);
+}
+
+TEST(SomImage, RefusesAnInvalidWindow) {
+  const std::size_t window0 = kImageHeaderBytes + 6 * 8 + kLabelNameBytes;  // label 0: holds, required
+  struct Tamper {
+    std::size_t at;
+    std::uint8_t value;
+  };
+  for (const Tamper t : {Tamper{window0 + 4, 0x04},                // an unknown flag
+                         Tamper{window0 + 4, kWindowRequired},     // required without a window
+                         Tamper{window0 + 5, 1},                   // the reserved byte
+                         Tamper{window0 + 1, 0xFF}}) {             // earliest after latest
+    auto bad = image;
+    bad[t.at] = t.value;
+    reseal(bad);
+    check_refused(bad, ImageRefusal::kInvalidField);
   }
 }
 
@@ -177,9 +230,13 @@ TEST(SomImage, RefusesAnotherMagic) {
 }
 
 TEST(SomImage, RefusesAnotherLayoutVersion) {
+  auto older = image;
   put_le16(image.data() + 4, kImageVersion + 1);
   reseal(image);
   check_refused(image, ImageRefusal::kVersion);
+  put_le16(older.data() + 4, kOldestImageVersion - 1);
+  reseal(older);
+  check_refused(older, ImageRefusal::kVersion);
 }
 
 TEST(SomImage, RefusesASizeThatDoesNotMatch) {

@@ -133,3 +133,51 @@ TEST(ContactStateMonitor, ItsFlagsAreTheFramesFlags) {
   STRCMP_CONTAINS("som map=none running=0", w.c_str());
   CHECK_FALSE(m.write_report_line(1, w));
 }
+
+// The regions' timing windows: "b" may be active 0-50 ms after first contact, "a" is required by
+// 30 ms. One sample a millisecond.
+TEST(ContactStateMonitor, ARegionOutOfItsWindowOrSkippedRaisesTheTimingAlarmUntilTheContactEnds) {
+  const RegionWindow windows[2] = {RegionWindow{0, 30, kWindowHolds | kWindowRequired}, RegionWindow{0, 50, kWindowHolds}};
+  const auto timed = test::two_state_map(kStateA, kStateB, kBoardFullScale, 800, Scaling::kFullScales, 6, windows);
+  settings.report_every = 1000;  // only the reports an alarm forces
+  ContactStateMonitor m(settings);
+  CHECK_TRUE(m.load_map_image(timed.data(), timed.size()) == ImageRefusal::kNone);
+  std::uint64_t t_us = 1000000;
+  const auto at = [&](const double w[6]) {
+    Percept p = percept(w);
+    p.time_us = t_us;
+    t_us += 1000;
+    return m.on_percept(p);
+  };
+  // A normal contact: a first, then b within its window.
+  for (int i = 0; i < 20; ++i) at(kStateA);
+  for (int i = 0; i < 20; ++i) at(kStateB);
+  MonitorReport r;
+  CHECK_FALSE(m.take_report(r));
+  CHECK_EQUAL(0u, m.counters().timing_alarms);
+  // The contact ends: 100 ms of free space.
+  const double free_space[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 120; ++i) at(free_space);
+  // A contact that stays in b: "a" is skipped at 31 ms, "b" runs past 50 ms.
+  for (int i = 0; i < 31; ++i) at(kStateB);
+  CHECK_FALSE(m.take_report(r));
+  CHECK_TRUE(at(kStateB).stop == Fault::kNone);  // 31 ms: a skipped; reported at once, no stop
+  CHECK_EQUAL(1u, m.timing().counters().skipped);
+  CHECK_TRUE(m.take_report(r));
+  CHECK_TRUE((r.flags & kFlagTimingAlarm) != 0);
+  for (int i = 0; i < 19; ++i) at(kStateB);  // 32-50 ms
+  CHECK_FALSE(m.take_report(r));
+  at(kStateB);  // 51 ms: b outside its window
+  CHECK_TRUE(m.take_report(r));
+  CHECK_TRUE((r.flags & kFlagTimingAlarm) != 0);
+  CHECK_EQUAL(2u, m.counters().timing_alarms);
+  CHECK_EQUAL(1u, m.timing().counters().skipped);
+  CHECK_EQUAL(1u, m.timing().counters().outside);
+  // The next contact starts clean.
+  for (int i = 0; i < 120; ++i) at(free_space);
+  for (int i = 0; i < 10; ++i) at(kStateA);
+  char buffer[200];
+  TextWriter w(buffer, sizeof buffer);
+  CHECK_TRUE(m.write_report_line(0, w));
+  STRCMP_CONTAINS("timing_outside=1 timing_skipped=1", w.c_str());
+}

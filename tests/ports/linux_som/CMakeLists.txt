@@ -22,6 +22,7 @@ file(WRITE ${d}/ragged.csv "fx,fy,fz,mx,my,mz\n1,2,3,0.1,0.2,0.3\n\n1,2,3,0.1,0.
 file(WRITE ${d}/no_mz.csv "fx,fy,fz,mx,my,label\n1,2,3,0.1,0.2,a\n")
 file(WRITE ${d}/bad.dat "6\n0.1 0.2 0.3 0.1 0.2 0.3 a\n# a comment\n0.1 0.2 x 0.1 0.2 0.3 a\n")
 file(WRITE ${d}/bad.cod "6 rect 2 1 bubble\n0.1 0.2 0.3 0.1 0.2 0.3\n0.1 0.2 0.3 0.1 7.5 0.3\n")
+file(WRITE ${d}/bad_time.csv "fx,fy,fz,mx,my,mz,t_ms\n1,2,3,0.1,0.2,0.3,0\n1,2,3,0.1,0.2,0.3,-5\n")
 file(WRITE ${d}/extra.csv "fx,fy,fz,mx,my,mz,angle,label,run\n1,2,3,0.1,0.2,0.3,5,a,1\n-1,2,3,0.1,-0.2,0.3,-5,b,1\n2,2,3,0.1,0.2,0.3,4,a,2\n")
 
 set(expect ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
@@ -43,7 +44,8 @@ som_cli(help_lists_the_subcommands RC 0 ARGS som --help SET "-DEXPECT_OUT=train.
 som_cli(plot_help_lists_the_options RC 0 ARGS som plot --help SET "-DEXPECT_OUT=--map.*--data.*--run.*--out")
 som_cli(train_help_lists_the_options RC 0 ARGS som train --help
   SET "-DEXPECT_OUT=--data.*--size.*--topology.*--neighbourhood.*--init.*--order.*--tune.*--seed.*--scale.*--out")
-som_cli(label_help_lists_the_options RC 0 ARGS som label --help SET "-DEXPECT_OUT=--map.*--data.*--mu.*--mu-quantile.*--mu-margin.*--out")
+som_cli(label_help_lists_the_options RC 0 ARGS som label --help
+  SET "-DEXPECT_OUT=--map.*--data.*--mu.*--mu-quantile.*--mu-margin.*--no-windows.*--window-quantile.*--window-margin.*--required-share.*--out")
 som_cli(eval_help_lists_the_options RC 0 ARGS som eval --help SET "-DEXPECT_OUT=--map.*--data.*--json")
 som_cli(classify_help_lists_the_options RC 0 ARGS som classify --help SET "-DEXPECT_OUT=--map.*--data")
 som_cli(export_help_lists_the_options RC 0 ARGS som export --help SET "-DEXPECT_OUT=--map.*--board")
@@ -111,8 +113,8 @@ som_cli(eval_data_without_the_maps_column_is_named RC 3 NEEDS som_map ARGS som e
 # counted; mu comes from the documented rule (or --mu).
 som_cli(label_labels_by_majority_and_sets_mu RC 0 NEEDS som_map MAKES som_labelled
   ARGS som label --map ${w}/map.json --data ${d}/train.csv --out ${w}/labelled.json
-  SET "-DEXPECT_OUT=labelled [0-9]+ of 330 units from 1200 samples; unlabelled units [0-9]+.*s1 +[1-9][0-9]* units.*s6 +[1-9][0-9]* units.*mu 0\\.[0-9]+ full scales \\([0-9]+ LSB\\): 1.5 x the 0.99 quantile"
-      -DEXPECT_FILE=${w}/labelled.json "-DFILE_MATCH=\"labels\": \\[[^]]*\"s1\".*\"mu_lsb\": [0-9]+")
+  SET "-DEXPECT_OUT=labelled [0-9]+ of 330 units from 1200 samples; unlabelled units [0-9]+.*s1 +[1-9][0-9]* units, active 0-14[0-9] ms after first contact\n.*s6 +[1-9][0-9]* units.*mu 0\\.[0-9]+ full scales \\([0-9]+ LSB\\): 1.5 x the 0.99 quantile"
+      -DEXPECT_FILE=${w}/labelled.json "-DFILE_MATCH=\"labels\": \\[[^]]*\"s1\".*\"mu_lsb\": [0-9]+.*\"windows\": \\[.*\"earliest_ms\": 0,.*\"label\": \"s1\",.*\"latest_ms\": 14[0-9],.*\"required\": false")
 som_cli(label_mu_is_overridable RC 0 NEEDS som_map ARGS som label --map ${w}/map.json --data ${d}/train.csv --mu 0.25 --out ${w}/mu.json
   SET "-DEXPECT_OUT=mu 0.250000 full scales \\(4096 LSB\\): set by --mu")
 som_cli(label_needs_labelled_samples RC 3 NEEDS som_map ARGS som label --map ${w}/map.json --data ${d}/unlabelled.csv --out ${w}/x.json
@@ -127,6 +129,20 @@ som_cli(eval_json_has_the_contract_fields RC 0 NEEDS som_labelled MAKES som_eval
       -DEXPECT_FILE=${ev}
       "-DFILE_MATCH=\"accuracy_by_run\": 1.0,.*\"accuracy_by_sample\": (0\\.9[0-9]*|1\\.0),.*\"confusion\": \\{.*\"quantization_error\": 0\\.[0-9]+,.*\"runs\": 24,.*\"runs_flagged_unknown\": 0,.*\"topographic_error\": 0\\.[0-9]+,.*\"unknown_rate\": 0\\.0")
 # States never trained on are unknown, not a wrong label: every run of them is flagged.
+# The regions' timing windows (seed 003 §5.2): the held-out runs keep to them; the same runs coming
+# 10 s late after first contact (a t_ms column) raise a timing alarm each; a map labelled with
+# --no-windows has none.
+som_cli(eval_runs_on_time_raise_no_timing_alarm RC 0 NEEDS som_labelled ARGS som eval --map ${w}/labelled.json --data ${d}/test.csv
+  SET "-DEXPECT_OUT=runs with a timing alarm 0/24")
+som_cli(eval_runs_out_of_their_windows_raise_a_timing_alarm RC 0 NEEDS som_labelled
+  ARGS som eval --map ${w}/labelled.json --data ${w}/late.csv --json ${w}/late.json
+  SET -DBEFORE=${Python3_EXECUTABLE}|${CMAKE_CURRENT_SOURCE_DIR}/shift_times.py|${d}/test.csv|${w}/late.csv|10000
+      "-DEXPECT_OUT=accuracy by sample (9[0-9]|100)\\..*runs with a timing alarm 24/24" -DEXPECT_FILE=${w}/late.json
+      "-DFILE_MATCH=\"timing_outside\": 1,.*\"runs_with_timing_alarm\": 24,")
+som_cli(label_without_windows RC 0 NEEDS som_map ARGS som label --map ${w}/map.json --data ${d}/train.csv --no-windows --out ${w}/nowin.json
+  SET "-DNOT_OUT=active [0-9]" -DEXPECT_FILE=${w}/nowin.json "-DFILE_MATCH=\"window_ms\": [0-9]+\n}\n$")
+som_cli(data_with_a_bad_time_names_line_and_column RC 3 NEEDS som_labelled ARGS som eval --map ${w}/labelled.json --data ${d}/bad_time.csv
+  SET "-DEXPECT_OUT=bad_time.csv: line 3, column 7: '-5' is not a time in ms")
 som_cli(eval_untrained_states_are_unknown RC 0 NEEDS som_labelled ARGS som eval --map ${w}/labelled.json --data ${d}/novel.csv
   SET "-DEXPECT_OUT=unknown (9[0-9]|100)\\.[0-9][0-9]%.*runs flagged unknown 12/12")
 
@@ -137,7 +153,7 @@ som_cli(classify_writes_one_line_a_sample RC 0 NEEDS som_labelled ARGS som class
 # --- export ---
 som_cli(export_writes_the_board_image RC 0 NEEDS som_labelled MAKES som_image
   ARGS som export --map ${w}/labelled.json --board ${w}/map.som
-  SET "-DEXPECT_OUT=board image .*map.som: [0-9]+ bytes, 22 x 15 x 6, 6 labels, layout version 1" -DEXPECT_FILE=${w}/map.som "-DFILE_MATCH=^SOMI")
+  SET "-DEXPECT_OUT=board image .*map.som: [0-9]+ bytes, 22 x 15 x 6, 6 labels, layout version 2" -DEXPECT_FILE=${w}/map.som "-DFILE_MATCH=^SOMI")
 # The board image is the same map: eval on it writes the same figures as on the JSON.
 som_cli(board_image_evaluates_as_the_json_map RC 0 NEEDS "som_image;som_eval"
   ARGS som eval --map ${w}/map.som --data ${d}/test.csv --json ${w}/eval_image.json
