@@ -169,9 +169,10 @@ std::vector<Offset> read_offsets(const std::string& path) {
       throw CommandError(kExitBadInput, path + ":" + std::to_string(n) + ": expected 3 columns dx_mm,dy_mm,drz_deg, got " +
                                             std::to_string(k));
     }
-    if (std::fabs(v[0]) > 5 || std::fabs(v[1]) > 5 || std::fabs(v[2]) > 10) {
+    // The part's top face reaches 15 mm beyond the chamfer: up to 10 mm the peg lands on the part.
+    if (std::fabs(v[0]) > 10 || std::fabs(v[1]) > 10 || std::fabs(v[2]) > 10) {
       throw CommandError(kExitBadInput, path + ":" + std::to_string(n) +
-                                            ": offset outside the cell's range (|dx|,|dy| <= 5 mm, |drz| <= 10 deg)");
+                                            ": offset outside the cell's range (|dx|,|dy| <= 10 mm, |drz| <= 10 deg)");
     }
     out.push_back({v[0], v[1], v[2]});
   }

@@ -60,31 +60,49 @@ void expect_header(const std::string& file, const std::string& line, const std::
 
 }  // namespace
 
-Demo read_demo(const std::string& file) {
-  static const std::vector<std::string> kHeader = {"t", "x", "y", "z", "rx", "ry", "rz", "fx", "fy", "fz", "mx", "my", "mz"};
+namespace {
+
+// Reads a CSV of `header`'s columns: checks the header, skips empty lines, and hands every other
+// row, its line number and its fields (as many as the header's) to `row`. Returns the lines read.
+template <typename Row>
+std::size_t for_each_row(const std::string& file, const std::vector<std::string>& header, Row row) {
   std::ifstream in = open_in(file);
-  Demo d;
-  d.file = file;
   std::string line;
   std::size_t no = 0;
   while (std::getline(in, line)) {
     ++no;
     if (no == 1) {
-      expect_header(file, host::trim(line), kHeader);
+      expect_header(file, host::trim(line), header);
       continue;
     }
     if (host::trim(line).empty()) continue;
     const std::vector<std::string> f = host::split_csv(line);
-    if (f.size() != kHeader.size()) bad(file, no, column_of(line, std::min(f.size(), kHeader.size())), "expected 13 fields, found " + std::to_string(f.size()));
+    if (f.size() != header.size()) {
+      bad(file, no, column_of(line, std::min(f.size(), header.size())),
+          "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
+    }
+    row(no, line, f);
+  }
+  return no;
+}
+
+}  // namespace
+
+Demo read_demo(const std::string& file) {
+  static const std::vector<std::string> kHeader = {"t", "x", "y", "z", "rx", "ry", "rz", "fx", "fy", "fz", "mx", "my", "mz"};
+  Demo d;
+  d.file = file;
+  const std::size_t lines = for_each_row(file, kHeader, [&](std::size_t no, const std::string& line,
+                                                             const std::vector<std::string>& f) {
     DemoSample s;
     s.t = number(file, no, line, 0, f[0]);
     for (int i = 0; i < 6; ++i) s.pose[i] = number(file, no, line, 1 + i, f[1 + i]);
     for (int i = 0; i < 6; ++i) s.wrench[i] = number(file, no, line, 7 + i, f[7 + i]);
     if (!d.samples.empty() && !(s.t > d.samples.back().t)) bad(file, no, 1, "time does not increase");
     d.samples.push_back(s);
-  }
-  if (no == 0) bad(file, 1, 1, "empty file (expected the header t,x,y,z,rx,ry,rz,fx,fy,fz,mx,my,mz)");
-  if (d.samples.size() < 2) bad(file, no + 1, 1, "fewer than two samples");
+  });
+  if (lines == 0) bad(file, 1, 1, "empty file (expected the header t,x,y,z,rx,ry,rz,fx,fy,fz,mx,my,mz)");
+  if (d.samples.size() < 2) bad(file, lines + 1, 1, "fewer than two samples");
   return d;
 }
 
@@ -92,24 +110,14 @@ std::vector<LabelledSample> read_labelled(const std::vector<std::string>& files)
   static const std::vector<std::string> kHeader = {"fx", "fy", "fz", "mx", "my", "mz", "secf"};
   std::vector<LabelledSample> out;
   for (const std::string& file : files) {
-    std::ifstream in = open_in(file);
-    std::string line;
-    std::size_t no = 0;
-    while (std::getline(in, line)) {
-      ++no;
-      if (no == 1) {
-        expect_header(file, host::trim(line), kHeader);
-        continue;
-      }
-      if (host::trim(line).empty()) continue;
-      const std::vector<std::string> f = host::split_csv(line);
-      if (f.size() != kHeader.size()) bad(file, no, column_of(line, std::min(f.size(), kHeader.size())), "expected 7 fields, found " + std::to_string(f.size()));
+    const std::size_t lines = for_each_row(file, kHeader, [&](std::size_t no, const std::string& line,
+                                                               const std::vector<std::string>& f) {
       LabelledSample s;
       for (int i = 0; i < 6; ++i) s.wrench[i] = number(file, no, line, i, f[i]);
       if (!secf::parse_secf(f[6].c_str(), s.secf)) bad(file, no, column_of(line, 6), "'" + f[6] + "' is no SECF name");
       out.push_back(s);
-    }
-    if (no == 0) bad(file, 1, 1, "empty file (expected the header fx,fy,fz,mx,my,mz,secf)");
+    });
+    if (lines == 0) bad(file, 1, 1, "empty file (expected the header fx,fy,fz,mx,my,mz,secf)");
   }
   return out;
 }

@@ -41,6 +41,7 @@ EXPERIMENTS = [  # name, section, offsets (mm), what the seed says
 ]
 NOVEL = [  # name, offset (dx, dy mm, drz deg), extra sim options
     ("offset +4.9 mm", (0.0, 4.9, 0.0), []),
+    ("offset +7 mm", (0.0, 7.0, 0.0), []),
     ("offset 3 mm along x", (3.0, 0.0, 0.0), []),
     ("rotation 4 deg", (0.0, 0.0, 4.0), []),
     ("no chamfer, +2 mm", (0.0, 2.0, 0.0), ["--chamfer", "none"]),
