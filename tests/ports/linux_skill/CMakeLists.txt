@@ -27,9 +27,9 @@ file(WRITE ${d}/backwards.ev "0.000 no-contact\n6.000 right-front-edge\n5.000 ri
 file(WRITE ${d}/loop.ev "0.000 no-contact\n6.000 right-front-edge\n9.000 no-contact\n12.950 right-bottom\n")
 
 set(expect ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
-# skill_cli(NAME RC rc ARGS ... [SET -DVAR=value ...] [NEEDS fixture] [MAKES fixture])
+# skill_cli(NAME RC rc ARGS ... [SET -DVAR=value ...] [NEEDS fixture...] [MAKES fixture])
 function(skill_cli name)
-  cmake_parse_arguments(S "" "RC;NEEDS;MAKES" "ARGS;SET" ${ARGN})
+  cmake_parse_arguments(S "" "RC;MAKES" "ARGS;SET;NEEDS" ${ARGN})
   string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;${S_ARGS}")
   add_test(NAME cli.skill.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${S_RC} ${S_SET} -P ${expect})
   if(S_NEEDS)
@@ -78,7 +78,7 @@ skill_cli(events_cut_the_accidental_contact_and_the_oscillation RC 0 NEEDS skill
 
 # --- learn, show, export ---
 skill_cli(learn_merges_a_and_b_at_the_goal RC 0 MAKES skill_file
-  NEEDS "skill_events_a1;skill_events_a2;skill_events_a3;skill_events_b1"
+  NEEDS skill_events_a1 skill_events_a2 skill_events_a3 skill_events_b1
   ARGS skill learn ${d}/a1.csv ${d}/a2.csv ${d}/a3.csv ${d}/b1.csv --events ${w}/a1.ev ${w}/a2.ev ${w}/a3.ev ${w}/b1.ev
        --classifier ${w}/classifier.bin --out ${w}/skill.json
   SET "-DEXPECT_OUT=2 paths, goal right-bottom.*path 0 \\(primary\\): no-contact right-front-edge right-side right-bottom  \\(3 demonstrations\\).*path 1: no-contact bottom right-front-bottom right-bottom")
