@@ -1,4 +1,4 @@
-// ports/linux/capture/candump_reader.cpp — can-utils log lines (see candump_reader.hpp).
+// ports/linux/capture/candump_reader.cpp — candump's log and screen lines (see candump_reader.hpp).
 #include "capture/candump_reader.hpp"
 
 #include <cstring>
@@ -26,54 +26,173 @@ CandumpLineResult fail(CandumpLineError& e, const char* line, const char* at, co
   return CandumpLineResult::kError;
 }
 
+// The screen format from the identifier on (see the header): `p` is just past the id's digits.
+CandumpLineResult parse_screen_frame(const char* line, const char* p, const char* end, const char* id_start,
+                                     std::uint32_t id, long id_digits, CaptureFrame& out, CandumpLineError& error) {
+  if (p >= end || !is_space(*p)) return fail(error, line, p, "expected '#' or a space after the identifier");
+  out.kind = FrameKind::kData;
+  if (id_digits >= 1 && id_digits <= 3) {
+    if (id > 0x7FFu) return fail(error, line, id_start, "standard identifier above 7FF");
+    out.id = id;
+    out.extended = false;
+  } else if (id_digits == 8) {
+    out.kind = (id & 0x20000000u) ? FrameKind::kError : FrameKind::kData;
+    out.id = id & 0x1FFFFFFFu;
+    out.extended = out.kind != FrameKind::kError;
+  } else {
+    return fail(error, line, id_start, "identifier must have 3 (standard) or 8 (extended) hex digits");
+  }
+  while (p < end && is_space(*p)) ++p;
+  // [len] classic, [NN] CAN FD, {X} classic with a raw DLC
+  std::size_t len = 0;
+  if (p < end && *p == '[') {
+    ++p;
+    const char* d = p;
+    while (p < end && *p >= '0' && *p <= '9') len = len * 10 + static_cast<std::size_t>(*p++ - '0');
+    if (p - d < 1 || p - d > 2 || p >= end || *p != ']') return fail(error, line, d, "expected the length as [N] or [NN]");
+    if (p - d == 2) {
+      if (out.kind == FrameKind::kError) return fail(error, line, d, "an error frame cannot be CAN FD");
+      out.fd = true;
+    }
+    if (len > (out.fd ? CaptureFrame::kMaxData : 8u)) return fail(error, line, d, out.fd ? "CAN FD length above 64" : "classic length above 8");
+    ++p;
+  } else if (p < end && *p == '{') {
+    if (p + 2 >= end || hex(p[1]) < 0 || p[2] != '}') return fail(error, line, p, "expected a raw DLC as {X}");
+    len = hex(p[1]) > 8 ? 8u : static_cast<std::size_t>(hex(p[1]));
+    p += 3;
+  } else {
+    return fail(error, line, p, "expected '[' with the length after the identifier");
+  }
+  while (p < end && is_space(*p)) ++p;
+  static constexpr char kRemote[] = "remote request";
+  if (static_cast<std::size_t>(end - p) >= sizeof kRemote - 1 && std::memcmp(p, kRemote, sizeof kRemote - 1) == 0) {
+    if (out.fd || out.kind == FrameKind::kError) return fail(error, line, p, "only a classic data frame can be a remote request");
+    out.kind = FrameKind::kRemote;
+    out.len = static_cast<std::uint8_t>(len);
+    p += sizeof kRemote - 1;
+    if (p != end) return fail(error, line, p, "unexpected text after 'remote request'");
+    return CandumpLineResult::kFrame;
+  }
+  std::size_t n = 0;
+  while (n < len) {
+    if (p >= end) return fail(error, line, p, "fewer data bytes than the length says");
+    const char* t = p;
+    while (p < end && !is_space(*p)) ++p;
+    if (p - t == 2 && hex(t[0]) >= 0 && hex(t[1]) >= 0) {
+      out.data[n++] = static_cast<std::uint8_t>((hex(t[0]) << 4) | hex(t[1]));
+    } else if (p - t == 8 && std::strspn(t, "01") >= 8) {  // -B: binary
+      std::uint8_t b = 0;
+      for (int i = 0; i < 8; ++i) b = static_cast<std::uint8_t>((b << 1) | (t[i] - '0'));
+      out.data[n++] = b;
+    } else {
+      return fail(error, line, t, "expected a data byte (two hex digits)");
+    }
+    while (p < end && is_space(*p)) ++p;
+  }
+  out.len = static_cast<std::uint8_t>(n);
+  if (p == end) return CandumpLineResult::kFrame;
+  static constexpr char kError[] = "ERRORFRAME";
+  if (out.kind == FrameKind::kError && static_cast<std::size_t>(end - p) == sizeof kError - 1 &&
+      std::memcmp(p, kError, sizeof kError - 1) == 0) {
+    return CandumpLineResult::kFrame;
+  }
+  if (*p == '\'' && end - p >= 2 && end[-1] == '\'') return CandumpLineResult::kFrame;  // -a: the ASCII column
+  return fail(error, line, p, "unexpected text after the data bytes");
+}
+
 }  // namespace
 
 CandumpLineResult parse_candump_line(const char* begin, const char* end, CaptureFrame& out, std::string_view& iface,
                                      CandumpLineError& error) {
+  CandumpLineForm form;
+  return parse_candump_line(begin, end, out, iface, error, form);
+}
+
+CandumpLineResult parse_candump_line(const char* begin, const char* end, CaptureFrame& out, std::string_view& iface,
+                                     CandumpLineError& error, CandumpLineForm& form) {
   const char* line = begin;
   while (end > begin && (end[-1] == '\r' || is_space(end[-1]))) --end;
   const char* p = begin;
   while (p < end && is_space(*p)) ++p;
   if (p == end) return CandumpLineResult::kBlank;
-
-  // (seconds.fraction)
-  if (*p != '(') return fail(error, line, p, "expected '(' starting the timestamp");
-  ++p;
-  std::int64_t sec = 0;
+  form = CandumpLineForm{};
   int digits = 0;
-  while (p < end && *p >= '0' && *p <= '9') {
-    // int64 nanoseconds hold 9223372036 s (the year 2262): more is not a capture time.
-    if (++digits > 10) return fail(error, line, p, "timestamp seconds out of range");
-    sec = sec * 10 + (*p - '0');
+
+  // (seconds.fraction) or (YYYY-MM-DD HH:MM:SS.fraction); the screen format may have none
+  if (*p == '(') {
     ++p;
-  }
-  if (digits == 0) return fail(error, line, p, "expected digits in the timestamp");
-  if (sec > 9223372035LL) return fail(error, line, begin, "timestamp seconds out of range");
-  std::int64_t ns = 0;
-  if (p < end && *p == '.') {
-    ++p;
-    int frac = 0;
+    std::int64_t sec = 0;
     while (p < end && *p >= '0' && *p <= '9') {
-      if (frac < 9) ns = ns * 10 + (*p - '0');
-      ++frac;
+      // int64 nanoseconds hold 9223372036 s (the year 2262): more is not a capture time.
+      if (++digits > 10) return fail(error, line, p, "timestamp seconds out of range");
+      sec = sec * 10 + (*p - '0');
       ++p;
     }
-    if (frac == 0) return fail(error, line, p, "expected digits after '.' in the timestamp");
-    for (int i = frac; i < 9; ++i) ns *= 10;
+    if (digits == 4 && p < end && *p == '-') {  // -tA: a local date and time
+      static constexpr char kShape[] = "dddd-dd-dd dd:dd:dd";
+      const char* d = p - 4;
+      for (int i = 0; i < 19; ++i) {
+        const bool want_digit = kShape[i] == 'd';
+        if (d + i >= end || (want_digit ? (d[i] < '0' || d[i] > '9') : d[i] != kShape[i])) {
+          return fail(error, line, d + i, "expected a date and time YYYY-MM-DD HH:MM:SS");
+        }
+      }
+      form.time = CandumpLineForm::Time::kLocalDate;
+      form.date = d;
+      p = d + 19;
+      sec = 0;
+      digits = 10;
+    }
+    if (digits == 0) return fail(error, line, p, "expected digits in the timestamp");
+    if (sec > 9223372035LL) return fail(error, line, begin, "timestamp seconds out of range");
+    std::int64_t ns = 0;
+    if (p < end && *p == '.') {
+      ++p;
+      int frac = 0;
+      while (p < end && *p >= '0' && *p <= '9') {
+        if (frac < 9) ns = ns * 10 + (*p - '0');
+        ++frac;
+        ++p;
+      }
+      if (frac == 0) return fail(error, line, p, "expected digits after '.' in the timestamp");
+      for (int i = frac; i < 9; ++i) ns *= 10;
+    }
+    if (p >= end || *p != ')') return fail(error, line, p, "expected ')' closing the timestamp");
+    ++p;
+    out.time_ns = sec * 1000000000LL + ns;
+    if (p >= end || !is_space(*p)) return fail(error, line, p, "expected a space before the interface name");
+    while (p < end && is_space(*p)) ++p;
+  } else {
+    form.time = CandumpLineForm::Time::kNone;
+    out.time_ns = 0;
   }
-  if (p >= end || *p != ')') return fail(error, line, p, "expected ')' closing the timestamp");
-  ++p;
-  out.time_ns = sec * 1000000000LL + ns;
 
   // interface
-  if (p >= end || !is_space(*p)) return fail(error, line, p, "expected a space before the interface name");
-  while (p < end && is_space(*p)) ++p;
   const char* name = p;
   while (p < end && !is_space(*p)) ++p;
   if (p == name) return fail(error, line, p, "expected an interface name");
   iface = std::string_view(name, static_cast<std::size_t>(p - name));
   if (p >= end) return fail(error, line, p, "expected a frame after the interface name");
   while (p < end && is_space(*p)) ++p;
+
+  out.fd = false;
+  out.fd_flags = 0;
+  out.direction = Direction::kUnknown;
+  // -x: RX/TX and the CAN FD flags "B -" / "- E" (screen format only)
+  bool extra = false;
+  if (end - p >= 3 && (p[0] == 'R' || p[0] == 'T') && p[1] == 'X' && is_space(p[2])) {
+    out.direction = p[0] == 'R' ? Direction::kReceived : Direction::kTransmitted;
+    p += 2;
+    for (int k = 0; k < 2; ++k) {
+      while (p < end && is_space(*p)) ++p;
+      const char want = k == 0 ? 'B' : 'E';
+      if (p >= end || (*p != want && *p != '-')) return fail(error, line, p, k == 0 ? "expected B or - (bit rate switch) after RX/TX" : "expected E or - (error state) after the bit rate switch");
+      if (*p == want) out.fd_flags |= k == 0 ? 0x01u : 0x02u;
+      ++p;
+    }
+    while (p < end && is_space(*p)) ++p;
+    extra = true;
+  }
 
   // identifier
   const char* id_start = p;
@@ -83,11 +202,19 @@ CandumpLineResult parse_candump_line(const char* begin, const char* end, Capture
     id = (id << 4) | static_cast<std::uint32_t>(hex(*p));
     ++p;
   }
-  if (p >= end || *p != '#') return fail(error, line, p, "expected '#' after the identifier");
   const long id_digits = p - id_start;
+  if (extra || form.time == CandumpLineForm::Time::kNone || form.time == CandumpLineForm::Time::kLocalDate ||
+      (p < end && is_space(*p))) {
+    form.screen = true;
+    if (form.time == CandumpLineForm::Time::kGiven && digits < 10) form.time = CandumpLineForm::Time::kRelative;
+    const std::uint8_t flags = out.fd_flags;
+    const CandumpLineResult r = parse_screen_frame(line, p, end, id_start, id, id_digits, out, error);
+    if (!out.fd) out.fd_flags = 0;
+    else out.fd_flags = flags;
+    return r;
+  }
+  if (p >= end || *p != '#') return fail(error, line, p, "expected '#' after the identifier");
   out.kind = FrameKind::kData;
-  out.fd = false;
-  out.fd_flags = 0;
   if (id_digits == 3) {
     if (id > 0x7FFu) return fail(error, line, id_start, "standard identifier above 7FF");
     out.id = id;

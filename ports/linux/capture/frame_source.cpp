@@ -6,7 +6,10 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <deque>
 #include <string_view>
 
 #include "capture/candump_reader.hpp"
@@ -127,9 +130,29 @@ class SourceBase : public FrameSource {
 // ---------------------------------------------------------------------------------------------
 class CandumpSource final : public SourceBase {
  public:
-  using SourceBase::SourceBase;
-  const char* format() const override { return "candump"; }
+  CandumpSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues,
+                RelativeTimes relative)
+      : SourceBase(std::move(in), std::move(name), source, issues), relative_(relative) {
+    screen_ = first_line_is_screen();
+  }
+  // "candump" for the log format, "candump-screen" when the first frame line is in the screen format.
+  const char* format() const override { return screen_ ? "candump-screen" : "candump"; }
   const std::string& interface_name(std::uint16_t i) const override { return names_.at(i); }
+  std::vector<std::string> notes() const override {
+    std::vector<std::string> n;
+    if (screen_lines_ > 0) {
+      static const char* const kTimes[] = {"absolute times (-ta)", "times relative to the line before (-td)",
+                                           "times from the first frame (-tz)", "local date and time (-tA)",
+                                           "no timestamps: every frame at time 0"};
+      std::string t;
+      for (int k = 0; k < 5; ++k) {
+        if (time_forms_ & (1u << k)) t += std::string(t.empty() ? "" : ", ") + kTimes[k];
+      }
+      n.push_back(std::to_string(screen_lines_) + " lines in candump's screen format, " + t);
+    }
+    if (detail_lines_ > 0) n.push_back(std::to_string(detail_lines_) + " lines describing error frames (-e) skipped");
+    return n;
+  }
 
   bool next(CaptureFrame& out) override {
     for (;;) {
@@ -140,15 +163,27 @@ class CandumpSource final : public SourceBase {
         return false;
       }
       ++line_no_;
+      // candump -e: the lines after an error frame describe it, each starting with a tab.
+      if (after_error_ && len > 0 && line[0] == '\t') {
+        ++detail_lines_;
+        continue;
+      }
       std::string_view iface;
       CandumpLineError err;
-      const CandumpLineResult r = parse_candump_line(line, line + len, out, iface, err);
+      CandumpLineForm form;
+      const CandumpLineResult r = parse_candump_line(line, line + len, out, iface, err, form);
       if (r == CandumpLineResult::kBlank) continue;
+      after_error_ = false;
       if (r == CandumpLineResult::kError) {
         issue(IssueKind::kMalformed, line_no_, true,
               "column " + std::to_string(err.column) + ": " + err.what + ": '" + printable(line, len) + "'");
         continue;
       }
+      if (form.screen) {
+        ++screen_lines_;
+        if (!screen_time(out, form, line, len)) continue;
+      }
+      after_error_ = out.kind == FrameKind::kError;
       out.source = source_;
       out.iface = intern(iface);
       out.record = line_no_;
@@ -158,6 +193,104 @@ class CandumpSource final : public SourceBase {
   }
 
  private:
+  // The capture time of a screen line; false (reported) when a local date cannot be converted.
+  bool screen_time(CaptureFrame& out, const CandumpLineForm& form, const char* line, std::size_t len) {
+    switch (form.time) {
+      case CandumpLineForm::Time::kGiven:
+        time_forms_ |= 1u;
+        return true;
+      case CandumpLineForm::Time::kRelative:
+        if (relative_ == RelativeTimes::kAuto) relative_ = looks_like_deltas(out.time_ns) ? RelativeTimes::kDelta : RelativeTimes::kZero;
+        if (relative_ == RelativeTimes::kDelta) {
+          time_forms_ |= 2u;
+          delta_sum_ns_ += out.time_ns;
+          out.time_ns = delta_sum_ns_;
+        } else {
+          time_forms_ |= 4u;
+        }
+        return true;
+      case CandumpLineForm::Time::kLocalDate: {
+        time_forms_ |= 8u;
+        if (std::memcmp(date_key_, form.date, 19) != 0) {
+          std::tm tm{};
+          tm.tm_year = std::atoi(form.date) - 1900;
+          tm.tm_mon = std::atoi(form.date + 5) - 1;
+          tm.tm_mday = std::atoi(form.date + 8);
+          tm.tm_hour = std::atoi(form.date + 11);
+          tm.tm_min = std::atoi(form.date + 14);
+          tm.tm_sec = std::atoi(form.date + 17);
+          tm.tm_isdst = -1;
+          const std::time_t t = std::mktime(&tm);
+          if (t == static_cast<std::time_t>(-1) || t < 0 || tm.tm_year > 8000) {
+            issue(IssueKind::kMalformed, line_no_, true, "date and time out of range: '" + printable(line, len) + "'");
+            return false;
+          }
+          std::memcpy(date_key_, form.date, 19);
+          date_seconds_ = static_cast<std::int64_t>(t);
+        }
+        out.time_ns += date_seconds_ * 1000000000LL;
+        return true;
+      }
+      case CandumpLineForm::Time::kNone:
+        time_forms_ |= 16u;
+        return true;
+    }
+    return true;
+  }
+
+  // The form of the first line in the buffer that is a frame (of the first 64 lines).
+  bool first_line_is_screen() const {
+    const char* p = reinterpret_cast<const char*>(in_->data());
+    const char* const end = p + in_->available();
+    for (int k = 0; k < 64 && p < end; ++k) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* le = nl ? nl : end;
+      CaptureFrame f;
+      std::string_view iface;
+      CandumpLineError err;
+      CandumpLineForm form;
+      if (parse_candump_line(p, le, f, iface, err, form) == CandumpLineResult::kFrame) return form.screen;
+      p = nl ? nl + 1 : end;
+    }
+    return false;
+  }
+
+  // -td or -tz? Both start at 0; -tz never goes down. Looks at the screen timestamps still in the
+  // buffer after the first one (up to the buffer's size, about 20,000 lines).
+  bool looks_like_deltas(std::int64_t first_ns) const {
+    const char* p = reinterpret_cast<const char*>(in_->data());
+    const char* const end = p + in_->available();
+    std::int64_t last = first_ns;
+    while (p < end) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* le = nl ? nl : end;
+      const char* q = p;
+      while (q < le && (*q == ' ' || *q == '\t')) ++q;
+      if (q < le && *q == '(') {
+        ++q;
+        std::int64_t sec = 0, ns = 0;
+        int digits = 0, frac = 0;
+        while (q < le && *q >= '0' && *q <= '9' && digits < 10) sec = sec * 10 + (*q++ - '0'), ++digits;
+        if (q < le && *q == '.') {
+          ++q;
+          while (q < le && *q >= '0' && *q <= '9') {
+            if (frac < 9) ns = ns * 10 + (*q - '0');
+            ++frac;
+            ++q;
+          }
+        }
+        for (int i = frac; i < 9; ++i) ns *= 10;
+        if (digits > 0 && digits < 10 && q < le && *q == ')') {
+          const std::int64_t t = sec * 1000000000LL + ns;
+          if (t < last) return true;
+          last = t;
+        }
+      }
+      p = nl ? nl + 1 : end;
+    }
+    return false;
+  }
+
   static std::string printable(const char* p, std::size_t n) {
     std::string s;
     for (std::size_t i = 0; i < n && i < 80; ++i) s += (p[i] >= 32 && p[i] < 127) ? p[i] : '?';
@@ -225,19 +358,33 @@ class CandumpSource final : public SourceBase {
   std::vector<std::string> names_;
   std::size_t last_ = 0;
   std::uint64_t line_no_ = 0;
+  RelativeTimes relative_;
+  std::int64_t delta_sum_ns_ = 0;
+  char date_key_[19] = {};
+  std::int64_t date_seconds_ = 0;
+  std::uint64_t screen_lines_ = 0, detail_lines_ = 0;
+  unsigned time_forms_ = 0;
+  bool after_error_ = false, screen_ = false;
 };
 
 // ---------------------------------------------------------------------------------------------
-// The 8-byte SocketCAN header + data of LINKTYPE_CAN_SOCKETCAN. Returns null or what is wrong.
-const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f) {
+constexpr std::uint32_t kCanEff = 0x80000000u, kCanRtr = 0x40000000u, kCanErr = 0x20000000u;
+
+// The 8-byte SocketCAN header + data (LINKTYPE_CAN_SOCKETCAN and the cooked link types), the id
+// word read little-endian when `little`. Returns null or what is wrong; `implausible` says whether
+// the id word looks like one read in the wrong byte order (see frame_source.hpp).
+const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f, bool little, bool force_fd,
+                             bool& implausible) {
+  implausible = false;
   if (caplen < 8) return "record shorter than the 8-byte SocketCAN header";
-  const std::uint32_t word = rd32(p, true);
+  const std::uint32_t word = rd32(p, !little);
+  implausible = (word & kCanErr) != 0 || ((word & kCanEff) == 0 && (word & 0x1FFFF800u) != 0);
   const std::uint8_t len = p[4];
   const std::uint8_t flags = p[5];
-  f.fd = (flags & 0x04u) != 0 || len > 8 || caplen == 72;
+  f.fd = force_fd || (flags & 0x04u) != 0 || len > 8 || caplen == 72;
   f.fd_flags = flags & 0x03u;
-  f.extended = (word & 0x80000000u) != 0;
-  f.kind = (word & 0x20000000u) ? FrameKind::kError : (word & 0x40000000u) ? FrameKind::kRemote : FrameKind::kData;
+  f.extended = (word & kCanEff) != 0;
+  f.kind = (word & kCanErr) ? FrameKind::kError : (word & kCanRtr) ? FrameKind::kRemote : FrameKind::kData;
   f.id = word & (f.extended || f.kind == FrameKind::kError ? 0x1FFFFFFFu : 0x7FFu);
   if (f.kind == FrameKind::kError) f.extended = false;
   if (len > CaptureFrame::kMaxData) return "data length above 64";
@@ -251,7 +398,21 @@ const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureF
 
 constexpr std::uint32_t kLinkSocketCan = 227;
 constexpr std::uint32_t kLinkUpperPdu = 252;  // LINKTYPE_WIRESHARK_UPPER_PDU: what tshark writes for candump input
-bool link_supported(std::uint32_t link) { return link == kLinkSocketCan || link == kLinkUpperPdu; }
+constexpr std::uint32_t kLinkSll = 113;       // LINKTYPE_LINUX_SLL
+constexpr std::uint32_t kLinkSll2 = 276;      // LINKTYPE_LINUX_SLL2
+bool link_supported(std::uint32_t link) {
+  return link == kLinkSocketCan || link == kLinkUpperPdu || link == kLinkSll || link == kLinkSll2;
+}
+const char* link_name(std::uint32_t link) {
+  switch (link) {
+    case kLinkSocketCan: return "LINKTYPE_CAN_SOCKETCAN";
+    case kLinkUpperPdu: return "LINKTYPE_WIRESHARK_UPPER_PDU";
+    case kLinkSll: return "LINKTYPE_LINUX_SLL";
+    case kLinkSll2: return "LINKTYPE_LINUX_SLL2";
+    default: return "";
+  }
+}
+constexpr const char* kSupportedLinks = "not one of 227 (CAN_SOCKETCAN), 113 (LINUX_SLL), 276 (LINUX_SLL2), 252 (UPPER_PDU)";
 
 // LINKTYPE_WIRESHARK_UPPER_PDU: tags (type u16 BE, length u16 BE, value), tag 0 ends them; tag 12
 // names the dissector of the payload: "can-hostendian" (SocketCAN header with the id word in the
@@ -274,27 +435,200 @@ const char* decode_upper_pdu(const std::uint8_t* p, std::size_t caplen, CaptureF
     o += len;
   }
   if (!known) return "exported PDU without a CAN dissector name";
-  if (!little) return decode_socketcan(p + o, caplen - o, f);
-  if (caplen - o < 8) return "record shorter than the 8-byte SocketCAN header";
-  std::uint8_t hdr[72];
-  const std::size_t n = caplen - o < sizeof hdr ? caplen - o : sizeof hdr;
-  std::memcpy(hdr, p + o, n);
-  const std::uint32_t word = rd32(hdr, false);
-  hdr[0] = static_cast<std::uint8_t>(word >> 24);
-  hdr[1] = static_cast<std::uint8_t>(word >> 16);
-  hdr[2] = static_cast<std::uint8_t>(word >> 8);
-  hdr[3] = static_cast<std::uint8_t>(word);
-  return decode_socketcan(hdr, n, f);
+  bool implausible = false;
+  return decode_socketcan(p + o, caplen - o, f, little, false, implausible);
 }
 
-const char* decode_link(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, CaptureFrame& f) {
-  return link == kLinkUpperPdu ? decode_upper_pdu(p, caplen, f) : decode_socketcan(p, caplen, f);
+// The cooked headers of LINKTYPE_LINUX_SLL (16 bytes) and LINUX_SLL2 (20 bytes), all fields
+// big-endian. kCan/kCanFd: a SocketCAN frame follows at `offset`.
+enum class Cooked { kCan, kCanFd, kOther, kShort };
+Cooked cooked_header(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, std::size_t& offset, Direction& dir) {
+  constexpr std::uint16_t kEthPCan = 0x000C, kEthPCanFd = 0x000D;
+  constexpr unsigned kPacketOutgoing = 4;
+  std::uint16_t protocol = 0;
+  unsigned packet_type = 0;
+  if (link == kLinkSll) {
+    if (caplen < 16) return Cooked::kShort;
+    packet_type = rd16(p, true);
+    protocol = rd16(p + 14, true);
+    offset = 16;
+  } else {
+    if (caplen < 20) return Cooked::kShort;
+    protocol = rd16(p, true);
+    packet_type = p[10];
+    offset = 20;
+  }
+  dir = packet_type == kPacketOutgoing ? Direction::kTransmitted : Direction::kReceived;
+  if (protocol == kEthPCan) return Cooked::kCan;
+  if (protocol == kEthPCanFd) return Cooked::kCanFd;
+  return Cooked::kOther;
 }
 
-class PcapSource final : public SourceBase {
+// What a binary reader knows of a record besides its payload.
+struct RecordMeta {
+  std::int64_t time_ns = 0;
+  std::uint64_t record = 0;  // record (pcap) or packet (pcapng) number
+  std::uint64_t at = 0;      // byte offset of the record
+  std::uint16_t iface = 0;
+  bool file_big = false;     // the byte order of the file (pcapng: of the section) holding it
+};
+
+// The part pcap and pcapng share: decoding a record of a supported link type, and the detection of
+// the SocketCAN id order, which holds the first kIdOrderProbe frames until it has decided.
+class BinarySource : public SourceBase {
  public:
-  PcapSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues)
-      : SourceBase(std::move(in), std::move(name), source, issues) {
+  BinarySource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues,
+               SocketCanIdOrder order, const char* record_word)
+      : SourceBase(std::move(in), std::move(name), source, issues), order_(order), word_(record_word) {
+    decided_ = order != SocketCanIdOrder::kAuto;
+  }
+  std::vector<std::string> notes() const override {
+    std::vector<std::string> n;
+    if (socketcan_frames_ > 0) {
+      std::string t = std::string("SocketCAN id word in ") +
+                      (order_ == SocketCanIdOrder::kHost ? "the file's byte order (host)" : "network byte order");
+      if (probed_ > 0) {
+        t += " (detected from " + std::to_string(probed_) + " frames: " + std::to_string(implausible_[0]) +
+             " impossible in network order, " + std::to_string(implausible_[1]) + " in host order)";
+      } else if (!host_differs_) {
+        t += " (the file is big-endian: both orders agree)";
+      } else {
+        t += " (as --socketcan-id-order says)";
+      }
+      n.push_back(t);
+    }
+    if (other_packets_ > 0) n.push_back(std::to_string(other_packets_) + " packets of other protocols than CAN skipped");
+    return n;
+  }
+
+ protected:
+  enum class Delivery { kFrame, kHeld, kDropped };
+
+  // Decodes one record of link type `link` into `out` (kFrame), or holds it while the id order is
+  // still open (kHeld), or reports and drops it (kDropped).
+  Delivery deliver(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, const RecordMeta& meta,
+                   CaptureFrame& out) {
+    Held h;
+    h.meta = meta;
+    Direction dir = Direction::kUnknown;
+    bool force_fd = false;
+    if (link == kLinkUpperPdu) {
+      h.bad[0] = h.bad[1] = decode_upper_pdu(p, caplen, h.frame[0]);
+      h.frame[1] = h.frame[0];
+    } else {
+      if (link == kLinkSll || link == kLinkSll2) {
+        std::size_t off = 0;
+        const Cooked c = cooked_header(link, p, caplen, off, dir);
+        if (c == Cooked::kShort) {
+          report(meta, "shorter than its cooked (SLL) header");
+          return Delivery::kDropped;
+        }
+        if (c == Cooked::kOther) {
+          ++other_packets_;
+          return Delivery::kDropped;
+        }
+        force_fd = c == Cooked::kCanFd;
+        p += off;
+        caplen -= off;
+      }
+      ++socketcan_frames_;
+      const bool host_little = !meta.file_big;
+      host_differs_ = host_differs_ || host_little;
+      if (decided_ && held_.empty()) {  // the steady state: one decoding
+        bool implausible = false;
+        const bool little = order_ == SocketCanIdOrder::kHost && host_little;
+        const char* bad = decode_socketcan(p, caplen, out, little, force_fd, implausible);
+        if (bad != nullptr) {
+          report(meta, bad);
+          return Delivery::kDropped;
+        }
+        finish(out, meta, dir);
+        return Delivery::kFrame;
+      }
+      h.ambiguous = host_little;
+      bool imp[2] = {false, false};
+      h.bad[0] = decode_socketcan(p, caplen, h.frame[0], false, force_fd, imp[0]);
+      h.bad[1] = host_little ? decode_socketcan(p, caplen, h.frame[1], true, force_fd, imp[1]) : h.bad[0];
+      if (!host_little) h.frame[1] = h.frame[0];
+      if (h.ambiguous && !decided_) {
+        ++probed_;
+        implausible_[0] += imp[0] ? 1u : 0u;
+        implausible_[1] += imp[1] ? 1u : 0u;
+      }
+    }
+    h.frame[0].direction = h.frame[1].direction = dir;
+    if (decided_ && held_.empty()) {  // an exported PDU with nothing held
+      if (h.bad[0] != nullptr) {
+        report(meta, h.bad[0]);
+        return Delivery::kDropped;
+      }
+      out = h.frame[0];
+      finish(out, meta, dir);
+      return Delivery::kFrame;
+    }
+    held_.push_back(h);
+    if (!decided_ && probed_ >= kIdOrderProbe) decide();
+    return Delivery::kHeld;
+  }
+
+  // A held frame once the order is decided (the held records that were bad are reported here).
+  bool pop_held(CaptureFrame& out) {
+    while (decided_ && !held_.empty()) {
+      const Held h = held_.front();
+      held_.pop_front();
+      const int k = order_ == SocketCanIdOrder::kHost ? 1 : 0;
+      if (h.bad[k] != nullptr) {
+        report(h.meta, h.bad[k]);
+        continue;
+      }
+      out = h.frame[k];
+      finish(out, h.meta, out.direction);
+      return true;
+    }
+    return false;
+  }
+  // At the end of the file: decides on what is held; true when frames are waiting.
+  bool settle() {
+    if (!decided_ && !held_.empty()) decide();
+    return !held_.empty();
+  }
+  bool ready_held() const { return decided_ && !held_.empty(); }
+
+ private:
+  struct Held {
+    CaptureFrame frame[2];  // read in network order, in the file's order
+    const char* bad[2] = {nullptr, nullptr};
+    RecordMeta meta;
+    bool ambiguous = false;
+  };
+  void decide() {
+    order_ = implausible_[1] < implausible_[0] ? SocketCanIdOrder::kHost : SocketCanIdOrder::kNetwork;
+    decided_ = true;
+  }
+  void report(const RecordMeta& m, const char* bad) {
+    issue(IssueKind::kMalformed, m.at, false, std::string(word_) + " " + std::to_string(m.record) + ": " + bad);
+  }
+  void finish(CaptureFrame& out, const RecordMeta& m, Direction dir) {
+    out.time_ns = m.time_ns;
+    out.direction = dir;
+    out.source = source_;
+    out.iface = m.iface;
+    out.record = m.record;
+    check_order(out, m.at, false);
+  }
+
+  SocketCanIdOrder order_;
+  const char* word_;
+  bool decided_ = false, host_differs_ = false;
+  std::deque<Held> held_;
+  std::uint64_t probed_ = 0, implausible_[2] = {0, 0};
+  std::uint64_t socketcan_frames_ = 0, other_packets_ = 0;
+};
+
+class PcapSource final : public BinarySource {
+ public:
+  PcapSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues, SocketCanIdOrder order)
+      : BinarySource(std::move(in), std::move(name), source, issues, order, "record") {
     const std::uint8_t* h = in_->data();
     const std::uint32_t magic = rd32(h, false);
     big_ = (magic == 0xD4C3B2A1u || magic == 0x4D3CB2A1u);
@@ -305,15 +639,33 @@ class PcapSource final : public SourceBase {
     in_->consume(24);
     if (!link_supported(link_)) {
       issue(IssueKind::kUnsupportedLink, 20, false,
-            "link type " + std::to_string(link_) + " is not LINKTYPE_CAN_SOCKETCAN (227); file skipped");
+            "link type " + std::to_string(link_) + " is " + kSupportedLinks + "; file skipped");
       done_ = true;
     }
   }
   const char* format() const override { return "pcap"; }
   const std::string& interface_name(std::uint16_t) const override { return iface_; }
+  std::vector<std::string> notes() const override {
+    std::vector<std::string> n = BinarySource::notes();
+    if (link_supported(link_)) n.insert(n.begin(), std::string("link type ") + std::to_string(link_) + " (" + link_name(link_) + ")");
+    return n;
+  }
 
   bool next(CaptureFrame& out) override {
-    while (!done_) {
+    for (;;) {
+      if (pop_held(out)) return true;
+      if (done_) {
+        if (settle()) continue;
+        return false;
+      }
+      if (read_one(out)) return true;
+    }
+  }
+
+ private:
+  // Reads records until one is delivered (true), frames are held and ready, or the file ends.
+  bool read_one(CaptureFrame& out) {
+    while (!done_ && !ready_held()) {
       const std::uint64_t at = in_->offset();
       if (!in_->ensure(16)) {
         if (in_->available() > 0) {
@@ -344,24 +696,18 @@ class PcapSource final : public SourceBase {
         done_ = true;
         return false;
       }
-      const char* bad = decode_link(link_, in_->data() + 16, incl, out);
+      RecordMeta meta;
+      meta.time_ns = static_cast<std::int64_t>(sec) * 1000000000LL + static_cast<std::int64_t>(frac) * (nanos_ ? 1 : 1000);
+      meta.record = record_;
+      meta.at = at;
+      meta.file_big = big_;
+      const Delivery d = deliver(link_, in_->data() + 16, incl, meta, out);
       in_->consume(16 + incl);
-      if (bad != nullptr) {
-        issue(IssueKind::kMalformed, at, false, "record " + std::to_string(record_) + ": " + bad);
-        continue;
-      }
-      out.time_ns = static_cast<std::int64_t>(sec) * 1000000000LL + static_cast<std::int64_t>(frac) * (nanos_ ? 1 : 1000);
-      out.direction = Direction::kUnknown;
-      out.source = source_;
-      out.iface = 0;
-      out.record = record_;
-      check_order(out, at, false);
-      return true;
+      if (d == Delivery::kFrame) return true;
     }
     return false;
   }
 
- private:
   bool big_ = false, nanos_ = false, done_ = false;
   std::uint32_t snaplen_ = 0, link_ = 0;
   std::uint64_t record_ = 0;
@@ -369,14 +715,28 @@ class PcapSource final : public SourceBase {
 };
 
 // ---------------------------------------------------------------------------------------------
-class PcapngSource final : public SourceBase {
+class PcapngSource final : public BinarySource {
  public:
-  using SourceBase::SourceBase;
+  PcapngSource(std::unique_ptr<ByteInput> in, std::string name, std::uint16_t source, IssueLog& issues, SocketCanIdOrder order)
+      : BinarySource(std::move(in), std::move(name), source, issues, order, "packet") {}
   const char* format() const override { return "pcapng"; }
   const std::string& interface_name(std::uint16_t i) const override { return i < names_.size() ? names_[i] : unknown_; }
 
   bool next(CaptureFrame& out) override {
-    while (!done_) {
+    for (;;) {
+      if (pop_held(out)) return true;
+      if (done_) {
+        if (settle()) continue;
+        return false;
+      }
+      if (read_one(out)) return true;
+    }
+  }
+
+ private:
+  // Reads blocks until a packet is delivered (true), frames are held and ready, or the file ends.
+  bool read_one(CaptureFrame& out) {
+    while (!done_ && !ready_held()) {
       const std::uint64_t at = in_->offset();
       if (!in_->ensure(12)) {
         if (in_->available() > 0) truncated(at, "a block header");
@@ -428,7 +788,6 @@ class PcapngSource final : public SourceBase {
     return false;
   }
 
- private:
   struct Iface {
     std::uint16_t link = 0;
     bool decimal = true;
@@ -503,7 +862,7 @@ class PcapngSource final : public SourceBase {
       if (!f.reported) {
         issue(IssueKind::kUnsupportedLink, at, false,
               "interface " + std::to_string(if_id) + " has link type " + std::to_string(f.link) +
-                  ", not LINKTYPE_CAN_SOCKETCAN (227); its packets are skipped");
+                  ", " + kSupportedLinks + "; its packets are skipped");
         f.reported = true;
       }
       return false;
@@ -513,11 +872,11 @@ class PcapngSource final : public SourceBase {
       return false;
     }
     ++record_;
-    const char* bad = decode_link(f.link, data, caplen, out);
-    if (bad != nullptr) {
-      issue(IssueKind::kMalformed, at, false, "packet " + std::to_string(record_) + ": " + bad);
-      return false;
-    }
+    RecordMeta meta;
+    meta.record = record_;
+    meta.at = at;
+    meta.iface = static_cast<std::uint16_t>(idx);
+    meta.file_big = big_;
     if (has_time) {
       const std::uint64_t ts = (std::uint64_t{ts_hi} << 32) | ts_lo;
       std::uint64_t ns;
@@ -539,13 +898,8 @@ class PcapngSource final : public SourceBase {
       }
       last_ns_packet_ = t;
     }
-    out.time_ns = last_ns_packet_;
-    out.direction = Direction::kUnknown;
-    out.source = source_;
-    out.iface = static_cast<std::uint16_t>(idx);
-    out.record = record_;
-    check_order(out, at, false);
-    return true;
+    meta.time_ns = last_ns_packet_;
+    return deliver(f.link, data, caplen, meta, out) == Delivery::kFrame;
   }
 
   bool big_ = false, done_ = false;
@@ -572,7 +926,7 @@ class EmptySource final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> open_capture_fd(int fd, bool owns_fd, const std::string& name, std::uint16_t source,
-                                             IssueLog& issues, std::size_t buffer) {
+                                             IssueLog& issues, std::size_t buffer, const ReadOptions& options) {
   auto in = std::make_unique<ByteInput>(fd, owns_fd, buffer);
   in->ensure(24);  // fewer bytes is fine: a short text file, or a truncated binary one
   const std::size_t n = in->available();
@@ -583,17 +937,18 @@ std::unique_ptr<FrameSource> open_capture_fd(int fd, bool owns_fd, const std::st
       issues.add(IssueKind::kTruncated, name, n, false, "pcap file ends inside its 24-byte header");
       return std::make_unique<EmptySource>();
     }
-    return std::make_unique<PcapSource>(std::move(in), name, source, issues);
+    return std::make_unique<PcapSource>(std::move(in), name, source, issues, options.id_order);
   }
-  if (magic == 0x0A0D0D0Au) return std::make_unique<PcapngSource>(std::move(in), name, source, issues);
-  return std::make_unique<CandumpSource>(std::move(in), name, source, issues);
+  if (magic == 0x0A0D0D0Au) return std::make_unique<PcapngSource>(std::move(in), name, source, issues, options.id_order);
+  return std::make_unique<CandumpSource>(std::move(in), name, source, issues, options.relative_times);
 }
 
-std::unique_ptr<FrameSource> open_capture(const std::string& path, std::uint16_t source, IssueLog& issues) {
-  if (path == "-") return open_capture_fd(0, false, "<stdin>", source, issues);
+std::unique_ptr<FrameSource> open_capture(const std::string& path, std::uint16_t source, IssueLog& issues,
+                                          const ReadOptions& options) {
+  if (path == "-") return open_capture_fd(0, false, "<stdin>", source, issues, ByteInput::kBufferSize, options);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw CaptureOpenError("cannot open " + path + ": " + std::strerror(errno));
-  return open_capture_fd(fd, true, path, source, issues);
+  return open_capture_fd(fd, true, path, source, issues, ByteInput::kBufferSize, options);
 }
 
 }  // namespace ftskill::capture

@@ -116,7 +116,7 @@ TEST(CandumpLine, NamesTheColumnOfEachError) {
     const char* line;
     std::size_t column;
   } cases[] = {
-      {"1.0) can0 123#00", 1},             // no '('
+      {"1.0) can0 123#00", 8},             // no '(': a screen line whose interface is "1.0)", then no frame
       {"(1.0 can0 123#00", 5},             // no ')'
       {"(1.0) can0 123#0G", 16},           // bad hex digit
       {"(1.0) can0 123#001", 18},          // odd digit count
@@ -134,6 +134,158 @@ TEST(CandumpLine, NamesTheColumnOfEachError) {
     CHECK_EQUAL_TEXT(c.column, p.error.column, c.line);
     CHECK(p.error.what != nullptr);
   }
+}
+
+namespace {
+struct Screen {
+  CandumpLineResult result;
+  CaptureFrame frame;
+  std::string iface;
+  CandumpLineError error;
+  CandumpLineForm form;
+  std::string date;  // form.date points into the line, which is gone when this is returned
+};
+Screen screen(const std::string& line) {
+  Screen p;
+  std::string_view iface;
+  p.result = parse_candump_line(line.data(), line.data() + line.size(), p.frame, iface, p.error, p.form);
+  p.iface = std::string(iface);
+  if (p.form.date != nullptr) p.date.assign(p.form.date, 19);
+  p.form.date = nullptr;
+  return p;
+}
+}  // namespace
+
+TEST_GROUP(CandumpScreen){};
+
+TEST(CandumpScreen, ReadsTheDefaultScreenLineWithoutTimestamp) {
+  const Screen p = screen("  can0  601   [8]  2B 17 10 00 00 00 00 00");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK(p.form.screen);
+  CHECK(p.form.time == CandumpLineForm::Time::kNone);
+  STRCMP_EQUAL("can0", p.iface.c_str());
+  CHECK_EQUAL(0x601u, p.frame.id);
+  CHECK_EQUAL(8u, p.frame.len);
+  CHECK_EQUAL(0x2B, p.frame.data[0]);
+  CHECK_EQUAL(0x10, p.frame.data[2]);
+  CHECK_FALSE(p.frame.extended);
+}
+
+TEST(CandumpScreen, ReadsEachTimestampForm) {
+  Screen p = screen(" (1700000000.123456)  can0  123   [1]  AA");
+  CHECK(p.form.time == CandumpLineForm::Time::kGiven);
+  CHECK_EQUAL(1700000000123456000LL, p.frame.time_ns);
+  p = screen(" (000.001250)  can0  123   [1]  AA");
+  CHECK(p.form.time == CandumpLineForm::Time::kRelative);
+  CHECK_EQUAL(1250000LL, p.frame.time_ns);
+  p = screen(" (2023-11-14 22:13:20.500000)  vcan1  123   [0]");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK(p.form.time == CandumpLineForm::Time::kLocalDate);
+  STRCMP_EQUAL("2023-11-14 22:13:20", p.date.c_str());
+  CHECK_EQUAL(500000000LL, p.frame.time_ns);
+  STRCMP_EQUAL("vcan1", p.iface.c_str());
+}
+
+TEST(CandumpScreen, ReadsExtendedRemoteFdAndErrorFrames) {
+  Screen p = screen("  can0  18FEF100   [3]  11 22 33");
+  CHECK(p.frame.extended);
+  CHECK_EQUAL(0x18FEF100u, p.frame.id);
+  p = screen("  can0  123   [4]  remote request");
+  CHECK(p.frame.kind == FrameKind::kRemote);
+  CHECK_EQUAL(4u, p.frame.len);
+  p = screen("  can0  123  [12]  00 11 22 33 44 55 66 77 88 99 AA BB");
+  CHECK(p.frame.fd);
+  CHECK_EQUAL(12u, p.frame.len);
+  CHECK_EQUAL(0xBB, p.frame.data[11]);
+  p = screen("  can0  20000004   [8]  00 04 00 00 00 00 00 00   ERRORFRAME");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK(p.frame.kind == FrameKind::kError);
+  CHECK_EQUAL(0x004u, p.frame.id);
+  p = screen("  can0  123   {C}  00 11 22 33 44 55 66 77");
+  CHECK_EQUAL(8u, p.frame.len);
+}
+
+TEST(CandumpScreen, ReadsExtraColumnsAsciiBinaryAndAnyWhitespace) {
+  Screen p = screen("  can0  TX B E  123  [02]  0A 0B");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK(p.frame.direction == Direction::kTransmitted);
+  CHECK(p.frame.fd);
+  CHECK_EQUAL(0x03, p.frame.fd_flags);
+  p = screen("  can0  RX - -  123   [2]  0A 0B");
+  CHECK(p.frame.direction == Direction::kReceived);
+  CHECK_EQUAL(0, p.frame.fd_flags);
+  p = screen("  can0  14B0DC51   [8]  4A 94 E8 2A EC 58 55 62   'J..*.XUb'");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK_EQUAL(0x62, p.frame.data[7]);
+  p = screen("\tcan0\t123\t[2]\t10101010   00001111");
+  CHECK(p.result == CandumpLineResult::kFrame);
+  CHECK_EQUAL(0xAA, p.frame.data[0]);
+  CHECK_EQUAL(0x0F, p.frame.data[1]);
+}
+
+TEST(CandumpScreen, NamesTheColumnOfScreenErrors) {
+  struct Case {
+    const char* line;
+    std::size_t column;
+  } cases[] = {
+      {"  can0  123   [9]  00", 16},            // classic length above 8
+      {"  can0  123   [2]  00", 22},            // fewer bytes than the length
+      {"  can0  123   [1]  00 11", 23},         // more bytes than the length
+      {"  can0  123   8  00", 15},              // no [len]
+      {"  can0  1234   [1]  00", 9},            // 4-digit id
+      {"  can0  RX X -  123   [1]  00", 12},    // bad -x flag
+      {"  can0  123  [12]  remote request", 20},  // FD cannot be remote
+  };
+  for (const auto& c : cases) {
+    const Screen p = screen(c.line);
+    CHECK_TEXT(p.result == CandumpLineResult::kError, c.line);
+    CHECK_EQUAL_TEXT(c.column, p.error.column, c.line);
+  }
+}
+
+TEST(CandumpScreen, FileWithDeltaTimesIsSummedAndErrorDetailsSkipped) {
+  IssueLog issues;
+  const auto r = capture_test::read_all(
+      " (000.000000)  can0  101   [1]  00\n"
+      " (000.010000)  can0  20000004   [8]  00 04 00 00 00 00 00 00   ERRORFRAME\n"
+      "\tcontroller-problem{rx-error-warning}\n"
+      "\terror-counter-tx-rx{{0}{97}}\n"
+      " (000.005000)  can0  102   [1]  01\n",
+      issues);
+  CHECK_EQUAL(0u, issues.total());
+  STRCMP_EQUAL("candump-screen", r.format.c_str());
+  CHECK_EQUAL(3u, r.frames.size());
+  CHECK_EQUAL(15000000LL, r.frames[2].time_ns);
+  CHECK_EQUAL(5u, r.frames[2].record);
+}
+
+TEST(CandumpScreen, FileWithZeroBasedTimesIsTakenAsIs) {
+  IssueLog issues;
+  const auto r = capture_test::read_all(
+      " (000.000000)  can0  101   [1]  00\n (000.010000)  can0  101   [1]  01\n (000.025000)  can0  102   [1]  01\n",
+      issues);
+  CHECK_EQUAL(3u, r.frames.size());
+  CHECK_EQUAL(25000000LL, r.frames[2].time_ns);
+}
+
+TEST(CandumpScreen, ForcedDeltaTimesOverrideTheGuess) {
+  capture_test::TempFile f(" (000.000000)  can0  101   [1]  00\n (000.010000)  can0  101   [1]  01\n (000.025000)  can0  102   [1]  01\n");
+  IssueLog issues;
+  ReadOptions o;
+  o.relative_times = RelativeTimes::kDelta;
+  auto src = open_capture(f.path(), 0, issues, o);
+  CaptureFrame fr;
+  std::int64_t last = 0;
+  while (src->next(fr)) last = fr.time_ns;
+  CHECK_EQUAL(35000000LL, last);
+}
+
+TEST(CandumpScreen, ErrorDetailWithoutAnErrorFrameIsMalformed) {
+  IssueLog issues;
+  const auto r = capture_test::read_all("  can0  101   [1]  00\n\tbus-off\n", issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+  CHECK_EQUAL(2u, issues.kept()[0].where);
 }
 
 TEST(CandumpLine, TooManyClassicBytesIsAnErrorButFdTakes64) {
