@@ -85,6 +85,35 @@ inline std::string socketcan(std::uint32_t id_word, const std::vector<std::uint8
   while (s.size() < 16) s += '\0';
   return s;
 }
+// The same with the id word in little-endian order, as some writers leave it (host byte order).
+inline std::string socketcan_le(std::uint32_t id_word, const std::vector<std::uint8_t>& data, std::uint8_t fd_flags = 0) {
+  std::string s = socketcan(id_word, data, fd_flags);
+  for (int i = 0; i < 4; ++i) s[static_cast<std::size_t>(i)] = static_cast<char>(id_word >> (8 * i));
+  return s;
+}
+// A LINKTYPE_LINUX_SLL (113) cooked header: packet type (0 to us, 4 outgoing), ARPHRD_CAN (280),
+// protocol (0x000C ETH_P_CAN, 0x000D ETH_P_CANFD, 0x0800 IPv4 ...), all big-endian.
+inline std::string sll_header(std::uint16_t packet_type, std::uint16_t protocol) {
+  std::string s;
+  put16(s, packet_type, true);
+  put16(s, 280, true);
+  put16(s, 0, true);
+  s += std::string(8, '\0');
+  put16(s, protocol, true);
+  return s;
+}
+// A LINKTYPE_LINUX_SLL2 (276) cooked header.
+inline std::string sll2_header(std::uint8_t packet_type, std::uint16_t protocol, std::uint32_t ifindex = 3) {
+  std::string s;
+  put16(s, protocol, true);
+  put16(s, 0, true);
+  put32(s, ifindex, true);
+  put16(s, 280, true);
+  s += static_cast<char>(packet_type);
+  s += '\0';
+  s += std::string(8, '\0');
+  return s;
+}
 inline std::string pcap_header(bool big, bool nanos, std::uint32_t link = 227) {
   std::string s;
   put32(s, nanos ? 0xA1B23C4Du : 0xA1B2C3D4u, big);

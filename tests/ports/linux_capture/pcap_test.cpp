@@ -129,6 +129,137 @@ TEST(Pcap, ABadRecordIsSkippedAndTheNextOneRead) {
   CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
 }
 
+namespace {
+std::vector<CaptureFrame> read_with(const std::string& bytes, IssueLog& issues, SocketCanIdOrder order,
+                                    std::vector<std::string>* notes = nullptr) {
+  TempFile f(bytes);
+  ReadOptions o;
+  o.id_order = order;
+  auto src = open_capture(f.path(), 0, issues, o);
+  std::vector<CaptureFrame> out;
+  CaptureFrame fr;
+  while (src->next(fr)) out.push_back(fr);
+  if (notes != nullptr) *notes = src->notes();
+  return out;
+}
+bool mentions(const std::vector<std::string>& notes, const std::string& what) {
+  for (const auto& n : notes) {
+    if (n.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+// A little-endian pcap of 100 frames of our protocol's ids and a J1939 one, the id word in `little` order.
+std::string mixed_bus(bool little) {
+  const std::uint32_t ids[] = {0x081, 0x181, 0x281, 0x0A1, 0x701, 0x80000000u | 0x18FEF100u, 0x1B1};
+  std::string f = pcap_header(false, false);
+  for (std::uint32_t i = 0; i < 100; ++i) {
+    const std::uint32_t w = ids[i % 7];
+    const std::vector<std::uint8_t> d = {static_cast<std::uint8_t>(i), 2, 3};
+    f += pcap_record(false, 1700000000 + i, 0, little ? socketcan_le(w, d) : socketcan(w, d));
+  }
+  return f;
+}
+}  // namespace
+
+TEST(Pcap, DetectsIdsWrittenInHostByteOrder) {
+  IssueLog issues;
+  std::vector<std::string> notes;
+  const auto frames = read_with(mixed_bus(true), issues, SocketCanIdOrder::kAuto, &notes);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(100u, frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    CHECK(frames[i].kind == FrameKind::kData);
+    CHECK_EQUAL(i, frames[i].data[0]);  // in file order across the frames held for the detection
+    CHECK_EQUAL(i + 1, frames[i].record);
+  }
+  CHECK_EQUAL(0x181u, frames[1].id);
+  CHECK(frames[5].extended);
+  CHECK_EQUAL(0x18FEF100u, frames[5].id);
+  CHECK(mentions(notes, "host"));
+}
+
+TEST(Pcap, KeepsNetworkOrderWhenTheFileUsesIt) {
+  IssueLog issues;
+  std::vector<std::string> notes;
+  const auto frames = read_with(mixed_bus(false), issues, SocketCanIdOrder::kAuto, &notes);
+  CHECK_EQUAL(100u, frames.size());
+  CHECK_EQUAL(0x181u, frames[1].id);
+  CHECK_EQUAL(0x18FEF100u, frames[5].id);
+  CHECK(mentions(notes, "network byte order (detected"));
+}
+
+TEST(Pcap, AForcedIdOrderIsObeyed) {
+  IssueLog issues;
+  const auto frames = read_with(mixed_bus(true), issues, SocketCanIdOrder::kNetwork);
+  // 0x181 written little-endian (81 01 00 00) read big-endian is 0x81010000: extended 0x01010000.
+  CHECK(frames[1].extended);
+  CHECK_EQUAL(0x01010000u, frames[1].id);
+  const auto host = read_with(mixed_bus(true), issues, SocketCanIdOrder::kHost);
+  CHECK_EQUAL(0x181u, host[1].id);
+}
+
+TEST(Pcap, ABadRecordAmongTheHeldFramesIsReportedInItsPlace) {
+  std::string f = pcap_header(false, false);
+  f += pcap_record(false, 1, 0, socketcan_le(0x101, {1}));
+  f += pcap_record(false, 2, 0, std::string(5, '\0'));  // shorter than the SocketCAN header
+  f += pcap_record(false, 3, 0, socketcan_le(0x102, {2}));
+  IssueLog issues;
+  const auto frames = read_with(f, issues, SocketCanIdOrder::kAuto);
+  CHECK_EQUAL(2u, frames.size());
+  CHECK_EQUAL(0x102u, frames[1].id);
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+  CHECK(issues.kept()[0].message.find("record 2") != std::string::npos);
+}
+
+TEST(Pcap, ReadsLinuxCookedCaptureOfCanAndCanFd) {
+  std::string f = pcap_header(false, false, 113);
+  f += pcap_record(false, 10, 0, sll_header(0, 0x000C) + socketcan_le(0x181, {1, 2}));
+  f += pcap_record(false, 11, 0, sll_header(0, 0x0800) + std::string(20, 'x'));  // an IPv4 packet
+  std::string fd = socketcan_le(0x80000000u | 0x123456u, std::vector<std::uint8_t>(12, 7), 0x01);
+  fd += std::string(72 - fd.size(), '\0');
+  f += pcap_record(false, 12, 0, sll_header(4, 0x000D) + fd);
+  IssueLog issues;
+  std::vector<std::string> notes;
+  const auto frames = read_with(f, issues, SocketCanIdOrder::kAuto, &notes);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(2u, frames.size());
+  CHECK_EQUAL(0x181u, frames[0].id);
+  CHECK(frames[0].direction == Direction::kReceived);
+  CHECK_FALSE(frames[0].fd);
+  CHECK(frames[1].fd);
+  CHECK(frames[1].extended);
+  CHECK_EQUAL(0x123456u, frames[1].id);
+  CHECK_EQUAL(12u, frames[1].len);
+  CHECK_EQUAL(1, frames[1].fd_flags);
+  CHECK(frames[1].direction == Direction::kTransmitted);
+  CHECK(mentions(notes, "1 packets of other protocols"));
+  CHECK(mentions(notes, "LINUX_SLL"));
+}
+
+TEST(Pcap, ReadsLinuxCookedV2CaptureInNetworkOrder) {
+  std::string f = pcap_header(true, true, 276);
+  f += pcap_record(true, 10, 5, sll2_header(0, 0x000C) + socketcan(0x7FF, {0xAA}));
+  f += pcap_record(true, 10, 6, sll2_header(4, 0x000C) + socketcan(0x80000000u | 0x1FFFFFFFu, {}));
+  IssueLog issues;
+  const auto frames = read_with(f, issues, SocketCanIdOrder::kAuto);
+  CHECK_EQUAL(0u, issues.total());
+  CHECK_EQUAL(2u, frames.size());
+  CHECK_EQUAL(0x7FFu, frames[0].id);
+  CHECK_EQUAL(0x1FFFFFFFu, frames[1].id);
+  CHECK(frames[1].direction == Direction::kTransmitted);
+  CHECK_EQUAL(10000000006LL, frames[1].time_ns);
+}
+
+TEST(Pcap, ACookedRecordShorterThanItsHeaderIsMalformed) {
+  std::string f = pcap_header(false, false, 113);
+  f += pcap_record(false, 10, 0, std::string(10, '\0'));
+  f += pcap_record(false, 11, 0, sll_header(0, 0x000C) + socketcan_le(0x181, {1}));
+  IssueLog issues;
+  const auto frames = read_with(f, issues, SocketCanIdOrder::kAuto);
+  CHECK_EQUAL(1u, frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+}
+
 TEST(Pcap, ReadsTsharksExportedPduRecords) {
   // tshark -r x.log -w x.pcap writes LINKTYPE_WIRESHARK_UPPER_PDU with "can-hostendian".
   std::string rec;
