@@ -3,6 +3,6 @@
 # checks the bus and rebuilds the insertions (docs/capture-analysis.md).
 find_package(nlohmann_json 3 REQUIRED)
 add_library(ftskill_capture STATIC
-  candump_reader.cpp frame_source.cpp merged_capture.cpp dbc.cpp session_analysis.cpp report.cpp)
+  candump_reader.cpp frame_source.cpp merged_capture.cpp dbc.cpp session_analysis.cpp report.cpp bus_traffic.cpp)
 target_include_directories(ftskill_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ftskill_capture PUBLIC fw_core fw_proto nlohmann_json::nlohmann_json PRIVATE ftskill_warnings)

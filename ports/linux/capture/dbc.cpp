@@ -44,6 +44,10 @@ class Cursor {
     return at_end() || peek() == '\n';
   }
   static bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+  bool at_ident() {
+    skip_space();
+    return !at_end() && ident_char(peek());
+  }
   std::string ident(const char* what) {
     skip_space();
     const std::size_t b = i_;
@@ -136,6 +140,78 @@ class Cursor {
     return s_.substr(b, i_ - b);
   }
   int line() const { return line_; }
+  int column() const { return col_; }
+  std::string where() const { return name_ + ":" + std::to_string(line_) + ":" + std::to_string(col_) + ": "; }
+  // True when the next token is on a later line and is a statement keyword: the statement before
+  // it lacks its ';'.
+  bool next_line_starts_statement() {
+    std::size_t j = i_;
+    bool newline = false;
+    while (j < s_.size() && (s_[j] == ' ' || s_[j] == '\t' || s_[j] == '\r' || s_[j] == '\n')) newline |= s_[j++] == '\n';
+    if (!newline && j < s_.size()) return false;
+    std::size_t k = j;
+    while (k < s_.size() && ident_char(s_[k])) ++k;
+    return j == s_.size() || is_keyword(s_.substr(j, k - j));
+  }
+  // Ends a statement: its ';', or a warning when the next line starts another statement.
+  void end_statement(const char* what, std::vector<std::string>& warnings) {
+    skip_space(false);
+    if (peek() == ';') {
+      advance();
+      return;
+    }
+    if (next_line_starts_statement()) {
+      warnings.push_back(where() + "missing ';' ending " + what + " (taken as ended)");
+      return;
+    }
+    skip_space();
+    if (peek() == ';') {
+      advance();
+      return;
+    }
+    fail(std::string("expected ';' ending ") + what);
+  }
+  // After a statement that could not be read: skips to the next line that starts with a keyword.
+  void resync() {
+    while (!at_end()) {
+      while (!at_end() && peek() != '\n') advance();
+      if (at_end()) return;
+      advance();
+      std::size_t j = i_;
+      while (j < s_.size() && (s_[j] == ' ' || s_[j] == '\t' || s_[j] == '\r')) ++j;
+      std::size_t k = j;
+      while (k < s_.size() && ident_char(s_[k])) ++k;
+      if (k > j && is_keyword(s_.substr(j, k - j))) return;
+    }
+  }
+  // Skips an unneeded statement to its ';', or to the next line starting with a keyword.
+  void skip_statement_to_end(std::vector<std::string>& warnings, const std::string& kw) {
+    while (!at_end()) {
+      const char c = peek();
+      if (c == '"') {
+        quoted("");
+        continue;
+      }
+      if (c == '\n' && next_line_starts_statement()) {
+        warnings.push_back(where() + "missing ';' ending " + kw + " (taken as ended)");
+        return;
+      }
+      advance();
+      if (c == ';') return;
+    }
+  }
+  static bool is_keyword(const std::string& w) {
+    static const char* const kWords[] = {
+        "VERSION", "NS_", "BS_", "BU_", "BO_", "SG_", "CM_", "BA_DEF_", "BA_DEF_DEF_", "BA_", "VAL_", "VAL_TABLE_",
+        "SIG_VALTYPE_", "SG_MUL_VAL_", "BO_TX_BU_", "EV_", "ENVVAR_DATA_", "SIG_GROUP_", "SGTYPE_", "SGTYPE_VAL_",
+        "SIG_TYPE_REF_", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_", "BU_SG_REL_", "BU_EV_REL_", "BU_BO_REL_",
+        "CAT_DEF_", "CAT_", "FILTER", "NS_DESC_", "EV_DATA_", "SIGTYPE_VALTYPE_", "BA_DEF_SGTYPE_", "BA_SGTYPE_",
+        "SIG_TYPE_REF_"};
+    for (const char* k : kWords) {
+      if (w == k) return true;
+    }
+    return false;
+  }
 
  private:
   const std::string& s_;
@@ -144,25 +220,79 @@ class Cursor {
   int line_ = 1, col_ = 1;
 };
 
-void finish_signal(Cursor& c, DbcSignal& s, unsigned message_length) {
-  if (s.length == 0 || s.length > 64) c.fail("signal " + s.name + ": length must be 1..64");
+// The bytes a signal touches; false (with `why`) when it cannot be decoded from the message.
+bool place_signal(DbcSignal& s, unsigned message_length, std::string& why) {
+  if (s.length == 0 || s.length > 64) {
+    why = "signal " + s.name + ": length must be 1..64";
+    return false;
+  }
   if (s.little_endian) {
-    if (s.start_bit + s.length > 512) c.fail("signal " + s.name + " lies beyond 64 bytes");
+    if (s.start_bit + s.length > 512) {
+      why = "signal " + s.name + " lies beyond 64 bytes";
+      return false;
+    }
     s.lowest_byte = s.start_bit / 8;
     s.highest_byte = (s.start_bit + s.length - 1) / 8;
   } else {
     s.be_msb = (s.start_bit / 8) * 8 + (7 - s.start_bit % 8);
-    if (s.be_msb + s.length > 512) c.fail("signal " + s.name + " lies beyond 64 bytes");
+    if (s.be_msb + s.length > 512) {
+      why = "signal " + s.name + " lies beyond 64 bytes";
+      return false;
+    }
     s.lowest_byte = s.be_msb / 8;
     s.highest_byte = (s.be_msb + s.length - 1) / 8;
   }
-  if (message_length > 0 && s.highest_byte >= message_length && message_length <= 64) {
-    c.fail("signal " + s.name + " lies beyond the message's " + std::to_string(message_length) + " bytes");
+  if (message_length > 0 && s.highest_byte >= message_length) {
+    why = "signal " + s.name + " lies beyond the message's " + std::to_string(message_length) + " bytes";
+    return false;
   }
+  return true;
+}
+
+// Valid UTF-8 (no overlong forms checked beyond the lead byte ranges)?
+bool is_utf8(const std::string& t) {
+  std::size_t i = 0;
+  while (i < t.size()) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    int n = c < 0x80 ? 0 : (c >= 0xC2 && c <= 0xDF) ? 1 : (c >= 0xE0 && c <= 0xEF) ? 2 : (c >= 0xF0 && c <= 0xF4) ? 3 : -1;
+    if (n < 0 || i + static_cast<std::size_t>(n) >= t.size() + (n == 0 ? 1 : 0)) {
+      if (n != 0) return false;
+    }
+    for (int k = 1; k <= n; ++k) {
+      if (i + static_cast<std::size_t>(k) >= t.size() || (static_cast<unsigned char>(t[i + static_cast<std::size_t>(k)]) & 0xC0) != 0x80) return false;
+    }
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
+// Windows-1252 to UTF-8 (the five undefined bytes become U+FFFD).
+std::string cp1252_to_utf8(const std::string& t) {
+  static const std::uint16_t k80[32] = {0x20AC, 0xFFFD, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+                                        0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0xFFFD, 0x017D, 0xFFFD,
+                                        0xFFFD, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+                                        0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0xFFFD, 0x017E, 0x0178};
+  std::string out;
+  out.reserve(t.size() + t.size() / 8);
+  for (const char ch : t) {
+    const auto c = static_cast<unsigned char>(ch);
+    const unsigned u = c < 0x80 ? c : c < 0xA0 ? k80[c - 0x80] : c;
+    if (u < 0x80) {
+      out += static_cast<char>(u);
+    } else if (u < 0x800) {
+      out += static_cast<char>(0xC0 | (u >> 6));
+      out += static_cast<char>(0x80 | (u & 0x3F));
+    } else {
+      out += static_cast<char>(0xE0 | (u >> 12));
+      out += static_cast<char>(0x80 | ((u >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (u & 0x3F));
+    }
+  }
+  return out;
 }
 
 DbcMessage* find_mut(Dbc& db, std::uint32_t raw_id) {
-  const bool ext = (raw_id & 0x80000000u) != 0;
+  const bool ext = (raw_id & 0x80000000u) != 0 || (raw_id & 0x1FFFFFFFu) > 0x7FFu;
   const std::uint32_t id = raw_id & 0x1FFFFFFFu;
   for (auto& m : db.messages) {
     if (m.id == id && m.extended == ext) return &m;
@@ -183,10 +313,21 @@ DbcSignal* find_signal(DbcMessage* m, const std::string& name) {
 bool DbcSignal::fits(std::size_t len) const { return highest_byte < len; }
 
 bool DbcMessage::present(std::size_t i, const std::uint8_t* data, std::size_t len) const {
-  const DbcSignal& s = signals[i];
-  if (s.multiplexed_by < 0) return true;
-  const DbcSignal& mux = signals[static_cast<std::size_t>(multiplexor)];
-  return mux.fits(len) && mux.raw(data, len) == s.multiplexed_by && s.fits(len);
+  const DbcSignal* s = &signals[i];
+  if (s->mux_switch == -1) return true;
+  if (!s->fits(len)) return false;
+  for (std::size_t depth = 0; depth <= signals.size(); ++depth) {  // the parser forbids cycles; bounded anyway
+    if (s->mux_switch == -1) return true;
+    if (s->mux_switch < 0) return false;
+    const DbcSignal& sw = signals[static_cast<std::size_t>(s->mux_switch)];
+    if (!sw.fits(len)) return false;
+    const std::int64_t v = sw.raw(data, len);
+    bool in = false;
+    for (const auto& r : s->mux_ranges) in = in || (v >= r.first && v <= r.second);
+    if (!in) return false;
+    s = &sw;
+  }
+  return false;
 }
 
 std::int64_t DbcSignal::raw(const std::uint8_t* data, std::size_t len) const {
@@ -273,189 +414,418 @@ const DbcMessage* Dbc::find(const std::string& n) const {
   return nullptr;
 }
 
-Dbc parse_dbc(const std::string& text, const std::string& name) {
-  Dbc db;
-  Cursor c(text, name);
-  DbcMessage* current = nullptr;
-  for (;;) {
-    c.skip_space();
-    if (c.at_end()) break;
-    const std::string kw = c.ident("a keyword");
+namespace {
+
+// One DBC file being read: the statements, each in its own function; a statement that throws
+// DbcError is reported and skipped (see the header's "Defects").
+class DbcReader {
+ public:
+  DbcReader(const std::string& text, const std::string& name, Dbc& db) : c_(text, name), db_(db), name_(name) {}
+
+  void read() {
+    for (;;) {
+      c_.skip_space();
+      if (c_.at_end()) break;
+      try {
+        statement();
+      } catch (const DbcError& e) {
+        db_.warnings.push_back(e.what());
+        if (in_signals_) skipping_message_ = false;
+        c_.resync();
+      }
+    }
+    finish();
+  }
+
+ private:
+  void warn(const std::string& what) { db_.warnings.push_back(c_.where() + what); }
+
+  void statement() {
+    if (!c_.at_ident()) c_.fail("expected a keyword");
+    const std::string kw = c_.ident("a keyword");
+    in_signals_ = kw == "SG_";
+    if (kw != "SG_") skipping_message_ = false;
     if (kw == "VERSION") {
-      db.version = c.quoted("the version");
+      db_.version = c_.quoted("the version");
     } else if (kw == "NS_") {
-      c.expect(':', "after NS_");
-      c.skip_line();
-      // The list of names is indented; it ends at the first line starting in column 1.
-      for (;;) {
-        if (c.at_end()) break;
-        c.advance();  // the '\n'
-        const char n = c.peek();
-        if (n == ' ' || n == '\t' || n == '\r' || n == '\n') {
-          c.skip_line();
-          continue;
+      namespace_block();
+    } else if (kw == "BS_") {
+      c_.expect(':', "after BS_");
+      c_.skip_line();
+    } else if (kw == "BU_") {
+      c_.expect(':', "after BU_");
+      while (!c_.at_line_end()) db_.nodes.push_back(c_.ident("a node name"));
+    } else if (kw == "BO_") {
+      message();
+    } else if (kw == "SG_") {
+      signal();
+    } else if (kw == "CM_") {
+      comment();
+    } else if (kw == "VAL_") {
+      values();
+    } else if (kw == "VAL_TABLE_") {
+      value_table();
+    } else if (kw == "SIG_VALTYPE_") {
+      value_type();
+    } else if (kw == "SG_MUL_VAL_") {
+      multiplex_values();
+    } else if (kw == "BA_DEF_DEF_") {
+      const std::string attr = c_.quoted("attribute name");
+      db_.attribute_defaults[attr] = c_.value_text();
+      c_.end_statement("BA_DEF_DEF_", db_.warnings);
+    } else if (kw == "BA_") {
+      attribute();
+    } else {
+      // BA_DEF_, BO_TX_BU_, SIG_GROUP_, EV_, ENVVAR_DATA_, SGTYPE_ ...: not needed.
+      c_.skip_statement_to_end(db_.warnings, kw);
+    }
+  }
+
+  void namespace_block() {
+    c_.expect(':', "after NS_");
+    c_.skip_line();
+    // The list of names is indented; it ends at the first line starting in column 1.
+    for (;;) {
+      if (c_.at_end()) break;
+      c_.advance();  // the '\n'
+      const char n = c_.peek();
+      if (n == ' ' || n == '\t' || n == '\r' || n == '\n') {
+        c_.skip_line();
+        continue;
+      }
+      break;
+    }
+  }
+
+  void message() {
+    current_ = nullptr;
+    skipping_message_ = true;  // until it is read: its signals go with it
+    DbcMessage m;
+    const unsigned long long raw_id = c_.unsigned_int("message id");
+    m.extended = (raw_id & 0x80000000ull) != 0;
+    m.id = static_cast<std::uint32_t>(raw_id & 0x1FFFFFFFull);
+    m.name = c_.ident("the message name");
+    c_.expect(':', "after the message name");
+    m.length = static_cast<unsigned>(c_.unsigned_int("message length"));
+    if (m.length > 64) c_.fail("message length above 64");
+    if (c_.at_line_end()) {
+      warn("message " + m.name + " has no transmitter");
+    } else {
+      m.transmitter = c_.ident("the transmitter");
+    }
+    if (raw_id == 0xC0000000ull || m.name == "VECTOR__INDEPENDENT_SIG_MSG") return;  // signals of no message
+    if (!m.extended && m.id > 0x7FF) {
+      warn("message " + m.name + ": id " + std::to_string(raw_id) + " above 0x7FF without bit 31, taken as extended");
+      m.extended = true;
+    }
+    for (const auto& other : db_.messages) {
+      if (other.id == m.id && other.extended == m.extended) {
+        warn("message id of " + m.name + " used twice (by " + other.name + " before): " + m.name + " skipped");
+        return;
+      }
+      if (other.name == m.name) warn("message name used twice: " + m.name);
+    }
+    db_.messages.push_back(std::move(m));
+    current_ = &db_.messages.back();
+    skipping_message_ = false;
+  }
+
+  void signal() {
+    if (current_ == nullptr) {
+      if (skipping_message_) {
+        c_.skip_line();
+        return;
+      }
+      c_.fail("SG_ outside a message");
+    }
+    DbcSignal s;
+    s.name = c_.ident("the signal name");
+    c_.skip_space();
+    if (c_.peek() != ':') {
+      const std::string mux = c_.ident("a multiplexer marker or ':'");
+      if (mux == "M") {
+        s.multiplexor = true;
+      } else if (mux.size() > 1 && mux[0] == 'm' && std::isdigit(static_cast<unsigned char>(mux[1]))) {
+        std::size_t k = 1;
+        while (k < mux.size() && std::isdigit(static_cast<unsigned char>(mux[k]))) ++k;
+        if (k < mux.size() && !(k + 1 == mux.size() && mux[k] == 'M')) c_.fail("bad multiplexer marker " + mux);
+        if (k > 19) c_.fail("multiplexer value out of range in " + mux);
+        s.multiplexed_by = std::stoll(mux.substr(1, k - 1));
+        s.multiplexor = k < mux.size();  // mNM: multiplexed and itself a switch
+      } else {
+        c_.fail("bad multiplexer marker " + mux);
+      }
+    }
+    c_.expect(':', "after the signal name");
+    s.start_bit = static_cast<unsigned>(c_.unsigned_int("start bit"));
+    c_.expect('|', "between start bit and length");
+    s.length = static_cast<unsigned>(c_.unsigned_int("signal length"));
+    c_.expect('@', "before the byte order");
+    c_.skip_space();
+    if (c_.peek() == '1') s.little_endian = true;
+    else if (c_.peek() == '0') s.little_endian = false;
+    else c_.fail("byte order must be 0 (Motorola) or 1 (Intel)");
+    c_.advance();
+    if (c_.peek() == '+') s.is_signed = false;
+    else if (c_.peek() == '-') s.is_signed = true;
+    else c_.fail("expected + (unsigned) or - (signed)");
+    c_.advance();
+    c_.expect('(', "before factor,offset");
+    s.factor = c_.number("factor");
+    c_.expect(',', "between factor and offset");
+    s.offset = c_.number("offset");
+    c_.expect(')', "after factor,offset");
+    c_.expect('[', "before [min|max]");
+    s.minimum = c_.number("minimum");
+    c_.expect('|', "between minimum and maximum");
+    s.maximum = c_.number("maximum");
+    c_.expect(']', "after [min|max]");
+    s.unit = c_.quoted("unit");
+    while (!c_.at_line_end()) {
+      if (c_.peek() == ',') {
+        c_.advance();
+        continue;
+      }
+      s.receivers.push_back(c_.ident("a receiver"));
+    }
+    if (current_->signal_index(s.name) >= 0) {
+      warn("signal name used twice in " + current_->name + ": " + s.name + " (the second skipped)");
+      return;
+    }
+    std::string why;
+    if (!place_signal(s, current_->length, why)) {
+      warn(why + " (skipped)");
+      return;
+    }
+    if (s.multiplexor && s.multiplexed_by < 0) {
+      if (current_->multiplexor >= 0) {
+        warn("a second multiplexor M in " + current_->name + ": " + s.name + " skipped");
+        return;
+      }
+      current_->multiplexor = static_cast<int>(current_->signals.size());
+    }
+    current_->signals.push_back(std::move(s));
+  }
+
+  DbcMessage* message_by_id() { return find_mut(db_, static_cast<std::uint32_t>(c_.unsigned_int("message id"))); }
+
+  void comment() {
+    c_.skip_space();
+    if (c_.peek() == '"') {
+      c_.quoted("comment");
+    } else {
+      const std::string what = c_.ident("BO_, SG_, BU_ or EV_");
+      if (what == "BO_") {
+        DbcMessage* m = message_by_id();
+        const std::string t = c_.quoted("comment");
+        if (m != nullptr) m->comment = t;
+      } else if (what == "SG_") {
+        DbcMessage* m = message_by_id();
+        const std::string sig = c_.ident("signal name");
+        const std::string t = c_.quoted("comment");
+        if (DbcSignal* s = find_signal(m, sig)) s->comment = t;
+      } else if (what == "BU_" || what == "EV_") {
+        c_.ident("a name");
+        c_.quoted("comment");
+      } else {
+        c_.fail("CM_ on " + what + " (expected BO_, SG_, BU_ or EV_)");
+      }
+    }
+    c_.end_statement("CM_", db_.warnings);
+  }
+
+  void value_pairs(std::map<std::int64_t, std::string>* into, const char* what) {
+    for (;;) {
+      c_.skip_space();
+      if (c_.peek() == ';') {
+        c_.advance();
+        return;
+      }
+      if (c_.at_end() || (c_.peek() != '-' && !std::isdigit(static_cast<unsigned char>(c_.peek())))) {
+        if (c_.at_end() || c_.next_line_starts_statement() || std::isalpha(static_cast<unsigned char>(c_.peek()))) {
+          warn(std::string("missing ';' ending ") + what + " (taken as ended)");
+          return;
         }
+      }
+      const long long v = c_.signed_int("value");
+      const std::string t = c_.quoted("value description");
+      if (into != nullptr) (*into)[v] = t;
+    }
+  }
+
+  void values() {
+    c_.skip_space();
+    if (!std::isdigit(static_cast<unsigned char>(c_.peek()))) {  // VAL_ of an environment variable
+      c_.skip_statement_to_end(db_.warnings, "VAL_");
+      return;
+    }
+    DbcMessage* m = message_by_id();
+    const std::string sig = c_.ident("signal name");
+    DbcSignal* s = find_signal(m, sig);
+    c_.skip_space();
+    if (std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {  // the name of a VAL_TABLE_
+      const std::string table = c_.ident("a value table name");
+      const auto it = db_.value_tables.find(table);
+      if (it == db_.value_tables.end()) warn("VAL_ names an undefined value table " + table);
+      else if (s != nullptr) s->values = it->second;
+      c_.end_statement("VAL_", db_.warnings);
+      return;
+    }
+    value_pairs(s != nullptr ? &s->values : nullptr, "VAL_");
+  }
+
+  void value_table() {
+    const std::string name = c_.ident("a value table name");
+    value_pairs(&db_.value_tables[name], "VAL_TABLE_");
+  }
+
+  void value_type() {
+    DbcMessage* m = message_by_id();
+    const std::string sig = c_.ident("signal name");
+    c_.accept(':');
+    const auto kind = c_.unsigned_int("value type");
+    c_.end_statement("SIG_VALTYPE_", db_.warnings);
+    if (kind > 2) {
+      warn("SIG_VALTYPE_ must be 0, 1 or 2 (" + sig + " left an integer)");
+      return;
+    }
+    if (DbcSignal* s = find_signal(m, sig)) {
+      if ((kind == 1 && s->length != 32) || (kind == 2 && s->length != 64)) {
+        warn("float signal with the wrong length: " + sig + " (" + std::to_string(s->length) + " bits; left an integer)");
+        return;
+      }
+      s->float_kind = static_cast<int>(kind);
+    }
+  }
+
+  // SG_MUL_VAL_ id signal switch lo-hi, lo-hi ... ;
+  void multiplex_values() {
+    DbcMessage* m = message_by_id();
+    const std::string sig = c_.ident("signal name");
+    const std::string sw = c_.ident("the switch's name");
+    std::vector<std::pair<std::int64_t, std::int64_t>> ranges;
+    for (;;) {
+      c_.skip_space();
+      if (c_.peek() == ';') {
+        c_.advance();
         break;
       }
-    } else if (kw == "BS_") {
-      c.expect(':', "after BS_");
-      c.skip_line();
-    } else if (kw == "BU_") {
-      c.expect(':', "after BU_");
-      while (!c.at_line_end()) db.nodes.push_back(c.ident("a node name"));
-    } else if (kw == "BO_") {
-      DbcMessage m;
-      const unsigned long long raw_id = c.unsigned_int("message id");
-      m.extended = (raw_id & 0x80000000ull) != 0;
-      m.id = static_cast<std::uint32_t>(raw_id & 0x1FFFFFFFull);
-      if (!m.extended && m.id > 0x7FF) c.fail("standard message id above 0x7FF (extended ids need bit 31)");
-      m.name = c.ident("the message name");
-      c.expect(':', "after the message name");
-      m.length = static_cast<unsigned>(c.unsigned_int("message length"));
-      if (m.length > 64) c.fail("message length above 64");
-      m.transmitter = c.ident("the transmitter");
-      for (const auto& other : db.messages) {
-        if (other.id == m.id && other.extended == m.extended) c.fail("message id used twice (" + other.name + ")");
-        if (other.name == m.name) c.fail("message name used twice: " + m.name);
+      if (c_.at_end() || c_.next_line_starts_statement()) {
+        warn("missing ';' ending SG_MUL_VAL_ (taken as ended)");
+        break;
       }
-      db.messages.push_back(std::move(m));
-      current = &db.messages.back();
-    } else if (kw == "SG_") {
-      if (current == nullptr) c.fail("SG_ outside a message");
-      DbcSignal s;
-      s.name = c.ident("the signal name");
-      c.skip_space();
-      if (c.peek() != ':') {
-        const std::string mux = c.ident("a multiplexer marker or ':'");
-        if (mux == "M") {
-          if (current->multiplexor >= 0) c.fail("a second multiplexor in " + current->name);
-          s.multiplexor = true;
-        } else if (mux.size() > 1 && mux[0] == 'm' && mux.find_first_not_of("0123456789", 1) == std::string::npos) {
-          s.multiplexed_by = std::stoll(mux.substr(1));
-        } else {
-          c.fail("extended multiplexing is not supported (" + mux + ")");
-        }
+      if (c_.peek() == ',') {
+        c_.advance();
+        continue;
       }
-      c.expect(':', "after the signal name");
-      s.start_bit = static_cast<unsigned>(c.unsigned_int("start bit"));
-      c.expect('|', "between start bit and length");
-      s.length = static_cast<unsigned>(c.unsigned_int("signal length"));
-      c.expect('@', "before the byte order");
-      c.skip_space();
-      if (c.peek() == '1') s.little_endian = true;
-      else if (c.peek() == '0') s.little_endian = false;
-      else c.fail("byte order must be 0 (Motorola) or 1 (Intel)");
-      c.advance();
-      if (c.peek() == '+') s.is_signed = false;
-      else if (c.peek() == '-') s.is_signed = true;
-      else c.fail("expected + (unsigned) or - (signed)");
-      c.advance();
-      c.expect('(', "before factor,offset");
-      s.factor = c.number("factor");
-      c.expect(',', "between factor and offset");
-      s.offset = c.number("offset");
-      c.expect(')', "after factor,offset");
-      c.expect('[', "before [min|max]");
-      s.minimum = c.number("minimum");
-      c.expect('|', "between minimum and maximum");
-      s.maximum = c.number("maximum");
-      c.expect(']', "after [min|max]");
-      s.unit = c.quoted("unit");
-      while (!c.at_line_end()) {
-        if (c.peek() == ',') {
-          c.advance();
-          continue;
-        }
-        s.receivers.push_back(c.ident("a receiver"));
-      }
-      if (current->signal_index(s.name) >= 0) c.fail("signal name used twice in " + current->name + ": " + s.name);
-      finish_signal(c, s, current->length);
-      if (s.multiplexor) current->multiplexor = static_cast<int>(current->signals.size());
-      current->signals.push_back(std::move(s));
-    } else if (kw == "CM_") {
-      c.skip_space();
-      if (c.peek() == '"') {
-        c.quoted("comment");
-      } else {
-        const std::string what = c.ident("BO_, SG_, BU_ or EV_");
-        if (what == "BO_") {
-          DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-          const std::string t = c.quoted("comment");
-          if (m != nullptr) m->comment = t;
-        } else if (what == "SG_") {
-          DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-          const std::string sig = c.ident("signal name");
-          const std::string t = c.quoted("comment");
-          if (DbcSignal* s = find_signal(m, sig)) s->comment = t;
-        } else {
-          c.skip_statement();
-          continue;
-        }
-      }
-      c.expect(';', "ending CM_");
-    } else if (kw == "VAL_") {
-      DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-      const std::string sig = c.ident("signal name");
-      DbcSignal* s = find_signal(m, sig);
-      while (!c.accept(';')) {
-        if (c.at_end()) c.fail("VAL_ not ended by ';'");
-        const long long v = c.signed_int("value");
-        const std::string t = c.quoted("value description");
-        if (s != nullptr) s->values[v] = t;
-      }
-    } else if (kw == "SIG_VALTYPE_") {
-      DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-      const std::string sig = c.ident("signal name");
-      c.accept(':');
-      const auto kind = c.unsigned_int("value type");
-      if (kind > 2) c.fail("SIG_VALTYPE_ must be 0, 1 or 2");
-      c.expect(';', "ending SIG_VALTYPE_");
-      if (DbcSignal* s = find_signal(m, sig)) {
-        if ((kind == 1 && s->length != 32) || (kind == 2 && s->length != 64)) c.fail("float signal with the wrong length: " + sig);
-        s->float_kind = static_cast<int>(kind);
-      }
-    } else if (kw == "BA_DEF_DEF_") {
-      const std::string attr = c.quoted("attribute name");
-      db.attribute_defaults[attr] = c.value_text();
-      c.expect(';', "ending BA_DEF_DEF_");
-    } else if (kw == "BA_") {
-      const std::string attr = c.quoted("attribute name");
-      c.skip_space();
-      if (c.peek() == '"' || c.peek() == '-' || std::isdigit(static_cast<unsigned char>(c.peek()))) {
-        c.value_text();  // network attribute
-      } else {
-        const std::string what = c.ident("BO_, SG_, BU_ or EV_");
-        if (what == "BO_") {
-          DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-          const std::string v = c.value_text();
-          if (m != nullptr) m->attributes[attr] = v;
-        } else if (what == "SG_") {
-          DbcMessage* m = find_mut(db, static_cast<std::uint32_t>(c.unsigned_int("message id")));
-          const std::string sig = c.ident("signal name");
-          const std::string v = c.value_text();
-          if (DbcSignal* s = find_signal(m, sig)) s->attributes[attr] = v;
-        } else {
-          c.skip_statement();
-          continue;
-        }
-      }
-      c.expect(';', "ending BA_");
-    } else if (kw == "SG_MUL_VAL_") {
-      c.fail("extended multiplexing (SG_MUL_VAL_) is not supported");
+      const auto lo = static_cast<std::int64_t>(c_.unsigned_int("range start"));
+      c_.expect('-', "in a range lo-hi");
+      const auto hi = static_cast<std::int64_t>(c_.unsigned_int("range end"));
+      ranges.emplace_back(lo, hi);
+    }
+    if (m == nullptr) return;
+    const int si = m->signal_index(sig), wi = m->signal_index(sw);
+    if (si < 0 || wi < 0) {
+      warn("SG_MUL_VAL_ names a signal " + (si < 0 ? sig : sw) + " that " + m->name + " does not have");
+      return;
+    }
+    if (!m->signals[static_cast<std::size_t>(wi)].multiplexor) {
+      warn("SG_MUL_VAL_: " + sw + " is not a multiplexor (M or mNM) in " + m->name);
+      return;
+    }
+    explicit_mux_.push_back({static_cast<std::size_t>(m - db_.messages.data()), si, wi, std::move(ranges)});
+  }
+
+  void attribute() {
+    const std::string attr = c_.quoted("attribute name");
+    c_.skip_space();
+    if (c_.peek() == '"' || c_.peek() == '-' || std::isdigit(static_cast<unsigned char>(c_.peek()))) {
+      c_.value_text();  // network attribute
     } else {
-      // BA_DEF_, VAL_TABLE_, BO_TX_BU_, SIG_GROUP_, EV_, ENVVAR_DATA_, SGTYPE_ ...: not needed.
-      c.skip_statement();
-    }
-  }
-  for (const DbcMessage& m : db.messages) {
-    for (const DbcSignal& sig : m.signals) {
-      if (sig.multiplexed_by >= 0 && m.multiplexor < 0) {
-        throw DbcError(name + ": " + m.name + "." + sig.name + " is multiplexed (m" +
-                       std::to_string(sig.multiplexed_by) + ") but the message has no multiplexor (M)");
+      const std::string what = c_.ident("BO_, SG_, BU_ or EV_");
+      if (what == "BO_") {
+        DbcMessage* m = message_by_id();
+        const std::string v = c_.value_text();
+        if (m != nullptr) m->attributes[attr] = v;
+      } else if (what == "SG_") {
+        DbcMessage* m = message_by_id();
+        const std::string sig = c_.ident("signal name");
+        const std::string v = c_.value_text();
+        if (DbcSignal* s = find_signal(m, sig)) s->attributes[attr] = v;
+      } else {
+        c_.skip_statement_to_end(db_.warnings, "BA_");
+        return;
       }
     }
+    c_.end_statement("BA_", db_.warnings);
   }
-  db.build_index();
+
+  // Each multiplexed signal's switch and values: SG_MUL_VAL_ where the file has it, else the
+  // message's `M` with [N, N]. A chain that loops is cut with a warning.
+  void finish() {
+    for (auto& m : db_.messages) {
+      for (auto& s : m.signals) {
+        if (s.multiplexed_by < 0) continue;
+        s.mux_switch = m.multiplexor >= 0 && &m.signals[static_cast<std::size_t>(m.multiplexor)] != &s ? m.multiplexor : -2;
+        s.mux_ranges = {{s.multiplexed_by, s.multiplexed_by}};
+      }
+    }
+    for (auto& e : explicit_mux_) {
+      if (e.signal == e.switch_index) continue;
+      DbcSignal& s = db_.messages[e.message].signals[static_cast<std::size_t>(e.signal)];
+      s.mux_switch = e.switch_index;
+      s.mux_ranges = e.ranges;
+      if (s.multiplexed_by < 0) s.multiplexed_by = e.ranges.empty() ? 0 : e.ranges.front().first;
+    }
+    for (auto& m : db_.messages) {
+      for (std::size_t i = 0; i < m.signals.size(); ++i) {
+        DbcSignal& s = m.signals[i];
+        if (s.mux_switch == -2) {
+          db_.warnings.push_back(name_ + ": " + m.name + "." + s.name + " is multiplexed (m" + std::to_string(s.multiplexed_by) +
+                                 ") but the message has no multiplexor (M): never decoded");
+        }
+        int at = s.mux_switch;
+        for (std::size_t depth = 0; at >= 0; ++depth) {
+          if (static_cast<std::size_t>(at) == i || depth > m.signals.size()) {
+            db_.warnings.push_back(name_ + ": " + m.name + "." + s.name + ": its multiplexors form a loop: never decoded");
+            s.mux_switch = -2;
+            break;
+          }
+          at = m.signals[static_cast<std::size_t>(at)].mux_switch;
+        }
+      }
+    }
+    db_.build_index();
+  }
+
+  struct ExplicitMux {
+    std::size_t message;  // index: later BO_ move the messages
+    int signal, switch_index;
+    std::vector<std::pair<std::int64_t, std::int64_t>> ranges;
+  };
+  Cursor c_;
+  Dbc& db_;
+  const std::string& name_;
+  DbcMessage* current_ = nullptr;
+  bool skipping_message_ = false, in_signals_ = false;
+  std::vector<ExplicitMux> explicit_mux_;
+};
+
+}  // namespace
+
+Dbc parse_dbc(const std::string& raw, const std::string& name) {
+  Dbc db;
+  db.name = name;
+  std::string text = raw.compare(0, 3, "\xEF\xBB\xBF") == 0 ? raw.substr(3) : raw;
+  if (is_utf8(text)) {
+    db.encoding = "UTF-8";
+  } else {
+    db.encoding = "Windows-1252";
+    text = cp1252_to_utf8(text);
+  }
+  db.messages.reserve(64);
+  DbcReader reader(text, name, db);
+  reader.read();
   return db;
 }
 

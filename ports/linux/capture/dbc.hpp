@@ -1,16 +1,27 @@
 // ports/linux/capture/dbc.hpp — a DBC (Vector CANdb++) reader and signal decoder (host-only).
 //
-//   Dbc db = parse_dbc_file("docs/ftskill.dbc");      // throws DbcError "FILE:LINE:COL: ..."
+//   Dbc db = parse_dbc_file("docs/ftskill.dbc");      // throws DbcError only when it cannot open it
+//   for (const auto& w : db.warnings) ...               // "FILE:LINE:COL: what", the defects it read past
 //   const DbcMessage* m = db.find(0x181, false);
 //   double v = m->signals[0].decode(frame.data, frame.len);
 //
-// Understood: VERSION, NS_ (skipped), BS_, BU_, BO_ (id, name, length, transmitter), SG_ (start
-// bit, length, @1 Intel / @0 Motorola, + unsigned / - signed, (factor,offset), [min|max], "unit",
-// receivers; simple multiplexing: one `M` multiplexor per message and `mN` signals present only
-// when it holds N; extended multiplexing, `mNM` and SG_MUL_VAL_, is refused), CM_ on
-// messages and signals, VAL_ (value descriptions), SIG_VALTYPE_ (1 = IEEE float, 2 = double),
-// BA_DEF_/BA_DEF_DEF_/BA_ (numbers and strings, kept as text per message/signal). Every other
-// statement ending in ';' is skipped. Extended ids carry bit 31 in BO_ as DBC files do.
+// Understood: VERSION, NS_ (skipped), BS_, BU_, BO_ (id, name, length up to 64, transmitter), SG_
+// (start bit, length, @1 Intel / @0 Motorola, + unsigned / - signed, (factor,offset), [min|max],
+// "unit", receivers), multiplexing: simple (`M` and `mN` signals present when it holds N) and
+// extended (`mNM` switches inside switches, SG_MUL_VAL_ with value ranges per signal), CM_ on the
+// network, nodes, messages and signals, VAL_ (value descriptions, or the name of a VAL_TABLE_),
+// VAL_TABLE_, SIG_VALTYPE_ (1 = IEEE float, 2 = double), BA_DEF_/BA_DEF_DEF_/BA_ (numbers and
+// strings, kept as text per message/signal). Every other statement is skipped to its ';'.
+// Extended ids carry bit 31 in BO_ as DBC files write them; an id above 0x7FF without it is taken
+// as extended with a warning. The pseudo-message VECTOR__INDEPENDENT_SIG_MSG (signals of no
+// message) is skipped.
+// Text: UTF-8 (a byte-order mark is dropped) or, when the file is not valid UTF-8, Windows-1252
+// (what CANdb++ writes), converted to UTF-8; `encoding` says which.
+// Defects: the reader warns (`warnings`, "FILE:LINE:COL: what") and goes on with the next
+// statement: a statement it cannot read is skipped; a missing ';' before the next line's keyword
+// is noted and the statement kept; a second message with an id already used, a signal that lies
+// beyond its message or with an impossible length, a float signal of the wrong length are dropped
+// (or their float type) with a warning. Nothing makes the whole file unreadable.
 // Bit numbering follows the DBC convention: Intel start = least significant bit; Motorola start
 // = most significant bit, counted 7..0 within byte 0, 15..8 within byte 1 and so on.
 // Cost: parsing O(file); decode O(1) for signals within the first 8 bytes, O(length) beyond.
@@ -43,8 +54,13 @@ struct DbcSignal {
   std::string comment;
   std::map<std::int64_t, std::string> values;   // VAL_
   std::map<std::string, std::string> attributes;  // BA_ ... SG_
-  bool multiplexor = false;          // `M`: its value selects the multiplexed signals
-  std::int64_t multiplexed_by = -1;  // `mN`: present only when the multiplexor's raw value is N
+  bool multiplexor = false;          // `M` or `mNM`: its value selects the multiplexed signals
+  std::int64_t multiplexed_by = -1;  // `mN` / `mNM`: present only when its switch's raw value is N
+  // The switch this signal depends on (index in the message; -1 none, -2 a switch that does not
+  // exist, so the signal is never present) and the raw values for which it is present: [N, N]
+  // for `mN`, the ranges of SG_MUL_VAL_ when the file has them.
+  int mux_switch = -1;
+  std::vector<std::pair<std::int64_t, std::int64_t>> mux_ranges;
 
   // True when the signal's bits lie within `len` bytes.
   bool fits(std::size_t len) const;
@@ -72,15 +88,20 @@ struct DbcMessage {
 
   // Index of signal `name`, or -1.
   int signal_index(const std::string& signal_name) const;
-  // Index of the multiplexor signal, or -1 (a message without multiplexing).
+  // Index of the top multiplexor signal (`M`), or -1 (a message without multiplexing).
   int multiplexor = -1;
-  // Whether signal i is in this frame: every plain signal and the multiplexor are; an `mN` signal
-  // only when the multiplexor's raw value in the frame is N (and it fits in len bytes).
+  // Whether signal i is in this frame: every plain signal and the top multiplexor are; a
+  // multiplexed signal when its switch is present and holds one of its values, up the chain of
+  // switches (and it fits in len bytes). Cost: O(depth of the switches).
   bool present(std::size_t i, const std::uint8_t* data, std::size_t len) const;
 };
 
 class Dbc {
  public:
+  std::string name;        // the file, as given
+  std::string encoding;    // "UTF-8" or "Windows-1252"
+  std::vector<std::string> warnings;  // "FILE:LINE:COL: what"
+  std::map<std::string, std::map<std::int64_t, std::string>> value_tables;  // VAL_TABLE_
   std::string version;
   std::vector<std::string> nodes;
   std::vector<DbcMessage> messages;
@@ -95,8 +116,10 @@ class Dbc {
   std::unordered_map<std::uint32_t, int> by_key_;
 };
 
-// Parses DBC text; `name` appears in error messages ("name:line:column: what").
+// Parses DBC text; `name` appears in the warnings ("name:line:column: what"). Never throws for
+// content. Cost: O(text) plus O(messages) a BO_ for the duplicate check.
 Dbc parse_dbc(const std::string& text, const std::string& name);
+// The same from a file; throws DbcError naming it when it cannot be read.
 Dbc parse_dbc_file(const std::string& path);
 
 }  // namespace ftskill::capture

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 
 #include "core/motion.hpp"
@@ -116,7 +117,11 @@ nlohmann::json to_json(const AnalysisResult& r, const Dbc& dbc, const IssueLog& 
                        const std::vector<FileSummary>& files, int node_id) {
   nlohmann::json j;
   j["files"] = nlohmann::json::array();
-  for (const auto& f : files) j["files"].push_back({{"path", f.path}, {"format", f.format}, {"frames", f.frames}, {"bytes", f.bytes}});
+  for (const auto& f : files) {
+    nlohmann::json e = {{"path", f.path}, {"format", f.format}, {"frames", f.frames}, {"bytes", f.bytes}};
+    if (!f.notes.empty()) e["notes"] = f.notes;
+    j["files"].push_back(e);
+  }
   const double duration = static_cast<double>(r.last_ns - r.first_ns) * 1e-9;
   j["frames"] = {{"total", r.frames},         {"data", r.data_frames},
                  {"remote", r.remote_frames}, {"error", r.error_frames},
@@ -207,6 +212,7 @@ void write_table(std::FILE* out, const AnalysisResult& r, const Dbc& dbc, const 
   for (const auto& f : files) {
     std::fprintf(out, "  %-40s %-8s %10llu frames %12llu bytes\n", f.path.c_str(), f.format.c_str(),
                  static_cast<unsigned long long>(f.frames), static_cast<unsigned long long>(f.bytes));
+    for (const auto& n : f.notes) std::fprintf(out, "    %s\n", n.c_str());
   }
   std::fprintf(out, "\n%-24s %-6s %10s %9s %7s %7s %9s %8s\n", "message", "id", "frames", "rate/s", "badlen", "crc",
                "gaps/lost", "repeats");
@@ -300,7 +306,8 @@ std::FILE* open_out(const std::string& path) {
 }
 }  // namespace
 
-CsvWriter::CsvWriter(const std::string& dir, const Dbc& dbc) : dir_(dir), dbc_(dbc), files_(dbc.messages.size(), nullptr) {
+CsvWriter::CsvWriter(const std::string& dir, const Dbc& dbc, std::vector<std::string> file_names)
+    : dir_(dir), dbc_(dbc), names_(std::move(file_names)), files_(dbc.messages.size(), nullptr) {
   make_dir(dir);
 }
 CsvWriter::~CsvWriter() {
@@ -315,7 +322,7 @@ void CsvWriter::on_message(int m, const CaptureFrame& f, const double* v) {
   std::FILE*& out = files_[static_cast<std::size_t>(m)];
   const DbcMessage& msg = dbc_.messages[static_cast<std::size_t>(m)];
   if (out == nullptr) {
-    out = open(msg.name + ".csv");
+    out = open(names_.size() > static_cast<std::size_t>(m) ? names_[static_cast<std::size_t>(m)] : msg.name + ".csv");
     std::fprintf(out, "time_s,file,record");
     for (const auto& s : msg.signals) std::fprintf(out, ",%s", s.name.c_str());
     std::fprintf(out, "\n");
@@ -356,6 +363,9 @@ void CsvWriter::finish(const AnalysisResult& r) {
                  faults.c_str(), in.force.max, in.force.mean(), in.torque.max, in.torque.mean(), in.merit.max,
                  in.wrench_to_correction.percentile(50) * 1e3, in.correction_to_ack.percentile(50) * 1e3);
   }
+  flush();
+}
+void CsvWriter::flush() {
   for (auto* x : all_) {
     if (std::fflush(x) != 0) throw std::runtime_error("cannot write CSV files in " + dir_ + ": " + std::strerror(errno));
   }
@@ -489,6 +499,101 @@ std::vector<std::string> PlotWriter::finish(const AnalysisResult& r, const Dbc& 
                              "/gnuplot.log. --plots needs gnuplot with the pngcairo terminal (Debian: gnuplot-nox)");
   }
   return {dir_ + "/force_torque.png", dir_ + "/merit.png", dir_ + "/motions.png", dir_ + "/xy_path.png"};
+}
+
+// ---------------------------------------------------------------------------------------------
+nlohmann::json dbc_json(const Dbc& protocol, const std::vector<Dbc>& bus) {
+  nlohmann::json files = nlohmann::json::array();
+  const auto one = [&](const Dbc& d, const char* role) {
+    files.push_back({{"path", d.name}, {"role", role}, {"encoding", d.encoding}, {"messages", d.messages.size()},
+                     {"warnings", d.warnings}});
+  };
+  one(protocol, "protocol");
+  for (const auto& d : bus) one(d, "bus");
+  return {{"files", files}};
+}
+
+nlohmann::json bus_json(const BusTraffic& bus, double duration_s) {
+  nlohmann::json j;
+  j["frames"] = bus.frames();
+  nlohmann::json clashes = nlohmann::json::array();
+  for (const auto& c : bus.clashes()) {
+    clashes.push_back({{"id", hex_id(c.id, c.extended)},
+                       {"kept", {{"file", c.kept_file}, {"message", c.kept_message}}},
+                       {"dropped", {{"file", c.dropped_file}, {"message", c.dropped_message}}}});
+  }
+  j["clashes"] = clashes;
+  nlohmann::json msgs = nlohmann::json::object();
+  const Dbc& d = bus.messages();
+  for (std::size_t i = 0; i < d.messages.size(); ++i) {
+    const DbcMessage& m = d.messages[i];
+    const BusMessageTally& t = bus.tallies()[i];
+    if (t.frames == 0) continue;
+    nlohmann::json e;
+    e["id"] = hex_id(m.id, m.extended);
+    e["file"] = bus.files()[bus.file_of(i)];
+    e["frames"] = t.frames;
+    e["rate_hz"] = duration_s > 0 ? static_cast<double>(t.frames) / duration_s : 0.0;
+    e["wrong_length"] = t.wrong_length;
+    e["remote"] = t.remote;
+    nlohmann::json sigs = nlohmann::json::object();
+    for (std::size_t k = 0; k < m.signals.size(); ++k) {
+      const SignalTally& s = t.signals[k];
+      nlohmann::json x = {{"unit", m.signals[k].unit}, {"count", s.count}};
+      if (s.count > 0) {
+        x["min"] = s.min;
+        x["max"] = s.max;
+        x["mean"] = s.mean();
+        x["last"] = s.last;
+        if (const char* text = m.signals[k].value_name(s.last_raw)) x["last_text"] = text;
+      }
+      sigs[m.signals[k].name] = x;
+    }
+    e["signals"] = sigs;
+    const std::string key = msgs.contains(m.name) ? m.name + "@" + hex_id(m.id, m.extended) : m.name;
+    msgs[key] = e;
+  }
+  j["messages"] = msgs;
+  return j;
+}
+
+void write_bus_table(std::FILE* out, const BusTraffic& bus, double duration_s) {
+  const Dbc& d = bus.messages();
+  std::fprintf(out, "bus: %llu frames of other nodes decoded with %zu DBC file(s)\n",
+               static_cast<unsigned long long>(bus.frames()), bus.files().size());
+  std::fprintf(out, "message                  id         file                 frames    rate/s  badlen remote\n");
+  std::size_t shown = 0;
+  for (std::size_t i = 0; i < d.messages.size(); ++i) {
+    const BusMessageTally& t = bus.tallies()[i];
+    if (t.frames == 0) continue;
+    if (++shown > 60) {
+      std::fprintf(out, "  ... (every message in --json)\n");
+      break;
+    }
+    std::string file = bus.files()[bus.file_of(i)];
+    const auto slash = file.find_last_of('/');
+    if (slash != std::string::npos) file = file.substr(slash + 1);
+    std::fprintf(out, "%-24s %-10s %-20s %7llu %9.1f %7llu %6llu\n", d.messages[i].name.c_str(),
+                 hex_id(d.messages[i].id, d.messages[i].extended).c_str(), file.c_str(),
+                 static_cast<unsigned long long>(t.frames), duration_s > 0 ? static_cast<double>(t.frames) / duration_s : 0.0,
+                 static_cast<unsigned long long>(t.wrong_length), static_cast<unsigned long long>(t.remote));
+  }
+  for (const auto& c : bus.clashes()) {
+    std::fprintf(out, "  clash: %s %s in %s is %s of %s, which wins\n", hex_id(c.id, c.extended).c_str(),
+                 c.dropped_message.c_str(), c.dropped_file.c_str(), c.kept_message.c_str(), c.kept_file.c_str());
+  }
+}
+
+std::vector<std::string> bus_csv_names(const BusTraffic& bus, const Dbc& protocol) {
+  std::set<std::string> taken = {"wrench_totals", "insertions"};
+  for (const auto& m : protocol.messages) taken.insert(m.name);
+  std::vector<std::string> names;
+  for (const auto& m : bus.messages().messages) {
+    std::string n = m.name;
+    if (!taken.insert(n).second) n += "_" + hex_id(m.id, m.extended);
+    names.push_back(n + ".csv");
+  }
+  return names;
 }
 
 }  // namespace ftskill::capture

@@ -13,6 +13,12 @@
 //   faults[]     {time, code, name, emcy, data}
 //   insertions[] one per insertion (kind "insert"); acquisitions[] the same for "acquire"
 //   notes[]      what the analysis could not do (a DBC without a message it needs)
+//   dbc          {files[]: {path, role "protocol"|"bus", encoding, messages, warnings[]}}
+//   bus          (with --bus-dbc) {frames, clashes[]: {id, kept: {file, message}, dropped: {file,
+//                 message}}, messages: {MESSAGE: {id, file, frames, rate_hz, wrong_length, remote,
+//                 signals: {SIGNAL: {unit, count, min, max, mean, last, last_text?}}}}}, keyed by
+//                 message name (NAME@ID when two files use one name)
+//   files[].notes  what each reader decided (screen format, id byte order, skipped packets)
 // Times are seconds since the Unix epoch as the capture gives them (6 decimals).
 #pragma once
 
@@ -23,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capture/bus_traffic.hpp"
 #include "capture/capture_frame.hpp"
 #include "capture/session_analysis.hpp"
 
@@ -31,12 +38,22 @@ namespace ftskill::capture {
 struct FileSummary {
   std::string path, format;
   std::uint64_t frames = 0, bytes = 0;
+  std::vector<std::string> notes;
 };
 
 nlohmann::json to_json(const AnalysisResult& r, const Dbc& dbc, const IssueLog& issues,
                        const std::vector<FileSummary>& files, int node_id);
 void write_table(std::FILE* out, const AnalysisResult& r, const Dbc& dbc, const IssueLog& issues,
                  const std::vector<FileSummary>& files);
+// The DBC files read (the protocol's first) with their encodings and warnings.
+nlohmann::json dbc_json(const Dbc& protocol, const std::vector<Dbc>& bus);
+// The `bus` object above; `duration_s` is the capture's (rates are over the whole capture).
+nlohmann::json bus_json(const BusTraffic& bus, double duration_s);
+// The table's bus part: one line per bus message seen, the clashes.
+void write_bus_table(std::FILE* out, const BusTraffic& bus, double duration_s);
+// The CSV file name of each bus message: NAME.csv, or NAME_0xID.csv when the name is the
+// protocol's, a derived file's (wrench_totals, insertions) or an earlier bus message's.
+std::vector<std::string> bus_csv_names(const BusTraffic& bus, const Dbc& protocol);
 
 // Fans the analysis' observations out to several observers.
 class ObserverChain final : public AnalysisObserver {
@@ -59,20 +76,24 @@ class ObserverChain final : public AnalysisObserver {
   std::vector<AnalysisObserver*> list_;
 };
 
-// --csv DIR: NAME.csv per DBC message seen (time_s, iface, every signal), wrench_totals.csv, and
+// --csv DIR: NAME.csv per DBC message seen (time_s, file, record, every signal), wrench_totals.csv, and
 // insertions.csv after finish(). Throws std::runtime_error naming the file it cannot write.
+// `file_names` (one per message) replaces NAME.csv: the bus messages' writer (bus_csv_names),
+// which is only flushed, never finished.
 class CsvWriter final : public AnalysisObserver {
  public:
-  CsvWriter(const std::string& dir, const Dbc& dbc);
+  CsvWriter(const std::string& dir, const Dbc& dbc, std::vector<std::string> file_names = {});
   ~CsvWriter() override;
   void on_message(int m, const CaptureFrame& f, const double* v) override;
   void on_wrench(std::int64_t t, const double* f3, const double* m3, double tf, double tm, double merit) override;
   void finish(const AnalysisResult& r);
+  void flush();
 
  private:
   std::FILE* open(const std::string& name);
   std::string dir_;
   const Dbc& dbc_;
+  std::vector<std::string> names_;
   std::vector<std::FILE*> files_;
   std::FILE* wrench_ = nullptr;
   std::vector<std::FILE*> all_;

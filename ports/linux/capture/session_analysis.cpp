@@ -62,8 +62,9 @@ std::uint64_t AnalysisResult::error_count() const {
   return n;
 }
 
-SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer)
-    : dbc_(dbc), opt_(options), obs_(observer) {
+SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer,
+                                 ForeignFrameSink* foreign)
+    : dbc_(dbc), opt_(options), obs_(observer), foreign_(foreign) {
   r_.by_message.resize(dbc.messages.size());
   r_.e2e.resize(dbc.messages.size());
   e2e_state_.resize(dbc.messages.size());
@@ -184,6 +185,7 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   if (f.kind == FrameKind::kRemote) ++r_.remote_frames;
   else ++r_.data_frames;
   if (mi < 0) {
+    if (foreign_ != nullptr && foreign_->on_foreign_frame(f)) return;
     ++r_.unknown_frames;
     const std::uint32_t key = f.id | (f.extended ? 0x80000000u : 0u);
     auto it = r_.unknown_ids.find(key);

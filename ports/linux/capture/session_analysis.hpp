@@ -171,7 +171,7 @@ struct AnalysisResult {
   std::int64_t first_ns = 0, last_ns = 0;
   std::vector<MessageTally> by_message;   // index = DBC message index
   std::vector<E2eTally> e2e;              // index = DBC message index (zero for unprotected ones)
-  std::uint64_t unknown_frames = 0;
+  std::uint64_t unknown_frames = 0;  // in none of the DBC files (the protocol's and the bus's)
   std::map<std::uint32_t, std::uint64_t> unknown_ids;  // id (| 0x80000000 when extended), first 256 ids
   std::uint64_t unknown_ids_overflow = 0;
   std::map<std::string, std::uint64_t> bus_errors;   // error class name -> frames
@@ -201,10 +201,22 @@ class AnalysisObserver {
                          double /*y_um*/) {}
 };
 
+// Takes the data and remote frames whose id the protocol's DBC does not have (the cell's other
+// nodes: capture/bus_traffic.hpp).
+class ForeignFrameSink {
+ public:
+  // True when the sink knows the frame's id: it is then not counted among the unknown ids.
+  virtual bool on_foreign_frame(const CaptureFrame& f) = 0;
+
+ protected:
+  ~ForeignFrameSink() = default;
+};
+
 class SessionAnalysis {
  public:
   static constexpr std::size_t kKeptEvents = 1000;
-  SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer = nullptr);
+  SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer = nullptr,
+                  ForeignFrameSink* foreign = nullptr);
   void add(const CaptureFrame& f);
   void finish();
   const AnalysisResult& result() const { return r_; }
@@ -250,6 +262,7 @@ class SessionAnalysis {
   const Dbc& dbc_;
   AnalysisOptions opt_;
   AnalysisObserver* obs_;
+  ForeignFrameSink* foreign_;
   AnalysisResult r_;
   std::vector<std::int16_t> std_index_;  // standard id -> message index, -1
   std::vector<E2eState> e2e_state_;

@@ -13,6 +13,11 @@ Cases:
   byte_orders         pcap LE/BE x us/ns and pcapng LE/BE written from the specifications.
   broken_files        hand-broken pcap/pcapng/log copies: exit 3, the problem named, frames kept.
   own_writers         `ftskill can demo` and `ftskill sim --capture` (candump and pcap).
+  candump_screen      candump's screen format (candump_screen.py, can-utils' printing rules) with
+                      -t none|a|A|d|z, -x, -a, -e: the same frames and insertions as the -L log.
+  cooked_and_id_orders  pcap/pcapng of link types 113 and 276 and 227 with the id word in either
+                      byte order: the truth, and tshark's per-id counts (Wireshark reads cooked CAN
+                      in host order, 227 in network order or host order with can.byte_swap).
 Every case generates its session with tests/data/capture/gen_session.py.
 """
 import collections
@@ -25,6 +30,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 GEN = os.path.join(ROOT, "tests", "data", "capture", "gen_session.py")
 TO_PCAP = os.path.join(HERE, "log_to_pcap.py")
+TO_SCREEN = os.path.join(HERE, "candump_screen.py")
 COMPARE = os.path.join(HERE, "compare_truth.py")
 PY = "/usr/bin/python3"
 
@@ -223,6 +229,62 @@ def case_own_writers(ftskill, work):
         reports.append(rep)
     strip = lambda r: {k: v for k, v in r.items() if k != "files"}
     assert strip(reports[0]) == strip(reports[1]), "the candump and pcap captures of one run disagree"
+
+
+def case_candump_screen(ftskill, work):
+    log, truth = session(work, "scr_src", "--insertions", "2", "--seed", "18", "--fail-every", "2",
+                         "--inject", "errorframe,unknown,badlen")
+    base, _, _ = analyse(ftskill, work, log)
+    counts = {k: v["frames"] for k, v in base["by_name"].items()}
+    for t, flags, check in (("a", ["-x", "-e"], []), ("A", ["-a"], []), ("d", ["-x", "-a"], ["--relative"]),
+                            ("z", ["-e"], ["--relative"]), ("none", ["-x", "-a", "-e"], None)):
+        out = os.path.join(work, "screen_%s.txt" % t)
+        run([PY, TO_SCREEN, log, out, "--time", t] + flags)
+        rep, path, _ = analyse(ftskill, work, out)
+        assert rep["files"][0]["format"] == "candump-screen", rep["files"]
+        assert rep["errors"]["capture"]["total"] == 0, rep["errors"]["capture"]
+        assert rep["frames"]["total"] == base["frames"]["total"], (t, rep["frames"], base["frames"])
+        assert {k: v["frames"] for k, v in rep["by_name"].items()} == counts, t
+        assert rep["unknown_ids"] == base["unknown_ids"], t
+        if check is not None:  # without timestamps there are no times to compare
+            compare(path, truth, *check)
+        else:
+            assert [i["outcome"] for i in rep["insertions"]] == [i["outcome"] for i in base["insertions"]]
+
+
+def tshark_id_counts(path, *prefs):
+    p = run(["tshark"] + list(prefs) + ["-r", path, "-T", "fields", "-e", "can.id"])
+    return collections.Counter(int(x) for x in p.stdout.split())
+
+
+def case_cooked_and_id_orders(ftskill, work):
+    log, truth = session(work, "ck_src", "--insertions", "2", "--seed", "19", "--fail-every", "2", "--inject", "unknown")
+    variants = [("sll_host.pcap", ["--link", "113", "--id-order", "host"], []),
+                ("sll_net.pcap", ["--link", "113"], None),
+                ("sll2_host.pcapng", ["--link", "276", "--format", "pcapng", "--id-order", "host"], []),
+                ("sll2_net_be.pcap", ["--link", "276", "--big-endian", "--nanoseconds"], None),
+                ("can_host.pcap", ["--id-order", "host"], ["-o", "can.byte_swap:TRUE"]),
+                ("can_host.pcapng", ["--format", "pcapng", "--id-order", "host"], ["-o", "can.byte_swap:TRUE"]),
+                ("can_net.pcapng", ["--format", "pcapng"], [])]
+    for name, flags, prefs in variants:
+        out = os.path.join(work, name)
+        run([PY, TO_PCAP, log, out] + flags)
+        rep, path, _ = analyse(ftskill, work, out)
+        compare(path, truth)
+        want = "host" if "host" in flags else "network"
+        assert any(want in n for n in rep["files"][0]["notes"]), rep["files"][0]["notes"]
+        if prefs is not None:  # a file Wireshark reads without help (or with its byte-swap preference)
+            counts = tshark_id_counts(out, *prefs)
+            for msg, e in rep["by_name"].items():
+                assert e["frames"] == counts.get(int(e["id"], 16), 0), (name, msg, e["frames"])
+            assert sum(counts.values()) == rep["frames"]["total"], name
+    # forced: a host-order file read as network order decodes other ids, and says why
+    out = os.path.join(work, "can_host.pcap")
+    p = run([ftskill, "capture", out, "--quiet", "--socketcan-id-order", "network", "--json", out + ".forced.json"],
+            ok=(0, 1, 3))
+    rep = json.load(open(out + ".forced.json"))
+    assert rep["frames"]["unknown"] > rep["frames"]["total"] // 2, rep["frames"]
+    assert any("as --socketcan-id-order says" in n for n in rep["files"][0]["notes"]), rep["files"][0]["notes"]
 
 
 def main():
