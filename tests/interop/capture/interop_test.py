@@ -18,6 +18,10 @@ Cases:
   cooked_and_id_orders  pcap/pcapng of link types 113 and 276 and 227 with the id word in either
                       byte order: the truth, and tshark's per-id counts (Wireshark reads cooked CAN
                       in host order, 227 in network order or host order with can.byte_swap).
+  bus_dbc_canmatrix   the cell's other nodes (tests/data/capture/bus: vehicle-style Motorola,
+                      multiplexed UDS and I/O pages, J1939, a motor drive's floats, CAN FD) mixed
+                      into a session (bus_frames.py): every decoded frame in the per-message CSV
+                      files equals canmatrix's decoding; counts, DLC errors, clashes; ours unchanged.
 Every case generates its session with tests/data/capture/gen_session.py.
 """
 import collections
@@ -31,6 +35,8 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 GEN = os.path.join(ROOT, "tests", "data", "capture", "gen_session.py")
 TO_PCAP = os.path.join(HERE, "log_to_pcap.py")
 TO_SCREEN = os.path.join(HERE, "candump_screen.py")
+BUS_FRAMES = os.path.join(HERE, "bus_frames.py")
+BUS_DBC = os.path.join(ROOT, "tests", "data", "capture", "bus")
 COMPARE = os.path.join(HERE, "compare_truth.py")
 PY = "/usr/bin/python3"
 
@@ -285,6 +291,67 @@ def case_cooked_and_id_orders(ftskill, work):
     rep = json.load(open(out + ".forced.json"))
     assert rep["frames"]["unknown"] > rep["frames"]["total"] // 2, rep["frames"]
     assert any("as --socketcan-id-order says" in n for n in rep["files"][0]["notes"]), rep["files"][0]["notes"]
+
+
+def case_bus_dbc_canmatrix(ftskill, work):
+    import csv
+    import canmatrix
+    import canmatrix.formats
+    log, truth = session(work, "bus_src", "--insertions", "2", "--seed", "20", "--fail-every", "2")
+    mixed = os.path.join(work, "bus_mixed.log")
+    run([PY, BUS_FRAMES, log, mixed])
+    expect = json.load(open(mixed + ".json"))
+    order = ["vehicle.dbc", "uds_mux.dbc", "j1939.dbc", "drive_float.dbc", "fd.dbc"]
+    csv_dir = os.path.join(work, "bus_csv")
+    out = os.path.join(work, "bus_mixed.json")
+    cmd = [ftskill, "capture", mixed, "--quiet", "--json", out, "--csv", csv_dir]
+    for name in order:
+        cmd += ["--bus-dbc", os.path.join(BUS_DBC, name)]
+    run(cmd, ok=(0, 1))
+    rep = json.load(open(out))
+    t = json.load(open(truth))  # the mixed capture's truth: the session's plus the bus frames
+    t["frames"] += sum(e["frames"] for e in expect["messages"].values()) + expect["unknown"]
+    t["unknown_frames"] += expect["unknown"]
+    mixed_truth = os.path.join(work, "bus_mixed.truth.json")
+    json.dump(t, open(mixed_truth, "w"))
+    compare(out, mixed_truth)  # ours reconstructed as without the bus
+    assert all(not f["warnings"] for f in rep["dbc"]["files"]), rep["dbc"]
+    clashes = {(c["id"], c["dropped"]["message"], c["kept"]["message"]) for c in rep["bus"]["clashes"]}
+    assert clashes == {("0x181", "CELL_SAFETY", "ROBOT_TOOL_ORIENTATION"), ("0x1D0", "IO_LEGACY_STATUS", "WHEEL_SPEEDS"),
+                       ("0x0A1", "Axis5_Heartbeat", "ROBOT_COMMAND")}, clashes
+    assert rep["frames"]["unknown"] == expect["unknown"], rep["frames"]
+    by_id = {e["id"]: e for e in rep["bus"]["messages"].values()}
+    for key, e in expect["messages"].items():
+        got = by_id[key]
+        assert (got["frames"], got["wrong_length"], got["remote"]) == (e["frames"], e["wrong_length"], e["remote"]), (key, got, e)
+
+    # canmatrix decodes every frame of the capture that ftskill decoded; the first file defining an id wins.
+    frames = {}
+    for db_name in order:
+        db = canmatrix.formats.loadp_flat(os.path.join(BUS_DBC, db_name))
+        for fr in db.frames:
+            frames.setdefault((fr.arbitration_id.id, fr.arbitration_id.extended), fr)
+    lines = open(mixed).read().split("\n")
+    rows = values = 0
+    for name, e in rep["bus"]["messages"].items():
+        cid, ext = int(e["id"], 16), len(e["id"]) == 10
+        fr = frames[(cid, ext)]
+        path = os.path.join(csv_dir, name + ".csv")
+        with open(path) as f:
+            table = list(csv.reader(f))
+        header, body = table[0], table[1:]
+        assert len(body) == e["frames"] - e["wrong_length"] - e["remote"], (name, len(body), e)
+        for row in body:
+            text = lines[int(row[2]) - 1]
+            data = bytes.fromhex(text.split("#", 1)[1].lstrip("#")[1 if "##" in text else 0:].strip())
+            want = {k: float(v.phys_value) for k, v in fr.decode(bytearray(data)).items()}
+            got = {h: float(v) for h, v in zip(header[3:], row[3:]) if v != ""}
+            assert set(got) == set(want), (name, row[2], sorted(got), sorted(want))
+            for k, v in want.items():
+                assert abs(got[k] - v) <= 1e-9 * abs(v) + 1e-12, (name, row[2], k, got[k], v)
+                values += 1
+            rows += 1
+    print("canmatrix agrees on %d frames of %d messages, %d signal values" % (rows, len(rep["bus"]["messages"]), values))
 
 
 def main():
