@@ -1,6 +1,7 @@
-// tests/fuzz/fuzz_candump.cpp — libFuzzer target: the candump log reader and the whole capture
-// analysis behind it (decode through docs/ftskill.dbc, E2E, supervision, reconstruction) on
-// arbitrary bytes. Needs: ftskill_capture (ports/linux/capture). Invariants checked: no crash,
+// tests/fuzz/fuzz_candump.cpp — libFuzzer target: the candump reader (log and screen formats,
+// every timestamp form) and the whole capture analysis behind it (decode through
+// docs/ftskill.dbc, E2E, supervision, reconstruction) on arbitrary bytes; the seeds in
+// corpus/candump hold one line of each form. Needs: ftskill_capture (ports/linux/capture). Invariants checked: no crash,
 // no sanitizer report, every line is either a frame, blank or one reported issue.
 #include <sys/mman.h>
 #include <unistd.h>

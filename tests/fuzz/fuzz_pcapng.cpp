@@ -1,6 +1,7 @@
 // tests/fuzz/fuzz_pcapng.cpp — libFuzzer target: the pcapng reader. Inputs are taken as they are
 // when they start with a section header; otherwise a little-endian section header and one CAN
-// interface (link type 227) are put in front so the fuzzer reaches the packet blocks.
+// interface are put in front so the fuzzer reaches the packet blocks: the first byte picks the
+// interface's link type (227, 113, 276) and the SocketCAN id order (auto, network, host).
 // Needs: ftskill_capture. Invariants: no crash, frames within limits.
 #include <sys/mman.h>
 #include <unistd.h>
@@ -19,7 +20,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 28, 0, 0, 0,
       1, 0, 0, 0, 20, 0, 0, 0, 227, 0, 0, 0, 0, 0, 0, 0, 20, 0, 0, 0};  // IDB, link 227
   std::string file;
-  if (size < 4 || std::memcmp(data, kPrefix, 4) != 0) file.assign(reinterpret_cast<const char*>(kPrefix), sizeof kPrefix);
+  ReadOptions options;
+  if (size < 4 || std::memcmp(data, kPrefix, 4) != 0) {
+    file.assign(reinterpret_cast<const char*>(kPrefix), sizeof kPrefix);
+    if (size > 0) {
+      static const std::uint16_t kLinks[4] = {227, 113, 276, 227};
+      const std::uint16_t link = kLinks[data[0] & 3];
+      file[36] = static_cast<char>(link & 0xFF);
+      file[37] = static_cast<char>(link >> 8);
+      options.id_order = static_cast<SocketCanIdOrder>(((data[0] >> 2) & 3) % 3);
+      ++data;
+      --size;
+    }
+  }
   file.append(reinterpret_cast<const char*>(data), size);
   const int fd = memfd_create("fuzz_pcapng", 0);
   if (fd < 0) return 0;
@@ -29,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ::lseek(fd, 0, SEEK_SET);
   IssueLog issues;
-  auto src = open_capture_fd(fd, true, "fuzz", 0, issues, 4096);  // small buffer: many boundary crossings
+  auto src = open_capture_fd(fd, true, "fuzz", 0, issues, 4096, options);  // small buffer: many boundary crossings
   CaptureFrame f;
   while (src->next(f)) {
     if (f.len > CaptureFrame::kMaxData) std::abort();

@@ -4,7 +4,7 @@
 #   interop.capture.*        captures written by other tools (tests/interop/capture)
 #   bench.capture.smoke      a small run of the benchmark (tests/bench/capture)
 ftskill_add_cpputest(test_capture
-  SOURCES candump_test.cpp pcap_test.cpp dbc_test.cpp analysis_test.cpp
+  SOURCES candump_test.cpp pcap_test.cpp dbc_test.cpp analysis_test.cpp bus_test.cpp
   LINK ftskill_capture fw_proto)
 target_compile_definitions(test_capture PRIVATE FTSKILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

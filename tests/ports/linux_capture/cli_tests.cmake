@@ -16,10 +16,17 @@ add_test(NAME capture.fixture.faulty
 add_test(NAME capture.fixture.pcaps
   COMMAND ${CMAKE_COMMAND} -E env ${py} ${PROJECT_SOURCE_DIR}/tests/interop/capture/log_to_pcap.py
           ${cap_out}/clean.log ${cap_out}/clean_truncated.pcap --truncate 5)
+add_test(NAME capture.fixture.bus
+  COMMAND ${py} ${PROJECT_SOURCE_DIR}/tests/interop/capture/bus_frames.py ${cap_out}/clean.log ${cap_out}/bus_mixed.log
+          --per-message 20)
+add_test(NAME capture.fixture.screen
+  COMMAND ${py} ${PROJECT_SOURCE_DIR}/tests/interop/capture/candump_screen.py ${cap_out}/clean.log
+          ${cap_out}/clean_screen.txt --time a -x)
 set_tests_properties(capture.fixture.sessions PROPERTIES FIXTURES_SETUP capture_dir)
 set_tests_properties(capture.fixture.clean capture.fixture.faulty PROPERTIES FIXTURES_REQUIRED capture_dir
   FIXTURES_SETUP capture_sessions)
-set_tests_properties(capture.fixture.pcaps PROPERTIES FIXTURES_REQUIRED capture_sessions FIXTURES_SETUP capture_pcaps)
+set_tests_properties(capture.fixture.pcaps capture.fixture.bus capture.fixture.screen PROPERTIES
+  FIXTURES_REQUIRED capture_sessions FIXTURES_SETUP capture_pcaps)
 
 function(capture_cli_test name)
   cmake_parse_arguments(C "" "RC;OUT;NOT_OUT;INPUT;FILE_MATCH" "ARGS;FILES;PNGS" ${ARGN})
@@ -85,6 +92,26 @@ capture_cli_test(progress_line_on_stderr RC 0 ARGS ${cap_out}/clean.log --quiet 
   OUT "capture: [0-9.]+ MB \\(100%\\), [0-9.]+ M frames, [0-9.]+ s, [0-9.]+ M frames/s")
 capture_cli_test(merges_files_in_time_order RC 0 ARGS ${cap_out}/clean.log ${cap_data}/foreign_device.log
   OUT "2 file\\(s\\).*foreign_device.log +candump +3 frames")
+
+set(bus_dbc ${cap_data}/bus)
+capture_cli_test(bus_dbc_decodes_other_nodes_and_names_clashes RC 0
+  ARGS ${cap_out}/bus_mixed.log --bus-dbc ${bus_dbc}/vehicle.dbc --bus-dbc ${bus_dbc}/uds_mux.dbc
+  OUT "insertions: 2.*bus: [0-9]+ frames of other nodes decoded with 2 DBC file\\(s\\).*WHEEL_SPEEDS +0x1D0 +vehicle.dbc +21 .*UDS_RESPONSE.*clash: 0x1D0 IO_LEGACY_STATUS in .*uds_mux.dbc is WHEEL_SPEEDS of .*vehicle.dbc, which wins.*--bus-dbc: .*uds_mux.dbc defines id 0x1D0 \\(IO_LEGACY_STATUS\\), already WHEEL_SPEEDS")
+capture_cli_test(bus_dbc_csv_adds_one_file_per_message RC 0
+  ARGS ${cap_out}/bus_mixed.log --quiet --bus-dbc ${bus_dbc}/j1939.dbc --csv ${cap_out}/bus_csv
+  FILES ${cap_out}/bus_csv/EEC1.csv ${cap_out}/bus_csv/FT_STATUS.csv ${cap_out}/bus_csv/insertions.csv
+  FILE_MATCH "^time_s,file,record,EngTorqueMode,DriversDemandEngTorque,ActualEngTorque,EngSpeed,")
+capture_cli_test(bus_dbc_json_lists_messages_signals_and_dbc_files RC 0
+  ARGS ${cap_out}/bus_mixed.log --quiet --bus-dbc ${bus_dbc}/drive_float.dbc --json ${cap_out}/bus.json
+  FILES ${cap_out}/bus.json
+  FILE_MATCH "\"bus\": {.*\"clashes\": \\[.*\"Axis5_Heartbeat\".*\"Axis5_Get_Iq\": {.*\"Iq_Measured\": {.*\"dbc\": {.*\"role\": \"bus\"")
+capture_cli_test(bus_dbc_defects_are_warned_with_line_and_the_rest_read RC 3
+  ARGS ${cap_out}/clean.log --bus-dbc ${bus_dbc}/defects.dbc
+  OUT "insertions: 2.*--bus-dbc: .*defects.dbc:9:[0-9]+: expected '\\)'.*--bus-dbc: .*defects.dbc:12:63: missing ';' ending CM_.*2 defect\\(s\\) in the DBC files")
+capture_cli_test(reads_candump_screen_format RC 0 ARGS ${cap_out}/clean_screen.txt
+  OUT "clean_screen.txt +candump-screen.*screen format, absolute times.*insertions: 2.*complete.*complete")
+capture_cli_test(bad_socketcan_id_order_names_the_option RC nonzero ARGS ${cap_out}/clean.log --socketcan-id-order little
+  OUT "--socketcan-id-order")
 
 # The JSON matches what the generator put in the capture (an oracle written independently).
 add_test(NAME cli.capture.json_matches_the_generated_truth
