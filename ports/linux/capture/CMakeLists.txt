@@ -1,6 +1,7 @@
 # ports/linux/capture: host-only library behind `ftskill capture`: streaming readers of candump
-# logs, pcap and pcapng (LINKTYPE_CAN_SOCKETCAN), a DBC reader and decoder, and the analysis that
-# checks the bus and rebuilds the insertions (docs/capture-analysis.md).
+# logs and screen output, pcap and pcapng (link types 227, 113, 276, 252), a DBC reader and
+# decoder, the analysis that checks the bus and rebuilds the insertions, and the other nodes'
+# traffic decoded through the cell's DBC files (docs/capture-analysis.md).
 find_package(nlohmann_json 3 REQUIRED)
 add_library(ftskill_capture STATIC
   candump_reader.cpp frame_source.cpp merged_capture.cpp dbc.cpp session_analysis.cpp report.cpp bus_traffic.cpp)
