@@ -19,7 +19,8 @@ void BusTraffic::add_dbc(const Dbc& dbc) {
     clash.dropped_message = m.name;
     // The protocol's messages are where the analysis reads them: DBC id - 1 + node id.
     const DbcMessage* ours = m.id >= shift ? protocol_.find(m.id - shift, m.extended) : nullptr;
-    const int earlier = merged_.index_of(m.id, m.extended);
+    const auto it = taken_.find(m.id | (m.extended ? 0x80000000u : 0u));
+    const int earlier = it == taken_.end() ? -1 : static_cast<int>(it->second);
     if (ours != nullptr) {
       clash.kept_file = protocol_.name;
       clash.kept_message = ours->name;
@@ -27,13 +28,14 @@ void BusTraffic::add_dbc(const Dbc& dbc) {
       clash.kept_file = files_[origin_[static_cast<std::size_t>(earlier)]];
       clash.kept_message = merged_.messages[static_cast<std::size_t>(earlier)].name;
     } else {
+      taken_.emplace(m.id | (m.extended ? 0x80000000u : 0u), merged_.messages.size());
       merged_.messages.push_back(m);
       origin_.push_back(file);
-      merged_.build_index();
       continue;
     }
     clashes_.push_back(std::move(clash));
   }
+  merged_.build_index();
   tallies_.resize(merged_.messages.size());
   std::size_t most = 1;
   for (std::size_t i = 0; i < merged_.messages.size(); ++i) {

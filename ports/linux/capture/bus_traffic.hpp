@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "capture/capture_frame.hpp"
@@ -73,6 +74,7 @@ class BusTraffic final : public ForeignFrameSink {
   int node_id_;
   Dbc merged_;
   std::vector<std::size_t> origin_;
+  std::unordered_map<std::uint32_t, std::size_t> taken_;  // id | 0x80000000 when extended -> message
   std::vector<std::string> files_;
   std::vector<BusClash> clashes_;
   std::vector<BusMessageTally> tallies_;

@@ -249,17 +249,15 @@ bool place_signal(DbcSignal& s, unsigned message_length, std::string& why) {
   return true;
 }
 
-// Valid UTF-8 (no overlong forms checked beyond the lead byte ranges)?
+// Valid UTF-8? (Lead bytes C2..F4 and their continuation bytes; overlong three- and four-byte forms pass.)
 bool is_utf8(const std::string& t) {
   std::size_t i = 0;
   while (i < t.size()) {
     const auto c = static_cast<unsigned char>(t[i]);
-    int n = c < 0x80 ? 0 : (c >= 0xC2 && c <= 0xDF) ? 1 : (c >= 0xE0 && c <= 0xEF) ? 2 : (c >= 0xF0 && c <= 0xF4) ? 3 : -1;
-    if (n < 0 || i + static_cast<std::size_t>(n) >= t.size() + (n == 0 ? 1 : 0)) {
-      if (n != 0) return false;
-    }
+    const int n = c < 0x80 ? 0 : (c >= 0xC2 && c <= 0xDF) ? 1 : (c >= 0xE0 && c <= 0xEF) ? 2 : (c >= 0xF0 && c <= 0xF4) ? 3 : -1;
+    if (n < 0 || i + static_cast<std::size_t>(n) >= t.size()) return false;  // a bad lead byte, or cut short
     for (int k = 1; k <= n; ++k) {
-      if (i + static_cast<std::size_t>(k) >= t.size() || (static_cast<unsigned char>(t[i + static_cast<std::size_t>(k)]) & 0xC0) != 0x80) return false;
+      if ((static_cast<unsigned char>(t[i + static_cast<std::size_t>(k)]) & 0xC0) != 0x80) return false;
     }
     i += static_cast<std::size_t>(n) + 1;
   }
@@ -430,7 +428,6 @@ class DbcReader {
         statement();
       } catch (const DbcError& e) {
         db_.warnings.push_back(e.what());
-        if (in_signals_) skipping_message_ = false;
         c_.resync();
       }
     }
@@ -443,7 +440,6 @@ class DbcReader {
   void statement() {
     if (!c_.at_ident()) c_.fail("expected a keyword");
     const std::string kw = c_.ident("a keyword");
-    in_signals_ = kw == "SG_";
     if (kw != "SG_") skipping_message_ = false;
     if (kw == "VERSION") {
       db_.version = c_.quoted("the version");
@@ -641,11 +637,9 @@ class DbcReader {
         c_.advance();
         return;
       }
-      if (c_.at_end() || (c_.peek() != '-' && !std::isdigit(static_cast<unsigned char>(c_.peek())))) {
-        if (c_.at_end() || c_.next_line_starts_statement() || std::isalpha(static_cast<unsigned char>(c_.peek()))) {
-          warn(std::string("missing ';' ending ") + what + " (taken as ended)");
-          return;
-        }
+      if (c_.at_end() || std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {
+        warn(std::string("missing ';' ending ") + what + " (taken as ended)");  // the next statement's keyword
+        return;
       }
       const long long v = c_.signed_int("value");
       const std::string t = c_.quoted("value description");
@@ -710,7 +704,7 @@ class DbcReader {
         c_.advance();
         break;
       }
-      if (c_.at_end() || c_.next_line_starts_statement()) {
+      if (c_.at_end() || std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {
         warn("missing ';' ending SG_MUL_VAL_ (taken as ended)");
         break;
       }
@@ -807,7 +801,7 @@ class DbcReader {
   Dbc& db_;
   const std::string& name_;
   DbcMessage* current_ = nullptr;
-  bool skipping_message_ = false, in_signals_ = false;
+  bool skipping_message_ = false;  // the BO_ before could not be read: its SG_ lines go with it
   std::vector<ExplicitMux> explicit_mux_;
 };
 

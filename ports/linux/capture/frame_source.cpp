@@ -487,11 +487,11 @@ class BinarySource : public SourceBase {
     if (socketcan_frames_ > 0) {
       std::string t = std::string("SocketCAN id word in ") +
                       (order_ == SocketCanIdOrder::kHost ? "the file's byte order (host)" : "network byte order");
-      if (probed_ > 0) {
+      if (!host_differs_) {
+        t += " (the file is big-endian: both orders agree)";
+      } else if (probed_ > 0) {
         t += " (detected from " + std::to_string(probed_) + " frames: " + std::to_string(implausible_[0]) +
              " impossible in network order, " + std::to_string(implausible_[1]) + " in host order)";
-      } else if (!host_differs_) {
-        t += " (the file is big-endian: both orders agree)";
       } else {
         t += " (as --socketcan-id-order says)";
       }
@@ -508,66 +508,49 @@ class BinarySource : public SourceBase {
   // still open (kHeld), or reports and drops it (kDropped).
   Delivery deliver(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, const RecordMeta& meta,
                    CaptureFrame& out) {
-    Held h;
-    h.meta = meta;
-    Direction dir = Direction::kUnknown;
-    bool force_fd = false;
+    const bool steady = decided_ && held_.empty();  // one decoding straight into `out`, nothing held
     if (link == kLinkUpperPdu) {
+      if (steady) return settle_one(decode_upper_pdu(p, caplen, out), out, meta, Direction::kUnknown);
+      Held& h = hold(meta, Direction::kUnknown);
       h.bad[0] = h.bad[1] = decode_upper_pdu(p, caplen, h.frame[0]);
       h.frame[1] = h.frame[0];
-    } else {
-      if (link == kLinkSll || link == kLinkSll2) {
-        std::size_t off = 0;
-        const Cooked c = cooked_header(link, p, caplen, off, dir);
-        if (c == Cooked::kShort) {
-          report(meta, "shorter than its cooked (SLL) header");
-          return Delivery::kDropped;
-        }
-        if (c == Cooked::kOther) {
-          ++other_packets_;
-          return Delivery::kDropped;
-        }
-        force_fd = c == Cooked::kCanFd;
-        p += off;
-        caplen -= off;
-      }
-      ++socketcan_frames_;
-      const bool host_little = !meta.file_big;
-      host_differs_ = host_differs_ || host_little;
-      if (decided_ && held_.empty()) {  // the steady state: one decoding
-        bool implausible = false;
-        const bool little = order_ == SocketCanIdOrder::kHost && host_little;
-        const char* bad = decode_socketcan(p, caplen, out, little, force_fd, implausible);
-        if (bad != nullptr) {
-          report(meta, bad);
-          return Delivery::kDropped;
-        }
-        finish(out, meta, dir);
-        return Delivery::kFrame;
-      }
-      h.ambiguous = host_little;
-      bool imp[2] = {false, false};
-      h.bad[0] = decode_socketcan(p, caplen, h.frame[0], false, force_fd, imp[0]);
-      h.bad[1] = host_little ? decode_socketcan(p, caplen, h.frame[1], true, force_fd, imp[1]) : h.bad[0];
-      if (!host_little) h.frame[1] = h.frame[0];
-      if (h.ambiguous && !decided_) {
-        ++probed_;
-        implausible_[0] += imp[0] ? 1u : 0u;
-        implausible_[1] += imp[1] ? 1u : 0u;
-      }
+      if (pending_decision_) decide();
+      return Delivery::kHeld;
     }
-    h.frame[0].direction = h.frame[1].direction = dir;
-    if (decided_ && held_.empty()) {  // an exported PDU with nothing held
-      if (h.bad[0] != nullptr) {
-        report(meta, h.bad[0]);
+    Direction dir = Direction::kUnknown;
+    bool force_fd = false;
+    if (link == kLinkSll || link == kLinkSll2) {
+      std::size_t off = 0;
+      const Cooked c = cooked_header(link, p, caplen, off, dir);
+      if (c == Cooked::kShort) {
+        report(meta, "shorter than its cooked (SLL) header");
         return Delivery::kDropped;
       }
-      out = h.frame[0];
-      finish(out, meta, dir);
-      return Delivery::kFrame;
+      if (c == Cooked::kOther) {
+        ++other_packets_;
+        return Delivery::kDropped;
+      }
+      force_fd = c == Cooked::kCanFd;
+      p += off;
+      caplen -= off;
     }
-    held_.push_back(h);
-    if (!decided_ && probed_ >= kIdOrderProbe) decide();
+    ++socketcan_frames_;
+    const bool host_little = !meta.file_big;
+    host_differs_ = host_differs_ || host_little;
+    bool imp[2] = {false, false};
+    if (steady) {
+      const bool little = order_ == SocketCanIdOrder::kHost && host_little;
+      return settle_one(decode_socketcan(p, caplen, out, little, force_fd, imp[0]), out, meta, dir);
+    }
+    Held& h = hold(meta, dir);
+    h.bad[0] = decode_socketcan(p, caplen, h.frame[0], false, force_fd, imp[0]);
+    h.bad[1] = host_little ? decode_socketcan(p, caplen, h.frame[1], true, force_fd, imp[1]) : h.bad[0];
+    if (!host_little) h.frame[1] = h.frame[0];
+    if (!decided_) {  // a big-endian file has one order: both counts agree, a tie goes to network
+      implausible_[0] += imp[0] ? 1u : 0u;
+      implausible_[1] += (host_little ? imp[1] : imp[0]) ? 1u : 0u;
+    }
+    if (pending_decision_) decide();
     return Delivery::kHeld;
   }
 
@@ -582,7 +565,7 @@ class BinarySource : public SourceBase {
         continue;
       }
       out = h.frame[k];
-      finish(out, h.meta, out.direction);
+      finish(out, h.meta, h.direction);
       return true;
     }
     return false;
@@ -599,8 +582,24 @@ class BinarySource : public SourceBase {
     CaptureFrame frame[2];  // read in network order, in the file's order
     const char* bad[2] = {nullptr, nullptr};
     RecordMeta meta;
-    bool ambiguous = false;
+    Direction direction = Direction::kUnknown;
   };
+  // Every record held while undecided counts towards the probe, so at most kIdOrderProbe are held.
+  Held& hold(const RecordMeta& meta, Direction dir) {
+    if (!decided_ && ++probed_ >= kIdOrderProbe) pending_decision_ = true;
+    held_.emplace_back();
+    held_.back().meta = meta;
+    held_.back().direction = dir;
+    return held_.back();
+  }
+  Delivery settle_one(const char* bad, CaptureFrame& out, const RecordMeta& meta, Direction dir) {
+    if (bad != nullptr) {
+      report(meta, bad);
+      return Delivery::kDropped;
+    }
+    finish(out, meta, dir);
+    return Delivery::kFrame;
+  }
   void decide() {
     order_ = implausible_[1] < implausible_[0] ? SocketCanIdOrder::kHost : SocketCanIdOrder::kNetwork;
     decided_ = true;
@@ -619,7 +618,7 @@ class BinarySource : public SourceBase {
 
   SocketCanIdOrder order_;
   const char* word_;
-  bool decided_ = false, host_differs_ = false;
+  bool decided_ = false, host_differs_ = false, pending_decision_ = false;
   std::deque<Held> held_;
   std::uint64_t probed_ = 0, implausible_[2] = {0, 0};
   std::uint64_t socketcan_frames_ = 0, other_packets_ = 0;

@@ -188,6 +188,17 @@ TEST(Pcap, KeepsNetworkOrderWhenTheFileUsesIt) {
   CHECK(mentions(notes, "network byte order (detected"));
 }
 
+TEST(Pcap, ABigEndianFileHasOneOrderAndKeepsItsFramesInOrder) {
+  std::string f = pcap_header(true, false);
+  for (std::uint32_t i = 0; i < 200; ++i) f += pcap_record(true, 10 + i, 0, socketcan(0x100 + i, {static_cast<std::uint8_t>(i)}));
+  IssueLog issues;
+  std::vector<std::string> notes;
+  const auto frames = read_with(f, issues, SocketCanIdOrder::kAuto, &notes);
+  CHECK_EQUAL(200u, frames.size());
+  for (std::uint32_t i = 0; i < 200; ++i) CHECK_EQUAL(0x100 + i, frames[i].id);
+  CHECK(mentions(notes, "big-endian: both orders agree"));
+}
+
 TEST(Pcap, AForcedIdOrderIsObeyed) {
   IssueLog issues;
   const auto frames = read_with(mixed_bus(true), issues, SocketCanIdOrder::kNetwork);
