@@ -65,7 +65,8 @@ CandumpLineResult parse_screen_frame(const char* line, const char* p, const char
   }
   while (p < end && is_space(*p)) ++p;
   static constexpr char kRemote[] = "remote request";
-  if (static_cast<std::size_t>(end - p) >= sizeof kRemote - 1 && std::memcmp(p, kRemote, sizeof kRemote - 1) == 0) {
+  if (p < end && *p == 'r' && static_cast<std::size_t>(end - p) >= sizeof kRemote - 1 &&
+      std::memcmp(p, kRemote, sizeof kRemote - 1) == 0) {
     if (out.fd || out.kind == FrameKind::kError) return fail(error, line, p, "only a classic data frame can be a remote request");
     out.kind = FrameKind::kRemote;
     out.len = static_cast<std::uint8_t>(len);
@@ -76,6 +77,13 @@ CandumpLineResult parse_screen_frame(const char* line, const char* p, const char
   std::size_t n = 0;
   while (n < len) {
     if (p >= end) return fail(error, line, p, "fewer data bytes than the length says");
+    // The common case first: two hex digits and a space (or the line's end).
+    if (end - p >= 2 && hex(p[0]) >= 0 && hex(p[1]) >= 0 && (end - p == 2 || p[2] == ' ')) {
+      out.data[n++] = static_cast<std::uint8_t>((hex(p[0]) << 4) | hex(p[1]));
+      p += end - p == 2 ? 2 : 3;
+      while (p < end && is_space(*p)) ++p;
+      continue;
+    }
     const char* t = p;
     while (p < end && !is_space(*p)) ++p;
     if (p - t == 2 && hex(t[0]) >= 0 && hex(t[1]) >= 0) {
