@@ -221,7 +221,8 @@ class CandumpSource final : public SourceBase {
           tm.tm_sec = std::atoi(form.date + 17);
           tm.tm_isdst = -1;
           const std::time_t t = std::mktime(&tm);
-          if (t == static_cast<std::time_t>(-1) || t < 0 || tm.tm_year > 8000) {
+          // int64 nanoseconds end in the year 2262 (found by fuzz_candump: a date in the year 6728).
+          if (t == static_cast<std::time_t>(-1) || t < 0 || t > static_cast<std::time_t>(9223372035LL)) {
             issue(IssueKind::kMalformed, line_no_, true, "date and time out of range: '" + printable(line, len) + "'");
             return false;
           }

@@ -280,6 +280,15 @@ TEST(CandumpScreen, ForcedDeltaTimesOverrideTheGuess) {
   CHECK_EQUAL(35000000LL, last);
 }
 
+TEST(CandumpScreen, ALocalDateBeyondInt64NanosecondsIsMalformed) {  // found by fuzz_candump
+  IssueLog issues;
+  const auto r = capture_test::read_all(
+      " (6728-11-14 22:13:20.500000)  can0  123   [4]  remote request\n (2023-11-14 22:13:20.5)  can0  123   [0]\n", issues);
+  CHECK_EQUAL(1u, r.frames.size());
+  CHECK_EQUAL(1u, issues.count(IssueKind::kMalformed));
+  CHECK(issues.kept()[0].message.find("out of range") != std::string::npos);
+}
+
 TEST(CandumpScreen, ErrorDetailWithoutAnErrorFrameIsMalformed) {
   IssueLog issues;
   const auto r = capture_test::read_all("  can0  101   [1]  00\n\tbus-off\n", issues);
