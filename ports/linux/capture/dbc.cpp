@@ -328,22 +328,33 @@ bool DbcMessage::present(std::size_t i, const std::uint8_t* data, std::size_t le
   return false;
 }
 
+namespace {
+// Eight bytes as a little- or big-endian number (one load on the host's order, a byte swap on the other).
+inline std::uint64_t load64(const std::uint8_t* p, bool little) {
+  std::uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  return little ? w : __builtin_bswap64(w);
+#else
+  return little ? __builtin_bswap64(w) : w;
+#endif
+}
+}  // namespace
+
 std::int64_t DbcSignal::raw(const std::uint8_t* data, std::size_t len) const {
   std::uint64_t v = 0;
-  if (highest_byte < 8) {
-    std::uint8_t padded[8] = {};
-    if (len < 8) {
-      std::memcpy(padded, data, len);
-      data = padded;
+  // The eight bytes from the signal's first byte hold it unless it spans nine (a 58..64-bit signal
+  // off a byte boundary). Bytes past `len` read as zeros.
+  const unsigned first = (little_endian ? start_bit : be_msb) - 8 * lowest_byte;
+  if (first + length <= 64) {
+    const std::uint8_t* w8 = data + lowest_byte;
+    std::uint8_t window[8] = {};
+    if (lowest_byte + 8 > len) {
+      if (len > lowest_byte) std::memcpy(window, data + lowest_byte, len - lowest_byte);
+      w8 = window;
     }
-    std::uint64_t w = 0;
-    if (little_endian) {
-      for (int i = 7; i >= 0; --i) w = (w << 8) | data[i];
-      v = w >> start_bit;
-    } else {
-      for (int i = 0; i < 8; ++i) w = (w << 8) | data[i];
-      v = w >> (64 - (be_msb + length));
-    }
+    const std::uint64_t w = load64(w8, little_endian);
+    v = little_endian ? w >> first : w >> (64 - (first + length));
   } else if (little_endian) {
     for (unsigned b = 0; b < length; ++b) {
       const unsigned pos = start_bit + b;
@@ -355,7 +366,6 @@ std::int64_t DbcSignal::raw(const std::uint8_t* data, std::size_t len) const {
       v = (v << 1) | ((data[pos / 8] >> (7 - pos % 8)) & 1u);
     }
   }
-  (void)len;
   if (length < 64) v &= (std::uint64_t{1} << length) - 1;
   if (is_signed && length < 64 && (v >> (length - 1)) & 1u) v |= ~((std::uint64_t{1} << length) - 1);
   return static_cast<std::int64_t>(v);

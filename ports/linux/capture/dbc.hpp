@@ -24,7 +24,8 @@
 // (or their float type) with a warning. Nothing makes the whole file unreadable.
 // Bit numbering follows the DBC convention: Intel start = least significant bit; Motorola start
 // = most significant bit, counted 7..0 within byte 0, 15..8 within byte 1 and so on.
-// Cost: parsing O(file); decode O(1) for signals within the first 8 bytes, O(length) beyond.
+// Cost: parsing O(file); decode O(1) (one 8-byte load) for a signal within eight consecutive bytes,
+// O(length) for one spanning nine.
 #pragma once
 
 #include <cstdint>

@@ -374,12 +374,14 @@ constexpr std::uint32_t kCanEff = 0x80000000u, kCanRtr = 0x40000000u, kCanErr = 
 // The 8-byte SocketCAN header + data (LINKTYPE_CAN_SOCKETCAN and the cooked link types), the id
 // word read little-endian when `little`. Returns null or what is wrong; `implausible` says whether
 // the id word looks like one read in the wrong byte order (see frame_source.hpp).
-const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f, bool little, bool force_fd,
-                             bool& implausible) {
-  implausible = false;
+inline bool implausible_id_word(std::uint32_t word) {
+  return (word & kCanErr) != 0 || ((word & kCanEff) == 0 && (word & 0x1FFFF800u) != 0);
+}
+inline const char* decode_socketcan(const std::uint8_t* p, std::size_t caplen, CaptureFrame& f, bool little,
+                                    bool force_fd, bool* implausible = nullptr) {
   if (caplen < 8) return "record shorter than the 8-byte SocketCAN header";
-  const std::uint32_t word = rd32(p, !little);
-  implausible = (word & kCanErr) != 0 || ((word & kCanEff) == 0 && (word & 0x1FFFF800u) != 0);
+  const std::uint32_t word = little ? rd32(p, false) : rd32(p, true);
+  if (implausible != nullptr) *implausible = implausible_id_word(word);
   const std::uint8_t len = p[4];
   const std::uint8_t flags = p[5];
   f.fd = force_fd || (flags & 0x04u) != 0 || len > 8 || caplen == 72;
@@ -436,8 +438,7 @@ const char* decode_upper_pdu(const std::uint8_t* p, std::size_t caplen, CaptureF
     o += len;
   }
   if (!known) return "exported PDU without a CAN dissector name";
-  bool implausible = false;
-  return decode_socketcan(p + o, caplen - o, f, little, false, implausible);
+  return decode_socketcan(p + o, caplen - o, f, little, false);
 }
 
 // The cooked headers of LINKTYPE_LINUX_SLL (16 bytes) and LINUX_SLL2 (20 bytes), all fields
@@ -541,11 +542,11 @@ class BinarySource : public SourceBase {
     bool imp[2] = {false, false};
     if (steady) {
       const bool little = order_ == SocketCanIdOrder::kHost && host_little;
-      return settle_one(decode_socketcan(p, caplen, out, little, force_fd, imp[0]), out, meta, dir);
+      return settle_one(decode_socketcan(p, caplen, out, little, force_fd), out, meta, dir);
     }
     Held& h = hold(meta, dir);
-    h.bad[0] = decode_socketcan(p, caplen, h.frame[0], false, force_fd, imp[0]);
-    h.bad[1] = host_little ? decode_socketcan(p, caplen, h.frame[1], true, force_fd, imp[1]) : h.bad[0];
+    h.bad[0] = decode_socketcan(p, caplen, h.frame[0], false, force_fd, &imp[0]);
+    h.bad[1] = host_little ? decode_socketcan(p, caplen, h.frame[1], true, force_fd, &imp[1]) : h.bad[0];
     if (!host_little) h.frame[1] = h.frame[0];
     if (!decided_) {  // a big-endian file has one order: both counts agree, a tie goes to network
       implausible_[0] += imp[0] ? 1u : 0u;
@@ -557,7 +558,7 @@ class BinarySource : public SourceBase {
 
   // A held frame once the order is decided (the held records that were bad are reported here).
   bool pop_held(CaptureFrame& out) {
-    while (decided_ && !held_.empty()) {
+    while (!held_.empty() && decided_) {
       const Held h = held_.front();
       held_.pop_front();
       const int k = order_ == SocketCanIdOrder::kHost ? 1 : 0;
@@ -577,6 +578,27 @@ class BinarySource : public SourceBase {
     return !held_.empty();
   }
   bool ready_held() const { return decided_ && !held_.empty(); }
+  // The steady state of LINKTYPE_CAN_SOCKETCAN: decided, nothing held. Then a reader may decode
+  // a record itself (fast_socketcan) instead of going through deliver().
+  bool steady() const { return decided_ && held_.empty(); }
+  // Decodes a 227 record straight into `out` in the decided order; false (reported) when bad.
+  bool fast_socketcan(const std::uint8_t* p, std::size_t caplen, bool file_big, std::int64_t time_ns,
+                      std::uint64_t record, std::uint64_t at, std::uint16_t iface, CaptureFrame& out) {
+    ++socketcan_frames_;
+    host_differs_ = host_differs_ || !file_big;
+    const char* bad = decode_socketcan(p, caplen, out, order_ == SocketCanIdOrder::kHost && !file_big, false);
+    if (bad != nullptr) {
+      issue(IssueKind::kMalformed, at, false, std::string(word_) + " " + std::to_string(record) + ": " + bad);
+      return false;
+    }
+    out.time_ns = time_ns;
+    out.direction = Direction::kUnknown;
+    out.source = source_;
+    out.iface = iface;
+    out.record = record;
+    check_order(out, at, false);
+    return true;
+  }
 
  private:
   struct Held {
@@ -696,8 +718,15 @@ class PcapSource final : public BinarySource {
         done_ = true;
         return false;
       }
+      const std::int64_t t = static_cast<std::int64_t>(sec) * 1000000000LL + static_cast<std::int64_t>(frac) * (nanos_ ? 1 : 1000);
+      if (link_ == kLinkSocketCan && steady()) {
+        const bool got = fast_socketcan(in_->data() + 16, incl, big_, t, record_, at, 0, out);
+        in_->consume(16 + incl);
+        if (got) return true;
+        continue;
+      }
       RecordMeta meta;
-      meta.time_ns = static_cast<std::int64_t>(sec) * 1000000000LL + static_cast<std::int64_t>(frac) * (nanos_ ? 1 : 1000);
+      meta.time_ns = t;
       meta.record = record_;
       meta.at = at;
       meta.file_big = big_;
@@ -898,6 +927,7 @@ class PcapngSource final : public BinarySource {
       }
       last_ns_packet_ = t;
     }
+    if (f.link == kLinkSocketCan && steady()) return fast_socketcan(data, caplen, big_, last_ns_packet_, record_, at, meta.iface, out);
     meta.time_ns = last_ns_packet_;
     return deliver(f.link, data, caplen, meta, out) == Delivery::kFrame;
   }

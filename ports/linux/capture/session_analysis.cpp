@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "proto/e2e.hpp"
 
@@ -80,6 +81,12 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
     if (!m.extended && id >= 0 && id < 0x800) std_index_[static_cast<std::size_t>(id)] = static_cast<std::int16_t>(i);
   }
   values_.assign(max_signals, 0.0);
+  // Looked up once: a string key per frame cost an allocation per frame.
+  version_one_length_.assign(dbc.messages.size(), 0);
+  for (std::size_t i = 0; i < dbc.messages.size(); ++i) {
+    const auto v1 = dbc.messages[i].attributes.find("VersionOneLength");
+    if (v1 != dbc.messages[i].attributes.end()) version_one_length_[i] = std::atoi(v1->second.c_str());
+  }
   command_ = role("ROBOT_COMMAND", {"Command", "Option", "Argument"});
   motion_ = role("FT_MOTION", {"Primitive", "Phase", "Step", "Sequence"});
   ack_ = role("ROBOT_MOTION_ACK", {"Sequence", "Result"});
@@ -206,8 +213,8 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   }
   // A message the DBC gives a version-1 length too (VersionOneLength: FT_HEARTBEAT's 4 bytes)
   // takes both; the signals past a version-1 frame's end are absent.
-  const auto v1 = m.attributes.find("VersionOneLength");
-  const bool v1_length = v1 != m.attributes.end() && v1->second == std::to_string(f.len) && f.len != 0;
+  const int v1 = version_one_length_[static_cast<std::size_t>(mi)];
+  const bool v1_length = v1 > 0 && f.len == v1;
   if (f.len != m.length && !v1_length) {
     ++tally.wrong_length;
     event(f.time_ns, "wrong_length",

@@ -266,6 +266,7 @@ class SessionAnalysis {
   AnalysisResult r_;
   std::vector<std::int16_t> std_index_;  // standard id -> message index, -1
   std::vector<E2eState> e2e_state_;
+  std::vector<int> version_one_length_;  // per message: its VersionOneLength attribute, 0 when none
   std::vector<double> values_;
   Role command_, motion_, ack_, stop_, status_, progress_, force_, torque_, fault_, monitor_;
   Heartbeat robot_hb_, board_hb_;
