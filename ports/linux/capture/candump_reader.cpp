@@ -130,11 +130,13 @@ CandumpLineResult parse_candump_line(const char* begin, const char* end, Capture
   if (*p == '(') {
     ++p;
     std::int64_t sec = 0;
-    while (p < end && *p >= '0' && *p <= '9') {
+    {
       // int64 nanoseconds hold 9223372036 s (the year 2262): more is not a capture time.
-      if (++digits > 10) return fail(error, line, p, "timestamp seconds out of range");
-      sec = sec * 10 + (*p - '0');
-      ++p;
+      const char* const limit = end - p > 10 ? p + 10 : end;
+      const char* const first = p;
+      while (p < limit && static_cast<unsigned char>(*p - '0') <= 9) sec = sec * 10 + (*p++ - '0');
+      digits = static_cast<int>(p - first);
+      if (p < end && static_cast<unsigned char>(*p - '0') <= 9) return fail(error, line, p, "timestamp seconds out of range");
     }
     if (digits == 4 && p < end && *p == '-') {  // -tA: a local date and time
       static constexpr char kShape[] = "dddd-dd-dd dd:dd:dd";
@@ -156,14 +158,15 @@ CandumpLineResult parse_candump_line(const char* begin, const char* end, Capture
     std::int64_t ns = 0;
     if (p < end && *p == '.') {
       ++p;
-      int frac = 0;
-      while (p < end && *p >= '0' && *p <= '9') {
-        if (frac < 9) ns = ns * 10 + (*p - '0');
-        ++frac;
-        ++p;
-      }
+      int frac = 0;  // digits kept, at most 9
+      const char* const limit = end - p > 9 ? p + 9 : end;
+      const char* const first = p;
+      while (p < limit && static_cast<unsigned char>(*p - '0') <= 9) ns = ns * 10 + (*p++ - '0');
+      frac = static_cast<int>(p - first);
+      while (p < end && static_cast<unsigned char>(*p - '0') <= 9) ++p;  // beyond nanoseconds: dropped
       if (frac == 0) return fail(error, line, p, "expected digits after '.' in the timestamp");
-      for (int i = frac; i < 9; ++i) ns *= 10;
+      static constexpr std::int64_t kScale[10] = {1000000000, 100000000, 10000000, 1000000, 100000, 10000, 1000, 100, 10, 1};
+      ns *= kScale[frac];
     }
     if (p >= end || *p != ')') return fail(error, line, p, "expected ')' closing the timestamp");
     ++p;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace ftskill::capture {
 namespace {
@@ -308,7 +309,6 @@ DbcSignal* find_signal(DbcMessage* m, const std::string& name) {
 
 }  // namespace
 
-bool DbcSignal::fits(std::size_t len) const { return highest_byte < len; }
 
 bool DbcMessage::present(std::size_t i, const std::uint8_t* data, std::size_t len) const {
   const DbcSignal* s = &signals[i];
@@ -451,40 +451,38 @@ class DbcReader {
     if (!c_.at_ident()) c_.fail("expected a keyword");
     const std::string kw = c_.ident("a keyword");
     if (kw != "SG_") skipping_message_ = false;
-    if (kw == "VERSION") {
-      db_.version = c_.quoted("the version");
-    } else if (kw == "NS_") {
-      namespace_block();
-    } else if (kw == "BS_") {
-      c_.expect(':', "after BS_");
-      c_.skip_line();
-    } else if (kw == "BU_") {
-      c_.expect(':', "after BU_");
-      while (!c_.at_line_end()) db_.nodes.push_back(c_.ident("a node name"));
-    } else if (kw == "BO_") {
-      message();
-    } else if (kw == "SG_") {
-      signal();
-    } else if (kw == "CM_") {
-      comment();
-    } else if (kw == "VAL_") {
-      values();
-    } else if (kw == "VAL_TABLE_") {
-      value_table();
-    } else if (kw == "SIG_VALTYPE_") {
-      value_type();
-    } else if (kw == "SG_MUL_VAL_") {
-      multiplex_values();
-    } else if (kw == "BA_DEF_DEF_") {
-      const std::string attr = c_.quoted("attribute name");
-      db_.attribute_defaults[attr] = c_.value_text();
-      c_.end_statement("BA_DEF_DEF_", db_.warnings);
-    } else if (kw == "BA_") {
-      attribute();
-    } else {
-      // BA_DEF_, BO_TX_BU_, SIG_GROUP_, EV_, ENVVAR_DATA_, SGTYPE_ ...: not needed.
-      c_.skip_statement_to_end(db_.warnings, kw);
+    using Statement = void (DbcReader::*)();
+    static const std::pair<const char*, Statement> kStatements[] = {
+        {"VERSION", &DbcReader::version},        {"NS_", &DbcReader::namespace_block},
+        {"BS_", &DbcReader::bit_timing},         {"BU_", &DbcReader::nodes},
+        {"BO_", &DbcReader::message},            {"SG_", &DbcReader::signal},
+        {"CM_", &DbcReader::comment},            {"VAL_", &DbcReader::values},
+        {"VAL_TABLE_", &DbcReader::value_table}, {"SIG_VALTYPE_", &DbcReader::value_type},
+        {"SG_MUL_VAL_", &DbcReader::multiplex_values}, {"BA_DEF_DEF_", &DbcReader::attribute_default},
+        {"BA_", &DbcReader::attribute}};
+    for (const auto& [word, read] : kStatements) {
+      if (kw == word) {
+        (this->*read)();
+        return;
+      }
     }
+    // BA_DEF_, BO_TX_BU_, SIG_GROUP_, EV_, ENVVAR_DATA_, SGTYPE_ ...: not needed.
+    c_.skip_statement_to_end(db_.warnings, kw);
+  }
+
+  void version() { db_.version = c_.quoted("the version"); }
+  void bit_timing() {
+    c_.expect(':', "after BS_");
+    c_.skip_line();
+  }
+  void nodes() {
+    c_.expect(':', "after BU_");
+    while (!c_.at_line_end()) db_.nodes.push_back(c_.ident("a node name"));
+  }
+  void attribute_default() {
+    const std::string attr = c_.quoted("attribute name");
+    db_.attribute_defaults[attr] = c_.value_text();
+    c_.end_statement("BA_DEF_DEF_", db_.warnings);
   }
 
   void namespace_block() {

@@ -43,28 +43,33 @@ class DbcError : public std::runtime_error {
 };
 
 struct DbcSignal {
-  std::string name;
+  // What decoding reads, first and together (one cache line; the text below it is for reports).
   unsigned start_bit = 0;
   unsigned length = 1;
+  unsigned lowest_byte = 0, highest_byte = 0;  // bytes touched (computed by the parser)
+  unsigned be_msb = 0;                          // Motorola: MSB position counted from bit 0 of byte 0 as the MSB
   bool little_endian = true;   // @1 (Intel)
   bool is_signed = false;
+  bool multiplexor = false;    // `M` or `mNM`: its value selects the multiplexed signals
   int float_kind = 0;          // 0 integer, 1 float32, 2 float64 (SIG_VALTYPE_)
-  double factor = 1.0, offset = 0.0, minimum = 0.0, maximum = 0.0;
+  // The switch this signal depends on (index in the message; -1 none, -2 a switch that does not
+  // exist, so the signal is never present) and the raw values for which it is present: [N, N]
+  // for `mN`, the ranges of SG_MUL_VAL_ when the file has them.
+  int mux_switch = -1;
+  double factor = 1.0, offset = 0.0;
+  std::int64_t multiplexed_by = -1;  // `mN` / `mNM`: present only when its switch's raw value is N
+  std::vector<std::pair<std::int64_t, std::int64_t>> mux_ranges;
+
+  std::string name;
+  double minimum = 0.0, maximum = 0.0;
   std::string unit;
   std::vector<std::string> receivers;
   std::string comment;
   std::map<std::int64_t, std::string> values;   // VAL_
   std::map<std::string, std::string> attributes;  // BA_ ... SG_
-  bool multiplexor = false;          // `M` or `mNM`: its value selects the multiplexed signals
-  std::int64_t multiplexed_by = -1;  // `mN` / `mNM`: present only when its switch's raw value is N
-  // The switch this signal depends on (index in the message; -1 none, -2 a switch that does not
-  // exist, so the signal is never present) and the raw values for which it is present: [N, N]
-  // for `mN`, the ranges of SG_MUL_VAL_ when the file has them.
-  int mux_switch = -1;
-  std::vector<std::pair<std::int64_t, std::int64_t>> mux_ranges;
 
   // True when the signal's bits lie within `len` bytes.
-  bool fits(std::size_t len) const;
+  bool fits(std::size_t len) const { return highest_byte < len; }
   // The raw value (sign-extended when signed; bit pattern for floats). Requires fits(len).
   std::int64_t raw(const std::uint8_t* data, std::size_t len) const;
   // raw * factor + offset (or the float's value).
@@ -72,9 +77,6 @@ struct DbcSignal {
   double physical(std::int64_t raw_value) const;
   // The VAL_ text of a raw value, or nullptr.
   const char* value_name(std::int64_t raw_value) const;
-
-  unsigned lowest_byte = 0, highest_byte = 0;  // bytes touched (computed by the parser)
-  unsigned be_msb = 0;                          // Motorola: MSB position counted from bit 0 of byte 0 as the MSB
 };
 
 struct DbcMessage {

@@ -506,6 +506,21 @@ class BinarySource : public SourceBase {
  protected:
   enum class Delivery { kFrame, kHeld, kDropped };
 
+ public:
+  // The held frames first, then the file's records.
+  bool next(CaptureFrame& out) final {
+    for (;;) {
+      if (pop_held(out)) return true;
+      if (done_) {
+        if (settle()) continue;
+        return false;
+      }
+      if (read_one(out)) return true;
+    }
+  }
+
+ protected:
+
   // Decodes one record of link type `link` into `out` (kFrame), or holds it while the id order is
   // still open (kHeld), or reports and drops it (kDropped).
   Delivery deliver(std::uint32_t link, const std::uint8_t* p, std::size_t caplen, const RecordMeta& meta,
@@ -578,6 +593,11 @@ class BinarySource : public SourceBase {
     return !held_.empty();
   }
   bool ready_held() const { return decided_ && !held_.empty(); }
+
+  // Reads records until one is delivered (true), frames are held and ready, or the file ends
+  // (then done_ is set).
+  virtual bool read_one(CaptureFrame& out) = 0;
+  bool done_ = false;
   // The steady state of LINKTYPE_CAN_SOCKETCAN: decided, nothing held. Then a reader may decode
   // a record itself (fast_socketcan) instead of going through deliver().
   bool steady() const { return decided_ && held_.empty(); }
@@ -673,20 +693,8 @@ class PcapSource final : public BinarySource {
     return n;
   }
 
-  bool next(CaptureFrame& out) override {
-    for (;;) {
-      if (pop_held(out)) return true;
-      if (done_) {
-        if (settle()) continue;
-        return false;
-      }
-      if (read_one(out)) return true;
-    }
-  }
-
  private:
-  // Reads records until one is delivered (true), frames are held and ready, or the file ends.
-  bool read_one(CaptureFrame& out) {
+  bool read_one(CaptureFrame& out) override {
     while (!done_ && !ready_held()) {
       const std::uint64_t at = in_->offset();
       if (!in_->ensure(16)) {
@@ -737,7 +745,7 @@ class PcapSource final : public BinarySource {
     return false;
   }
 
-  bool big_ = false, nanos_ = false, done_ = false;
+  bool big_ = false, nanos_ = false;
   std::uint32_t snaplen_ = 0, link_ = 0;
   std::uint64_t record_ = 0;
   std::string iface_ = "pcap";
@@ -751,20 +759,8 @@ class PcapngSource final : public BinarySource {
   const char* format() const override { return "pcapng"; }
   const std::string& interface_name(std::uint16_t i) const override { return i < names_.size() ? names_[i] : unknown_; }
 
-  bool next(CaptureFrame& out) override {
-    for (;;) {
-      if (pop_held(out)) return true;
-      if (done_) {
-        if (settle()) continue;
-        return false;
-      }
-      if (read_one(out)) return true;
-    }
-  }
-
  private:
-  // Reads blocks until a packet is delivered (true), frames are held and ready, or the file ends.
-  bool read_one(CaptureFrame& out) {
+  bool read_one(CaptureFrame& out) override {  // block by block
     while (!done_ && !ready_held()) {
       const std::uint64_t at = in_->offset();
       if (!in_->ensure(12)) {
@@ -932,7 +928,7 @@ class PcapngSource final : public BinarySource {
     return deliver(f.link, data, caplen, meta, out) == Delivery::kFrame;
   }
 
-  bool big_ = false, done_ = false;
+  bool big_ = false;
   std::uint64_t block_ = 0, record_ = 0;
   std::uint16_t section_base_ = 0;
   std::uint32_t links_in_section_ = 0;

@@ -8,7 +8,7 @@ as a candump -L log and converted into: candump's screen format with -ta (candum
 pcap with LINKTYPE_CAN_SOCKETCAN in network and in host id order, pcapng, pcap with LINUX_SLL
 (113) and pcapng with LINUX_SLL2 (276) (log_to_pcap.py). On each file:
   - ftskill capture FILE --quiet --no-progress --json (read, decode every frame through the DBC,
-    E2E checks, rebuild the insertions, write the JSON): the best of REPEAT runs (3);
+    E2E checks, rebuild the insertions, write the JSON): the best of REPEAT runs (5);
   - PREVIOUS (a build of the program before this change), the same, on the formats it reads;
   - tshark 4.0 -T fields -e frame.time_epoch -e can.id -e data.data, on the formats it reads
     (cooked and host-order files with the preference that decodes them);
@@ -30,7 +30,7 @@ PY = "/usr/bin/python3"
 GEN = os.path.join(ROOT, "tests", "data", "capture", "gen_session.py")
 TO_PCAP = os.path.join(ROOT, "tests", "interop", "capture", "log_to_pcap.py")
 TO_SCREEN = os.path.join(ROOT, "tests", "interop", "capture", "candump_screen.py")
-REPEAT = 3
+REPEAT = 5
 
 # name, converter arguments (None: the log itself), the previous program reads it, tshark preferences (None: tshark cannot)
 FORMATS = [

@@ -18,14 +18,20 @@ struct Parsed {
   CaptureFrame frame;
   std::string iface;
   CandumpLineError error;
+  CandumpLineForm form;
+  std::string date;  // form.date points into the line, which is gone when this is returned
 };
 Parsed parse(const std::string& line) {
   Parsed p;
   std::string_view iface;
-  p.result = parse_candump_line(line.data(), line.data() + line.size(), p.frame, iface, p.error);
+  p.result = parse_candump_line(line.data(), line.data() + line.size(), p.frame, iface, p.error, p.form);
   p.iface = std::string(iface);
+  if (p.form.date != nullptr) p.date.assign(p.form.date, 19);
+  p.form.date = nullptr;
   return p;
 }
+// The screen format's lines, read by the same parser.
+Parsed screen(const std::string& line) { return parse(line); }
 }  // namespace
 
 TEST_GROUP(CandumpLine){};
@@ -136,30 +142,10 @@ TEST(CandumpLine, NamesTheColumnOfEachError) {
   }
 }
 
-namespace {
-struct Screen {
-  CandumpLineResult result;
-  CaptureFrame frame;
-  std::string iface;
-  CandumpLineError error;
-  CandumpLineForm form;
-  std::string date;  // form.date points into the line, which is gone when this is returned
-};
-Screen screen(const std::string& line) {
-  Screen p;
-  std::string_view iface;
-  p.result = parse_candump_line(line.data(), line.data() + line.size(), p.frame, iface, p.error, p.form);
-  p.iface = std::string(iface);
-  if (p.form.date != nullptr) p.date.assign(p.form.date, 19);
-  p.form.date = nullptr;
-  return p;
-}
-}  // namespace
-
 TEST_GROUP(CandumpScreen){};
 
 TEST(CandumpScreen, ReadsTheDefaultScreenLineWithoutTimestamp) {
-  const Screen p = screen("  can0  601   [8]  2B 17 10 00 00 00 00 00");
+  const Parsed p = screen("  can0  601   [8]  2B 17 10 00 00 00 00 00");
   CHECK(p.result == CandumpLineResult::kFrame);
   CHECK(p.form.screen);
   CHECK(p.form.time == CandumpLineForm::Time::kNone);
@@ -172,7 +158,7 @@ TEST(CandumpScreen, ReadsTheDefaultScreenLineWithoutTimestamp) {
 }
 
 TEST(CandumpScreen, ReadsEachTimestampForm) {
-  Screen p = screen(" (1700000000.123456)  can0  123   [1]  AA");
+  Parsed p = screen(" (1700000000.123456)  can0  123   [1]  AA");
   CHECK(p.form.time == CandumpLineForm::Time::kGiven);
   CHECK_EQUAL(1700000000123456000LL, p.frame.time_ns);
   p = screen(" (000.001250)  can0  123   [1]  AA");
@@ -187,7 +173,7 @@ TEST(CandumpScreen, ReadsEachTimestampForm) {
 }
 
 TEST(CandumpScreen, ReadsExtendedRemoteFdAndErrorFrames) {
-  Screen p = screen("  can0  18FEF100   [3]  11 22 33");
+  Parsed p = screen("  can0  18FEF100   [3]  11 22 33");
   CHECK(p.frame.extended);
   CHECK_EQUAL(0x18FEF100u, p.frame.id);
   p = screen("  can0  123   [4]  remote request");
@@ -206,7 +192,7 @@ TEST(CandumpScreen, ReadsExtendedRemoteFdAndErrorFrames) {
 }
 
 TEST(CandumpScreen, ReadsExtraColumnsAsciiBinaryAndAnyWhitespace) {
-  Screen p = screen("  can0  TX B E  123  [02]  0A 0B");
+  Parsed p = screen("  can0  TX B E  123  [02]  0A 0B");
   CHECK(p.result == CandumpLineResult::kFrame);
   CHECK(p.frame.direction == Direction::kTransmitted);
   CHECK(p.frame.fd);
@@ -237,7 +223,7 @@ TEST(CandumpScreen, NamesTheColumnOfScreenErrors) {
       {"  can0  123  [12]  remote request", 20},  // FD cannot be remote
   };
   for (const auto& c : cases) {
-    const Screen p = screen(c.line);
+    const Parsed p = screen(c.line);
     CHECK_TEXT(p.result == CandumpLineResult::kError, c.line);
     CHECK_EQUAL_TEXT(c.column, p.error.column, c.line);
   }
