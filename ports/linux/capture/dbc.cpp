@@ -638,17 +638,23 @@ class DbcReader {
     c_.end_statement("CM_", db_.warnings);
   }
 
+  // True at the ';' ending a list of items (consumed), or, with a warning, at the end of the text
+  // or at a word where an item should be: the next statement's keyword.
+  bool list_ended(const char* what) {
+    c_.skip_space();
+    if (c_.peek() == ';') {
+      c_.advance();
+      return true;
+    }
+    if (c_.at_end() || std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {
+      warn(std::string("missing ';' ending ") + what + " (taken as ended)");
+      return true;
+    }
+    return false;
+  }
+
   void value_pairs(std::map<std::int64_t, std::string>* into, const char* what) {
-    for (;;) {
-      c_.skip_space();
-      if (c_.peek() == ';') {
-        c_.advance();
-        return;
-      }
-      if (c_.at_end() || std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {
-        warn(std::string("missing ';' ending ") + what + " (taken as ended)");  // the next statement's keyword
-        return;
-      }
+    while (!list_ended(what)) {
       const long long v = c_.signed_int("value");
       const std::string t = c_.quoted("value description");
       if (into != nullptr) (*into)[v] = t;
@@ -706,16 +712,7 @@ class DbcReader {
     const std::string sig = c_.ident("signal name");
     const std::string sw = c_.ident("the switch's name");
     std::vector<std::pair<std::int64_t, std::int64_t>> ranges;
-    for (;;) {
-      c_.skip_space();
-      if (c_.peek() == ';') {
-        c_.advance();
-        break;
-      }
-      if (c_.at_end() || std::isalpha(static_cast<unsigned char>(c_.peek())) || c_.peek() == '_') {
-        warn("missing ';' ending SG_MUL_VAL_ (taken as ended)");
-        break;
-      }
+    while (!list_ended("SG_MUL_VAL_")) {
       if (c_.peek() == ',') {
         c_.advance();
         continue;
