@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "proto/e2e.hpp"
 
@@ -62,8 +63,9 @@ std::uint64_t AnalysisResult::error_count() const {
   return n;
 }
 
-SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer)
-    : dbc_(dbc), opt_(options), obs_(observer) {
+SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options, AnalysisObserver* observer,
+                                 ForeignFrameSink* foreign)
+    : dbc_(dbc), opt_(options), obs_(observer), foreign_(foreign) {
   r_.by_message.resize(dbc.messages.size());
   r_.e2e.resize(dbc.messages.size());
   e2e_state_.resize(dbc.messages.size());
@@ -79,6 +81,12 @@ SessionAnalysis::SessionAnalysis(const Dbc& dbc, const AnalysisOptions& options,
     if (!m.extended && id >= 0 && id < 0x800) std_index_[static_cast<std::size_t>(id)] = static_cast<std::int16_t>(i);
   }
   values_.assign(max_signals, 0.0);
+  // Looked up once: a string key per frame cost an allocation per frame.
+  version_one_length_.assign(dbc.messages.size(), 0);
+  for (std::size_t i = 0; i < dbc.messages.size(); ++i) {
+    const auto v1 = dbc.messages[i].attributes.find("VersionOneLength");
+    if (v1 != dbc.messages[i].attributes.end()) version_one_length_[i] = std::atoi(v1->second.c_str());
+  }
   command_ = role("ROBOT_COMMAND", {"Command", "Option", "Argument"});
   motion_ = role("FT_MOTION", {"Primitive", "Phase", "Step", "Sequence"});
   ack_ = role("ROBOT_MOTION_ACK", {"Sequence", "Result"});
@@ -184,6 +192,7 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   if (f.kind == FrameKind::kRemote) ++r_.remote_frames;
   else ++r_.data_frames;
   if (mi < 0) {
+    if (foreign_ != nullptr && foreign_->on_foreign_frame(f)) return;
     ++r_.unknown_frames;
     const std::uint32_t key = f.id | (f.extended ? 0x80000000u : 0u);
     auto it = r_.unknown_ids.find(key);
@@ -204,8 +213,8 @@ void SessionAnalysis::add(const CaptureFrame& f) {
   }
   // A message the DBC gives a version-1 length too (VersionOneLength: FT_HEARTBEAT's 4 bytes)
   // takes both; the signals past a version-1 frame's end are absent.
-  const auto v1 = m.attributes.find("VersionOneLength");
-  const bool v1_length = v1 != m.attributes.end() && v1->second == std::to_string(f.len) && f.len != 0;
+  const int v1 = version_one_length_[static_cast<std::size_t>(mi)];
+  const bool v1_length = v1 > 0 && f.len == v1;
   if (f.len != m.length && !v1_length) {
     ++tally.wrong_length;
     event(f.time_ns, "wrong_length",
