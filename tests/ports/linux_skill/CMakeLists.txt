@@ -27,17 +27,10 @@ file(WRITE ${d}/backwards.ev "0.000 no-contact\n6.000 right-front-edge\n5.000 ri
 file(WRITE ${d}/loop.ev "0.000 no-contact\n6.000 right-front-edge\n9.000 no-contact\n12.950 right-bottom\n")
 
 set(expect ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
-# skill_cli(NAME RC rc ARGS ... [SET -DVAR=value ...] [NEEDS fixture...] [MAKES fixture])
+include(${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_test.cmake)
+# skill_cli(NAME ...): ftskill_cli_test(skill NAME ...)
 function(skill_cli name)
-  cmake_parse_arguments(S "" "RC;MAKES" "ARGS;SET;NEEDS" ${ARGN})
-  string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;${S_ARGS}")
-  add_test(NAME cli.skill.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${S_RC} ${S_SET} -P ${expect})
-  if(S_NEEDS)
-    set_tests_properties(cli.skill.${name} PROPERTIES FIXTURES_REQUIRED "${S_NEEDS}")
-  endif()
-  if(S_MAKES)
-    set_tests_properties(cli.skill.${name} PROPERTIES FIXTURES_SETUP ${S_MAKES})
-  endif()
+  ftskill_cli_test(skill ${name} ${ARGN})
 endfunction()
 
 # --- help: every subcommand and its options (a contract) ---

@@ -26,17 +26,10 @@ file(WRITE ${d}/bad_time.csv "fx,fy,fz,mx,my,mz,t_ms\n1,2,3,0.1,0.2,0.3,0\n1,2,3
 file(WRITE ${d}/extra.csv "fx,fy,fz,mx,my,mz,angle,label,run\n1,2,3,0.1,0.2,0.3,5,a,1\n-1,2,3,0.1,-0.2,0.3,-5,b,1\n2,2,3,0.1,0.2,0.3,4,a,2\n")
 
 set(expect ${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_expect.cmake)
-# som_cli(NAME RC rc ARGS ... [SET -DVAR=value ...] [NEEDS fixture] [MAKES fixture])
+include(${PROJECT_SOURCE_DIR}/tests/ports/linux/cli_test.cmake)
+# som_cli(NAME ...): ftskill_cli_test(som NAME ...)
 function(som_cli name)
-  cmake_parse_arguments(S "" "RC;NEEDS;MAKES" "ARGS;SET" ${ARGN})
-  string(REPLACE ";" "|" args "$<TARGET_FILE:ftskill>;${S_ARGS}")
-  add_test(NAME cli.som.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${args}" -DEXPECT_RC=${S_RC} ${S_SET} -P ${expect})
-  if(S_NEEDS)
-    set_tests_properties(cli.som.${name} PROPERTIES FIXTURES_REQUIRED "${S_NEEDS}")
-  endif()
-  if(S_MAKES)
-    set_tests_properties(cli.som.${name} PROPERTIES FIXTURES_SETUP ${S_MAKES})
-  endif()
+  ftskill_cli_test(som ${name} ${ARGN})
 endfunction()
 
 # --- help: every subcommand and its options (a contract) ---
